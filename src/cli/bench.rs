@@ -1,0 +1,128 @@
+//! `rayscope bench`: rays per second of scenes on one thread and on all threads, and the
+//! cost of the observer hooks. Every figure is the median of several runs, and every ratio
+//! compares two measurements taken in the same run of the same build.
+
+use anyhow::{Context, Result};
+use rayscope::Scene;
+use rayscope::geometry::{Ray, RayKind};
+use rayscope::render::{Rendered, render_with, trace_pixel};
+use rayscope::tracer::{HitInfo, NoObserver, Observer, Stop};
+use rayscope::{Color, optics::Fresnel};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// A no-op observer reached through dynamic dispatch: every hook is a real, unknown call,
+/// which is what the tracer would pay if its observer were not monomorphised.
+struct DynNoop(Box<dyn Observer + Send>);
+
+impl Observer for DynNoop {
+    fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
+        self.0.ray_started(kind, depth, ray, weight, light);
+    }
+    fn ray_hit(&mut self, hit: &HitInfo) {
+        self.0.ray_hit(hit);
+    }
+    fn ray_missed(&mut self) {
+        self.0.ray_missed();
+    }
+    fn shadow_tested(&mut self, light: usize, blocker: Option<(usize, f64)>) {
+        self.0.shadow_tested(light, blocker);
+    }
+    fn fresnel_split(&mut self, fresnel: &Fresnel) {
+        self.0.fresnel_split(fresnel);
+    }
+    fn local_shaded(&mut self, local: Color) {
+        self.0.local_shaded(local);
+    }
+    fn ray_finished(&mut self, color: Color, stop: Option<Stop>) {
+        self.0.ray_finished(color, stop);
+    }
+}
+
+/// An observer whose type the compiler cannot see through.
+struct Opaque;
+impl Observer for Opaque {}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 }
+}
+
+/// Median seconds of `runs` calls of `f`, after one warm-up call.
+fn time(runs: usize, mut f: impl FnMut() -> Rendered) -> (f64, Rendered) {
+    let mut last = f();
+    let samples = (0..runs.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            last = f();
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    (median(samples), last)
+}
+
+fn pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start the thread pool")
+}
+
+fn shipped_scenes() -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir("scenes")
+        .map(|dir| {
+            dir.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                .collect()
+        })
+        .unwrap_or_default();
+    found.sort();
+    found
+}
+
+pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<ExitCode> {
+    let paths = if scenes.is_empty() { shipped_scenes() } else { scenes.to_vec() };
+    let all = rayon::current_num_threads();
+    let (one, many) = (pool(1)?, pool(all)?);
+    println!("rayscope bench: {width}x{height}, median of {runs} runs, 1 thread and {all} threads");
+    println!();
+    println!(
+        "| scene | rays | Mrays/s, 1 thread | Mrays/s, {all} threads | speed-up | dyn no-op / no-op (1 thread) | trace_pixel (centre) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    let mut loaded: Vec<Scene> = Vec::new();
+    for p in &paths {
+        loaded.push(Scene::from_json_file(p)?.with_image_size(width, height));
+    }
+    if paths.is_empty() {
+        loaded.push(Scene::builtin_default().with_image_size(width, height));
+    }
+    for scene in &loaded {
+        let (t1, r) = one.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
+        let (tn, _) = many.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
+        let (td, rd) =
+            one.install(|| time(runs, || render_with(scene, || DynNoop(Box::new(Opaque)), &|| {})));
+        assert_eq!(r.image, rd.image, "observers must not change the image");
+        let rays = r.stats.total() as f64;
+        let trace_runs = 50;
+        let start = Instant::now();
+        for _ in 0..trace_runs {
+            std::hint::black_box(trace_pixel(scene, width / 2, height / 2)?);
+        }
+        let trace_us = start.elapsed().as_secs_f64() / f64::from(trace_runs) * 1e6;
+        println!(
+            "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
+            scene.name,
+            r.stats.total(),
+            rays / t1 / 1e6,
+            rays / tn / 1e6,
+            t1 / tn,
+            td / t1,
+            trace_us
+        );
+    }
+    println!();
+    println!("rays = primary + shadow + reflected + refracted, counted by the tracer.");
+    println!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the");
+    println!("monomorphised no-op observer rendering uses; above 1 shows what the generic observer saves.");
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,79 @@
+//! The `render`, `trace` and `check` commands.
+
+use super::progress::RowProgress;
+use anyhow::{Context, Result};
+use rayscope::render::{render_with, trace_pixel};
+use rayscope::tracer::NoObserver;
+use rayscope::{Scene, SceneError};
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// `rayscope` with no command.
+pub fn no_command() {
+    println!(
+        "rayscope: a step-through ray debugger.\n\n\
+         The interactive debugger window is not part of this build yet. Meanwhile:\n  \
+         rayscope render [SCENE] -o out.png      render a scene (the built-in default if none)\n  \
+         rayscope trace  [SCENE] --pixel X,Y     explain one pixel's colour as a ray tree\n  \
+         rayscope check  SCENE                   validate a scene file\n  \
+         rayscope bench                          rays per second of the shipped scenes\n\n\
+         Run `rayscope --help` for every option."
+    );
+}
+
+pub fn render(scene: &Scene, output: &Path) -> Result<ExitCode> {
+    let progress = RowProgress::new(scene.camera.height);
+    let start = Instant::now();
+    let rendered = render_with(scene, || NoObserver, &|| progress.row_done());
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    rendered.image.save_png(output)?;
+    eprintln!(
+        "rendered '{}' at {}x{} to {} in {:.2} s ({} rays, {:.2} Mrays/s)",
+        scene.name,
+        scene.camera.width,
+        scene.camera.height,
+        output.display(),
+        seconds,
+        rendered.stats.total(),
+        rendered.stats.total() as f64 / seconds.max(1e-9) / 1e6
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn trace(scene: &Scene, (x, y): (u32, u32), json: bool) -> Result<ExitCode> {
+    let tree = trace_pixel(scene, x, y)?;
+    if json {
+        let text = serde_json::to_string_pretty(&tree).context("cannot serialise the ray tree")?;
+        println!("{text}");
+    } else {
+        print!("{}", tree.to_text());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn check(path: &Path) -> Result<ExitCode> {
+    match Scene::from_json_file(path) {
+        Ok(scene) => {
+            for w in &scene.warnings {
+                eprintln!("warning: {w}");
+            }
+            println!("{}: ok: {}", path.display(), scene.summary());
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(SceneError::Invalid(diagnostics)) => {
+            for d in &diagnostics {
+                eprintln!("error: {d}");
+            }
+            eprintln!(
+                "{}: {} problem{} found",
+                path.display(),
+                diagnostics.len(),
+                if diagnostics.len() == 1 { "" } else { "s" }
+            );
+            Ok(ExitCode::FAILURE)
+        }
+        Err(e) => Err(e.into()),
+    }
+}

@@ -1,0 +1,163 @@
+//! Argument parsing and dispatch. Raw arguments become checked options here, once.
+
+mod bench;
+mod commands;
+mod progress;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand, ValueEnum};
+use rayscope::Scene;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// A step-through ray debugger: renders scenes and explains any pixel's colour.
+#[derive(Parser, Debug)]
+#[command(name = "rayscope", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene to a PNG (sRGB).
+    Render {
+        /// Scene file (JSON); the built-in default scene if omitted.
+        scene: Option<PathBuf>,
+        /// Output PNG.
+        #[arg(short, long, default_value = "render.png")]
+        output: PathBuf,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Trace one pixel and print its ray tree.
+    Trace {
+        /// Scene file (JSON); the built-in default scene if omitted.
+        scene: Option<PathBuf>,
+        /// The pixel, as X,Y from the top-left corner.
+        #[arg(long, value_parser = parse_pixel)]
+        pixel: (u32, u32),
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+    /// Validate a scene file and summarise what it holds.
+    Check {
+        /// Scene file (JSON).
+        scene: PathBuf,
+    },
+    /// Measure rays per second for scenes, on one thread and on all threads.
+    Bench {
+        /// Scene files (default: every scenes/*.json shipped).
+        scenes: Vec<PathBuf>,
+        /// Image width.
+        #[arg(long, default_value_t = 1024)]
+        width: u32,
+        /// Image height.
+        #[arg(long, default_value_t = 768)]
+        height: u32,
+        /// Timed runs per measurement (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+    },
+}
+
+/// Settings that override the scene file.
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+struct Overrides {
+    /// Image width (the height follows the aspect ratio unless given too).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Maximum recursion depth (0: ray casting).
+    #[arg(long)]
+    max_depth: Option<u32>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    /// An indented tree to read in a terminal.
+    Text,
+    /// The documented JSON schema (docs/trace-format.md).
+    Json,
+}
+
+fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
+    let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y (for example 320,240), got `{s}`"))?;
+    let n = |v: &str| {
+        v.trim().parse::<u32>().map_err(|_| format!("`{v}` is not a pixel coordinate (a whole number ≥ 0)"))
+    };
+    Ok((n(x)?, n(y)?))
+}
+
+/// Loads the scene at `path`, or the built-in default, and applies the overrides.
+fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
+    let mut scene = match path {
+        Some(p) => Scene::from_json_file(p)?,
+        None => Scene::builtin_default(),
+    };
+    let (w0, h0) = (scene.camera.width, scene.camera.height);
+    let (w, h) = match (overrides.width, overrides.height) {
+        (Some(w), Some(h)) => (w, h),
+        (Some(w), None) => {
+            (w, ((u64::from(w) * u64::from(h0) + u64::from(w0) / 2) / u64::from(w0)).max(1) as u32)
+        }
+        (None, Some(h)) => {
+            (((u64::from(h) * u64::from(w0) + u64::from(h0) / 2) / u64::from(h0)).max(1) as u32, h)
+        }
+        (None, None) => (w0, h0),
+    };
+    let max = rayscope::scene::spec::MAX_IMAGE_SIDE;
+    if w == 0 || h == 0 || w > max || h > max {
+        bail!("image size {w}x{h}: each side must be between 1 and {max} pixels");
+    }
+    scene = scene.with_image_size(w, h);
+    if let Some(d) = overrides.max_depth {
+        let limit = rayscope::scene::spec::MAX_DEPTH_LIMIT;
+        if d > limit {
+            bail!("--max-depth {d}: must be at most {limit}");
+        }
+        scene.settings.max_depth = d;
+    }
+    Ok(scene)
+}
+
+/// Parses the arguments and runs the command.
+pub fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        None => {
+            commands::no_command();
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Render { scene, output, overrides, threads }) => {
+            let scene = load_scene(scene.as_deref(), overrides)?;
+            with_threads(threads, || commands::render(&scene, &output))
+        }
+        Some(Command::Trace { scene, pixel, format, overrides }) => {
+            let scene = load_scene(scene.as_deref(), overrides)?;
+            commands::trace(&scene, pixel, format == Format::Json)
+        }
+        Some(Command::Check { scene }) => commands::check(&scene),
+        Some(Command::Bench { scenes, width, height, runs }) => bench::run(&scenes, width, height, runs),
+    }
+}
+
+fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
+    match threads {
+        None => f(),
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("cannot start the thread pool")?
+            .install(f),
+    }
+}

@@ -1,0 +1,15 @@
+//! Rays, shapes and their intersections.
+
+mod aabox;
+mod plane;
+mod ray;
+mod shape;
+mod sphere;
+mod triangle;
+
+pub use aabox::AaBox;
+pub use plane::Plane;
+pub use ray::{Ray, RayKind, SurfacePoint, gamma, offset_origin, spawn_ray, spawn_ray_to};
+pub use shape::Shape;
+pub use sphere::Sphere;
+pub use triangle::Triangle;

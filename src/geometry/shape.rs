@@ -1,0 +1,52 @@
+//! The closed set of shapes a scene can hold.
+
+use super::{AaBox, Plane, Ray, Sphere, SurfacePoint, Triangle};
+
+/// A shape: one of the four primitives of the course.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// See [`Sphere`].
+    Sphere(Sphere),
+    /// See [`Plane`].
+    Plane(Plane),
+    /// See [`Triangle`].
+    Triangle(Triangle),
+    /// See [`AaBox`].
+    Box(AaBox),
+}
+
+impl Shape {
+    /// The nearest hit parameter in `(0, ray.t_max)`, if any.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray) -> Option<f64> {
+        match self {
+            Shape::Sphere(s) => s.intersect(ray),
+            Shape::Plane(p) => p.intersect(ray),
+            Shape::Triangle(t) => t.intersect(ray),
+            Shape::Box(b) => b.intersect(ray),
+        }
+    }
+
+    /// The surface point (refined position, normal, error bound) at parameter `t`.
+    #[must_use]
+    pub fn surface(&self, ray: &Ray, t: f64) -> SurfacePoint {
+        match self {
+            Shape::Sphere(s) => s.surface(ray, t),
+            Shape::Plane(p) => p.surface(ray, t),
+            Shape::Triangle(tr) => tr.surface(ray, t),
+            Shape::Box(b) => b.surface(ray, t),
+        }
+    }
+
+    /// The shape's type name as written in scene files.
+    #[must_use]
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Shape::Sphere(_) => "sphere",
+            Shape::Plane(_) => "plane",
+            Shape::Triangle(_) => "triangle",
+            Shape::Box(_) => "box",
+        }
+    }
+}

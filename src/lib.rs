@@ -1,0 +1,53 @@
+//! # rayscope
+//!
+//! A Whitted ray tracer that can explain every pixel it renders. Load a scene, render it,
+//! and trace any pixel into a [`RayTree`]: every primary, shadow, reflected and refracted
+//! ray with its hit, Fresnel split, local and returned colour, and the ordered event log
+//! of the recursion.
+//!
+//! ```
+//! use rayscope::{Scene, render, trace_pixel};
+//!
+//! let scene = Scene::from_json_str(r#"{
+//!     "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 32, "height": 24 },
+//!     "lights": [ { "position": [5, 5, 5] } ],
+//!     "materials": { "mirror": { "reflective": 0.8 } },
+//!     "objects": [
+//!         { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mirror", "name": "ball" },
+//!         { "type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0] }
+//!     ]
+//! }"#, "example.json")?;
+//!
+//! let image = render(&scene);
+//! let tree = trace_pixel(&scene, 16, 12)?;
+//! assert_eq!(tree.color, image.get(16, 12).unwrap()); // the tree explains the pixel
+//! assert_eq!(tree.rays[0].hit.as_ref().unwrap().object.name.as_deref(), Some("ball"));
+//!
+//! // In your own tests: insta::assert_json_snapshot!(tree.snapshot());
+//! let snapshot = tree.snapshot(); // floats rounded to 6 significant digits
+//! assert_eq!(snapshot["rays"][0]["kind"], "primary");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod camera;
+pub mod geometry;
+pub mod image;
+pub mod light;
+pub mod material;
+pub mod optics;
+pub mod raytree;
+pub mod render;
+pub mod scene;
+pub mod tracer;
+
+/// A linear RGB colour.
+pub type Color = glam::DVec3;
+
+pub use camera::Camera;
+pub use image::Image;
+pub use light::PointLight;
+pub use material::Material;
+pub use raytree::{Event, RayRecord, RayTree};
+pub use render::{render, trace_pixel};
+pub use scene::{Scene, SceneError};

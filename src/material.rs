@@ -1,0 +1,60 @@
+//! Surface materials: the Phong model plus mirror reflection and transparency.
+//!
+//! ```json
+//! "materials": {
+//!   "glass": { "color": [1, 1, 1], "ambient": 0, "diffuse": 0, "specular": 0.5,
+//!              "shininess": 200, "reflective": 1, "transparency": 1, "ior": 1.5 }
+//! }
+//! ```
+//!
+//! Every field is optional; the defaults give a matte light-grey surface. An object names a
+//! material (`"material": "glass"`) or gives one inline (`"material": { "color": [1,0,0] }`).
+
+use crate::Color;
+
+/// A Phong material with Whitted's reflection and transmission coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// Name (for named materials), shown by the debugger.
+    pub name: Option<String>,
+    /// Surface colour (linear RGB), scaling ambient and diffuse light.
+    pub color: Color,
+    /// Ambient coefficient: the share of each light that arrives even in shadow.
+    pub ambient: f64,
+    /// Lambert diffuse coefficient.
+    pub diffuse: f64,
+    /// Phong specular coefficient (highlights take the light's colour).
+    pub specular: f64,
+    /// Phong exponent.
+    pub shininess: f64,
+    /// Weight of the mirror-reflected ray, in `[0, 1]`.
+    pub reflective: f64,
+    /// Weight of the refracted ray, in `[0, 1]`.
+    pub transparency: f64,
+    /// Index of refraction of the material's inside (the outside is vacuum, 1).
+    pub ior: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            name: None,
+            color: Color::splat(0.8),
+            ambient: 0.1,
+            diffuse: 0.9,
+            specular: 0.0,
+            shininess: 32.0,
+            reflective: 0.0,
+            transparency: 0.0,
+            ior: 1.5,
+        }
+    }
+}
+
+impl Material {
+    /// Whether a hit on this material spawns any secondary ray.
+    #[must_use]
+    pub fn spawns_secondary(&self) -> bool {
+        self.reflective > 0.0 || self.transparency > 0.0
+    }
+}

@@ -1,0 +1,190 @@
+//! The ray tree of one pixel and its ordered event log.
+//!
+//! A [`RayTree`] lists every ray the tracer spawned for a pixel (primary, shadow,
+//! reflected, refracted) with what it hit and the colour it returned, and the [`Event`]s
+//! in the order the recursion ran. It is built by the [`Recorder`] observer on the same
+//! code path that renders the pixel, so [`RayTree::color`] equals the rendered pixel.
+//! Serialised as JSON it is the schema of `rayscope trace --format json`
+//! (see `docs/trace-format.md`).
+
+pub mod recorder;
+mod snapshot;
+mod text;
+
+pub use recorder::Recorder;
+
+use crate::Color;
+use crate::geometry::RayKind;
+use crate::optics::Fresnel;
+use crate::tracer::Stop;
+use glam::DVec3;
+use serde::Serialize;
+
+/// Index of a ray in [`RayTree::rays`].
+pub type RayId = usize;
+
+/// An object as the tree refers to it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObjectRef {
+    /// Index in the scene's `objects`.
+    pub index: usize,
+    /// Its name, if it has one.
+    pub name: Option<String>,
+}
+
+/// Where a ray met a surface.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HitRecord {
+    /// Ray parameter (distance, for unit directions).
+    pub t: f64,
+    /// The object hit.
+    pub object: ObjectRef,
+    /// Hit point.
+    pub point: DVec3,
+    /// Unit normal, facing the incoming ray.
+    pub normal: DVec3,
+    /// Whether the outside of the surface was hit.
+    pub front_face: bool,
+}
+
+/// One ray of the tree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RayRecord {
+    /// Index in [`RayTree::rays`].
+    pub id: RayId,
+    /// The ray that spawned it (`None` for the primary ray).
+    pub parent: Option<RayId>,
+    /// Primary, shadow, reflected or refracted.
+    pub kind: RayKind,
+    /// Recursion depth: 0 for the primary ray, parent's depth + 1 otherwise.
+    pub depth: u32,
+    /// Start point (already offset from the surface it leaves).
+    pub origin: DVec3,
+    /// Unit direction.
+    pub direction: DVec3,
+    /// Its factor in the pixel colour (1 for the primary ray).
+    pub weight: f64,
+    /// What it hit, or `None` on a miss (for a shadow ray: what blocked it).
+    pub hit: Option<HitRecord>,
+    /// For shadow rays: the index of the light aimed at.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light: Option<usize>,
+    /// For shadow rays: the object that blocked the light, or `None` if it got through.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blocked: Option<Option<ObjectRef>>,
+    /// Where light split at a dielectric hit by this ray.
+    pub fresnel: Option<Fresnel>,
+    /// The local (Phong) colour at its hit.
+    pub local: Option<Color>,
+    /// The colour it returned to its parent.
+    pub color: Color,
+    /// Why it has no further children (`None` if it spawned reflected/refracted rays).
+    pub stop: Option<Stop>,
+}
+
+/// One step of the recursion, in the order the tracer ran it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Event {
+    /// A ray is spawned.
+    Spawn {
+        /// The ray.
+        ray: RayId,
+        /// Its kind.
+        kind: RayKind,
+        /// Its parent.
+        parent: Option<RayId>,
+    },
+    /// A ray hit a surface.
+    Hit {
+        /// The ray.
+        ray: RayId,
+        /// Its parameter.
+        t: f64,
+        /// The object.
+        object: usize,
+    },
+    /// A ray hit nothing.
+    Miss {
+        /// The ray.
+        ray: RayId,
+    },
+    /// A shadow ray's verdict.
+    ShadowTest {
+        /// The shadow ray.
+        ray: RayId,
+        /// The light it aims at.
+        light: usize,
+        /// What blocks it, if anything.
+        blocked_by: Option<usize>,
+    },
+    /// Light splits into reflected and transmitted parts.
+    FresnelSplit {
+        /// The ray whose hit splits.
+        ray: RayId,
+        /// R.
+        reflectance: f64,
+        /// T.
+        transmittance: f64,
+        /// Whether all light is reflected.
+        total_internal_reflection: bool,
+    },
+    /// The local colour at a hit is computed.
+    LocalShade {
+        /// The ray.
+        ray: RayId,
+        /// The colour.
+        color: Color,
+    },
+    /// A ray returns its colour to its parent.
+    Return {
+        /// The ray.
+        ray: RayId,
+        /// The colour.
+        color: Color,
+    },
+}
+
+impl Event {
+    /// The ray the event is about.
+    #[must_use]
+    pub fn ray(&self) -> RayId {
+        match *self {
+            Event::Spawn { ray, .. }
+            | Event::Hit { ray, .. }
+            | Event::Miss { ray }
+            | Event::ShadowTest { ray, .. }
+            | Event::FresnelSplit { ray, .. }
+            | Event::LocalShade { ray, .. }
+            | Event::Return { ray, .. } => ray,
+        }
+    }
+}
+
+/// The full record of one pixel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RayTree {
+    /// Scene name.
+    pub scene: String,
+    /// The pixel `[x, y]`.
+    pub pixel: [u32; 2],
+    /// The pixel's linear colour: exactly what the renderer writes for it.
+    pub color: Color,
+    /// Every recorded ray; `rays[0]` is the primary ray.
+    pub rays: Vec<RayRecord>,
+    /// The recursion, step by step.
+    pub events: Vec<Event>,
+    /// The cap on recorded rays.
+    pub ray_cap: usize,
+    /// Whether the cap was reached (then `unrecorded_rays` were traced but not kept).
+    pub truncated: bool,
+    /// Rays traced beyond the cap.
+    pub unrecorded_rays: u64,
+}
+
+impl RayTree {
+    /// The children of ray `id`, in spawn order.
+    pub fn children(&self, id: RayId) -> impl Iterator<Item = &RayRecord> {
+        self.rays.iter().filter(move |r| r.parent == Some(id))
+    }
+}

@@ -1,0 +1,98 @@
+//! The indented, human-readable form of a ray tree (`rayscope trace --format text`).
+
+use super::{RayRecord, RayTree};
+use crate::Color;
+use crate::geometry::RayKind;
+use std::fmt::Write;
+
+fn rgb(c: Color) -> String {
+    format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z)
+}
+
+fn object_name(r: &RayRecord) -> String {
+    match &r.hit {
+        Some(h) => match &h.object.name {
+            Some(n) => format!("'{n}'"),
+            None => format!("object #{}", h.object.index),
+        },
+        None => String::new(),
+    }
+}
+
+impl RayTree {
+    /// The tree as indented text: one line per ray with its kind, t, object, weight and
+    /// returned colour, and a line for each Fresnel split.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "pixel ({}, {}) of '{}': color {}   [{} rays, {} events]",
+            self.pixel[0],
+            self.pixel[1],
+            self.scene,
+            rgb(self.color),
+            self.rays.len(),
+            self.events.len()
+        );
+        if let Some(root) = self.rays.first() {
+            self.write_ray(&mut out, root, "", "");
+        }
+        if self.truncated {
+            let _ = writeln!(
+                out,
+                "(recording stopped at the cap of {} rays; {} more rays were traced but not kept)",
+                self.ray_cap, self.unrecorded_rays
+            );
+        }
+        out
+    }
+
+    fn write_ray(&self, out: &mut String, r: &RayRecord, lead: &str, child_lead: &str) {
+        let _ = write!(out, "{lead}#{} {}", r.id, r.kind.name());
+        if r.kind == RayKind::Shadow {
+            let light = r.light.map_or("?".into(), |l| l.to_string());
+            match &r.hit {
+                Some(h) => {
+                    let _ = write!(out, " -> light {light}: blocked by {} at t={:.4}", object_name(r), h.t);
+                }
+                None => {
+                    let _ = write!(out, " -> light {light}: reached, returns {}", rgb(r.color));
+                }
+            }
+            out.push('\n');
+            return;
+        }
+        match &r.hit {
+            Some(h) => {
+                let side = if h.front_face { "outside" } else { "inside" };
+                let _ = write!(out, "  t={:.4}  hit {} ({side})", h.t, object_name(r));
+            }
+            None => out.push_str("  miss (background)"),
+        }
+        let _ = write!(out, "  weight {:.4}", r.weight);
+        if let Some(local) = r.local {
+            let _ = write!(out, "  local {}", rgb(local));
+        }
+        let _ = write!(out, "  returns {}", rgb(r.color));
+        if let Some(stop) = r.stop {
+            let _ = write!(out, "  [{}]", stop.name());
+        }
+        out.push('\n');
+        if let Some(f) = &r.fresnel {
+            let cos_t = f.cos_t.map_or("-".into(), |c| format!("{c:.4}"));
+            let tir = if f.total_internal_reflection { "  total internal reflection" } else { "" };
+            let _ = writeln!(
+                out,
+                "{child_lead}   fresnel: n1={} n2={} cos_i={:.4} cos_t={cos_t} R={:.4} T={:.4}{tir}",
+                f.n1, f.n2, f.cos_i, f.reflectance, f.transmittance
+            );
+        }
+        let children: Vec<_> = self.children(r.id).collect();
+        for (i, child) in children.iter().enumerate() {
+            let last = i + 1 == children.len();
+            let (l, c) = if last { ("└─ ", "   ") } else { ("├─ ", "│  ") };
+            self.write_ray(out, child, &format!("{child_lead}{l}"), &format!("{child_lead}{c}"));
+        }
+    }
+}

@@ -1,0 +1,278 @@
+//! The scene file format: plain serde types, one per JSON object.
+//!
+//! These mirror the JSON exactly (unknown fields are errors) and hold unvalidated values;
+//! [`Scene::from_spec`](crate::Scene::from_spec) checks them and builds a [`Scene`](crate::Scene).
+//! They are public so that a scene can also be written in code. See `docs/scene-format.md`
+//! for the whole format with an example of every type.
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// Largest image side accepted, to keep a typo from allocating gigabytes.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// Deepest recursion accepted.
+pub const MAX_DEPTH_LIMIT: u32 = 64;
+
+/// Three numbers: a point, a vector or a linear RGB colour.
+pub type Vec3Spec = [f64; 3];
+
+/// A whole scene file.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Shown in titles and trace output; defaults to the file name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// The pinhole camera.
+    #[serde(default)]
+    pub camera: CameraSpec,
+    /// Colour of rays that hit nothing (default black).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub background: Option<Vec3Spec>,
+    /// Recursion settings.
+    #[serde(default)]
+    pub settings: SettingsSpec,
+    /// Point lights.
+    #[serde(default)]
+    pub lights: Vec<LightSpec>,
+    /// Named, reusable materials.
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialSpec>,
+    /// The objects.
+    #[serde(default)]
+    pub objects: Vec<ObjectSpec>,
+}
+
+/// `camera`: see [`Camera`](crate::Camera). `fov` is vertical, in degrees.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CameraSpec {
+    /// The eye (default `[0, 0, 5]`).
+    pub position: Vec3Spec,
+    /// The point looked at (default the origin).
+    pub look_at: Vec3Spec,
+    /// Up direction (default `[0, 1, 0]`).
+    pub up: Vec3Spec,
+    /// Vertical field of view in degrees (default 45).
+    pub fov: f64,
+    /// Image width in pixels (default 640).
+    pub width: u32,
+    /// Image height in pixels (default 480).
+    pub height: u32,
+}
+
+impl Default for CameraSpec {
+    fn default() -> Self {
+        CameraSpec {
+            position: [0.0, 0.0, 5.0],
+            look_at: [0.0; 3],
+            up: [0.0, 1.0, 0.0],
+            fov: 45.0,
+            width: 640,
+            height: 480,
+        }
+    }
+}
+
+/// `settings`: when the recursion stops.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SettingsSpec {
+    /// Deepest recursion level of reflected/refracted rays (default 5; 0 is ray casting).
+    pub max_depth: u32,
+    /// A branch whose weight (its factor in the pixel colour) is below this is not traced
+    /// (default 0.001).
+    pub cutoff: f64,
+}
+
+impl Default for SettingsSpec {
+    fn default() -> Self {
+        SettingsSpec { max_depth: 5, cutoff: 1e-3 }
+    }
+}
+
+/// One entry of `lights`: a point light.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightSpec {
+    /// Name shown by the debugger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Where the light is (required).
+    pub position: Vec3Spec,
+    /// Linear RGB colour (default white).
+    #[serde(default = "white")]
+    pub color: Vec3Spec,
+    /// Brightness (default 1).
+    #[serde(default = "one")]
+    pub intensity: f64,
+}
+
+fn white() -> Vec3Spec {
+    [1.0; 3]
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A material: all fields optional, see [`Material`](crate::Material) for the defaults.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct MaterialSpec {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Vec3Spec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specular: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reflective: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transparency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ior: Option<f64>,
+}
+
+/// An object's `material`: the name of an entry of `materials`, or a material inline.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MaterialRef {
+    /// `"material": "glass"`
+    Named(String),
+    /// `"material": { "color": [1, 0, 0] }`
+    Inline(MaterialSpec),
+}
+
+impl<'de> Deserialize<'de> for MaterialRef {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct RefVisitor;
+        impl<'de> Visitor<'de> for RefVisitor {
+            type Value = MaterialRef;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a material name or an inline material object")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<MaterialRef, E> {
+                Ok(MaterialRef::Named(v.to_owned()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<MaterialRef, A::Error> {
+                MaterialSpec::deserialize(de::value::MapAccessDeserializer::new(map)).map(MaterialRef::Inline)
+            }
+        }
+        deserializer.deserialize_any(RefVisitor)
+    }
+}
+
+impl Serialize for MaterialRef {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            MaterialRef::Named(name) => serializer.serialize_str(name),
+            MaterialRef::Inline(spec) => spec.serialize(serializer),
+        }
+    }
+}
+
+/// The `type` of an object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    /// Needs `center` and `radius`.
+    Sphere,
+    /// Needs `normal`; `point` defaults to the origin.
+    Plane,
+    /// Needs `vertices`.
+    Triangle,
+    /// Needs `min` and `max`.
+    Box,
+}
+
+/// One entry of `objects`. The fields a shape needs depend on its `type`; a field that
+/// belongs to another type is an error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ObjectSpec {
+    #[serde(rename = "type")]
+    pub kind: ShapeKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialRef>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<Vec3Spec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<Vec3Spec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<Vec3Spec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<[Vec3Spec; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<Vec3Spec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<Vec3Spec>,
+}
+
+impl ObjectSpec {
+    /// An object of the given type with no fields set.
+    #[must_use]
+    pub fn new(kind: ShapeKind) -> Self {
+        ObjectSpec {
+            kind,
+            name: None,
+            material: None,
+            center: None,
+            radius: None,
+            point: None,
+            normal: None,
+            vertices: None,
+            min: None,
+            max: None,
+        }
+    }
+
+    /// A sphere.
+    #[must_use]
+    pub fn sphere(center: Vec3Spec, radius: f64) -> Self {
+        ObjectSpec { center: Some(center), radius: Some(radius), ..Self::new(ShapeKind::Sphere) }
+    }
+
+    /// An infinite plane.
+    #[must_use]
+    pub fn plane(point: Vec3Spec, normal: Vec3Spec) -> Self {
+        ObjectSpec { point: Some(point), normal: Some(normal), ..Self::new(ShapeKind::Plane) }
+    }
+
+    /// A triangle.
+    #[must_use]
+    pub fn triangle(vertices: [Vec3Spec; 3]) -> Self {
+        ObjectSpec { vertices: Some(vertices), ..Self::new(ShapeKind::Triangle) }
+    }
+
+    /// An axis-aligned box.
+    #[must_use]
+    pub fn aabox(min: Vec3Spec, max: Vec3Spec) -> Self {
+        ObjectSpec { min: Some(min), max: Some(max), ..Self::new(ShapeKind::Box) }
+    }
+
+    /// This object with a name.
+    #[must_use]
+    pub fn named(mut self, name: &str) -> Self {
+        self.name = Some(name.to_owned());
+        self
+    }
+
+    /// This object with a reference to a named material.
+    #[must_use]
+    pub fn with_material(mut self, name: &str) -> Self {
+        self.material = Some(MaterialRef::Named(name.to_owned()));
+        self
+    }
+}

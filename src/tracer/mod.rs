@@ -1,0 +1,200 @@
+//! The recursive (Whitted) tracer: the lecture's `Shade()`.
+//!
+//! For each hit, in this order:
+//! 1. a shadow ray to every light; the local colour is the Phong sum over the lights,
+//!    `Σ (ka·C + [visible] (kd·C·max(0, N·L) + ks·max(0, R·V)^n)) × light colour × intensity`,
+//!    so a blocked light still gives its ambient share;
+//! 2. if the surface is reflective, a reflected ray `R = u − 2(u·N)N`;
+//! 3. if it is transparent, a refracted ray by Snell's law, with the Fresnel split.
+//!
+//! The returned colour is `local + wr·reflected + wt·refracted`, where for a material with
+//! reflectivity `kr` and transparency `kt` and Schlick reflectance `R`:
+//! - only reflective: `wr = kr`;
+//! - only transparent: `wt = kt`, and under total internal reflection `wr = kt` instead;
+//! - both (a dielectric): `wr = kr·R`, `wt = kt·(1 − R)`; under total internal
+//!   reflection `R = 1` and `wr = max(kr, kt)` so all the transmitted energy is reflected.
+//!
+//! A ray's weight is the product of these factors from the eye down; a branch whose weight
+//! falls below `settings.cutoff` is not traced, and reflected/refracted rays are spawned
+//! only while `depth < settings.max_depth` (depth 0 is the primary ray).
+
+mod observer;
+mod stats;
+
+pub use observer::{HitInfo, NoObserver, Observer, Stop};
+pub use stats::RayStats;
+
+use crate::geometry::{Ray, RayKind, SurfacePoint, spawn_ray, spawn_ray_to};
+use crate::optics::{Fresnel, reflect};
+use crate::{Color, Scene};
+
+/// Traces rays through one scene, reporting to an observer and counting rays.
+pub struct Tracer<'a, O: Observer> {
+    scene: &'a Scene,
+    observer: O,
+    stats: RayStats,
+}
+
+/// A secondary ray about to be traced.
+struct Branch {
+    kind: RayKind,
+    ray: Ray,
+    factor: f64,
+}
+
+impl<'a, O: Observer> Tracer<'a, O> {
+    /// A tracer for `scene`.
+    pub fn new(scene: &'a Scene, observer: O) -> Self {
+        Tracer { scene, observer, stats: RayStats::default() }
+    }
+
+    /// The rays traced so far.
+    #[must_use]
+    pub fn stats(&self) -> RayStats {
+        self.stats
+    }
+
+    /// Gives back the observer.
+    pub fn into_observer(self) -> O {
+        self.observer
+    }
+
+    /// The colour seen along the primary ray `ray`.
+    pub fn trace_primary(&mut self, ray: &Ray) -> Color {
+        self.trace(ray, RayKind::Primary, 0, 1.0)
+    }
+
+    /// Traces one camera-side ray (primary, reflected or refracted) and shades its hit.
+    fn trace(&mut self, ray: &Ray, kind: RayKind, depth: u32, weight: f64) -> Color {
+        match kind {
+            RayKind::Primary => self.stats.primary += 1,
+            _ => self.stats.secondary += 1,
+        }
+        self.observer.ray_started(kind, depth, ray, weight, None);
+        let Some((object, t)) = self.scene.intersect(ray) else {
+            self.observer.ray_missed();
+            let color = self.scene.background;
+            self.observer.ray_finished(color, Some(Stop::Miss));
+            return color;
+        };
+        let surface = self.scene.objects[object].shape.surface(ray, t);
+        let front_face = ray.direction.dot(surface.normal) < 0.0;
+        let facing = if front_face { surface.normal } else { -surface.normal };
+        self.observer.ray_hit(&HitInfo { t, object, point: surface.point, normal: facing, front_face });
+        let (color, stop) = self.shade(ray, object, &surface, facing, front_face, depth, weight);
+        self.observer.ray_finished(color, stop);
+        color
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn shade(
+        &mut self,
+        ray: &Ray,
+        object: usize,
+        surface: &SurfacePoint,
+        n: glam::DVec3,
+        front_face: bool,
+        depth: u32,
+        weight: f64,
+    ) -> (Color, Option<Stop>) {
+        let scene = self.scene;
+        let material = &scene.materials[scene.objects[object].material];
+        let u = ray.direction;
+
+        // 1. Shadow rays and the local Phong colour.
+        let mut local = Color::ZERO;
+        for (index, light) in scene.lights.iter().enumerate() {
+            let radiance = light.radiance();
+            local += material.ambient * material.color * radiance;
+            let to_light = spawn_ray_to(surface, light.position);
+            if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
+                let l = to_light.direction;
+                let n_dot_l = n.dot(l);
+                if n_dot_l > 0.0 {
+                    let r = reflect(-l, n);
+                    let r_dot_v = r.dot(-u).max(0.0);
+                    let specular = if material.specular > 0.0 {
+                        material.specular * r_dot_v.powf(material.shininess)
+                    } else {
+                        0.0
+                    };
+                    local +=
+                        (material.diffuse * n_dot_l * material.color + Color::splat(specular)) * radiance;
+                }
+            }
+        }
+        self.observer.local_shaded(local);
+        if !material.spawns_secondary() {
+            return (local, Some(Stop::Opaque));
+        }
+        if depth >= scene.settings.max_depth {
+            return (local, Some(Stop::MaxDepth));
+        }
+
+        // 2–3. The reflected and refracted branches and their weights.
+        let reflected = reflect(u, n);
+        let mut branches: [Option<Branch>; 2] = [None, None];
+        let (kr, kt) = (material.reflective, material.transparency);
+        if kt > 0.0 {
+            let (n1, n2) = if front_face { (1.0, material.ior) } else { (material.ior, 1.0) };
+            let (fresnel, refracted) = Fresnel::at(u, n, n1, n2);
+            self.observer.fresnel_split(&fresnel);
+            let (wr, wt) = match (refracted, kr > 0.0) {
+                (None, _) => (kr.max(kt), 0.0),
+                (Some(_), true) => (kr * fresnel.reflectance, kt * fresnel.transmittance),
+                (Some(_), false) => (0.0, kt),
+            };
+            if wr > 0.0 {
+                branches[0] =
+                    Some(Branch { kind: RayKind::Reflected, ray: spawn_ray(surface, reflected), factor: wr });
+            }
+            if let Some(dir) = refracted.filter(|_| wt > 0.0) {
+                branches[1] =
+                    Some(Branch { kind: RayKind::Refracted, ray: spawn_ray(surface, dir), factor: wt });
+            }
+        } else {
+            branches[0] =
+                Some(Branch { kind: RayKind::Reflected, ray: spawn_ray(surface, reflected), factor: kr });
+        }
+
+        let mut color = local;
+        let mut traced = false;
+        for branch in branches.into_iter().flatten() {
+            let child_weight = weight * branch.factor;
+            if child_weight < scene.settings.cutoff {
+                continue;
+            }
+            traced = true;
+            color += branch.factor * self.trace(&branch.ray, branch.kind, depth + 1, child_weight);
+        }
+        (color, if traced { None } else { Some(Stop::Cutoff) })
+    }
+
+    /// Traces the shadow ray towards light `index`; true if nothing blocks it.
+    fn light_visible(&mut self, ray: &Ray, index: usize, depth: u32, weight: f64, radiance: Color) -> bool {
+        self.stats.shadow += 1;
+        self.observer.ray_started(RayKind::Shadow, depth, ray, weight, Some(index));
+        let blocker = if self.observer.wants_nearest_blocker() {
+            self.scene.intersect(ray)
+        } else {
+            self.scene.occluded(ray)
+        };
+        match blocker {
+            Some((object, t)) if self.observer.wants_nearest_blocker() => {
+                let surface = self.scene.objects[object].shape.surface(ray, t);
+                let front_face = ray.direction.dot(surface.normal) < 0.0;
+                let normal = if front_face { surface.normal } else { -surface.normal };
+                self.observer.ray_hit(&HitInfo { t, object, point: surface.point, normal, front_face });
+            }
+            Some(_) => {}
+            None => self.observer.ray_missed(),
+        }
+        self.observer.shadow_tested(index, blocker);
+        let (color, stop) = match blocker {
+            Some(_) => (Color::ZERO, Stop::Blocked),
+            None => (radiance, Stop::ReachedLight),
+        };
+        self.observer.ray_finished(color, Some(stop));
+        blocker.is_none()
+    }
+}

@@ -1,0 +1,140 @@
+//! The observer the tracer reports to, with no-op defaults.
+//!
+//! The tracer is generic over [`Observer`]; rendering uses [`NoObserver`], whose empty
+//! methods monomorphise away, and the debugger uses the
+//! [`Recorder`](crate::raytree::Recorder), which builds a [`RayTree`](crate::RayTree).
+//! Calls nest like the recursion: `ray_started` … `ray_finished` brackets each ray, and
+//! everything reported in between belongs to the innermost open ray.
+
+use crate::Color;
+use crate::geometry::{Ray, RayKind};
+use crate::optics::Fresnel;
+use serde::Serialize;
+
+/// A hit as reported to the observer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HitInfo {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// Index of the object hit.
+    pub object: usize,
+    /// Hit point.
+    pub point: glam::DVec3,
+    /// Unit surface normal, facing the incoming ray.
+    pub normal: glam::DVec3,
+    /// Whether the ray hit the outside (front face) of the surface.
+    pub front_face: bool,
+}
+
+/// Why a ray has no further children.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stop {
+    /// It hit nothing and returned the background.
+    Miss,
+    /// It hit a surface that neither reflects nor transmits.
+    Opaque,
+    /// The surface would spawn secondary rays, but the depth limit was reached.
+    MaxDepth,
+    /// Every secondary ray it would spawn weighs less than the cutoff.
+    Cutoff,
+    /// A shadow ray that reached its light.
+    ReachedLight,
+    /// A shadow ray stopped by an object.
+    Blocked,
+}
+
+impl Stop {
+    /// The snake-case name used in JSON and text output.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::Miss => "miss",
+            Stop::Opaque => "opaque",
+            Stop::MaxDepth => "max_depth",
+            Stop::Cutoff => "cutoff",
+            Stop::ReachedLight => "reached_light",
+            Stop::Blocked => "blocked",
+        }
+    }
+}
+
+/// Receives what the tracer does, in the order it does it. Every method defaults to a
+/// no-op.
+pub trait Observer {
+    /// Whether the observer wants the nearest blocker of shadow rays rather than any
+    /// blocker. Visibility, and so every colour, is the same either way.
+    #[inline(always)]
+    fn wants_nearest_blocker(&self) -> bool {
+        false
+    }
+
+    /// A ray of `kind` at recursion `depth` starts; `weight` is its factor in the pixel
+    /// colour; `light` is the light a shadow ray is aimed at.
+    #[inline(always)]
+    fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
+        let _ = (kind, depth, ray, weight, light);
+    }
+    /// The current ray hit a surface.
+    #[inline(always)]
+    fn ray_hit(&mut self, hit: &HitInfo) {
+        let _ = hit;
+    }
+    /// The current ray hit nothing.
+    #[inline(always)]
+    fn ray_missed(&mut self) {}
+    /// The current ray is a shadow ray; `blocker` is what stopped it, if anything.
+    #[inline(always)]
+    fn shadow_tested(&mut self, light: usize, blocker: Option<(usize, f64)>) {
+        let _ = (light, blocker);
+    }
+    /// Light splits at a dielectric hit by the current ray.
+    #[inline(always)]
+    fn fresnel_split(&mut self, fresnel: &Fresnel) {
+        let _ = fresnel;
+    }
+    /// The local (Phong) colour at the current ray's hit was computed.
+    #[inline(always)]
+    fn local_shaded(&mut self, local: Color) {
+        let _ = local;
+    }
+    /// The current ray returns `color`; `stop` says why it has no more children, or is
+    /// `None` if it spawned reflected or refracted rays.
+    #[inline(always)]
+    fn ray_finished(&mut self, color: Color, stop: Option<Stop>) {
+        let _ = (color, stop);
+    }
+}
+
+/// The observer that observes nothing: what rendering uses.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn wants_nearest_blocker(&self) -> bool {
+        (**self).wants_nearest_blocker()
+    }
+    fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
+        (**self).ray_started(kind, depth, ray, weight, light);
+    }
+    fn ray_hit(&mut self, hit: &HitInfo) {
+        (**self).ray_hit(hit);
+    }
+    fn ray_missed(&mut self) {
+        (**self).ray_missed();
+    }
+    fn shadow_tested(&mut self, light: usize, blocker: Option<(usize, f64)>) {
+        (**self).shadow_tested(light, blocker);
+    }
+    fn fresnel_split(&mut self, fresnel: &Fresnel) {
+        (**self).fresnel_split(fresnel);
+    }
+    fn local_shaded(&mut self, local: Color) {
+        (**self).local_shaded(local);
+    }
+    fn ray_finished(&mut self, color: Color, stop: Option<Stop>) {
+        (**self).ray_finished(color, stop);
+    }
+}
