@@ -1,0 +1,154 @@
+//! The `rayscope` binary as a user runs it.
+
+use super::common::{scene_path, shipped_names};
+use std::process::{Command, Output};
+
+fn rayscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rayscope")).args(args).output().expect("the binary runs")
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rayscope-test-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn every_shipped_scene_renders_to_a_png_of_the_asked_size() {
+    let dir = temp_dir("render");
+    for name in shipped_names() {
+        let out = dir.join(format!("{name}.png"));
+        let o = rayscope(&[
+            "render",
+            scene_path(&name).to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "40",
+        ]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let bytes = std::fs::read(&out).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 64);
+        assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 40);
+    }
+}
+
+#[test]
+fn render_without_a_scene_uses_the_builtin_default() {
+    let out = temp_dir("default").join("d.png");
+    let o = rayscope(&["render", "-o", out.to_str().unwrap(), "--width", "32"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("rendered 'default' at 32x24"), "{}", text(&o));
+}
+
+#[test]
+fn trace_json_has_the_documented_top_level_fields() {
+    let scene = scene_path("mirror-glass");
+    let o = rayscope(&["trace", scene.to_str().unwrap(), "--pixel", "320,240", "--format", "json"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["scene", "pixel", "color", "rays", "events", "ray_cap", "truncated"] {
+        assert!(v.get(key).is_some(), "no `{key}`");
+    }
+    let ray = &v["rays"][0];
+    for key in [
+        "id",
+        "parent",
+        "kind",
+        "depth",
+        "origin",
+        "direction",
+        "hit",
+        "weight",
+        "local",
+        "color",
+        "stop",
+        "fresnel",
+    ] {
+        assert!(ray.get(key).is_some(), "ray has no `{key}`");
+    }
+    assert_eq!(v["pixel"], serde_json::json!([320, 240]));
+}
+
+#[test]
+fn trace_text_is_an_indented_tree() {
+    let scene = scene_path("mirror-glass");
+    let o = rayscope(&["trace", scene.to_str().unwrap(), "--pixel", "320,240"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.starts_with("pixel (320, 240) of 'mirror-glass'"), "{out}");
+    assert!(out.contains("#0 primary  t="), "{out}");
+    assert!(out.contains("├─ #1 shadow -> light 0"), "{out}");
+    assert!(out.contains("fresnel: n1=1 n2=1.5"), "{out}");
+    assert!(out.contains("refracted"), "{out}");
+}
+
+#[test]
+fn bad_scenes_exit_non_zero_naming_the_file_line_and_path() {
+    let dir = temp_dir("bad");
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\n  \"objects\": [\n    { \"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": -1 }\n  ]\n}\n",
+    )
+    .unwrap();
+    for cmd in [&["check"][..], &["render"], &["trace", "--pixel", "1,1"]] {
+        let mut args: Vec<&str> = vec![cmd[0], bad.to_str().unwrap()];
+        args.extend_from_slice(&cmd[1..]);
+        let o = rayscope(&args);
+        assert!(!o.status.success(), "{cmd:?} accepted a bad scene");
+        let t = text(&o);
+        assert!(
+            t.contains("bad.json: line 3, column 56: objects[0].radius: must be > 0, got -1"),
+            "{cmd:?}: {t}"
+        );
+        assert!(!t.contains("panicked"), "{t}");
+    }
+}
+
+#[test]
+fn check_summarises_a_good_scene() {
+    let o = rayscope(&["check", scene_path("shadows").to_str().unwrap()]);
+    assert!(o.status.success());
+    assert!(
+        text(&o).contains("ok: 'shadows': 640x480 image, 2 lights, 4 objects (1 plane, 3 spheres)"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn bad_arguments_are_explained() {
+    let o = rayscope(&["trace", "--pixel", "10"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("expected X,Y"), "{}", text(&o));
+    let o = rayscope(&["trace", "--pixel", "5000,1"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("pixel (5000, 1) is outside the 640x480 image"), "{}", text(&o));
+    let o = rayscope(&["render", "no-such.json"]);
+    assert!(text(&o).contains("cannot read scene file no-such.json"), "{}", text(&o));
+    let o = rayscope(&["render", "--width", "0"]);
+    assert!(!o.status.success() && text(&o).contains("between 1 and 16384"), "{}", text(&o));
+}
+
+#[test]
+fn an_unwritable_output_is_an_error_not_a_panic() {
+    let o = rayscope(&["render", "--width", "8", "-o", "/no/such/dir/out.png"]);
+    assert!(!o.status.success());
+    let t = text(&o);
+    assert!(t.contains("cannot write PNG /no/such/dir/out.png") && !t.contains("panicked"), "{t}");
+}
+
+#[test]
+fn no_arguments_points_to_the_subcommands() {
+    let o = rayscope(&[]);
+    assert!(o.status.success());
+    let t = text(&o);
+    assert!(t.contains("rayscope render") && t.contains("rayscope trace"), "{t}");
+}

@@ -1,0 +1,9 @@
+//! Integration tests: one binary, a module per subject.
+
+mod cli;
+mod common;
+mod pixels;
+mod robustness;
+mod scene_errors;
+mod shading;
+mod snapshots;

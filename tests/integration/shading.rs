@@ -1,0 +1,169 @@
+//! The lecture's Shade(): shadows, Phong, reflection, refraction and Fresnel weights.
+
+use super::common::{scene, shipped};
+use glam::DVec3;
+use rayscope::geometry::RayKind;
+use rayscope::tracer::Stop;
+use rayscope::{RayRecord, RayTree, trace_pixel};
+
+/// A 1×1 camera looking straight down at the floor's origin, one light at (2, 4, 0), and
+/// an occluding sphere of radius 0.3 at `occluder`.
+fn floor_scene(occluder: [f64; 3]) -> rayscope::Scene {
+    scene(&format!(
+        r#"{{ "camera": {{ "position": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "width": 1, "height": 1 }},
+             "lights": [ {{ "position": [2, 4, 0] }} ],
+             "objects": [ {{ "type": "plane", "normal": [0, 1, 0], "name": "floor" }},
+                          {{ "type": "sphere", "center": {occluder:?}, "radius": 0.3, "name": "occluder" }} ] }}"#
+    ))
+}
+
+fn shadow_rays(tree: &RayTree) -> Vec<&RayRecord> {
+    tree.rays.iter().filter(|r| r.kind == RayKind::Shadow).collect()
+}
+
+#[test]
+fn an_occluder_between_the_point_and_the_light_blocks_it() {
+    let tree = trace_pixel(&floor_scene([1.0, 2.0, 0.0]), 0, 0).unwrap();
+    let shadow = shadow_rays(&tree)[0];
+    assert_eq!(shadow.stop, Some(Stop::Blocked));
+    let blocker = shadow.blocked.clone().flatten().expect("blocked");
+    assert_eq!(blocker.name.as_deref(), Some("occluder"));
+    let hit = shadow.hit.as_ref().unwrap();
+    let to_light = (DVec3::new(2.0, 4.0, 0.0)).length();
+    assert!(hit.t > 0.0 && hit.t < to_light);
+    // Only the ambient share of the light is left.
+    let ambient = 0.1 * 0.8;
+    assert!((tree.color - DVec3::splat(ambient)).abs().max_element() < 1e-12, "{:?}", tree.color);
+}
+
+#[test]
+fn an_occluder_beside_the_shadow_ray_does_not_block_it() {
+    let tree = trace_pixel(&floor_scene([1.0, 2.0, 2.0]), 0, 0).unwrap();
+    assert_eq!(shadow_rays(&tree)[0].stop, Some(Stop::ReachedLight));
+}
+
+#[test]
+fn an_occluder_behind_the_light_does_not_block_it() {
+    let tree = trace_pixel(&floor_scene([3.0, 6.0, 0.0]), 0, 0).unwrap();
+    let shadow = shadow_rays(&tree)[0];
+    assert_eq!(shadow.stop, Some(Stop::ReachedLight));
+    assert!(shadow.hit.is_none());
+    // Lit: ambient + Lambert with N·L = 4/√20.
+    let expected = 0.8 * (0.1 + 0.9 * 4.0 / 20f64.sqrt());
+    assert!((tree.color.x - expected).abs() < 1e-12, "{} vs {expected}", tree.color.x);
+}
+
+#[test]
+fn the_fewer_lights_reach_a_point_the_darker_it_is() {
+    let make = |occluders: &str| {
+        scene(&format!(
+            r#"{{ "camera": {{ "position": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "width": 1, "height": 1 }},
+                 "lights": [ {{ "position": [2, 4, 0] }}, {{ "position": [-2, 4, 0] }} ],
+                 "objects": [ {{ "type": "plane", "normal": [0, 1, 0] }} {occluders} ] }}"#
+        ))
+    };
+    let none = trace_pixel(&make(""), 0, 0).unwrap().color.x;
+    let one = trace_pixel(&make(r#", { "type": "sphere", "center": [1, 2, 0], "radius": 0.3 }"#), 0, 0)
+        .unwrap()
+        .color
+        .x;
+    let both = trace_pixel(
+        &make(r#", { "type": "sphere", "center": [1, 2, 0], "radius": 0.3 }, { "type": "sphere", "center": [-1, 2, 0], "radius": 0.3 }"#),
+        0,
+        0,
+    )
+    .unwrap()
+    .color
+    .x;
+    assert!(none > one && one > both, "{none} > {one} > {both}");
+    assert!((both - 2.0 * 0.1 * 0.8).abs() < 1e-12, "two ambient shares remain");
+}
+
+#[test]
+fn local_colour_is_ambient_plus_lambert_plus_phong() {
+    // Eye on the z axis looking at a unit sphere; the hit is (0, 0, 1) with N = +z.
+    let s = scene(
+        r#"{ "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 1, "height": 1 },
+             "lights": [ { "position": [3, 0, 5], "color": [1, 0.5, 0.25], "intensity": 2 } ],
+             "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1,
+                            "material": { "color": [0.5, 0.25, 1], "ambient": 0.1, "diffuse": 0.7, "specular": 0.3, "shininess": 10 } } ] }"#,
+    );
+    let tree = trace_pixel(&s, 0, 0).unwrap();
+    let (c, light) = (DVec3::new(0.5, 0.25, 1.0), DVec3::new(1.0, 0.5, 0.25) * 2.0);
+    // L = (3, 0, 4)/5, so N·L = 0.8; R = reflect(−L, N) = (−0.6, 0, 0.8); V = +z, R·V = 0.8.
+    let expected = (0.1 * c + 0.7 * 0.8 * c + DVec3::splat(0.3 * 0.8f64.powi(10))) * light;
+    assert!((tree.color - expected).abs().max_element() < 1e-12, "{:?} vs {expected:?}", tree.color);
+    assert_eq!(tree.rays[0].local, Some(tree.color));
+}
+
+/// For every ray with children: returned colour = local + Σ (child weight / weight) × child colour.
+fn check_colour_sums(tree: &RayTree) {
+    for r in tree.rays.iter().filter(|r| r.kind != RayKind::Shadow && r.hit.is_some()) {
+        let mut sum = r.local.unwrap();
+        for child in tree.children(r.id).filter(|c| c.kind != RayKind::Shadow) {
+            sum += (child.weight / r.weight) * child.color;
+        }
+        assert!((sum - r.color).abs().max_element() < 1e-9, "ray {}: {sum:?} vs {:?}", r.id, r.color);
+    }
+}
+
+#[test]
+fn reflected_and_refracted_rays_follow_the_laws_and_their_weights() {
+    let scene = shipped("mirror-glass", 160, 120);
+    for (x, y) in [(80, 60), (70, 50), (95, 75), (40, 55), (120, 40)] {
+        let tree = trace_pixel(&scene, x, y).unwrap();
+        check_colour_sums(&tree);
+        for child in tree.rays.iter().filter(|r| matches!(r.kind, RayKind::Reflected | RayKind::Refracted)) {
+            let parent = &tree.rays[child.parent.unwrap()];
+            let hit = parent.hit.as_ref().unwrap();
+            let (u, n, d) = (parent.direction, hit.normal, child.direction);
+            match child.kind {
+                RayKind::Reflected => assert!((d - (u - 2.0 * u.dot(n) * n)).length() < 1e-12),
+                _ => {
+                    let f = parent.fresnel.unwrap();
+                    let sin_i = u.cross(n).length();
+                    let sin_t = d.cross(n).length();
+                    assert!((f.n1 * sin_i - f.n2 * sin_t).abs() < 1e-9, "Snell at ray {}", child.id);
+                    assert!(d.dot(n) < 0.0, "the refracted ray crosses the surface");
+                }
+            }
+            if let Some(f) = parent.fresnel {
+                // Glass here is reflective 1 and transparent 1: weights R and 1 − R.
+                let factor = child.weight / parent.weight;
+                let want = if child.kind == RayKind::Reflected { f.reflectance } else { f.transmittance };
+                assert!((factor - want).abs() < 1e-12, "ray {}: {factor} vs {want}", child.id);
+            }
+        }
+    }
+}
+
+#[test]
+fn total_internal_reflection_sends_all_energy_to_the_reflected_ray() {
+    let scene = shipped("mirror-glass", 80, 60);
+    let mut seen = 0;
+    for y in 0..60 {
+        for x in 0..80 {
+            let tree = trace_pixel(&scene, x, y).unwrap();
+            for r in tree.rays.iter().filter(|r| r.fresnel.is_some_and(|f| f.total_internal_reflection)) {
+                let kids: Vec<_> = tree.children(r.id).filter(|c| c.kind != RayKind::Shadow).collect();
+                assert!(kids.iter().all(|c| c.kind == RayKind::Reflected));
+                for k in kids {
+                    assert_eq!(k.weight, r.weight);
+                    seen += 1;
+                }
+            }
+        }
+    }
+    assert!(seen > 0);
+}
+
+#[test]
+fn branches_below_the_cutoff_are_not_traced() {
+    let mut scene = shipped("mirror-glass", 64, 48);
+    let before = trace_pixel(&scene, 32, 24).unwrap();
+    assert!(before.children(0).any(|c| c.kind == RayKind::Reflected), "R = 0.04 is traced at cutoff 0.001");
+    scene.settings.cutoff = 0.05;
+    let after = trace_pixel(&scene, 32, 24).unwrap();
+    assert!(!after.children(0).any(|c| c.kind == RayKind::Reflected), "R = 0.04 < 0.05 is cut");
+    assert!(after.rays.iter().all(|r| r.weight >= 0.05));
+}

@@ -1,0 +1,44 @@
+//! Snapshots of the ray trees of chosen pixels of each shipped scene (floats rounded to 6
+//! significant digits). A change in the tracer's behaviour shows up as a reviewed diff.
+
+use super::common::shipped;
+use rayscope::trace_pixel;
+
+fn snap(scene: &str, x: u32, y: u32) -> serde_json::Value {
+    let s = shipped(scene, 160, 120);
+    trace_pixel(&s, x, y).unwrap().snapshot()
+}
+
+#[test]
+fn mirror_glass_centre_through_the_glass() {
+    insta::assert_json_snapshot!(snap("mirror-glass", 80, 60));
+}
+
+#[test]
+fn mirror_glass_mirror_sphere() {
+    insta::assert_json_snapshot!(snap("mirror-glass", 38, 52));
+}
+
+#[test]
+fn shadows_in_the_penumbra_of_one_light() {
+    insta::assert_json_snapshot!(snap("shadows", 30, 65));
+}
+
+#[test]
+fn lecture_2d_centre() {
+    insta::assert_json_snapshot!(snap("lecture-2d", 80, 60));
+}
+
+#[test]
+fn default_scene_glass_ball() {
+    insta::assert_json_snapshot!(snap("default", 110, 62));
+}
+
+#[test]
+fn mirror_glass_block_with_total_internal_reflection() {
+    let value = snap("mirror-glass", 130, 75);
+    let tir =
+        value["rays"].as_array().unwrap().iter().any(|r| r["fresnel"]["total_internal_reflection"] == true);
+    assert!(tir, "this pixel was chosen for its total internal reflection");
+    insta::assert_json_snapshot!(value);
+}
