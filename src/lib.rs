@@ -31,6 +31,7 @@
 #![warn(missing_docs)]
 
 pub mod camera;
+pub mod diagram;
 pub mod geometry;
 pub mod image;
 pub mod light;

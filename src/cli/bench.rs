@@ -121,6 +121,22 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<E
         );
     }
     println!();
+    println!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |");
+    println!("|---|---:|");
+    for scene in &loaded {
+        let tree = trace_pixel(scene, width / 2, height / 2)?;
+        let options = rayscope::diagram::DiagramOptions::default();
+        let samples: Vec<f64> = (0..21)
+            .map(|_| {
+                let start = Instant::now();
+                std::hint::black_box(rayscope::diagram::draw(scene, &tree, &options).ok());
+                start.elapsed().as_secs_f64()
+            })
+            .skip(1)
+            .collect();
+        println!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3);
+    }
+    println!();
     println!("rays = primary + shadow + reflected + refracted, counted by the tracer.");
     println!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the");
     println!("monomorphised no-op observer rendering uses; above 1 shows what the generic observer saves.");

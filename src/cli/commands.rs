@@ -2,6 +2,7 @@
 
 use super::progress::RowProgress;
 use anyhow::{Context, Result};
+use rayscope::diagram::{self, DiagramOptions, PlaneChoice};
 use rayscope::render::{render_with, trace_pixel};
 use rayscope::tracer::NoObserver;
 use rayscope::{Scene, SceneError};
@@ -76,4 +77,48 @@ pub fn check(path: &Path) -> Result<ExitCode> {
         }
         Err(e) => Err(e.into()),
     }
+}
+
+/// What `rayscope diagram` was asked to draw.
+pub struct DiagramRequest {
+    pub pixel: (u32, u32),
+    pub step: Option<usize>,
+    pub all_steps: bool,
+    pub plane: PlaneChoice,
+    pub size: (u32, u32),
+    pub side_by_side: bool,
+    pub whole_scene: bool,
+}
+
+pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<ExitCode> {
+    let tree = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
+    let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
+    let mut options = DiagramOptions {
+        plane: req.plane,
+        step: req.step.unwrap_or(usize::MAX),
+        width: req.size.0,
+        height: req.size.1,
+        whole_scene: req.whole_scene,
+    };
+    let draw_one = |options: &DiagramOptions, path: &Path| -> Result<()> {
+        let pixmap = match &image {
+            Some(image) => diagram::side_by_side(scene, &tree, image, options)?,
+            None => diagram::draw(scene, &tree, options)?,
+        };
+        pixmap.save_png(path).with_context(|| format!("cannot write PNG {}", path.display()))
+    };
+    if req.all_steps {
+        let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
+        let dir = output.parent().unwrap_or(Path::new(""));
+        let count = diagram::step_count(&tree);
+        for step in 0..count {
+            options.step = step;
+            draw_one(&options, &dir.join(format!("{stem}-{step:03}.png")))?;
+        }
+        eprintln!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
+    } else {
+        draw_one(&options, output)?;
+        eprintln!("wrote {}", output.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -46,6 +46,37 @@ enum Command {
         #[command(flatten)]
         overrides: Overrides,
     },
+    /// Draw the 2D cross-section of a pixel's ray tree, one step or every step.
+    Diagram {
+        /// Scene file (JSON); the built-in default scene if omitted.
+        scene: Option<PathBuf>,
+        /// The pixel, as X,Y from the top-left corner.
+        #[arg(long, value_parser = parse_pixel)]
+        pixel: (u32, u32),
+        /// Draw the state after this many events (default: the last step, the whole tree).
+        #[arg(long, conflicts_with = "all_steps")]
+        step: Option<usize>,
+        /// Write every step: OUT-000.png, OUT-001.png, ...
+        #[arg(long)]
+        all_steps: bool,
+        /// The cross-section plane.
+        #[arg(long, value_enum, default_value_t = PlaneArg::Incidence)]
+        plane: PlaneArg,
+        /// Diagram size, WxH.
+        #[arg(long, value_parser = parse_size, default_value = "1280x800")]
+        size: (u32, u32),
+        /// Put the 3D render, with the pixel marked, to the left of the diagram.
+        #[arg(long)]
+        side_by_side: bool,
+        /// Frame the whole scene, not just what the rays meet.
+        #[arg(long)]
+        whole_scene: bool,
+        /// Output PNG (with --all-steps, the pattern for the step files).
+        #[arg(short, long, default_value = "diagram.png")]
+        output: PathBuf,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
     /// Validate a scene file and summarise what it holds.
     Check {
         /// Scene file (JSON).
@@ -87,6 +118,23 @@ enum Format {
     Text,
     /// The documented JSON schema (docs/trace-format.md).
     Json,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum PlaneArg {
+    /// The plane of incidence at the first hit (eye, primary ray, normal).
+    Incidence,
+    /// The camera's horizontal plane through the primary ray.
+    Horizontal,
+    /// The camera's vertical plane through the primary ray.
+    Vertical,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) =
+        s.split_once(['x', 'X']).ok_or_else(|| format!("expected WxH (for example 1280x800), got `{s}`"))?;
+    let n = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("`{v}` is not a size in pixels"));
+    Ok((n(w)?, n(h)?))
 }
 
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
@@ -144,6 +192,28 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Trace { scene, pixel, format, overrides }) => {
             let scene = load_scene(scene.as_deref(), overrides)?;
             commands::trace(&scene, pixel, format == Format::Json)
+        }
+        Some(Command::Diagram {
+            scene,
+            pixel,
+            step,
+            all_steps,
+            plane,
+            size,
+            side_by_side,
+            whole_scene,
+            output,
+            overrides,
+        }) => {
+            let scene = load_scene(scene.as_deref(), overrides)?;
+            let plane = match plane {
+                PlaneArg::Incidence => rayscope::diagram::PlaneChoice::Incidence,
+                PlaneArg::Horizontal => rayscope::diagram::PlaneChoice::Horizontal,
+                PlaneArg::Vertical => rayscope::diagram::PlaneChoice::Vertical,
+            };
+            let request =
+                commands::DiagramRequest { pixel, step, all_steps, plane, size, side_by_side, whole_scene };
+            commands::diagram(&scene, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
         Some(Command::Bench { scenes, width, height, runs }) => bench::run(&scenes, width, height, runs),

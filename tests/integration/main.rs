@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod diagram;
 mod pixels;
 mod robustness;
 mod scene_errors;

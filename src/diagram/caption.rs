@@ -1,0 +1,94 @@
+//! Each event of the log in words, as the diagram's caption shows it.
+
+use crate::Scene;
+use crate::geometry::RayKind;
+use crate::raytree::{Event, RayTree};
+
+fn rgb(c: crate::Color) -> String {
+    format!("({:.3}, {:.3}, {:.3})", c.x, c.y, c.z)
+}
+
+fn light_name(scene: &Scene, i: usize) -> String {
+    match scene.lights.get(i).and_then(|l| l.name.as_deref()) {
+        Some(n) => format!("light {i} '{n}'"),
+        None => format!("light {i}"),
+    }
+}
+
+/// What happens at `step` (1-based: the step-th event), or the scene set-up for step 0.
+#[must_use]
+pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
+    let [x, y] = tree.pixel;
+    let Some(event) = step.checked_sub(1).and_then(|i| tree.events.get(i)) else {
+        return format!("The eye looks through pixel ({x}, {y}). No ray has been traced yet.");
+    };
+    let ray = |id: usize| &tree.rays[id];
+    let hit_object = |id: usize| {
+        ray(id).hit.as_ref().map_or_else(|| "nothing".to_owned(), |h| scene.object_label(h.object.index))
+    };
+    match *event {
+        Event::Spawn { ray: id, kind, parent } => match (kind, parent) {
+            (RayKind::Primary, _) => format!("Primary ray #{id} leaves the eye through pixel ({x}, {y})."),
+            (RayKind::Shadow, Some(p)) => format!(
+                "Shadow ray #{id} leaves the hit of ray #{p} towards {}.",
+                light_name(scene, ray(id).light.unwrap_or(0))
+            ),
+            (kind, Some(p)) => format!(
+                "{} ray #{id} leaves {} (weight {:.3}).",
+                if kind == RayKind::Reflected { "Reflected" } else { "Refracted" },
+                hit_object(p),
+                ray(id).weight
+            ),
+            (_, None) => format!("Ray #{id} is spawned."),
+        },
+        Event::Hit { ray: id, t, object } => {
+            let side = ray(id)
+                .hit
+                .as_ref()
+                .map_or("", |h| if h.front_face { " from outside" } else { " from inside" });
+            if ray(id).kind == RayKind::Shadow {
+                format!("Shadow ray #{id} meets {} at t = {t:.3}.", scene.object_label(object))
+            } else {
+                format!("Ray #{id} hits {}{side} at t = {t:.3}.", scene.object_label(object))
+            }
+        }
+        Event::Miss { ray: id } => {
+            if ray(id).kind == RayKind::Shadow {
+                format!("Shadow ray #{id} meets no object on its way to the light.")
+            } else {
+                format!("Ray #{id} hits nothing: it returns the background {}.", rgb(scene.background))
+            }
+        }
+        Event::ShadowTest { ray: id, light, blocked_by } => match blocked_by {
+            Some(o) => format!(
+                "Shadow ray to {} is blocked by {} at t = {:.3}: only its ambient share is left.",
+                light_name(scene, light),
+                scene.object_label(o),
+                ray(id).hit.as_ref().map_or(0.0, |h| h.t)
+            ),
+            None => format!("Shadow ray #{id} reaches {}: it lights the point.", light_name(scene, light)),
+        },
+        Event::FresnelSplit { ray: id, reflectance, transmittance, total_internal_reflection } => {
+            let f = ray(id).fresnel;
+            let (n1, n2) = f.map_or((1.0, 1.0), |f| (f.n1, f.n2));
+            if total_internal_reflection {
+                format!(
+                    "Total internal reflection in {} (n1 = {n1} > n2 = {n2}): R = 1, nothing is transmitted.",
+                    hit_object(id)
+                )
+            } else {
+                format!(
+                    "Fresnel (Schlick) at {}, n1 = {n1} to n2 = {n2}: R = {reflectance:.3} is reflected, T = {transmittance:.3} transmitted.",
+                    hit_object(id)
+                )
+            }
+        }
+        Event::LocalShade { ray: id, color } => {
+            format!("Local colour at the hit of ray #{id} (ambient + diffuse + specular): {}.", rgb(color))
+        }
+        Event::Return { ray: id, color } => match ray(id).parent {
+            None => format!("The primary ray returns the pixel colour {}.", rgb(color)),
+            Some(p) => format!("Ray #{id} returns {} to ray #{p}.", rgb(color)),
+        },
+    }
+}

@@ -1,0 +1,409 @@
+//! Drawing one step of the diagram.
+
+use super::canvas::{Canvas, Rgba, TextBox};
+use super::caption::caption;
+use super::frame::Frame;
+use super::plane::CrossSection;
+use super::section::{Section, section};
+use crate::geometry::RayKind;
+use crate::image::linear_to_srgb8;
+use crate::raytree::{Event, RayRecord, RayTree};
+use crate::{Color, Image, Scene};
+use glam::{DVec2, DVec3};
+use tiny_skia::Pixmap;
+
+const BACKGROUND: Rgba = [252, 252, 250, 255];
+const INK: Rgba = [40, 40, 48, 255];
+const FAINT: Rgba = [150, 150, 160, 255];
+const HIGHLIGHT: Rgba = [255, 214, 64, 170];
+
+/// The colour of each ray kind, shared with the app.
+#[must_use]
+pub fn kind_color(kind: RayKind) -> Rgba {
+    match kind {
+        RayKind::Primary => [30, 30, 36, 255],
+        RayKind::Shadow => [222, 150, 0, 255],
+        RayKind::Reflected => [30, 100, 220, 255],
+        RayKind::Refracted => [20, 150, 80, 255],
+    }
+}
+
+/// Blocked shadow rays are drawn in red, dashed.
+const BLOCKED: Rgba = [205, 40, 40, 255];
+
+fn srgb(c: Color) -> Rgba {
+    [linear_to_srgb8(c.x), linear_to_srgb8(c.y), linear_to_srgb8(c.z), 255]
+}
+
+/// What the first `step` events have revealed about each ray.
+struct Progress {
+    spawned: Vec<bool>,
+    resolved: Vec<bool>,
+    tested: Vec<bool>,
+    split: Vec<bool>,
+    shaded: Vec<bool>,
+    returned: Vec<bool>,
+    current: Option<usize>,
+}
+
+impl Progress {
+    fn after(tree: &RayTree, step: usize) -> Progress {
+        let n = tree.rays.len();
+        let mut p = Progress {
+            spawned: vec![false; n],
+            resolved: vec![false; n],
+            tested: vec![false; n],
+            split: vec![false; n],
+            shaded: vec![false; n],
+            returned: vec![false; n],
+            current: None,
+        };
+        for e in &tree.events[..step] {
+            let r = e.ray();
+            match e {
+                Event::Spawn { .. } => p.spawned[r] = true,
+                Event::Hit { .. } | Event::Miss { .. } => p.resolved[r] = true,
+                Event::ShadowTest { .. } => p.tested[r] = true,
+                Event::FresnelSplit { .. } => p.split[r] = true,
+                Event::LocalShade { .. } => p.shaded[r] = true,
+                Event::Return { .. } => p.returned[r] = true,
+            }
+            p.current = Some(r);
+        }
+        p
+    }
+}
+
+/// The 3D end of a ray as drawn: its hit, its light, or `None` for a miss (drawn to the edge).
+fn ray_end(scene: &Scene, r: &RayRecord) -> Option<DVec3> {
+    match (&r.hit, r.kind, r.light) {
+        (Some(h), _, _) => Some(h.point),
+        (None, RayKind::Shadow, Some(l)) => scene.lights.get(l).map(|l| l.position),
+        _ => None,
+    }
+}
+
+fn scene_size(scene: &Scene, tree: &RayTree) -> f64 {
+    let mut lo = scene.camera.position;
+    let mut hi = lo;
+    for p in tree
+        .rays
+        .iter()
+        .filter_map(|r| r.hit.as_ref().map(|h| h.point))
+        .chain(scene.lights.iter().map(|l| l.position))
+    {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    (hi - lo).length().max(1e-12)
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn draw(
+    scene: &Scene,
+    tree: &RayTree,
+    plane: &CrossSection,
+    step: usize,
+    width: u32,
+    height: u32,
+    whole_scene: bool,
+) -> Option<Pixmap> {
+    let mut c = Canvas::new(width, height, BACKGROUND)?;
+    let (w, h) = (f64::from(width), f64::from(height));
+    let font = (h / 50.0).clamp(11.0, 18.0) as f32;
+    let caption_h = f64::from(font) * 2.6;
+    let area = (0.0, 0.0, w, h - caption_h);
+    let sections: Vec<Section> = scene.objects.iter().map(|o| section(&o.shape, plane)).collect();
+    let hit_objects: Vec<usize> =
+        tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| h.object.index)).collect();
+    let size = scene_size(scene, tree);
+    let tolerance = 1e-5 * size;
+
+    // Framing: the eye, every hit and light, and the cuts of the objects the rays meet.
+    let mut pts = vec![plane.project(plane.origin)];
+    for r in &tree.rays {
+        pts.push(plane.project(r.origin));
+        if let Some(e) = ray_end(scene, r) {
+            pts.push(plane.project(e));
+        }
+    }
+    pts.extend(scene.lights.iter().map(|l| plane.project(l.position)));
+    for (i, s) in sections.iter().enumerate() {
+        if !whole_scene && !hit_objects.contains(&i) {
+            continue;
+        }
+        match s {
+            Section::Circle { center, radius } => {
+                pts.push(*center - DVec2::splat(*radius));
+                pts.push(*center + DVec2::splat(*radius));
+            }
+            Section::Segment(a, b) => pts.extend([*a, *b]),
+            Section::Polygon(p) => pts.extend(p.iter().copied()),
+            Section::Line { .. } | Section::Missed { .. } => {}
+        }
+    }
+    // Far-away hits (a floor 30 units behind) would shrink what matters to a dot: keep the
+    // view within a few primary-ray lengths of the eye; rays beyond run off the edge.
+    let eye2 = plane.project(plane.origin);
+    let reach = tree.rays.first().and_then(|r| r.hit.as_ref()).map_or(f64::INFINITY, |h| 2.5 * h.t);
+    pts.retain(|p| (*p - eye2).length() <= reach);
+    let frame = Frame::fit(&pts, area);
+    let px = |p: DVec3| frame.pixel_of(plane.project(p));
+
+    // Objects.
+    for (i, (s, o)) in sections.iter().zip(&scene.objects).enumerate() {
+        let m = &scene.materials[o.material];
+        let tint = srgb(m.color * 0.5 + Color::splat(0.45));
+        let fill = [tint[0], tint[1], tint[2], if m.transparency > 0.0 { 90 } else { 200 }];
+        let outline =
+            if m.reflective > 0.0 && m.transparency == 0.0 { ([90, 90, 110, 255], 3.0) } else { (INK, 1.5) };
+        let label_at = match s {
+            Section::Circle { center, radius } => {
+                let c0 = frame.pixel_of(*center);
+                c.circle(c0, radius * frame.scale, Some(fill), Some(outline));
+                Some(c0 + DVec2::new(0.0, -radius * frame.scale * 0.75))
+            }
+            Section::Line { point, direction } => {
+                let a = frame.exit(*point, *direction);
+                let b = frame.exit(*point, -*direction);
+                if let (Some(a), Some(b)) = (a, b) {
+                    c.line(frame.pixel_of(a), frame.pixel_of(b), outline.0, 2.0, None);
+                    Some(frame.pixel_of((a * 0.15 + b * 0.85).clamp(frame.min, frame.max)))
+                } else {
+                    None
+                }
+            }
+            Section::Segment(a, b) => {
+                c.line(frame.pixel_of(*a), frame.pixel_of(*b), outline.0, 3.0, None);
+                Some(frame.pixel_of((*a + *b) * 0.5))
+            }
+            Section::Polygon(p) => {
+                let q: Vec<DVec2> = p.iter().map(|x| frame.pixel_of(*x)).collect();
+                c.polygon(&q, fill, outline);
+                Some(q.iter().copied().sum::<DVec2>() / q.len() as f64)
+            }
+            Section::Missed { .. } => None,
+        };
+        if let Some(at) = label_at {
+            c.queue_label(at, &scene.object_label(i).replace('\'', ""), font, FAINT, 5);
+        }
+    }
+
+    // Eye, image plane and the pixel.
+    let eye = frame.pixel_of(plane.project(plane.origin));
+    let cam = &scene.camera;
+    let screen_dist = 0.09 * (frame.max.x - frame.min.x);
+    let centre = plane.origin + cam.forward * screen_dist;
+    let across = plane.v - plane.v.dot(cam.forward) * cam.forward;
+    let half = screen_dist * (cam.fov_degrees.to_radians() * 0.5).tan();
+    if let Some(across) = across.try_normalize() {
+        c.line(px(centre - across * half), px(centre + across * half), [120, 120, 140, 255], 3.0, None);
+    }
+    if let Some(r0) = tree.rays.first() {
+        let along = r0.direction.dot(cam.forward);
+        if along > 0.0 {
+            let at = px(r0.origin + r0.direction * (screen_dist / along));
+            c.rect(at.x as f32 - 4.0, at.y as f32 - 4.0, 8.0, 8.0, [220, 40, 140, 255]);
+            c.queue_label(
+                at,
+                &format!("pixel ({}, {})", tree.pixel[0], tree.pixel[1]),
+                font,
+                [180, 30, 110, 255],
+                0,
+            );
+        }
+    }
+    c.circle(eye, 7.0, Some(INK), None);
+    c.queue_label(eye, "eye", font, INK, 0);
+
+    // Lights.
+    for (i, l) in scene.lights.iter().enumerate() {
+        let at = px(l.position);
+        let d = plane.distance(l.position);
+        let col = srgb(l.color.clamp(Color::ZERO, Color::ONE) * 0.6 + Color::splat(0.4));
+        c.circle(at, 9.0, Some([255, 220, 60, 255]), Some((col, 3.0)));
+        let off = if d.abs() > tolerance { format!(" ({:.2} off plane)", d.abs()) } else { String::new() };
+        let name = l.name.as_deref().map_or(format!("light {i}"), |n| format!("light {i} '{n}'"));
+        c.queue_label(at, &format!("{name}{off}"), font, INK, 1);
+    }
+
+    // Rays, in spawn order, as far as the step has revealed them.
+    let progress = Progress::after(tree, step);
+    for r in &tree.rays {
+        if progress.spawned[r.id] {
+            draw_ray(&mut c, scene, plane, &frame, &progress, r, tolerance, font);
+        }
+    }
+
+    legend(&mut c, tree, plane, step, font);
+    c.place_labels();
+    // Caption strip.
+    c.rect(0.0, (h - caption_h) as f32, w as f32, caption_h as f32, [236, 238, 244, 255]);
+    let words = caption(scene, tree, step);
+    c.text(
+        12.0,
+        (h - caption_h * 0.72) as f32,
+        &format!("Step {step}/{}: {words}", tree.events.len()),
+        font * 1.1,
+        INK,
+    );
+    Some(c.pixmap)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_ray(
+    c: &mut Canvas,
+    scene: &Scene,
+    plane: &CrossSection,
+    frame: &Frame,
+    progress: &Progress,
+    r: &RayRecord,
+    tolerance: f64,
+    font: f32,
+) {
+    let start = frame.pixel_of(plane.project(r.origin));
+    let dir2 = DVec2::new(r.direction.dot(plane.u), r.direction.dot(plane.v));
+    let end3 = ray_end(scene, r);
+    let full_end = match end3 {
+        Some(e) => frame.pixel_of(plane.project(e)),
+        None => frame.exit(plane.project(r.origin), dir2).map_or(start, |e| frame.pixel_of(e)),
+    };
+    let resolved = progress.resolved[r.id];
+    // Before its hit is known, a ray is drawn as a short arrow in its direction.
+    let end = if resolved { full_end } else { start + (full_end - start).clamp_length_max(60.0) };
+    let off_plane = [Some(r.origin), end3]
+        .iter()
+        .flatten()
+        .map(|p| plane.distance(*p).abs())
+        .fold(plane.normal.dot(r.direction).abs() * if end3.is_none() { 1.0 } else { 0.0 }, f64::max);
+    let leaves = off_plane > tolerance;
+    let blocked = r.kind == RayKind::Shadow && progress.tested[r.id] && r.hit.is_some();
+    let color = if blocked { BLOCKED } else { kind_color(r.kind) };
+    let width = if r.kind == RayKind::Shadow { 1.6 } else { 2.4 };
+    if progress.current == Some(r.id) {
+        c.line(start, end, HIGHLIGHT, width + 8.0, None);
+    }
+    let dash: Option<&[f32]> = match (blocked, leaves, r.kind) {
+        (true, _, _) => Some(&[3.0, 4.0]),
+        (_, true, _) => Some(&[10.0, 5.0]),
+        (_, _, RayKind::Shadow) => Some(&[7.0, 4.0]),
+        _ => None,
+    };
+    if dash.is_some() || !resolved {
+        c.line(start, end, color, width, dash);
+        if !resolved {
+            c.arrow(start, end, color, width, 12.0);
+        }
+    } else {
+        c.arrow(start, end, color, width, 11.0);
+    }
+    if !resolved {
+        return;
+    }
+    let mid = start + (end - start) * 0.5;
+    // The labels of the ray being worked on come first; the rest as room allows.
+    let priority = if progress.current == Some(r.id) { 2 } else { 3 };
+    if leaves {
+        c.queue_label(
+            mid,
+            &format!("#{} (projected, {:.2} off plane)", r.id, off_plane),
+            font * 0.9,
+            color,
+            priority,
+        );
+    }
+    if let Some(hit) = &r.hit {
+        c.circle(end, 4.0, Some(color), None);
+        if r.kind != RayKind::Shadow {
+            let n2 = DVec2::new(hit.normal.dot(plane.u), -hit.normal.dot(plane.v));
+            if n2.length() > 0.2 {
+                c.arrow(end, end + n2.normalize() * 34.0, [110, 110, 120, 255], 1.4, 8.0);
+            }
+            c.queue_label(mid, &format!("#{} t={:.2}", r.id, hit.t), font * 0.9, color, priority);
+        } else if blocked {
+            c.queue_label(end, &format!("blocked, t={:.2}", hit.t), font * 0.9, BLOCKED, priority);
+        }
+    }
+    if let Some(f) = r.fresnel.filter(|_| progress.split[r.id]) {
+        let theta = |cos: f64| cos.clamp(-1.0, 1.0).acos().to_degrees();
+        let text = if f.total_internal_reflection {
+            format!("θi={:.1}° TIR: R=1", theta(f.cos_i))
+        } else {
+            format!(
+                "θi={:.1}° θt={:.1}° R={:.3} T={:.3}",
+                theta(f.cos_i),
+                theta(f.cos_t.unwrap_or(1.0)),
+                f.reflectance,
+                f.transmittance
+            )
+        };
+        c.queue_label(end, &text, font * 0.9, [120, 40, 160, 255], priority);
+    }
+    if progress.returned[r.id] && r.kind != RayKind::Shadow {
+        // A swatch of the returned colour at the ray's start.
+        let at = start + (end - start).normalize_or_zero() * 30.0;
+        c.rect(at.x as f32 - 7.0, at.y as f32 - 7.0, 14.0, 14.0, INK);
+        c.rect(at.x as f32 - 6.0, at.y as f32 - 6.0, 12.0, 12.0, srgb(r.color));
+        c.reserve(TextBox { x: at.x as f32 - 7.0, y: at.y as f32 - 7.0, w: 14.0, h: 14.0 });
+    }
+}
+
+fn legend(c: &mut Canvas, tree: &RayTree, plane: &CrossSection, step: usize, font: f32) {
+    let lines: [(Option<Rgba>, String); 8] = [
+        (None, format!("pixel ({}, {})  step {step} of {}", tree.pixel[0], tree.pixel[1], tree.events.len())),
+        (Some(kind_color(RayKind::Primary)), "primary ray".into()),
+        (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
+        (Some(BLOCKED), "shadow ray, blocked".into()),
+        (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
+        (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
+        (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
+        (None, format!("plane: {}", plane.reason)),
+    ];
+    let line_h = font * 1.35;
+    let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
+    let height = line_h * lines.len() as f32 + 12.0;
+    let (x0, y0) = (8.0, 8.0);
+    c.rect(x0, y0, width, height, [255, 255, 255, 230]);
+    c.reserve(TextBox { x: x0, y: y0, w: width, h: height });
+    for (i, (color, text)) in lines.iter().enumerate() {
+        let y = y0 + 6.0 + line_h * i as f32;
+        let mut x = x0 + 8.0;
+        if let Some(col) = color {
+            c.line(
+                DVec2::new(f64::from(x), f64::from(y + line_h / 2.0)),
+                DVec2::new(f64::from(x + 22.0), f64::from(y + line_h / 2.0)),
+                *col,
+                3.0,
+                None,
+            );
+            x += 30.0;
+        }
+        c.text(x, y, text, font, INK);
+    }
+}
+
+/// The render (scaled to the diagram's height, the pixel marked) to the left of the diagram.
+pub(super) fn beside(image: &Image, pixel: [u32; 2], diagram: &Pixmap) -> Option<Pixmap> {
+    let render = image.to_pixmap()?;
+    let scale = f64::from(diagram.height()) / f64::from(render.height());
+    let rw = (f64::from(render.width()) * scale).round() as u32;
+    let mut out = Canvas::new(rw + diagram.width(), diagram.height(), BACKGROUND)?;
+    let t = tiny_skia::Transform::from_scale(scale as f32, scale as f32);
+    let paint = tiny_skia::PixmapPaint { quality: tiny_skia::FilterQuality::Nearest, ..Default::default() };
+    out.pixmap.draw_pixmap(0, 0, render.as_ref(), &paint, t, None);
+    out.pixmap.draw_pixmap(
+        rw as i32,
+        0,
+        diagram.as_ref(),
+        &tiny_skia::PixmapPaint::default(),
+        tiny_skia::Transform::identity(),
+        None,
+    );
+    let at = DVec2::new((f64::from(pixel[0]) + 0.5) * scale, (f64::from(pixel[1]) + 0.5) * scale);
+    let r = (scale * 0.5).max(6.0);
+    out.circle(at, r + 6.0, None, Some(([255, 255, 255, 255], 4.0)));
+    out.circle(at, r + 6.0, None, Some(([220, 40, 140, 255], 2.0)));
+    out.line(at - DVec2::new(r + 16.0, 0.0), at - DVec2::new(r + 8.0, 0.0), [220, 40, 140, 255], 2.0, None);
+    out.line(at + DVec2::new(r + 8.0, 0.0), at + DVec2::new(r + 16.0, 0.0), [220, 40, 140, 255], 2.0, None);
+    Some(out.pixmap)
+}

@@ -1,0 +1,147 @@
+//! The 2D cross-section view: geometry of the cut, the default plane, steps and goldens.
+
+use super::common::shipped;
+use rayscope::diagram::section::{Section, section};
+use rayscope::diagram::{CrossSection, DiagramOptions, PlaneChoice, draw, step_count};
+use rayscope::geometry::{RayKind, Shape, Sphere};
+use rayscope::trace_pixel;
+use std::path::PathBuf;
+
+fn plane_of(
+    scene: &str,
+    x: u32,
+    y: u32,
+    choice: PlaneChoice,
+) -> (rayscope::Scene, rayscope::RayTree, CrossSection) {
+    let s = shipped(scene, 320, 200);
+    let tree = trace_pixel(&s, x, y).unwrap();
+    let plane = CrossSection::choose(&s, &tree, choice);
+    (s, tree, plane)
+}
+
+#[test]
+fn a_sphere_cut_at_distance_d_is_a_circle_of_radius_sqrt_r2_minus_d2() {
+    let (_, _, plane) = plane_of("lecture-2d", 160, 100, PlaneChoice::Incidence);
+    let center = plane.origin + plane.u * 3.0 + plane.v * -1.5 + plane.normal * 0.6;
+    match section(&Shape::Sphere(Sphere { center, radius: 1.0 }), &plane) {
+        Section::Circle { center: c, radius } => {
+            assert!((radius - (1.0f64 - 0.36).sqrt()).abs() < 1e-12);
+            assert!((c.x - 3.0).abs() < 1e-12 && (c.y + 1.5).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    let far = plane.origin + plane.normal * 1.5;
+    assert!(
+        matches!(section(&Shape::Sphere(Sphere { center: far, radius: 1.0 }), &plane), Section::Missed { distance } if (distance - 0.5).abs() < 1e-12)
+    );
+}
+
+#[test]
+fn a_point_in_the_plane_projects_onto_itself() {
+    let (_, _, plane) = plane_of("mirror-glass", 160, 100, PlaneChoice::Incidence);
+    for (x, y) in [(0.0, 0.0), (2.5, -1.0), (-7.0, 3.25)] {
+        let p = plane.origin + plane.u * x + plane.v * y;
+        let q = plane.project(p);
+        assert!(plane.distance(p).abs() < 1e-12);
+        assert!((q.x - x).abs() < 1e-12 && (q.y - y).abs() < 1e-12);
+        let back = plane.origin + plane.u * q.x + plane.v * q.y;
+        assert!((back - p).length() < 1e-12);
+    }
+}
+
+#[test]
+fn the_first_reflected_and_refracted_rays_lie_in_the_plane_of_incidence() {
+    for (scene, x, y) in [("mirror-glass", 160, 100), ("lecture-2d", 170, 95), ("default", 200, 110)] {
+        let (s, tree, plane) = plane_of(scene, x, y, PlaneChoice::Incidence);
+        assert_eq!(plane.choice, PlaneChoice::Incidence, "{scene}");
+        let size = (s.camera.position - tree.rays[0].hit.as_ref().unwrap().point).length();
+        let firsts: Vec<_> =
+            tree.children(0).filter(|r| matches!(r.kind, RayKind::Reflected | RayKind::Refracted)).collect();
+        assert!(!firsts.is_empty(), "{scene}");
+        for r in firsts {
+            for p in [r.origin, r.origin + r.direction * size] {
+                assert!(plane.distance(p).abs() < 1e-5 * size, "{scene} ray {}: {}", r.id, plane.distance(p));
+            }
+        }
+    }
+}
+
+#[test]
+fn a_miss_falls_back_to_the_horizontal_plane_and_says_why() {
+    let s = shipped("lecture-2d", 320, 200);
+    let tree = trace_pixel(&s, 0, 0).unwrap();
+    assert!(tree.rays[0].hit.is_none());
+    let plane = CrossSection::choose(&s, &tree, PlaneChoice::Incidence);
+    assert_eq!(plane.choice, PlaneChoice::Horizontal);
+    assert!(plane.reason.contains("misses"), "{}", plane.reason);
+}
+
+#[test]
+fn there_is_a_step_per_event_and_every_step_differs_from_the_one_before() {
+    let (s, tree, _) = plane_of("lecture-2d", 160, 100, PlaneChoice::Incidence);
+    assert_eq!(step_count(&tree), tree.events.len() + 1);
+    let mut previous: Option<Vec<u8>> = None;
+    for step in 0..step_count(&tree) {
+        let options = DiagramOptions { step, width: 480, height: 300, ..DiagramOptions::default() };
+        let data = draw(&s, &tree, &options).unwrap().data().to_vec();
+        if let Some(p) = &previous {
+            assert_ne!(p, &data, "step {step} looks like step {}", step - 1);
+        }
+        previous = Some(data);
+    }
+    let past = DiagramOptions { step: step_count(&tree), ..DiagramOptions::default() };
+    assert!(draw(&s, &tree, &past).unwrap_err().to_string().contains("does not exist"));
+}
+
+fn golden(name: &str, scene: &str, pixel: (u32, u32), step: Option<usize>, plane: PlaneChoice) {
+    let s = shipped(scene, 320, 200);
+    let tree = trace_pixel(&s, pixel.0, pixel.1).unwrap();
+    let step = match step {
+        Some(k) => k,
+        None => tree.events.len(),
+    };
+    let pixmap =
+        draw(&s, &tree, &DiagramOptions { plane, step, width: 960, height: 600, whole_scene: false })
+            .unwrap();
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/integration/goldens")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_GOLDENS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        pixmap.save_png(&path).unwrap();
+    }
+    let expected = tiny_skia::Pixmap::load_png(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
+    if expected.data() != pixmap.data() {
+        let new = path.with_extension("new.png");
+        pixmap.save_png(&new).unwrap();
+        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
+    }
+}
+
+#[test]
+fn golden_lecture_2d_first_step() {
+    golden("lecture-2d-step-0", "lecture-2d", (160, 100), Some(0), PlaneChoice::Incidence);
+}
+
+#[test]
+fn golden_lecture_2d_middle_step() {
+    let s = shipped("lecture-2d", 320, 200);
+    let middle = trace_pixel(&s, 160, 100).unwrap().events.len() / 2;
+    golden("lecture-2d-step-middle", "lecture-2d", (160, 100), Some(middle), PlaneChoice::Incidence);
+}
+
+#[test]
+fn golden_lecture_2d_last_step() {
+    golden("lecture-2d-step-last", "lecture-2d", (160, 100), None, PlaneChoice::Incidence);
+}
+
+#[test]
+fn golden_mirror_glass_refraction_and_fresnel() {
+    golden("mirror-glass-last", "mirror-glass", (160, 100), None, PlaneChoice::Incidence);
+}
+
+#[test]
+fn golden_mirror_glass_horizontal_plane() {
+    golden("mirror-glass-horizontal", "mirror-glass", (160, 100), None, PlaneChoice::Horizontal);
+}
