@@ -84,6 +84,7 @@ pub struct DiagramRequest {
     pub pixel: (u32, u32),
     pub step: Option<usize>,
     pub all_steps: bool,
+    pub gif: bool,
     pub plane: PlaneChoice,
     pub size: (u32, u32),
     pub side_by_side: bool,
@@ -100,24 +101,36 @@ pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<Exi
         height: req.size.1,
         whole_scene: req.whole_scene,
     };
-    let draw_one = |options: &DiagramOptions, path: &Path| -> Result<()> {
-        let pixmap = match &image {
+    let draw_one = |options: &DiagramOptions| -> Result<tiny_skia::Pixmap> {
+        Ok(match &image {
             Some(image) => diagram::side_by_side(scene, &tree, image, options)?,
             None => diagram::draw(scene, &tree, options)?,
-        };
+        })
+    };
+    let save = |pixmap: &tiny_skia::Pixmap, path: &Path| -> Result<()> {
         pixmap.save_png(path).with_context(|| format!("cannot write PNG {}", path.display()))
     };
     if req.all_steps {
         let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
         let dir = output.parent().unwrap_or(Path::new(""));
         let count = diagram::step_count(&tree);
+        let mut frames = Vec::new();
         for step in 0..count {
             options.step = step;
-            draw_one(&options, &dir.join(format!("{stem}-{step:03}.png")))?;
+            let pixmap = draw_one(&options)?;
+            save(&pixmap, &dir.join(format!("{stem}-{step:03}.png")))?;
+            if req.gif {
+                frames.push(pixmap);
+            }
         }
         eprintln!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
+        if req.gif {
+            let path = dir.join(format!("{stem}.gif"));
+            super::animation::write_gif(&path, &frames)?;
+            eprintln!("wrote {}", path.display());
+        }
     } else {
-        draw_one(&options, output)?;
+        save(&draw_one(&options)?, output)?;
         eprintln!("wrote {}", output.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -1,5 +1,6 @@
 //! Argument parsing and dispatch. Raw arguments become checked options here, once.
 
+mod animation;
 mod bench;
 mod commands;
 mod progress;
@@ -59,6 +60,9 @@ enum Command {
         /// Write every step: OUT-000.png, OUT-001.png, ...
         #[arg(long)]
         all_steps: bool,
+        /// With --all-steps, also write the steps as an animated GIF, OUT.gif.
+        #[arg(long, requires = "all_steps")]
+        gif: bool,
         /// The cross-section plane.
         #[arg(long, value_enum, default_value_t = PlaneArg::Incidence)]
         plane: PlaneArg,
@@ -198,6 +202,7 @@ pub fn run() -> Result<ExitCode> {
             pixel,
             step,
             all_steps,
+            gif,
             plane,
             size,
             side_by_side,
@@ -211,8 +216,16 @@ pub fn run() -> Result<ExitCode> {
                 PlaneArg::Horizontal => rayscope::diagram::PlaneChoice::Horizontal,
                 PlaneArg::Vertical => rayscope::diagram::PlaneChoice::Vertical,
             };
-            let request =
-                commands::DiagramRequest { pixel, step, all_steps, plane, size, side_by_side, whole_scene };
+            let request = commands::DiagramRequest {
+                pixel,
+                step,
+                all_steps,
+                gif,
+                plane,
+                size,
+                side_by_side,
+                whole_scene,
+            };
             commands::diagram(&scene, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),

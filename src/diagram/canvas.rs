@@ -143,6 +143,21 @@ impl Canvas {
         self.polygon(&[b, base + side, base - side], color, (color, 1.0));
     }
 
+    /// The arc of radius `r` around `c` from direction `a` to direction `b` (pixel space),
+    /// the short way round.
+    pub fn arc(&mut self, c: DVec2, r: f64, a: DVec2, b: DVec2, color: Rgba, width: f32) {
+        let (a0, b0) = (a.to_angle(), b.to_angle());
+        let mut sweep = b0 - a0;
+        if sweep > std::f64::consts::PI {
+            sweep -= std::f64::consts::TAU;
+        } else if sweep < -std::f64::consts::PI {
+            sweep += std::f64::consts::TAU;
+        }
+        let pts: Vec<DVec2> =
+            (0..=24).map(|i| c + DVec2::from_angle(a0 + sweep * f64::from(i) / 24.0) * r).collect();
+        self.polyline(&pts, color, width, None);
+    }
+
     /// Width and height of `text` at `size` pixels.
     pub fn measure(&self, text: &str, size: f32) -> (f32, f32) {
         let Some(font) = &self.font else { return (0.0, 0.0) };
@@ -254,5 +269,39 @@ impl Canvas {
             return true;
         }
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_label_never_lands_on_another() {
+        let mut c = Canvas::new(300, 200, [255; 4]).unwrap();
+        let anchor = DVec2::new(150.0, 100.0);
+        let mut placed = 0;
+        for i in 0..12 {
+            if c.label(anchor, &format!("label number {i}"), 14.0, [0, 0, 0, 255]) {
+                placed += 1;
+            }
+        }
+        // Eight candidate spots around one anchor: some labels must be refused.
+        assert!((1..=8).contains(&placed), "{placed}");
+        for (i, a) in c.placed.iter().enumerate() {
+            for b in &c.placed[i + 1..] {
+                assert!(!a.overlaps(b), "{a:?} overlaps {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn text_is_drawn_with_the_embedded_font() {
+        let mut c = Canvas::new(120, 40, [255; 4]).unwrap();
+        let (w, h) = c.measure("θi = 12°", 16.0);
+        assert!(w > 30.0 && h > 10.0, "{w} x {h}");
+        c.text(4.0, 4.0, "θi = 12°", 16.0, [0, 0, 0, 255]);
+        let dark = c.pixmap.pixels().iter().filter(|p| p.red() < 128).count();
+        assert!(dark > 20, "only {dark} dark pixels");
     }
 }

@@ -3,18 +3,19 @@
 use super::canvas::{Canvas, Rgba, TextBox};
 use super::caption::caption;
 use super::frame::Frame;
+use super::legend::{legend, scale_bar};
 use super::plane::CrossSection;
 use super::section::{Section, section};
 use crate::geometry::RayKind;
 use crate::image::linear_to_srgb8;
 use crate::raytree::{Event, RayRecord, RayTree};
-use crate::{Color, Image, Scene};
+use crate::{Color, Scene};
 use glam::{DVec2, DVec3};
 use tiny_skia::Pixmap;
 
-const BACKGROUND: Rgba = [252, 252, 250, 255];
-const INK: Rgba = [40, 40, 48, 255];
-const FAINT: Rgba = [150, 150, 160, 255];
+pub(super) const BACKGROUND: Rgba = [252, 252, 250, 255];
+pub(super) const INK: Rgba = [40, 40, 48, 255];
+pub(super) const FAINT: Rgba = [150, 150, 160, 255];
 const HIGHLIGHT: Rgba = [255, 214, 64, 170];
 
 /// The colour of each ray kind, shared with the app.
@@ -28,8 +29,11 @@ pub fn kind_color(kind: RayKind) -> Rgba {
     }
 }
 
+/// Angles and Fresnel weights.
+const ANGLE: Rgba = [120, 40, 160, 255];
+
 /// Blocked shadow rays are drawn in red, dashed.
-const BLOCKED: Rgba = [205, 40, 40, 255];
+pub(super) const BLOCKED: Rgba = [205, 40, 40, 255];
 
 fn srgb(c: Color) -> Rgba {
     [linear_to_srgb8(c.x), linear_to_srgb8(c.y), linear_to_srgb8(c.z), 255]
@@ -231,11 +235,24 @@ pub(super) fn draw(
     let progress = Progress::after(tree, step);
     for r in &tree.rays {
         if progress.spawned[r.id] {
-            draw_ray(&mut c, scene, plane, &frame, &progress, r, tolerance, font);
+            draw_ray(&mut c, scene, tree, plane, &frame, &progress, r, tolerance, font);
         }
     }
 
-    legend(&mut c, tree, plane, step, font);
+    // What the legend and the scale bar should not hide: the eye, lights and hits.
+    let mut keep = vec![eye];
+    keep.extend(scene.lights.iter().map(|l| px(l.position)));
+    keep.extend(tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| px(h.point))));
+    let missed: Vec<(String, f64)> = sections
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| match s {
+            Section::Missed { distance } => Some((scene.object_label(i), *distance)),
+            _ => None,
+        })
+        .collect();
+    let taken = legend(&mut c, area, &keep, tree, plane, step, font, &missed);
+    scale_bar(&mut c, &frame, area, &keep, taken, font);
     c.place_labels();
     // Caption strip.
     c.rect(0.0, (h - caption_h) as f32, w as f32, caption_h as f32, [236, 238, 244, 255]);
@@ -254,6 +271,7 @@ pub(super) fn draw(
 fn draw_ray(
     c: &mut Canvas,
     scene: &Scene,
+    tree: &RayTree,
     plane: &CrossSection,
     frame: &Frame,
     progress: &Progress,
@@ -324,6 +342,24 @@ fn draw_ray(
             c.queue_label(end, &format!("blocked, t={:.2}", hit.t), font * 0.9, BLOCKED, priority);
         }
     }
+    if let (Some(_), Some(hit), false) = (r.fresnel.filter(|_| progress.split[r.id]), &r.hit, leaves) {
+        // The angles of Snell's law, seen true because the ray lies in the plane.
+        let flat = |v: DVec3| DVec2::new(v.dot(plane.u), -v.dot(plane.v));
+        let n = flat(hit.normal).normalize_or_zero();
+        if n != DVec2::ZERO {
+            c.line(end - n * 48.0, end + n * 48.0, FAINT, 1.2, Some(&[3.0, 3.0]));
+            let incoming = flat(-r.direction).normalize_or_zero();
+            c.arc(end, 30.0, n, incoming, ANGLE, 1.6);
+            c.queue_label(end + (n + incoming).normalize_or_zero() * 40.0, "θi", font * 0.9, ANGLE, priority);
+            let refracted =
+                tree.children(r.id).find(|k| k.kind == RayKind::Refracted && progress.spawned[k.id]);
+            if let Some(k) = refracted.filter(|k| plane.normal.dot(k.direction).abs() < 1e-6) {
+                let t = flat(k.direction).normalize_or_zero();
+                c.arc(end, 30.0, -n, t, ANGLE, 1.6);
+                c.queue_label(end + (t - n).normalize_or_zero() * 40.0, "θt", font * 0.9, ANGLE, priority);
+            }
+        }
+    }
     if let Some(f) = r.fresnel.filter(|_| progress.split[r.id]) {
         let theta = |cos: f64| cos.clamp(-1.0, 1.0).acos().to_degrees();
         let text = if f.total_internal_reflection {
@@ -337,7 +373,7 @@ fn draw_ray(
                 f.transmittance
             )
         };
-        c.queue_label(end, &text, font * 0.9, [120, 40, 160, 255], priority);
+        c.queue_label(end, &text, font * 0.9, ANGLE, priority);
     }
     if progress.returned[r.id] && r.kind != RayKind::Shadow {
         // A swatch of the returned colour at the ray's start.
@@ -346,64 +382,4 @@ fn draw_ray(
         c.rect(at.x as f32 - 6.0, at.y as f32 - 6.0, 12.0, 12.0, srgb(r.color));
         c.reserve(TextBox { x: at.x as f32 - 7.0, y: at.y as f32 - 7.0, w: 14.0, h: 14.0 });
     }
-}
-
-fn legend(c: &mut Canvas, tree: &RayTree, plane: &CrossSection, step: usize, font: f32) {
-    let lines: [(Option<Rgba>, String); 8] = [
-        (None, format!("pixel ({}, {})  step {step} of {}", tree.pixel[0], tree.pixel[1], tree.events.len())),
-        (Some(kind_color(RayKind::Primary)), "primary ray".into()),
-        (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
-        (Some(BLOCKED), "shadow ray, blocked".into()),
-        (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
-        (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
-        (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
-        (None, format!("plane: {}", plane.reason)),
-    ];
-    let line_h = font * 1.35;
-    let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
-    let height = line_h * lines.len() as f32 + 12.0;
-    let (x0, y0) = (8.0, 8.0);
-    c.rect(x0, y0, width, height, [255, 255, 255, 230]);
-    c.reserve(TextBox { x: x0, y: y0, w: width, h: height });
-    for (i, (color, text)) in lines.iter().enumerate() {
-        let y = y0 + 6.0 + line_h * i as f32;
-        let mut x = x0 + 8.0;
-        if let Some(col) = color {
-            c.line(
-                DVec2::new(f64::from(x), f64::from(y + line_h / 2.0)),
-                DVec2::new(f64::from(x + 22.0), f64::from(y + line_h / 2.0)),
-                *col,
-                3.0,
-                None,
-            );
-            x += 30.0;
-        }
-        c.text(x, y, text, font, INK);
-    }
-}
-
-/// The render (scaled to the diagram's height, the pixel marked) to the left of the diagram.
-pub(super) fn beside(image: &Image, pixel: [u32; 2], diagram: &Pixmap) -> Option<Pixmap> {
-    let render = image.to_pixmap()?;
-    let scale = f64::from(diagram.height()) / f64::from(render.height());
-    let rw = (f64::from(render.width()) * scale).round() as u32;
-    let mut out = Canvas::new(rw + diagram.width(), diagram.height(), BACKGROUND)?;
-    let t = tiny_skia::Transform::from_scale(scale as f32, scale as f32);
-    let paint = tiny_skia::PixmapPaint { quality: tiny_skia::FilterQuality::Nearest, ..Default::default() };
-    out.pixmap.draw_pixmap(0, 0, render.as_ref(), &paint, t, None);
-    out.pixmap.draw_pixmap(
-        rw as i32,
-        0,
-        diagram.as_ref(),
-        &tiny_skia::PixmapPaint::default(),
-        tiny_skia::Transform::identity(),
-        None,
-    );
-    let at = DVec2::new((f64::from(pixel[0]) + 0.5) * scale, (f64::from(pixel[1]) + 0.5) * scale);
-    let r = (scale * 0.5).max(6.0);
-    out.circle(at, r + 6.0, None, Some(([255, 255, 255, 255], 4.0)));
-    out.circle(at, r + 6.0, None, Some(([220, 40, 140, 255], 2.0)));
-    out.line(at - DVec2::new(r + 16.0, 0.0), at - DVec2::new(r + 8.0, 0.0), [220, 40, 140, 255], 2.0, None);
-    out.line(at + DVec2::new(r + 8.0, 0.0), at + DVec2::new(r + 16.0, 0.0), [220, 40, 140, 255], 2.0, None);
-    Some(out.pixmap)
 }

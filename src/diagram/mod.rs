@@ -10,8 +10,10 @@ mod canvas;
 mod caption;
 mod draw;
 mod frame;
+mod legend;
 pub mod plane;
 pub mod section;
+mod slide;
 
 pub use caption::caption;
 pub use plane::{CrossSection, PlaneChoice};
@@ -92,5 +94,5 @@ pub fn side_by_side(
     options: &DiagramOptions,
 ) -> Result<Pixmap, DiagramError> {
     let diagram = draw(scene, tree, options)?;
-    draw::beside(image, tree.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
+    slide::beside(image, tree.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
 }

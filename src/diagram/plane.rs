@@ -62,10 +62,15 @@ impl CrossSection {
             let normal = normal.try_normalize()?;
             let u = d;
             let mut v = normal.cross(u).normalize();
-            // Keep the drawing's up on the camera's up (or right) side.
-            let reference =
-                if choice == PlaneChoice::Horizontal { -cam.forward.cross(cam.up) } else { cam.up };
-            if v.dot(reference) < 0.0 {
+            // Keep the drawing's up on the camera's up side; in a plane that holds no up
+            // (a horizontal one) the camera's left is up, so the drawing is seen from above.
+            let up_side = v.dot(cam.up);
+            let side = if choice != PlaneChoice::Horizontal && up_side.abs() > 1e-3 {
+                up_side
+            } else {
+                -v.dot(cam.right)
+            };
+            if side < 0.0 {
                 v = -v;
             }
             let normal = u.cross(v);

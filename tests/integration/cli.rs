@@ -152,3 +152,76 @@ fn no_arguments_points_to_the_subcommands() {
     let t = text(&o);
     assert!(t.contains("rayscope render") && t.contains("rayscope trace"), "{t}");
 }
+
+#[test]
+fn diagram_all_steps_writes_one_png_per_step_and_a_gif() {
+    let dir = temp_dir("steps");
+    let out = dir.join("d.png");
+    let scene = scene_path("lecture-2d");
+    let o = rayscope(&[
+        "diagram",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "320,200",
+        "--all-steps",
+        "--gif",
+        "--size",
+        "320x200",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let tree = rayscope::trace_pixel(&rayscope::Scene::from_json_file(&scene).unwrap(), 320, 200).unwrap();
+    let pngs = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().unwrap() == "png")
+        .count();
+    assert_eq!(pngs, tree.events.len() + 1);
+    assert!(dir.join("d-000.png").exists() && dir.join(format!("d-{:03}.png", tree.events.len())).exists());
+    let gif = std::fs::read(dir.join("d.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+}
+
+#[test]
+fn diagram_side_by_side_puts_the_render_left_of_the_diagram() {
+    let dir = temp_dir("sbs");
+    let out = dir.join("s.png");
+    let o = rayscope(&[
+        "diagram",
+        scene_path("mirror-glass").to_str().unwrap(),
+        "--pixel",
+        "160,120",
+        "--width",
+        "320",
+        "--side-by-side",
+        "--size",
+        "640x480",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    // The 320x240 render scaled to the diagram's height of 480 is 640 wide.
+    assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 640 + 640);
+    assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 480);
+}
+
+#[test]
+fn diagram_refuses_a_step_past_the_end_and_a_bad_size() {
+    let scene = scene_path("lecture-2d");
+    let o = rayscope(&[
+        "diagram",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "320,200",
+        "--step",
+        "9999",
+        "-o",
+        "/tmp/x.png",
+    ]);
+    assert!(!o.status.success() && text(&o).contains("step 9999 does not exist"), "{}", text(&o));
+    let o = rayscope(&["diagram", scene.to_str().unwrap(), "--pixel", "320,200", "--size", "10x10"]);
+    assert!(!o.status.success() && text(&o).contains("between 64 and 8192"), "{}", text(&o));
+    let o = rayscope(&["diagram", scene.to_str().unwrap(), "--pixel", "320,200", "--gif"]);
+    assert!(!o.status.success() && text(&o).contains("--all-steps"), "{}", text(&o));
+}

@@ -145,3 +145,18 @@ fn golden_mirror_glass_refraction_and_fresnel() {
 fn golden_mirror_glass_horizontal_plane() {
     golden("mirror-glass-horizontal", "mirror-glass", (160, 100), None, PlaneChoice::Horizontal);
 }
+
+#[test]
+fn the_centre_of_lecture_2d_tells_the_whole_story_in_one_plane() {
+    // Its image is 641×401 so that pixel (320, 200) looks exactly along the view direction,
+    // in the plane of the sphere centres, the eye and the light.
+    let s = rayscope::Scene::from_json_file(super::common::scene_path("lecture-2d")).unwrap();
+    let tree = trace_pixel(&s, 320, 200).unwrap();
+    let plane = CrossSection::choose(&s, &tree, PlaneChoice::Incidence);
+    assert!(tree.rays.len() > 10);
+    for r in &tree.rays {
+        assert!(plane.distance(r.origin).abs() < 1e-9, "ray {} starts off the plane", r.id);
+        assert!(plane.normal.dot(r.direction).abs() < 1e-9, "ray {} leaves the plane", r.id);
+    }
+    assert!(s.lights.iter().all(|l| plane.distance(l.position).abs() < 1e-9));
+}
