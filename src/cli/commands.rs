@@ -100,6 +100,7 @@ pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<Exi
         width: req.size.0,
         height: req.size.1,
         whole_scene: req.whole_scene,
+        ..DiagramOptions::default()
     };
     let draw_one = |options: &DiagramOptions| -> Result<tiny_skia::Pixmap> {
         Ok(match &image {

@@ -6,17 +6,19 @@ use super::frame::Frame;
 use super::legend::{legend, scale_bar};
 use super::plane::CrossSection;
 use super::section::{Section, section};
+use super::{DiagramOptions, Drawing, DrawnRay};
 use crate::geometry::RayKind;
 use crate::image::linear_to_srgb8;
 use crate::raytree::{Event, RayRecord, RayTree};
 use crate::{Color, Scene};
 use glam::{DVec2, DVec3};
-use tiny_skia::Pixmap;
 
 pub(super) const BACKGROUND: Rgba = [252, 252, 250, 255];
 pub(super) const INK: Rgba = [40, 40, 48, 255];
 pub(super) const FAINT: Rgba = [150, 150, 160, 255];
 const HIGHLIGHT: Rgba = [255, 214, 64, 170];
+/// The halo of the ray selected in the app.
+const SELECTED: Rgba = [80, 200, 255, 150];
 
 /// The colour of each ray kind, shared with the app.
 #[must_use]
@@ -102,16 +104,15 @@ fn scene_size(scene: &Scene, tree: &RayTree) -> f64 {
     (hi - lo).length().max(1e-12)
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Draws `options.step` (already checked) in `plane`.
 pub(super) fn draw(
     scene: &Scene,
     tree: &RayTree,
     plane: &CrossSection,
-    step: usize,
-    width: u32,
-    height: u32,
-    whole_scene: bool,
-) -> Option<Pixmap> {
+    options: &DiagramOptions,
+) -> Option<Drawing> {
+    let (step, width, height, whole_scene) =
+        (options.step, options.width, options.height, options.whole_scene);
     let mut c = Canvas::new(width, height, BACKGROUND)?;
     let (w, h) = (f64::from(width), f64::from(height));
     let font = (h / 50.0).clamp(11.0, 18.0) as f32;
@@ -151,7 +152,7 @@ pub(super) fn draw(
     let eye2 = plane.project(plane.origin);
     let reach = tree.rays.first().and_then(|r| r.hit.as_ref()).map_or(f64::INFINITY, |h| 2.5 * h.t);
     pts.retain(|p| (*p - eye2).length() <= reach);
-    let frame = Frame::fit(&pts, area);
+    let frame = Frame::fit(&pts, area).zoomed(options.zoom, DVec2::from_array(options.pan));
     let px = |p: DVec3| frame.pixel_of(plane.project(p));
 
     // Objects.
@@ -233,9 +234,22 @@ pub(super) fn draw(
 
     // Rays, in spawn order, as far as the step has revealed them.
     let progress = Progress::after(tree, step);
+    let mut drawn = Vec::new();
     for r in &tree.rays {
         if progress.spawned[r.id] {
-            draw_ray(&mut c, scene, tree, plane, &frame, &progress, r, tolerance, font);
+            let (start, end) = draw_ray(
+                &mut c,
+                scene,
+                tree,
+                plane,
+                &frame,
+                &progress,
+                r,
+                options.selected == Some(r.id),
+                tolerance,
+                font,
+            );
+            drawn.push(DrawnRay { id: r.id, start, end });
         }
     }
 
@@ -264,7 +278,7 @@ pub(super) fn draw(
         font * 1.1,
         INK,
     );
-    Some(c.pixmap)
+    Some(Drawing { pixmap: c.pixmap, rays: drawn })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -276,9 +290,10 @@ fn draw_ray(
     frame: &Frame,
     progress: &Progress,
     r: &RayRecord,
+    selected: bool,
     tolerance: f64,
     font: f32,
-) {
+) -> (DVec2, DVec2) {
     let start = frame.pixel_of(plane.project(r.origin));
     let dir2 = DVec2::new(r.direction.dot(plane.u), r.direction.dot(plane.v));
     let end3 = ray_end(scene, r);
@@ -298,6 +313,9 @@ fn draw_ray(
     let blocked = r.kind == RayKind::Shadow && progress.tested[r.id] && r.hit.is_some();
     let color = if blocked { BLOCKED } else { kind_color(r.kind) };
     let width = if r.kind == RayKind::Shadow { 1.6 } else { 2.4 };
+    if selected {
+        c.line(start, end, SELECTED, width + 12.0, None);
+    }
     if progress.current == Some(r.id) {
         c.line(start, end, HIGHLIGHT, width + 8.0, None);
     }
@@ -316,7 +334,7 @@ fn draw_ray(
         c.arrow(start, end, color, width, 11.0);
     }
     if !resolved {
-        return;
+        return (start, end);
     }
     let mid = start + (end - start) * 0.5;
     // The labels of the ray being worked on come first; the rest as room allows.
@@ -382,4 +400,5 @@ fn draw_ray(
         c.rect(at.x as f32 - 6.0, at.y as f32 - 6.0, 12.0, 12.0, srgb(r.color));
         c.reserve(TextBox { x: at.x as f32 - 7.0, y: at.y as f32 - 7.0, w: 14.0, h: 14.0 });
     }
+    (start, end)
 }

@@ -40,6 +40,19 @@ impl Frame {
         Frame { min: centre - half, max: centre + half, scale, area }
     }
 
+    /// The same frame magnified `zoom` times about the centre of the view and shifted by
+    /// `pan` output pixels.
+    #[must_use]
+    pub fn zoomed(self, zoom: f64, pan: DVec2) -> Frame {
+        if !(zoom > 0.0 && zoom.is_finite()) || (zoom == 1.0 && pan == DVec2::ZERO) {
+            return self;
+        }
+        let scale = self.scale * zoom;
+        let centre = (self.min + self.max) * 0.5 + DVec2::new(-pan.x, pan.y) / scale;
+        let half = DVec2::new(self.area.2, self.area.3) / scale * 0.5;
+        Frame { min: centre - half, max: centre + half, scale, area: self.area }
+    }
+
     /// Pixel position of a plane point.
     #[must_use]
     pub fn pixel_of(&self, p: DVec2) -> DVec2 {

@@ -18,8 +18,9 @@ mod slide;
 pub use caption::caption;
 pub use plane::{CrossSection, PlaneChoice};
 
-use crate::raytree::RayTree;
+use crate::raytree::{RayId, RayTree};
 use crate::{Image, Scene};
+use glam::DVec2;
 use tiny_skia::Pixmap;
 
 /// What to draw and how big.
@@ -35,6 +36,12 @@ pub struct DiagramOptions {
     pub height: u32,
     /// Frame the whole scene instead of what the rays meet.
     pub whole_scene: bool,
+    /// A ray to highlight (the app's selection).
+    pub selected: Option<RayId>,
+    /// Magnification about the centre of the view (1: the automatic framing).
+    pub zoom: f64,
+    /// Shift of the view, in output pixels.
+    pub pan: [f64; 2],
 }
 
 impl Default for DiagramOptions {
@@ -45,6 +52,9 @@ impl Default for DiagramOptions {
             width: 1280,
             height: 800,
             whole_scene: false,
+            selected: None,
+            zoom: 1.0,
+            pan: [0.0, 0.0],
         }
     }
 }
@@ -71,8 +81,63 @@ pub fn step_count(tree: &RayTree) -> usize {
     tree.events.len() + 1
 }
 
-/// Draws step `options.step` (clamped to the last step if `usize::MAX`).
+/// Where a ray was drawn, in output pixels (for picking rays with the mouse).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrawnRay {
+    /// The ray.
+    pub id: RayId,
+    /// Its start.
+    pub start: DVec2,
+    /// Its end as drawn (the hit, the light, the edge of the view, or the tip of its arrow).
+    pub end: DVec2,
+}
+
+impl DrawnRay {
+    /// Distance from `p` to the drawn segment, in pixels.
+    #[must_use]
+    pub fn distance_to(&self, p: DVec2) -> f64 {
+        let d = self.end - self.start;
+        let t = if d.length_squared() > 0.0 {
+            ((p - self.start).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (self.start + d * t - p).length()
+    }
+}
+
+/// A drawn step and where its rays are.
+pub struct Drawing {
+    /// The image.
+    pub pixmap: Pixmap,
+    /// The rays drawn, in drawing order.
+    pub rays: Vec<DrawnRay>,
+}
+
+impl Drawing {
+    /// The drawn ray nearest to `p` within `tolerance` pixels.
+    #[must_use]
+    pub fn ray_at(&self, p: DVec2, tolerance: f64) -> Option<RayId> {
+        self.rays
+            .iter()
+            .map(|r| (r.distance_to(p), r.id))
+            .filter(|(d, _)| *d <= tolerance)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, id)| id)
+    }
+}
+
+/// Draws step `options.step` (the last step if `usize::MAX`).
 pub fn draw(scene: &Scene, tree: &RayTree, options: &DiagramOptions) -> Result<Pixmap, DiagramError> {
+    draw_with_layout(scene, tree, options).map(|d| d.pixmap)
+}
+
+/// [`draw`], also returning where each ray was drawn.
+pub fn draw_with_layout(
+    scene: &Scene,
+    tree: &RayTree,
+    options: &DiagramOptions,
+) -> Result<Drawing, DiagramError> {
     let last = tree.events.len();
     let step = if options.step == usize::MAX { last } else { options.step };
     if step > last {
@@ -83,7 +148,8 @@ pub fn draw(scene: &Scene, tree: &RayTree, options: &DiagramOptions) -> Result<P
         return Err(DiagramError::BadSize(w, h));
     }
     let plane = CrossSection::choose(scene, tree, options.plane);
-    draw::draw(scene, tree, &plane, step, w, h, options.whole_scene).ok_or(DiagramError::BadSize(w, h))
+    let options = DiagramOptions { step, ..options.clone() };
+    draw::draw(scene, tree, &plane, &options).ok_or(DiagramError::BadSize(w, h))
 }
 
 /// The lecture's slide layout: the render with the pixel marked, beside the diagram.

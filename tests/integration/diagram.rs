@@ -100,9 +100,12 @@ fn golden(name: &str, scene: &str, pixel: (u32, u32), step: Option<usize>, plane
         Some(k) => k,
         None => tree.events.len(),
     };
-    let pixmap =
-        draw(&s, &tree, &DiagramOptions { plane, step, width: 960, height: 600, whole_scene: false })
-            .unwrap();
+    let pixmap = draw(
+        &s,
+        &tree,
+        &DiagramOptions { plane, step, width: 960, height: 600, ..DiagramOptions::default() },
+    )
+    .unwrap();
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/integration/goldens")
         .join(format!("{name}.png"));
