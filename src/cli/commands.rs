@@ -10,17 +10,36 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// `rayscope` with no command.
-pub fn no_command() {
+/// `rayscope` with no command, or `rayscope app [SCENE]`: the debugger window.
+#[cfg(feature = "app")]
+pub fn app(scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
+    use rayscope::app::{self, SceneSource};
+    let source = scene.map_or(SceneSource::Builtin, SceneSource::File);
+    let local = Path::new("scenes");
+    let scenes_dir =
+        if local.is_dir() { local.to_owned() } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes") };
+    match app::run(source, &scenes_dir) {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        Err(e) => {
+            eprintln!("rayscope: {e}");
+            Ok(ExitCode::FAILURE)
+        }
+    }
+}
+
+/// Without the `app` feature there is no window: say where to go instead.
+#[cfg(not(feature = "app"))]
+pub fn app(_scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
     println!(
         "rayscope: a step-through ray debugger.\n\n\
-         The interactive debugger window is not part of this build yet. Meanwhile:\n  \
+         This build has no debugger window (it was built without the `app` feature). Use:\n  \
          rayscope render [SCENE] -o out.png      render a scene (the built-in default if none)\n  \
          rayscope trace  [SCENE] --pixel X,Y     explain one pixel's colour as a ray tree\n  \
-         rayscope check  SCENE                   validate a scene file\n  \
-         rayscope bench                          rays per second of the shipped scenes\n\n\
+         rayscope diagram [SCENE] --pixel X,Y    draw the pixel's rays in a 2D cross-section\n  \
+         rayscope check  SCENE                   validate a scene file\n\n\
          Run `rayscope --help` for every option."
     );
+    Ok(ExitCode::SUCCESS)
 }
 
 pub fn render(scene: &Scene, output: &Path) -> Result<ExitCode> {

@@ -21,6 +21,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Open the debugger window (the default when no command is given).
+    App {
+        /// Scene file (JSON); the built-in default scene if omitted.
+        scene: Option<PathBuf>,
+    },
     /// Render a scene to a PNG (sRGB).
     Render {
         /// Scene file (JSON); the built-in default scene if omitted.
@@ -185,10 +190,8 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
 pub fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        None => {
-            commands::no_command();
-            Ok(ExitCode::SUCCESS)
-        }
+        None => commands::app(None),
+        Some(Command::App { scene }) => commands::app(scene),
         Some(Command::Render { scene, output, overrides, threads }) => {
             let scene = load_scene(scene.as_deref(), overrides)?;
             with_threads(threads, || commands::render(&scene, &output))

@@ -16,6 +16,7 @@ pub mod section;
 mod slide;
 
 pub use caption::caption;
+pub use draw::kind_color;
 pub use plane::{CrossSection, PlaneChoice};
 
 use crate::raytree::{RayId, RayTree};

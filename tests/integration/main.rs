@@ -1,5 +1,7 @@
 //! Integration tests: one binary, a module per subject.
 
+#[cfg(feature = "app")]
+mod app;
 mod cli;
 mod common;
 mod diagram;

@@ -1,0 +1,57 @@
+//! Where scenes come from: the embedded default and files (the shipped `scenes/`, or any).
+
+use crate::Scene;
+use crate::scene::DEFAULT_SCENE_JSON;
+use std::path::{Path, PathBuf};
+
+/// A scene's source.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SceneSource {
+    /// The default scene embedded in the binary.
+    Builtin,
+    /// A JSON file.
+    File(PathBuf),
+}
+
+impl SceneSource {
+    /// What the scene list shows.
+    pub fn label(&self) -> String {
+        match self {
+            SceneSource::Builtin => "default (built-in)".into(),
+            SceneSource::File(p) => {
+                p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into())
+            }
+        }
+    }
+
+    /// The file to watch for changes, if any.
+    pub fn path(&self) -> Option<&Path> {
+        match self {
+            SceneSource::Builtin => None,
+            SceneSource::File(p) => Some(p),
+        }
+    }
+
+    /// Reads and validates the scene; the error names file, line and JSON path.
+    pub fn load(&self) -> Result<Scene, String> {
+        match self {
+            SceneSource::Builtin => {
+                Scene::from_json_str(DEFAULT_SCENE_JSON, "<built-in default>").map_err(|e| e.to_string())
+            }
+            SceneSource::File(p) => Scene::from_json_file(p).map_err(|e| e.to_string()),
+        }
+    }
+}
+
+/// The built-in scene and every `*.json` in `dir`, sorted by name.
+pub fn shipped_scenes(dir: &Path) -> Vec<SceneSource> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    std::iter::once(SceneSource::Builtin).chain(files.into_iter().map(SceneSource::File)).collect()
+}

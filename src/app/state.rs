@@ -1,0 +1,286 @@
+//! The debugger's state and the commands that change it. No egui here: every behaviour of
+//! the app can be driven and tested by sending commands.
+
+use super::scenes::SceneSource;
+use crate::diagram::PlaneChoice;
+use crate::raytree::RayId;
+use crate::render::trace_pixel;
+use crate::{RayTree, Scene};
+
+/// Settings the user changes live, applied on top of the scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiveSettings {
+    /// Recursion depth limit.
+    pub max_depth: u32,
+    /// Render width.
+    pub width: u32,
+    /// Render height.
+    pub height: u32,
+    /// Which of the file's lights are on.
+    pub lights_on: Vec<bool>,
+}
+
+impl LiveSettings {
+    fn of(scene: &Scene) -> LiveSettings {
+        LiveSettings {
+            max_depth: scene.settings.max_depth,
+            width: scene.camera.width,
+            height: scene.camera.height,
+            lights_on: vec![true; scene.lights.len()],
+        }
+    }
+}
+
+/// A picked pixel and its recorded tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pick {
+    /// The pixel.
+    pub pixel: (u32, u32),
+    /// Its ray tree, traced in the scene as it is now.
+    pub tree: RayTree,
+}
+
+/// Everything the user can do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Trace a pixel with the recorder and show its tree.
+    PickPixel(u32, u32),
+    /// Show the state after this many events.
+    StepTo(usize),
+    /// One event further.
+    StepForward,
+    /// One event back.
+    StepBack,
+    /// Step 0.
+    StepFirst,
+    /// The last step.
+    StepLast,
+    /// Start or stop playing the steps.
+    TogglePlay,
+    /// Steps per second while playing.
+    SetPlaySpeed(f32),
+    /// Time passes (seconds), for playing.
+    Tick(f32),
+    /// Select a ray of the tree; the timeline jumps to it.
+    SelectRay(RayId),
+    /// The cross-section plane.
+    SetPlane(PlaneChoice),
+    /// Load a scene (the last good one stays if it fails).
+    LoadScene(SceneSource),
+    /// Read the current scene's file again.
+    ReloadScene,
+    /// Recursion depth limit.
+    SetMaxDepth(u32),
+    /// Render size.
+    SetImageSize(u32, u32),
+    /// Switch a light on or off.
+    SetLight(usize, bool),
+}
+
+/// The debugger's state.
+pub struct AppState {
+    /// Where the scene came from.
+    pub source: SceneSource,
+    /// The scene as loaded.
+    pub loaded: Scene,
+    /// The scene as traced: `loaded` with the live settings applied.
+    pub scene: Scene,
+    /// The live settings.
+    pub settings: LiveSettings,
+    /// The last load error (the previous scene stays on screen).
+    pub error: Option<String>,
+    /// The picked pixel, if any.
+    pub pick: Option<Pick>,
+    /// Events shown.
+    pub step: usize,
+    /// The selected ray.
+    pub selected: Option<RayId>,
+    /// The cross-section plane.
+    pub plane: PlaneChoice,
+    /// Whether steps are playing.
+    pub playing: bool,
+    /// Steps per second.
+    pub play_speed: f32,
+    play_clock: f32,
+    /// Bumped whenever the traced scene changes, so the render restarts.
+    pub scene_version: u64,
+}
+
+impl AppState {
+    /// The state for a scene; on a load error, the built-in scene with the error shown.
+    pub fn new(source: SceneSource) -> AppState {
+        let (source, loaded, error) = match source.load() {
+            Ok(scene) => (source, scene, None),
+            Err(e) => (SceneSource::Builtin, Scene::builtin_default(), Some(e)),
+        };
+        let settings = LiveSettings::of(&loaded);
+        AppState {
+            source,
+            scene: loaded.clone(),
+            loaded,
+            settings,
+            error,
+            pick: None,
+            step: 0,
+            selected: None,
+            plane: PlaneChoice::Incidence,
+            playing: false,
+            play_speed: 4.0,
+            play_clock: 0.0,
+            scene_version: 0,
+        }
+    }
+
+    /// The last step of the picked tree (0 without a pick).
+    pub fn last_step(&self) -> usize {
+        self.pick.as_ref().map_or(0, |p| p.tree.events.len())
+    }
+
+    /// What the current step says, in words.
+    pub fn caption(&self) -> String {
+        match &self.pick {
+            Some(p) => crate::diagram::caption(&self.scene, &p.tree, self.step),
+            None => "Click a pixel of the render to trace it.".into(),
+        }
+    }
+
+    /// Applies one command. The only place the state changes.
+    pub fn apply(&mut self, command: Command) {
+        match command {
+            Command::PickPixel(x, y) => self.pick_pixel(x, y),
+            Command::StepTo(k) => self.step_to(k),
+            Command::StepForward => self.step_to(self.step.saturating_add(1)),
+            Command::StepBack => self.step_to(self.step.saturating_sub(1)),
+            Command::StepFirst => self.step_to(0),
+            Command::StepLast => self.step_to(self.last_step()),
+            Command::TogglePlay => {
+                self.playing = !self.playing && self.pick.is_some();
+                if self.playing && self.step >= self.last_step() {
+                    self.step_to(0);
+                }
+                self.play_clock = 0.0;
+            }
+            Command::SetPlaySpeed(s) => self.play_speed = s.clamp(0.25, 60.0),
+            Command::Tick(dt) => self.tick(dt),
+            Command::SelectRay(id) => self.select(id),
+            Command::SetPlane(p) => self.plane = p,
+            Command::LoadScene(source) => self.load(source, true),
+            Command::ReloadScene => self.load(self.source.clone(), false),
+            Command::SetMaxDepth(d) => {
+                self.settings.max_depth = d.min(crate::scene::spec::MAX_DEPTH_LIMIT);
+                self.rebuild();
+            }
+            Command::SetImageSize(w, h) => {
+                let max = crate::scene::spec::MAX_IMAGE_SIDE;
+                self.settings.width = w.clamp(1, max);
+                self.settings.height = h.clamp(1, max);
+                self.rebuild();
+            }
+            Command::SetLight(i, on) => {
+                if let Some(l) = self.settings.lights_on.get_mut(i) {
+                    *l = on;
+                    self.rebuild();
+                }
+            }
+        }
+    }
+
+    fn pick_pixel(&mut self, x: u32, y: u32) {
+        let Ok(tree) = trace_pixel(&self.scene, x, y) else { return };
+        self.step = tree.events.len();
+        self.selected = Some(0);
+        self.playing = false;
+        self.pick = Some(Pick { pixel: (x, y), tree });
+    }
+
+    /// Moves the timeline; the ray being worked on at that step becomes the selection.
+    fn step_to(&mut self, k: usize) {
+        let Some(pick) = &self.pick else { return };
+        self.step = k.min(pick.tree.events.len());
+        self.selected = self.step.checked_sub(1).map(|i| pick.tree.events[i].ray());
+    }
+
+    /// Selects a ray and jumps to the step where its hit (or miss) is known.
+    fn select(&mut self, id: RayId) {
+        let Some(pick) = &self.pick else { return };
+        if id >= pick.tree.rays.len() {
+            return;
+        }
+        let resolved =
+            pick.tree.events.iter().position(|e| {
+                e.ray() == id && matches!(e, crate::Event::Hit { .. } | crate::Event::Miss { .. })
+            });
+        if let Some(i) = resolved {
+            self.step = i + 1;
+        }
+        self.selected = Some(id);
+        self.playing = false;
+    }
+
+    fn tick(&mut self, dt: f32) {
+        if !self.playing {
+            return;
+        }
+        self.play_clock += dt * self.play_speed;
+        while self.play_clock >= 1.0 {
+            self.play_clock -= 1.0;
+            if self.step >= self.last_step() {
+                self.playing = false;
+                return;
+            }
+            self.step_to(self.step + 1);
+        }
+    }
+
+    /// Loads `source`; on failure keeps the current scene and shows the error.
+    fn load(&mut self, source: SceneSource, reset_settings: bool) {
+        match source.load() {
+            Ok(scene) => {
+                let same_lights = scene.lights.len() == self.loaded.lights.len();
+                self.source = source;
+                self.loaded = scene;
+                self.error = None;
+                if reset_settings || !same_lights {
+                    self.settings = LiveSettings::of(&self.loaded);
+                } else {
+                    // A reload keeps the user's size, depth and lights.
+                }
+                self.rebuild();
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Re-applies the live settings and re-traces the picked pixel.
+    fn rebuild(&mut self) {
+        let mut scene = self.loaded.clone().with_image_size(self.settings.width, self.settings.height);
+        scene.settings.max_depth = self.settings.max_depth;
+        scene.lights = self
+            .loaded
+            .lights
+            .iter()
+            .zip(&self.settings.lights_on)
+            .filter(|(_, on)| **on)
+            .map(|(l, _)| l.clone())
+            .collect();
+        self.scene = scene;
+        self.scene_version += 1;
+        match self.pick.as_ref().map(|p| p.pixel) {
+            Some((x, y)) if x < self.scene.camera.width && y < self.scene.camera.height => {
+                let (step, selected) = (self.step, self.selected);
+                self.pick_pixel(x, y);
+                // Keep the user's place in the timeline where the new tree allows it.
+                if step < self.last_step() {
+                    self.step_to(step);
+                    if let Some(s) =
+                        selected.filter(|s| self.pick.as_ref().is_some_and(|p| *s < p.tree.rays.len()))
+                    {
+                        self.selected = Some(s);
+                    }
+                }
+            }
+            Some(_) => self.pick = None,
+            None => {}
+        }
+    }
+}

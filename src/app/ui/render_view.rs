@@ -1,0 +1,190 @@
+//! The render: progressive passes, zoom and pan with crisp pixels, hover read-out, and the
+//! picked pixel and the selected ray's hit marked on it.
+
+use crate::app::state::{AppState, Command};
+use crate::app::worker::Pass;
+use crate::image::linear_to_srgb8;
+use crate::{Color, Image};
+use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
+
+pub(super) struct RenderView {
+    texture: Option<egui::TextureHandle>,
+    version: Option<u64>,
+    divisor: u32,
+    image: Option<Image>,
+    /// Magnification (1: the whole image fits).
+    zoom: f32,
+    /// Centre of the view in texture coordinates.
+    center: Vec2,
+    /// Milliseconds of each pass of the current version, coarse first.
+    pass_ms: Vec<f64>,
+}
+
+impl Default for RenderView {
+    fn default() -> Self {
+        RenderView {
+            texture: None,
+            version: None,
+            divisor: 0,
+            image: None,
+            zoom: 1.0,
+            center: Vec2::splat(0.5),
+            pass_ms: Vec::new(),
+        }
+    }
+}
+
+fn to_color_image(image: &Image) -> egui::ColorImage {
+    let mut rgba = Vec::with_capacity(image.pixels.len() * 4);
+    for c in &image.pixels {
+        rgba.extend_from_slice(&[linear_to_srgb8(c.x), linear_to_srgb8(c.y), linear_to_srgb8(c.z), 255]);
+    }
+    egui::ColorImage::from_rgba_unmultiplied([image.width as usize, image.height as usize], &rgba)
+}
+
+impl RenderView {
+    /// Takes a finished pass of the current scene.
+    pub(super) fn accept(&mut self, ctx: &egui::Context, pass: Pass) {
+        if self.version != Some(pass.version) {
+            self.pass_ms.clear();
+        }
+        self.pass_ms.push(pass.elapsed.as_secs_f64() * 1e3);
+        let image = to_color_image(&pass.image);
+        match &mut self.texture {
+            Some(t) => t.set(image, egui::TextureOptions::NEAREST),
+            None => self.texture = Some(ctx.load_texture("render", image, egui::TextureOptions::NEAREST)),
+        }
+        self.version = Some(pass.version);
+        self.divisor = pass.divisor;
+        self.image = Some(pass.image);
+    }
+
+    pub(super) fn is_complete(&self, version: u64) -> bool {
+        self.version == Some(version) && self.divisor == 1
+    }
+
+    fn view_uv(&self) -> Rect {
+        let half = Vec2::splat(0.5 / self.zoom);
+        Rect::from_min_max((self.center - half).to_pos2(), (self.center + half).to_pos2())
+    }
+
+    pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
+        let (w, h) = (state.scene.camera.width, state.scene.camera.height);
+        let status = match (self.version == Some(state.scene_version), self.divisor) {
+            (true, 1) => format!("Render {w}×{h}: done in {:.0} ms", self.pass_ms.iter().sum::<f64>()),
+            (true, d) => format!("Render {w}×{h}: pass 1/{d}…"),
+            (false, _) => format!("Render {w}×{h}: rendering…"),
+        };
+        ui.label(status);
+        let avail = ui.available_size() - Vec2::new(0.0, 24.0);
+        let aspect = w as f32 / h as f32;
+        let size = if avail.x / avail.y.max(1.0) > aspect {
+            Vec2::new(avail.y * aspect, avail.y)
+        } else {
+            Vec2::new(avail.x, avail.x / aspect)
+        };
+        let (rect, response) = ui.allocate_exact_size(size.max(Vec2::splat(16.0)), Sense::click_and_drag());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Render"));
+        let uv = self.view_uv();
+        let painter = ui.painter_at(rect);
+        match &self.texture {
+            Some(t) => {
+                painter.image(t.id(), rect, uv, Color32::WHITE);
+            }
+            None => {
+                painter.rect_filled(rect, 0.0, Color32::from_gray(40));
+            }
+        }
+        // Screen position of an image point (in pixels of the full image).
+        let to_screen = |px: f32, py: f32| {
+            let t = Vec2::new(px / w as f32, py / h as f32);
+            rect.min + (t - uv.min.to_vec2()) / uv.size() * rect.size()
+        };
+        let to_pixel = |p: Pos2| {
+            let t = uv.min.to_vec2() + (p - rect.min) / rect.size() * uv.size();
+            (t.x * w as f32, t.y * h as f32)
+        };
+        if let Some(pick) = &state.pick {
+            let (x, y) = (pick.pixel.0 as f32, pick.pixel.1 as f32);
+            let cell = Rect::from_min_max(to_screen(x, y), to_screen(x + 1.0, y + 1.0)).expand(2.0);
+            painter.rect_stroke(
+                cell.expand(1.0),
+                0.0,
+                Stroke::new(2.0, Color32::WHITE),
+                egui::StrokeKind::Outside,
+            );
+            painter.rect_stroke(
+                cell,
+                0.0,
+                Stroke::new(2.0, Color32::from_rgb(220, 40, 140)),
+                egui::StrokeKind::Outside,
+            );
+            let hit = state.selected.and_then(|id| pick.tree.rays.get(id)).and_then(|r| r.hit.as_ref());
+            if let Some((px, py)) = hit.and_then(|h| state.scene.camera.project(h.point)) {
+                let at = to_screen(px as f32, py as f32);
+                painter.circle_stroke(at, 6.0, Stroke::new(2.0, Color32::from_rgb(80, 200, 255)));
+                painter.line_segment(
+                    [at - Vec2::new(9.0, 0.0), at + Vec2::new(9.0, 0.0)],
+                    Stroke::new(1.0, Color32::WHITE),
+                );
+                painter.line_segment(
+                    [at - Vec2::new(0.0, 9.0), at + Vec2::new(0.0, 9.0)],
+                    Stroke::new(1.0, Color32::WHITE),
+                );
+            }
+        }
+
+        // Zoom about the pointer, pan by dragging, pick by clicking.
+        let mut command = None;
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0
+                && let Some(p) = response.hover_pos()
+            {
+                let before = uv.min.to_vec2() + (p - rect.min) / rect.size() * uv.size();
+                self.zoom = (self.zoom * (scroll * 0.004).exp()).clamp(1.0, 64.0);
+                let after_size = Vec2::splat(1.0 / self.zoom);
+                self.center = before - ((p - rect.min) / rect.size() - Vec2::splat(0.5)) * after_size;
+            }
+        }
+        if response.dragged() {
+            self.center -= response.drag_delta() / rect.size() * uv.size();
+        }
+        if response.double_clicked() {
+            self.zoom = 1.0;
+            self.center = Vec2::splat(0.5);
+        }
+        let half = 0.5 / self.zoom;
+        self.center = self.center.clamp(Vec2::splat(half), Vec2::splat(1.0 - half));
+        if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (px, py) = to_pixel(p);
+            if px >= 0.0 && py >= 0.0 && (px as u32) < w && (py as u32) < h {
+                command = Some(Command::PickPixel(px as u32, py as u32));
+            }
+        }
+        let hover = response
+            .hover_pos()
+            .map(to_pixel)
+            .filter(|(x, y)| *x >= 0.0 && *y >= 0.0 && *x < w as f32 && *y < h as f32);
+        let readout = match (hover, &self.image) {
+            (Some((x, y)), Some(img)) => {
+                let d = self.divisor.max(1);
+                let c = img
+                    .get((x as u32 / d).min(img.width - 1), (y as u32 / d).min(img.height - 1))
+                    .unwrap_or(Color::ZERO);
+                format!(
+                    "pixel ({}, {}): ({:.3}, {:.3}, {:.3})   zoom {:.1}×",
+                    x as u32, y as u32, c.x, c.y, c.z, self.zoom
+                )
+            }
+            _ => format!(
+                "zoom {:.1}× (scroll to zoom, drag to pan, double-click to reset, click to trace)",
+                self.zoom
+            ),
+        };
+        ui.label(egui::RichText::new(readout).monospace());
+        command
+    }
+}

@@ -1,0 +1,110 @@
+//! The top bar: scene choice, live settings, UI size and export; the load error banner.
+
+use super::RayscopeUi;
+use crate::app::scenes::SceneSource;
+use crate::app::state::Command;
+use std::path::PathBuf;
+
+pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        let current = app.state.source.label();
+        let mut chosen = None;
+        egui::ComboBox::from_label("scene").selected_text(current).show_ui(ui, |ui| {
+            for source in &app.scenes {
+                if ui.selectable_label(*source == app.state.source, source.label()).clicked() {
+                    chosen = Some(source.clone());
+                }
+            }
+        });
+        if let Some(source) = chosen {
+            app.dispatch(Command::LoadScene(source));
+        }
+        let file_label = ui.label("file");
+        let edit = ui
+            .add(
+                egui::TextEdit::singleline(&mut app.open_path)
+                    .hint_text("path/to/scene.json")
+                    .desired_width(180.0),
+            )
+            .labelled_by(file_label.id);
+        let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Open").clicked() || enter) && !app.open_path.trim().is_empty() {
+            let path = PathBuf::from(app.open_path.trim());
+            app.dispatch(Command::LoadScene(SceneSource::File(path)));
+        }
+        if ui.button("Reload").clicked() {
+            app.dispatch(Command::ReloadScene);
+        }
+        ui.separator();
+
+        let mut depth = app.state.settings.max_depth;
+        if ui.add(egui::Slider::new(&mut depth, 0..=12).text("max depth")).changed() {
+            app.dispatch(Command::SetMaxDepth(depth));
+        }
+        let (mut w, mut h) = (app.state.settings.width, app.state.settings.height);
+        ui.label("size");
+        let dw = ui.add(egui::DragValue::new(&mut w).range(1..=4096).suffix(" w"));
+        let dh = ui.add(egui::DragValue::new(&mut h).range(1..=4096).suffix(" h"));
+        if (dw.changed() || dh.changed()) && !(dw.dragged() || dh.dragged())
+            || dw.drag_stopped()
+            || dh.drag_stopped()
+        {
+            app.dispatch(Command::SetImageSize(w, h));
+        }
+        for (i, light) in app.state.loaded.lights.clone().iter().enumerate() {
+            let mut on = app.state.settings.lights_on.get(i).copied().unwrap_or(true);
+            let name = light.name.clone().unwrap_or_else(|| format!("light {i}"));
+            if ui.checkbox(&mut on, name).changed() {
+                app.dispatch(Command::SetLight(i, on));
+            }
+        }
+        ui.separator();
+
+        ui.label("UI size");
+        if ui.button("−").on_hover_text("Smaller UI").clicked() {
+            app.ui_zoom = (app.ui_zoom - 0.1).max(0.5);
+        }
+        ui.label(format!("{:.0}%", app.ui_zoom * 100.0));
+        if ui.button("+").on_hover_text("Larger UI (for projectors)").clicked() {
+            app.ui_zoom = (app.ui_zoom + 0.1).min(3.0);
+        }
+        ui.separator();
+
+        ui.menu_button("Export", |ui| {
+            ui.horizontal(|ui| {
+                ui.label("folder");
+                ui.text_edit_singleline(&mut app.export_dir);
+            });
+            if ui.button("Save render (PNG)").clicked() {
+                app.export_render();
+            }
+            if ui.button("Save diagram step (PNG)").clicked() {
+                app.export_diagram(false);
+            }
+            if ui.button("Save all diagram steps (PNG)").clicked() {
+                app.export_diagram(true);
+            }
+        });
+        if let Some(status) = &app.status {
+            ui.label(egui::RichText::new(status).weak());
+        }
+    });
+    // Files dropped on the window are opened.
+    let dropped: Vec<PathBuf> = ui.ctx().input(|i| {
+        i.raw
+            .dropped_files
+            .iter()
+            .map(|f| f.path().to_owned())
+            .filter(|p| !p.as_os_str().is_empty())
+            .collect()
+    });
+    if let Some(path) = dropped.into_iter().next() {
+        app.dispatch(Command::LoadScene(SceneSource::File(path)));
+    }
+    if let Some(error) = &app.state.error {
+        let text = format!("Scene error (the last good scene stays on screen):\n{error}");
+        egui::Frame::new().fill(egui::Color32::from_rgb(255, 228, 225)).inner_margin(6.0).show(ui, |ui| {
+            ui.label(egui::RichText::new(text).color(egui::Color32::from_rgb(150, 20, 20)).monospace());
+        });
+    }
+}

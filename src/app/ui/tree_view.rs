@@ -1,0 +1,139 @@
+//! The ray tree panel: a collapsible tree of rays and every number of the selected one.
+
+use crate::app::state::{AppState, Command};
+use crate::diagram::kind_color;
+use crate::raytree::{RayRecord, RayTree};
+use crate::{Color, Scene};
+
+/// The diagram's colour of a ray kind, with the primary ray's near-black lifted so that it
+/// reads on a dark panel.
+fn color32(kind: crate::geometry::RayKind, dark: bool) -> egui::Color32 {
+    let [r, g, b, _] = kind_color(kind);
+    if dark && kind == crate::geometry::RayKind::Primary {
+        return egui::Color32::from_gray(225);
+    }
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// The one-line title of a ray in the tree.
+pub fn ray_title(scene: &Scene, r: &RayRecord) -> String {
+    let what = match (&r.hit, r.kind) {
+        (Some(h), crate::geometry::RayKind::Shadow) => {
+            format!("blocked by {} t={:.3}", scene.object_label(h.object.index), h.t)
+        }
+        (None, crate::geometry::RayKind::Shadow) => format!("reaches light {}", r.light.unwrap_or(0)),
+        (Some(h), _) => format!("t={:.3} {}", h.t, scene.object_label(h.object.index)),
+        (None, _) => "miss".into(),
+    };
+    format!("#{} {} {what}", r.id, r.kind.name())
+}
+
+pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
+    ui.heading("Ray tree");
+    let Some(pick) = &state.pick else {
+        ui.label("Click a pixel of the render to see its rays.");
+        return None;
+    };
+    let tree = &pick.tree;
+    ui.label(format!("pixel ({}, {}): color {}", pick.pixel.0, pick.pixel.1, rgb(tree.color)));
+    if tree.truncated {
+        ui.colored_label(
+            egui::Color32::RED,
+            format!("{} rays were not recorded (cap {})", tree.unrecorded_rays, tree.ray_cap),
+        );
+    }
+    let mut command = None;
+    let height = ui.available_height();
+    egui::ScrollArea::vertical().id_salt("tree-scroll").max_height(height * 0.55).show(ui, |ui| {
+        if let Some(root) = tree.rays.first() {
+            node(state, tree, root, ui, &mut command);
+        }
+    });
+    ui.separator();
+    egui::ScrollArea::vertical().id_salt("details-scroll").show(ui, |ui| {
+        if let Some(r) = state.selected.and_then(|id| tree.rays.get(id)) {
+            details(&state.scene, r, ui);
+        }
+    });
+    command
+}
+
+fn node(state: &AppState, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui, command: &mut Option<Command>) {
+    let dark = ui.visuals().dark_mode;
+    let title = egui::RichText::new(ray_title(&state.scene, r)).color(color32(r.kind, dark));
+    let selected = state.selected == Some(r.id);
+    let children: Vec<&RayRecord> = tree.children(r.id).collect();
+    if children.is_empty() {
+        if ui.selectable_label(selected, title).clicked() {
+            *command = Some(Command::SelectRay(r.id));
+        }
+        return;
+    }
+    let id = ui.make_persistent_id(("ray-node", r.id));
+    egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true)
+        .show_header(ui, |ui| {
+            if ui.selectable_label(selected, title).clicked() {
+                *command = Some(Command::SelectRay(r.id));
+            }
+        })
+        .body(|ui| {
+            for child in children {
+                node(state, tree, child, ui, command);
+            }
+        });
+}
+
+fn rgb(c: Color) -> String {
+    format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z)
+}
+
+fn vec(v: glam::DVec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+fn details(scene: &Scene, r: &RayRecord, ui: &mut egui::Ui) {
+    ui.strong(ray_title(scene, r));
+    egui::Grid::new("ray-details").num_columns(2).striped(true).show(ui, |ui| {
+        let mut row = |k: &str, v: String| {
+            ui.label(k);
+            ui.label(v);
+            ui.end_row();
+        };
+        row("kind", r.kind.name().into());
+        row("depth", r.depth.to_string());
+        row("parent", r.parent.map_or("-".into(), |p| format!("#{p}")));
+        row("origin", vec(r.origin));
+        row("direction", vec(r.direction));
+        row("weight", format!("{:.5}", r.weight));
+        match &r.hit {
+            Some(h) => {
+                row("t", format!("{:.5}", h.t));
+                row("object", scene.object_label(h.object.index));
+                row("hit point", vec(h.point));
+                row("normal", vec(h.normal));
+                row(
+                    "side",
+                    if h.front_face { "outside (front face)".into() } else { "inside (back face)".into() },
+                );
+            }
+            None => row("hit", "none".into()),
+        }
+        if let Some(l) = r.light {
+            row("light", format!("{l}"));
+        }
+        if let Some(f) = &r.fresnel {
+            row("n1 / n2", format!("{} / {}", f.n1, f.n2));
+            row(
+                "cos θi / cos θt",
+                format!("{:.5} / {}", f.cos_i, f.cos_t.map_or("- (TIR)".into(), |c| format!("{c:.5}"))),
+            );
+            row("R / T", format!("{:.5} / {:.5}", f.reflectance, f.transmittance));
+            row("total internal refl.", f.total_internal_reflection.to_string());
+        }
+        if let Some(local) = r.local {
+            row("local colour", rgb(local));
+        }
+        row("returned colour", rgb(r.color));
+        row("stopped", r.stop.map_or("spawned children".into(), |s| s.name().into()));
+    });
+}

@@ -1,0 +1,248 @@
+//! The debugger: its commands without any UI, and the real egui UI driven by egui_kittest
+//! (no GPU, no display).
+
+use super::common::scene_path;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use rayscope::app::{AppState, Command, RayscopeUi, SceneSource};
+use rayscope::diagram::PlaneChoice;
+use rayscope::geometry::RayKind;
+use std::collections::HashSet;
+use std::path::PathBuf;
+
+fn mirror_glass() -> AppState {
+    AppState::new(SceneSource::File(scene_path("mirror-glass")))
+}
+
+fn kinds(state: &AppState) -> HashSet<RayKind> {
+    state.pick.as_ref().unwrap().tree.rays.iter().map(|r| r.kind).collect()
+}
+
+fn temp_scene(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rayscope-app-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.json");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn picking_a_pixel_shows_its_whole_tree_with_the_primary_ray_selected() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(320, 240));
+    let pick = s.pick.as_ref().unwrap();
+    assert_eq!(pick.tree.color, rayscope::render(&s.scene).get(320, 240).unwrap());
+    assert_eq!(s.step, pick.tree.events.len());
+    assert_eq!(s.selected, Some(0));
+    assert!(
+        kinds(&s)
+            .is_superset(&[RayKind::Primary, RayKind::Shadow, RayKind::Reflected, RayKind::Refracted].into())
+    );
+}
+
+#[test]
+fn stepping_moves_through_the_log_and_selects_the_ray_being_worked_on() {
+    let mut s = mirror_glass();
+    s.apply(Command::StepForward); // nothing picked: no effect
+    assert_eq!(s.step, 0);
+    s.apply(Command::PickPixel(320, 240));
+    let events = s.pick.as_ref().unwrap().tree.events.clone();
+    s.apply(Command::StepForward);
+    assert_eq!(s.step, events.len(), "the last step is the end");
+    s.apply(Command::StepFirst);
+    assert_eq!((s.step, s.selected), (0, None));
+    s.apply(Command::StepTo(5));
+    assert_eq!(s.selected, Some(events[4].ray()));
+    s.apply(Command::StepBack);
+    assert_eq!((s.step, s.selected), (4, Some(events[3].ray())));
+    s.apply(Command::StepLast);
+    assert_eq!(s.step, events.len());
+    let caption = s.caption();
+    assert!(caption.starts_with("The primary ray returns the pixel colour"), "{caption}");
+}
+
+#[test]
+fn selecting_a_ray_jumps_the_timeline_to_its_hit() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(320, 240));
+    let tree = s.pick.as_ref().unwrap().tree.clone();
+    let refracted = tree.rays.iter().find(|r| r.kind == RayKind::Refracted).unwrap().id;
+    s.apply(Command::SelectRay(refracted));
+    assert_eq!(s.selected, Some(refracted));
+    assert!(matches!(tree.events[s.step - 1], rayscope::Event::Hit { ray, .. } if ray == refracted));
+    assert!(s.caption().contains(&format!("Ray #{refracted} hits")), "{}", s.caption());
+    s.apply(Command::SelectRay(9999));
+    assert_eq!(s.selected, Some(refracted), "an unknown ray changes nothing");
+}
+
+#[test]
+fn playing_advances_at_the_chosen_speed_and_stops_at_the_end() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(320, 240));
+    s.apply(Command::StepFirst);
+    s.apply(Command::SetPlaySpeed(4.0));
+    s.apply(Command::TogglePlay);
+    s.apply(Command::Tick(1.0));
+    assert_eq!(s.step, 4);
+    s.apply(Command::Tick(1000.0));
+    assert_eq!(s.step, s.last_step());
+    assert!(!s.playing);
+}
+
+#[test]
+fn live_settings_retrace_the_picked_pixel() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(320, 240));
+    let v = s.scene_version;
+    s.apply(Command::SetMaxDepth(0));
+    assert!(s.scene_version > v);
+    assert!(kinds(&s).iter().all(|k| matches!(k, RayKind::Primary | RayKind::Shadow)));
+    s.apply(Command::SetLight(0, false));
+    assert!(s.scene.lights.is_empty());
+    assert!(!kinds(&s).contains(&RayKind::Shadow), "no shadow rays to a light that is off");
+    s.apply(Command::SetImageSize(100, 80));
+    assert!(s.pick.is_none(), "pixel (320, 240) is outside a 100x80 image");
+    assert_eq!((s.scene.camera.width, s.scene.camera.height), (100, 80));
+}
+
+#[test]
+fn a_broken_scene_shows_its_error_and_keeps_the_last_good_scene() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(320, 240));
+    let before = s.scene.clone();
+    let bad = temp_scene(
+        "broken",
+        "{ \"objects\": [ { \"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": -1 } ] }",
+    );
+    s.apply(Command::LoadScene(SceneSource::File(bad.clone())));
+    let error = s.error.clone().expect("an error is shown");
+    assert!(error.contains("line 1") && error.contains("objects[0].radius: must be > 0, got -1"), "{error}");
+    assert_eq!(s.scene, before);
+    assert!(s.pick.is_some());
+    assert_eq!(s.source, SceneSource::File(scene_path("mirror-glass")));
+}
+
+#[test]
+fn reloading_a_changed_file_picks_up_the_change() {
+    let path = temp_scene(
+        "reload",
+        r#"{ "name": "one", "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1 } ] }"#,
+    );
+    let mut s = AppState::new(SceneSource::File(path.clone()));
+    assert_eq!(s.scene.name, "one");
+    std::fs::write(&path, r#"{ "name": "two", "objects": [] }"#).unwrap();
+    s.apply(Command::ReloadScene);
+    assert_eq!(s.scene.name, "two");
+    std::fs::write(&path, r#"{ "name": "three", "objects": [ "#).unwrap();
+    s.apply(Command::ReloadScene);
+    assert_eq!(s.scene.name, "two", "a broken save keeps the last good scene");
+    assert!(s.error.as_deref().unwrap().contains("EOF while parsing"));
+}
+
+// ---- The real UI, driven with egui_kittest ----
+
+fn harness() -> Harness<'static, RayscopeUi> {
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
+    Harness::builder()
+        .with_size(egui::vec2(1400.0, 860.0))
+        .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui)
+}
+
+/// Clicks the centre of the render, as a user would.
+fn click_render_centre(h: &mut Harness<'static, RayscopeUi>) {
+    let centre = h.get_by_label("Render").rect().center();
+    h.event(egui::Event::PointerMoved(centre));
+    h.event(egui::Event::PointerButton {
+        pos: centre,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: Default::default(),
+    });
+    h.step();
+    h.event(egui::Event::PointerButton {
+        pos: centre,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: Default::default(),
+    });
+    h.run();
+}
+
+#[test]
+fn clicking_the_render_shows_a_tree_with_every_ray_kind() {
+    let mut h = harness();
+    h.run();
+    assert!(h.query_all_by_label_contains("Click a pixel of the render").count() >= 1);
+    click_render_centre(&mut h);
+    let pick = h.state().state.pick.as_ref().expect("the click traced a pixel");
+    assert_eq!(pick.pixel, (320, 240));
+    for kind in ["primary", "shadow", "reflected", "refracted"] {
+        assert!(
+            h.query_all_by_label_contains(&format!(" {kind} ")).count() > 0,
+            "no {kind} node in the tree panel"
+        );
+    }
+}
+
+#[test]
+fn next_advances_the_step_and_changes_the_caption() {
+    let mut h = harness();
+    h.run();
+    click_render_centre(&mut h);
+    h.get_by_label("First").click();
+    h.run();
+    assert_eq!(h.state().state.step, 0);
+    h.get_by_label_contains("Step 0/");
+    h.get_by_label("Next").click();
+    h.run();
+    assert_eq!(h.state().state.step, 1);
+    h.get_by_label_contains("Step 1/");
+    h.get_by_label_contains("Primary ray #0 leaves the eye through pixel (320, 240)");
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().state.step, 2, "→ steps too");
+}
+
+#[test]
+fn selecting_a_node_shows_its_t() {
+    let mut h = harness();
+    h.run();
+    click_render_centre(&mut h);
+    let tree = h.state().state.pick.as_ref().unwrap().tree.clone();
+    let refracted = tree.rays.iter().find(|r| r.kind == RayKind::Refracted).unwrap();
+    let t = refracted.hit.as_ref().unwrap().t;
+    let title = rayscope::app::ray_title(&h.state().state.scene, refracted);
+    h.get_by_label(&title).click();
+    h.run();
+    assert_eq!(h.state().state.selected, Some(refracted.id));
+    h.get_by_label(&format!("{t:.5}"));
+}
+
+#[test]
+fn switching_the_plane_redraws_the_diagram() {
+    let mut h = harness();
+    h.run();
+    click_render_centre(&mut h);
+    let before = h.state().diagram_draws();
+    assert!(before >= 1);
+    h.get_by_label("horizontal").click();
+    h.run();
+    assert_eq!(h.state().state.plane, PlaneChoice::Horizontal);
+    assert!(h.state().diagram_draws() > before);
+}
+
+#[test]
+fn loading_a_broken_scene_in_the_ui_shows_the_error_and_keeps_the_scene() {
+    let mut h = harness();
+    h.run();
+    let bad = temp_scene("ui-broken", "{ \"camera\": { \"fov\": 500 } }");
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "file").focus();
+    h.run();
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "file").type_text(bad.to_str().unwrap());
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    h.get_by_label_contains("camera.fov: must be between 0 and 180 degrees, got 500");
+    assert_eq!(h.state().state.scene.name, "mirror-glass");
+}
