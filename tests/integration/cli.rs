@@ -146,11 +146,17 @@ fn an_unwritable_output_is_an_error_not_a_panic() {
 }
 
 #[test]
-fn no_arguments_points_to_the_subcommands() {
-    let o = rayscope(&[]);
-    assert!(o.status.success());
+fn without_a_display_the_app_says_so_and_points_to_the_subcommands() {
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("the binary runs");
+    assert!(!o.status.success());
     let t = text(&o);
-    assert!(t.contains("rayscope render") && t.contains("rayscope trace"), "{t}");
+    assert!(t.contains("no display found"), "{t}");
+    assert!(t.contains("rayscope render") && t.contains("rayscope trace") && t.contains("rayscope diagram"), "{t}");
+    assert!(!t.contains("panicked"), "{t}");
 }
 
 #[test]
