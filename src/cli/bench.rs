@@ -137,8 +137,47 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<E
         println!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3);
     }
     println!();
+    app_figures(&loaded)?;
+    println!();
     println!("rays = primary + shadow + reflected + refracted, counted by the tracer.");
     println!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the");
     println!("monomorphised no-op observer rendering uses; above 1 shows what the generic observer saves.");
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the app's responsiveness rests on: a click (trace the pixel with the recorder, then
+/// draw its last step at a typical panel size) and a full progressive render (every pass,
+/// coarse to fine) of each scene at 800x600.
+fn app_figures(scenes: &[Scene]) -> Result<()> {
+    println!(
+        "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |"
+    );
+    println!("|---|---:|---:|");
+    for scene in scenes {
+        let full = scene.clone().with_image_size(800, 600);
+        let options = rayscope::diagram::DiagramOptions { width: 700, height: 700, ..Default::default() };
+        let click: Vec<f64> = (0..21)
+            .map(|_| {
+                let start = Instant::now();
+                if let Ok(tree) = trace_pixel(&full, 400, 300) {
+                    std::hint::black_box(rayscope::diagram::draw_with_layout(&full, &tree, &options).ok());
+                }
+                start.elapsed().as_secs_f64()
+            })
+            .skip(1)
+            .collect();
+        let passes: Vec<f64> = (0..6)
+            .map(|_| {
+                let start = Instant::now();
+                for divisor in [8, 4, 2, 1] {
+                    let s = full.clone().with_image_size(800 / divisor, 600 / divisor);
+                    std::hint::black_box(render_with(&s, || NoObserver, &|| {}));
+                }
+                start.elapsed().as_secs_f64()
+            })
+            .skip(1)
+            .collect();
+        println!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3);
+    }
+    Ok(())
 }

@@ -244,16 +244,20 @@ impl Canvas {
         let (w, h) = self.measure(text, size);
         let (ax, ay) = (anchor.x as f32, anchor.y as f32);
         let gap = 6.0;
-        let candidates = [
-            (ax + gap, ay - h - gap),
-            (ax + gap, ay + gap),
-            (ax - w - gap, ay - h - gap),
-            (ax - w - gap, ay + gap),
-            (ax - w / 2.0, ay - h - 2.0 * gap),
-            (ax - w / 2.0, ay + 2.0 * gap),
-            (ax + 2.0 * gap, ay - h / 2.0),
-            (ax - w - 2.0 * gap, ay - h / 2.0),
-        ];
+        // Eight spots around the anchor, then the same eight twice and four times as far.
+        let ring = |gap: f32| {
+            [
+                (ax + gap, ay - h - gap),
+                (ax + gap, ay + gap),
+                (ax - w - gap, ay - h - gap),
+                (ax - w - gap, ay + gap),
+                (ax - w / 2.0, ay - h - 2.0 * gap),
+                (ax - w / 2.0, ay + 2.0 * gap),
+                (ax + 2.0 * gap, ay - h / 2.0),
+                (ax - w - 2.0 * gap, ay - h / 2.0),
+            ]
+        };
+        let candidates: Vec<(f32, f32)> = [gap, 2.0 * gap, 4.0 * gap].into_iter().flat_map(ring).collect();
         let (cw, ch) = (self.pixmap.width() as f32, self.pixmap.height() as f32);
         for (x, y) in candidates {
             let b = TextBox { x: x - 2.0, y: y - 1.0, w: w + 4.0, h: h + 2.0 };
@@ -281,13 +285,13 @@ mod tests {
         let mut c = Canvas::new(300, 200, [255; 4]).unwrap();
         let anchor = DVec2::new(150.0, 100.0);
         let mut placed = 0;
-        for i in 0..12 {
+        for i in 0..30 {
             if c.label(anchor, &format!("label number {i}"), 14.0, [0, 0, 0, 255]) {
                 placed += 1;
             }
         }
-        // Eight candidate spots around one anchor: some labels must be refused.
-        assert!((1..=8).contains(&placed), "{placed}");
+        // Twenty-four candidate spots around one anchor: some labels must be refused.
+        assert!((1..=24).contains(&placed), "{placed}");
         for (i, a) in c.placed.iter().enumerate() {
             for b in &c.placed[i + 1..] {
                 assert!(!a.overlaps(b), "{a:?} overlaps {b:?}");

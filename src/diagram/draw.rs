@@ -3,7 +3,7 @@
 use super::canvas::{Canvas, Rgba, TextBox};
 use super::caption::caption;
 use super::frame::Frame;
-use super::legend::{legend, scale_bar};
+use super::legend::{Legend, scale_bar};
 use super::plane::CrossSection;
 use super::section::{Section, section};
 use super::{DiagramOptions, Drawing, DrawnRay};
@@ -152,7 +152,19 @@ pub(super) fn draw(
     let eye2 = plane.project(plane.origin);
     let reach = tree.rays.first().and_then(|r| r.hit.as_ref()).map_or(f64::INFINITY, |h| 2.5 * h.t);
     pts.retain(|p| (*p - eye2).length() <= reach);
-    let frame = Frame::fit(&pts, area).zoomed(options.zoom, DVec2::from_array(options.pan));
+    let missed: Vec<(String, f64)> = sections
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| match s {
+            Section::Missed { distance } => Some((scene.object_label(i), *distance)),
+            _ => None,
+        })
+        .collect();
+    let legend = Legend::new(&c, w, tree, plane, step, font, &missed);
+    // A legend too wide to sit in a corner gets a band of its own above the drawing.
+    let banner = legend.width > 0.45 * w;
+    let view = if banner { (0.0, legend.height + 16.0, w, area.3 - legend.height - 16.0) } else { area };
+    let frame = Frame::fit(&pts, view).zoomed(options.zoom, DVec2::from_array(options.pan));
     let px = |p: DVec3| frame.pixel_of(plane.project(p));
 
     // Objects.
@@ -257,16 +269,8 @@ pub(super) fn draw(
     let mut keep = vec![eye];
     keep.extend(scene.lights.iter().map(|l| px(l.position)));
     keep.extend(tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| px(h.point))));
-    let missed: Vec<(String, f64)> = sections
-        .iter()
-        .enumerate()
-        .filter_map(|(i, s)| match s {
-            Section::Missed { distance } => Some((scene.object_label(i), *distance)),
-            _ => None,
-        })
-        .collect();
-    let taken = legend(&mut c, area, &keep, tree, plane, step, font, &missed);
-    scale_bar(&mut c, &frame, area, &keep, taken, font);
+    let taken = legend.draw(&mut c, if banner { (0.0, 0.0, w, legend.height + 16.0) } else { area }, &keep);
+    scale_bar(&mut c, &frame, view, &keep, taken, font);
     c.place_labels();
     // Caption strip.
     c.rect(0.0, (h - caption_h) as f32, w as f32, caption_h as f32, [236, 238, 244, 255]);
@@ -338,14 +342,17 @@ fn draw_ray(
     }
     let mid = start + (end - start) * 0.5;
     // The labels of the ray being worked on come first; the rest as room allows.
-    let priority = if progress.current == Some(r.id) { 2 } else { 3 };
+    // The ray being worked on comes first, then Fresnel weights and angles, then t values,
+    // then notes on projections.
+    let current = progress.current == Some(r.id);
+    let rank = |base: u8| if current { 2 } else { base };
     if leaves {
         c.queue_label(
             mid,
             &format!("#{} (projected, {:.2} off plane)", r.id, off_plane),
             font * 0.9,
             color,
-            priority,
+            rank(7),
         );
     }
     if let Some(hit) = &r.hit {
@@ -355,12 +362,16 @@ fn draw_ray(
             if n2.length() > 0.2 {
                 c.arrow(end, end + n2.normalize() * 34.0, [110, 110, 120, 255], 1.4, 8.0);
             }
-            c.queue_label(mid, &format!("#{} t={:.2}", r.id, hit.t), font * 0.9, color, priority);
+            c.queue_label(mid, &format!("#{} t={:.2}", r.id, hit.t), font * 0.9, color, rank(5));
         } else if blocked {
-            c.queue_label(end, &format!("blocked, t={:.2}", hit.t), font * 0.9, BLOCKED, priority);
+            c.queue_label(end, &format!("blocked, t={:.2}", hit.t), font * 0.9, BLOCKED, rank(5));
         }
     }
-    if let (Some(_), Some(hit), false) = (r.fresnel.filter(|_| progress.split[r.id]), &r.hit, leaves) {
+    // (Arcs of a degree or two are invisible: the label with the numbers says it all.)
+    let visible_angle = r.fresnel.is_some_and(|f| f.cos_i < 2f64.to_radians().cos());
+    if let (Some(_), Some(hit), false, true) =
+        (r.fresnel.filter(|_| progress.split[r.id]), &r.hit, leaves, visible_angle)
+    {
         // The angles of Snell's law, seen true because the ray lies in the plane.
         let flat = |v: DVec3| DVec2::new(v.dot(plane.u), -v.dot(plane.v));
         let n = flat(hit.normal).normalize_or_zero();
@@ -368,13 +379,13 @@ fn draw_ray(
             c.line(end - n * 48.0, end + n * 48.0, FAINT, 1.2, Some(&[3.0, 3.0]));
             let incoming = flat(-r.direction).normalize_or_zero();
             c.arc(end, 30.0, n, incoming, ANGLE, 1.6);
-            c.queue_label(end + (n + incoming).normalize_or_zero() * 40.0, "θi", font * 0.9, ANGLE, priority);
+            c.queue_label(end + (n + incoming).normalize_or_zero() * 40.0, "θi", font * 0.9, ANGLE, rank(3));
             let refracted =
                 tree.children(r.id).find(|k| k.kind == RayKind::Refracted && progress.spawned[k.id]);
             if let Some(k) = refracted.filter(|k| plane.normal.dot(k.direction).abs() < 1e-6) {
                 let t = flat(k.direction).normalize_or_zero();
                 c.arc(end, 30.0, -n, t, ANGLE, 1.6);
-                c.queue_label(end + (t - n).normalize_or_zero() * 40.0, "θt", font * 0.9, ANGLE, priority);
+                c.queue_label(end + (t - n).normalize_or_zero() * 40.0, "θt", font * 0.9, ANGLE, rank(3));
             }
         }
     }
@@ -391,7 +402,7 @@ fn draw_ray(
                 f.transmittance
             )
         };
-        c.queue_label(end, &text, font * 0.9, ANGLE, priority);
+        c.queue_label(end, &text, font * 0.9, ANGLE, rank(3));
     }
     if progress.returned[r.id] && r.kind != RayKind::Shadow {
         // A swatch of the returned colour at the ray's start.

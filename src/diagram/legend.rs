@@ -12,9 +12,14 @@ use glam::DVec2;
 /// A pixel rectangle: left, top, width, height.
 type Area = (f64, f64, f64, f64);
 
-/// The corner of `area` for a `w × h` box that covers the fewest of `keep`; the top-left
-/// one on ties.
-fn corner(area: Area, w: f64, h: f64, keep: &[DVec2], taken: Option<Area>) -> Area {
+/// Corners in order of preference: top-left first, for the legend.
+const LEGEND_CORNERS: [usize; 4] = [0, 1, 2, 3];
+/// Bottom-right first, for the scale bar.
+const SCALE_CORNERS: [usize; 4] = [3, 2, 1, 0];
+
+/// The corner of `area` for a `w × h` box that covers the fewest of `keep` and does not
+/// overlap `taken`; the earliest of `order` on ties.
+fn corner(area: Area, w: f64, h: f64, keep: &[DVec2], taken: Option<Area>, order: [usize; 4]) -> Area {
     let m = 8.0;
     let (x0, y0, aw, ah) = area;
     let corners = [
@@ -25,9 +30,9 @@ fn corner(area: Area, w: f64, h: f64, keep: &[DVec2], taken: Option<Area>) -> Ar
     ];
     let overlaps =
         |a: Area, b: Area| a.0 < b.0 + b.2 && b.0 < a.0 + a.2 && a.1 < b.1 + b.3 && b.1 < a.1 + a.3;
-    corners
+    order
         .iter()
-        .map(|&(x, y)| (x, y, w, h))
+        .map(|&i| (corners[i].0, corners[i].1, w, h))
         .filter(|r| taken.is_none_or(|t| !overlaps(*r, t)))
         .min_by_key(|r| {
             keep.iter().filter(|p| p.x >= r.0 && p.x <= r.0 + r.2 && p.y >= r.1 && p.y <= r.1 + r.3).count()
@@ -35,68 +40,89 @@ fn corner(area: Area, w: f64, h: f64, keep: &[DVec2], taken: Option<Area>) -> Ar
         .unwrap_or((x0 + m, y0 + m, w, h))
 }
 
-/// Draws the legend; `missed` lists the objects the plane does not cut, with their distance.
-/// Returns the rectangle it took.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn legend(
-    c: &mut Canvas,
-    area: Area,
-    keep: &[DVec2],
-    tree: &RayTree,
-    plane: &CrossSection,
-    step: usize,
+/// The legend's lines, measured (and cut short to fit a narrow view).
+pub(super) struct Legend {
+    lines: Vec<(Option<Rgba>, String)>,
     font: f32,
-    missed: &[(String, f64)],
-) -> Area {
-    let mut lines: Vec<(Option<Rgba>, String)> = vec![
-        (
-            None,
-            format!("pixel ({}, {})   step {step} of {}", tree.pixel[0], tree.pixel[1], tree.events.len()),
-        ),
-        (Some(kind_color(RayKind::Primary)), "primary ray".into()),
-        (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
-        (Some(BLOCKED), "shadow ray, blocked".into()),
-        (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
-        (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
-        (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
-        (None, format!("plane: {}", plane.reason)),
-    ];
-    if !missed.is_empty() {
-        let mut names: Vec<String> =
-            missed.iter().take(4).map(|(n, d)| format!("{n} ({d:.2} away)")).collect();
-        if missed.len() > 4 {
-            names.push(format!("{} more", missed.len() - 4));
-        }
-        lines.push((None, format!("not cut by the plane: {}", names.join(", "))));
-    }
-    // Lines too long for a narrow view are cut short rather than run off the image.
-    let max_text = (area.2 as f32 - 60.0).max(40.0);
-    for (_, text) in &mut lines {
-        if c.measure(text, font).0 > max_text {
-            while !text.is_empty() && c.measure(&format!("{text}…"), font).0 > max_text {
-                text.pop();
+    /// Width in pixels.
+    pub width: f64,
+    /// Height in pixels.
+    pub height: f64,
+}
+
+impl Legend {
+    /// The legend of `step`; `missed` lists the objects the plane does not cut, with their
+    /// distance from it.
+    pub(super) fn new(
+        c: &Canvas,
+        view_width: f64,
+        tree: &RayTree,
+        plane: &CrossSection,
+        step: usize,
+        font: f32,
+        missed: &[(String, f64)],
+    ) -> Legend {
+        let mut lines: Vec<(Option<Rgba>, String)> = vec![
+            (
+                None,
+                format!(
+                    "pixel ({}, {})   step {step} of {}",
+                    tree.pixel[0],
+                    tree.pixel[1],
+                    tree.events.len()
+                ),
+            ),
+            (Some(kind_color(RayKind::Primary)), "primary ray".into()),
+            (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
+            (Some(BLOCKED), "shadow ray, blocked".into()),
+            (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
+            (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
+            (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
+            (None, format!("plane: {}", plane.reason)),
+        ];
+        if !missed.is_empty() {
+            let mut names: Vec<String> =
+                missed.iter().take(4).map(|(n, d)| format!("{n} ({d:.2} away)")).collect();
+            if missed.len() > 4 {
+                names.push(format!("{} more", missed.len() - 4));
             }
-            text.push('…');
+            lines.push((None, format!("not cut by the plane: {}", names.join(", "))));
         }
-    }
-    let line_h = font * 1.35;
-    let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
-    let height = line_h * lines.len() as f32 + 12.0;
-    let rect = corner(area, f64::from(width), f64::from(height), keep, None);
-    let (x0, y0) = (rect.0 as f32, rect.1 as f32);
-    c.rect(x0, y0, width, height, [255, 255, 255, 235]);
-    c.reserve(TextBox { x: x0, y: y0, w: width, h: height });
-    for (i, (color, text)) in lines.iter().enumerate() {
-        let y = y0 + 6.0 + line_h * i as f32;
-        let mut x = x0 + 8.0;
-        if let Some(col) = color {
-            let mid = f64::from(y + line_h / 2.0);
-            c.line(DVec2::new(f64::from(x), mid), DVec2::new(f64::from(x + 22.0), mid), *col, 3.0, None);
-            x += 30.0;
+        // Lines too long for a narrow view are cut short rather than run off the image.
+        let max_text = (view_width as f32 - 60.0).max(40.0);
+        for (_, text) in &mut lines {
+            if c.measure(text, font).0 > max_text {
+                while !text.is_empty() && c.measure(&format!("{text}…"), font).0 > max_text {
+                    text.pop();
+                }
+                text.push('…');
+            }
         }
-        c.text(x, y, text, font, INK);
+        let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
+        let height = font * 1.35 * lines.len() as f32 + 12.0;
+        Legend { lines, font, width: f64::from(width), height: f64::from(height) }
     }
-    rect
+
+    /// Draws the legend in the corner of `area` that hides the fewest of `keep`; returns
+    /// the rectangle it took.
+    pub(super) fn draw(&self, c: &mut Canvas, area: Area, keep: &[DVec2]) -> Area {
+        let rect = corner(area, self.width, self.height, keep, None, LEGEND_CORNERS);
+        let (x0, y0, width, height) = (rect.0 as f32, rect.1 as f32, self.width as f32, self.height as f32);
+        c.rect(x0, y0, width, height, [255, 255, 255, 235]);
+        c.reserve(TextBox { x: x0, y: y0, w: width, h: height });
+        let line_h = self.font * 1.35;
+        for (i, (color, text)) in self.lines.iter().enumerate() {
+            let y = y0 + 6.0 + line_h * i as f32;
+            let mut x = x0 + 8.0;
+            if let Some(col) = color {
+                let mid = f64::from(y + line_h / 2.0);
+                c.line(DVec2::new(f64::from(x), mid), DVec2::new(f64::from(x + 22.0), mid), *col, 3.0, None);
+                x += 30.0;
+            }
+            c.text(x, y, text, self.font, INK);
+        }
+        rect
+    }
 }
 
 /// The largest of 1, 2 and 5 times a power of ten that is at most `x`.
@@ -117,10 +143,7 @@ pub(super) fn scale_bar(c: &mut Canvas, frame: &Frame, area: Area, keep: &[DVec2
     let (tw, th) = c.measure(&text, font);
     let w = px.max(f64::from(tw)) + 16.0;
     let h = f64::from(th) + 22.0;
-    let preferred = [(area.0 + area.2 - w - 8.0, area.1 + area.3 - h - 8.0)];
-    let rect = corner(area, w, h, keep, Some(legend));
-    let (x, y) =
-        if preferred[0].0 >= rect.0 && preferred[0].1 >= rect.1 { preferred[0] } else { (rect.0, rect.1) };
+    let (x, y, _, _) = corner(area, w, h, keep, Some(legend), SCALE_CORNERS);
     c.rect(x as f32, y as f32, w as f32, h as f32, [255, 255, 255, 220]);
     c.reserve(TextBox { x: x as f32, y: y as f32, w: w as f32, h: h as f32 });
     let (a, b) = (DVec2::new(x + 8.0, y + h - 8.0), DVec2::new(x + 8.0 + px, y + h - 8.0));

@@ -155,7 +155,10 @@ fn without_a_display_the_app_says_so_and_points_to_the_subcommands() {
     assert!(!o.status.success());
     let t = text(&o);
     assert!(t.contains("no display found"), "{t}");
-    assert!(t.contains("rayscope render") && t.contains("rayscope trace") && t.contains("rayscope diagram"), "{t}");
+    assert!(
+        t.contains("rayscope render") && t.contains("rayscope trace") && t.contains("rayscope diagram"),
+        "{t}"
+    );
     assert!(!t.contains("panicked"), "{t}");
 }
 
