@@ -17,9 +17,9 @@ xvfb-run -a -s "-screen 0 1400x860x24" bash -c '
   for _ in $(seq 50); do wid=$(xdotool search --name "^rayscope$" 2>/dev/null | head -n1) && [ -n "$wid" ] && break; sleep 0.2; done
   [ -n "${wid:-}" ] || { echo "the window did not appear" >&2; kill $pid; exit 1; }
   sleep 2
-  # The render sits left of centre: click inside the glass sphere, then step back twice.
+  # The render sits left of centre: click the glass sphere, then step back three events.
   xdotool windowactivate --sync "$wid" 2>/dev/null || xdotool windowfocus "$wid" 2>/dev/null || true
-  xdotool mousemove --window "$wid" 400 330 click 1
+  xdotool mousemove --window "$wid" 552 262 click 1
   sleep 1
   xdotool key Left Left Left
   sleep 1

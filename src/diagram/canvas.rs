@@ -175,6 +175,19 @@ impl Canvas {
         (w, f.ascent() - f.descent())
     }
 
+    /// `text` cut short with an ellipsis so that it is at most `max` pixels wide.
+    pub fn fit(&self, text: &str, size: f32, max: f32) -> String {
+        if self.measure(text, size).0 <= max {
+            return text.to_owned();
+        }
+        let mut cut = text.to_owned();
+        while !cut.is_empty() && self.measure(&format!("{cut}…"), size).0 > max {
+            cut.pop();
+        }
+        cut.push('…');
+        cut
+    }
+
     /// Draws `text` with its top-left corner at `(x, y)`.
     pub fn text(&mut self, x: f32, y: f32, text: &str, size: f32, color: Rgba) {
         let Some(font) = self.font.clone() else { return };

@@ -275,13 +275,8 @@ pub(super) fn draw(
     // Caption strip.
     c.rect(0.0, (h - caption_h) as f32, w as f32, caption_h as f32, [236, 238, 244, 255]);
     let words = caption(scene, tree, step);
-    c.text(
-        12.0,
-        (h - caption_h * 0.72) as f32,
-        &format!("Step {step}/{}: {words}", tree.events.len()),
-        font * 1.1,
-        INK,
-    );
+    let words = c.fit(&format!("Step {step}/{}: {words}", tree.events.len()), font * 1.1, w as f32 - 24.0);
+    c.text(12.0, (h - caption_h * 0.72) as f32, &words, font * 1.1, INK);
     Some(Drawing { pixmap: c.pixmap, rays: drawn })
 }
 

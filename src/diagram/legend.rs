@@ -91,12 +91,7 @@ impl Legend {
         // Lines too long for a narrow view are cut short rather than run off the image.
         let max_text = (view_width as f32 - 60.0).max(40.0);
         for (_, text) in &mut lines {
-            if c.measure(text, font).0 > max_text {
-                while !text.is_empty() && c.measure(&format!("{text}…"), font).0 > max_text {
-                    text.pop();
-                }
-                text.push('…');
-            }
+            *text = c.fit(text, font, max_text);
         }
         let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
         let height = font * 1.35 * lines.len() as f32 + 12.0;
