@@ -246,3 +246,26 @@ fn loading_a_broken_scene_in_the_ui_shows_the_error_and_keeps_the_scene() {
     h.get_by_label_contains("camera.fov: must be between 0 and 180 degrees, got 500");
     assert_eq!(h.state().state.scene.name, "mirror-glass");
 }
+
+#[test]
+fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
+    let path = temp_scene(
+        "watch",
+        r#"{ "name": "before", "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1 } ] }"#,
+    );
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let ui = RayscopeUi::new(SceneSource::File(path.clone()), &scenes, None);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1200.0, 800.0))
+        .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+    h.run();
+    assert_eq!(h.state().state.scene.name, "before");
+    std::fs::write(&path, r#"{ "name": "after", "objects": [] }"#).unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while h.state().state.scene.name != "after" && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    assert_eq!(h.state().state.scene.name, "after", "the edit on disk was not picked up");
+    assert!(h.state().status.as_deref().unwrap_or("").contains("reloaded"));
+}
