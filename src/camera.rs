@@ -5,6 +5,11 @@
 //!             "fov": 45, "width": 640, "height": 480 }
 //! ```
 //!
+//! With `aperture` (the lens diameter, default 0) and `focus_distance` (default: the distance
+//! to `look_at`) it is a thin-lens camera with depth of field; with `shutter: [t0, t1]` each
+//! camera ray gets a time in that interval, for motion blur. Aperture 0 and a zero-length
+//! shutter are the pinhole camera, bit for bit.
+//!
 //! `fov` is the **vertical** field of view in degrees: it spans the image height, and the
 //! horizontal extent follows from the aspect ratio `width / height`. Pixel `(0, 0)` is the
 //! top-left corner; a pixel's primary ray passes through its centre.
@@ -29,6 +34,12 @@ pub struct Camera {
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
+    /// Lens diameter (0: pinhole).
+    pub aperture: f64,
+    /// Distance along the view direction of the plane in perfect focus.
+    pub focus_distance: f64,
+    /// Shutter interval `[t0, t1]`.
+    pub shutter: [f64; 2],
 }
 
 impl Camera {
@@ -46,7 +57,19 @@ impl Camera {
         let forward = (look_at - position).try_normalize()?;
         let right = forward.cross(up).try_normalize()?;
         let up = right.cross(forward);
-        Some(Camera { position, forward, right, up, fov_degrees, width, height })
+        let focus_distance = (look_at - position).length();
+        Some(Camera {
+            position,
+            forward,
+            right,
+            up,
+            fov_degrees,
+            width,
+            height,
+            aperture: 0.0,
+            focus_distance,
+            shutter: [0.0; 2],
+        })
     }
 
     /// The same camera with another image size (the field of view stays vertical).
@@ -55,6 +78,42 @@ impl Camera {
         self.width = width;
         self.height = height;
         self
+    }
+
+    /// Whether the camera has a lens (depth of field).
+    #[must_use]
+    pub fn has_lens(&self) -> bool {
+        self.aperture > 0.0
+    }
+
+    /// Whether the shutter stays open for a while (motion blur).
+    #[must_use]
+    pub fn has_shutter(&self) -> bool {
+        self.shutter[1] > self.shutter[0]
+    }
+
+    /// The time for a uniform number `u`: `t0 + u·(t1 − t0)`, or exactly `t0` for an
+    /// instantaneous shutter.
+    #[must_use]
+    pub fn time(&self, u: f64) -> f64 {
+        if self.has_shutter() {
+            self.shutter[0] + u * (self.shutter[1] - self.shutter[0])
+        } else {
+            self.shutter[0]
+        }
+    }
+
+    /// The primary ray through image point `(px, py)` from the lens point `lens` (in the unit
+    /// disk; scaled by the aperture radius) at `time`. Without a lens it is [`Camera::ray`].
+    #[must_use]
+    pub fn ray_through_lens(&self, px: f64, py: f64, lens: Option<[f64; 2]>, time: f64) -> Ray {
+        let pinhole = self.ray(px, py).at_time(time);
+        let Some([lx, ly]) = lens.filter(|_| self.has_lens()) else { return pinhole };
+        // The pinhole ray meets the plane of focus here; every lens point aims at it.
+        let focus = pinhole.at(self.focus_distance / pinhole.direction.dot(self.forward));
+        let r = self.aperture * 0.5;
+        let origin = self.position + self.right * (lx * r) + self.up * (ly * r);
+        Ray::new(origin, (focus - origin).normalize_or(pinhole.direction)).at_time(time)
     }
 
     /// The primary ray through the image point `(px, py)`, in pixel units from the top-left
@@ -120,6 +179,31 @@ mod tests {
     fn degenerate_frames_are_refused() {
         assert!(Camera::look_at(DVec3::ONE, DVec3::ONE, DVec3::Y, 45.0, 4, 4).is_none());
         assert!(Camera::look_at(DVec3::ZERO, DVec3::Y, DVec3::Y, 45.0, 4, 4).is_none());
+    }
+
+    #[test]
+    fn every_lens_point_sees_the_focus_plane_in_the_same_place() {
+        let mut cam =
+            Camera::look_at(DVec3::new(0.0, 1.0, 5.0), DVec3::ZERO, DVec3::Y, 40.0, 64, 48).unwrap();
+        cam.aperture = 0.5;
+        cam.focus_distance = 4.0;
+        let pinhole = cam.ray(20.5, 30.5);
+        let t = cam.focus_distance / pinhole.direction.dot(cam.forward);
+        let sharp = pinhole.at(t);
+        for lens in [[0.0, 0.0], [1.0, 0.0], [-0.3, 0.9], [0.7, -0.7]] {
+            let r = cam.ray_through_lens(20.5, 30.5, Some(lens), 0.0);
+            let along = (sharp - r.origin).dot(r.direction);
+            assert!((r.at(along) - sharp).length() < 1e-12, "lens point {lens:?}");
+        }
+        // Off the focus plane the lens points disagree: that is the blur.
+        let near = cam.ray_through_lens(20.5, 30.5, Some([1.0, 0.0]), 0.0).at(1.0);
+        assert!((near - cam.ray_through_lens(20.5, 30.5, Some([-1.0, 0.0]), 0.0).at(1.0)).length() > 0.1);
+    }
+
+    #[test]
+    fn no_aperture_and_no_shutter_is_the_pinhole_bit_for_bit() {
+        let cam = Camera::look_at(DVec3::new(0.0, 1.0, 5.0), DVec3::ZERO, DVec3::Y, 40.0, 64, 48).unwrap();
+        assert_eq!(cam.ray_through_lens(3.5, 7.5, Some([0.4, -0.2]), cam.time(0.7)), cam.ray(3.5, 7.5));
     }
 
     #[test]

@@ -19,12 +19,13 @@
 //! }"#, "example.json")?;
 //!
 //! let image = render(&scene);
-//! let tree = trace_pixel(&scene, 16, 12)?;
-//! assert_eq!(tree.color, image.get(16, 12).unwrap()); // the tree explains the pixel
+//! let trace = trace_pixel(&scene, 16, 12)?;
+//! assert_eq!(trace.color, image.get(16, 12).unwrap()); // the trace explains the pixel
+//! let tree = trace.tree(); // the ray tree of its (only) sample
 //! assert_eq!(tree.rays[0].hit.as_ref().unwrap().object.name.as_deref(), Some("ball"));
 //!
-//! // In your own tests: insta::assert_json_snapshot!(tree.snapshot());
-//! let snapshot = tree.snapshot(); // floats rounded to 6 significant digits
+//! // In your own tests: insta::assert_json_snapshot!(trace.snapshot());
+//! let snapshot = trace.snapshot(); // floats rounded to 6 significant digits
 //! assert_eq!(snapshot["rays"][0]["kind"], "primary");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -34,6 +35,7 @@
 pub mod app;
 pub mod camera;
 pub mod diagram;
+pub mod environment;
 pub mod geometry;
 pub mod image;
 pub mod light;
@@ -41,6 +43,7 @@ pub mod material;
 pub mod optics;
 pub mod raytree;
 pub mod render;
+pub mod sampling;
 pub mod scene;
 pub mod tracer;
 
@@ -48,8 +51,9 @@ pub mod tracer;
 pub type Color = glam::DVec3;
 
 pub use camera::Camera;
+pub use environment::Environment;
 pub use image::Image;
-pub use light::PointLight;
+pub use light::{Light, LightArea};
 pub use material::Material;
 pub use raytree::{Event, RayRecord, RayTree};
 pub use render::{render, trace_pixel};

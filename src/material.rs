@@ -7,6 +7,11 @@
 //! }
 //! ```
 //!
+//! Glossy reflection: a `roughness` above 0 blurs the reflected ray. `"glossy": "square"`
+//! (the default) is the lecture's method, a random point in a square of side `roughness`
+//! centred on the ideal reflected direction; `"glossy": "phong"` samples a Phong lobe around
+//! it, `cos^n` with `n = 2/roughness² − 2`, which has no corners and narrows smoothly.
+//!
 //! Every field is optional; the defaults give a matte light-grey surface. An object names a
 //! material (`"material": "glass"`) or gives one inline (`"material": { "color": [1,0,0] }`).
 
@@ -33,6 +38,21 @@ pub struct Material {
     pub transparency: f64,
     /// Index of refraction of the material's inside (the outside is vacuum, 1).
     pub ior: f64,
+    /// Blur of the reflected ray (0: a perfect mirror).
+    pub roughness: f64,
+    /// How the blurred direction is chosen.
+    pub glossy: GlossyLobe,
+}
+
+/// The distribution of glossy reflected directions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GlossyLobe {
+    /// The lecture's: uniform in a square of side `roughness` around the mirror direction.
+    #[default]
+    Square,
+    /// A Phong lobe `cos^n` around the mirror direction, `n = 2/roughness² − 2`.
+    Phong,
 }
 
 impl Default for Material {
@@ -47,6 +67,8 @@ impl Default for Material {
             reflective: 0.0,
             transparency: 0.0,
             ior: 1.5,
+            roughness: 0.0,
+            glossy: GlossyLobe::Square,
         }
     }
 }

@@ -40,6 +40,37 @@ pub fn schlick(n1: f64, n2: f64, cos_i: f64, cos_t: Option<f64>) -> f64 {
     r0 + (1.0 - r0) * x
 }
 
+/// Two unit vectors that, with `w`, form an orthonormal basis (Duff et al., 2017).
+#[must_use]
+pub fn basis(w: DVec3) -> (DVec3, DVec3) {
+    let sign = 1f64.copysign(w.z);
+    let a = -1.0 / (sign + w.z);
+    let b = w.x * w.y * a;
+    (DVec3::new(1.0 + sign * w.x * w.x * a, sign * b, -sign * w.x), DVec3::new(b, sign + w.y * w.y * a, -w.y))
+}
+
+/// A glossy reflected direction around the mirror direction `r` for a surface with unit
+/// normal `n` (facing the reflected side), from two uniform numbers `u`. Directions that
+/// would go below the surface fall back to `r`.
+#[must_use]
+pub fn glossy(r: DVec3, n: DVec3, roughness: f64, lobe: crate::material::GlossyLobe, u: [f64; 2]) -> DVec3 {
+    let (t1, t2) = basis(r);
+    let d = match lobe {
+        crate::material::GlossyLobe::Square => {
+            (r + t1 * ((u[0] - 0.5) * roughness) + t2 * ((u[1] - 0.5) * roughness)).normalize_or(r)
+        }
+        crate::material::GlossyLobe::Phong => {
+            let rough = roughness.clamp(1e-4, 1.0);
+            let exponent = 2.0 / (rough * rough) - 2.0;
+            let cos = u[0].powf(1.0 / (exponent + 1.0));
+            let sin = (1.0 - cos * cos).max(0.0).sqrt();
+            let phi = std::f64::consts::TAU * u[1];
+            (t1 * (sin * phi.cos()) + t2 * (sin * phi.sin()) + r * cos).normalize_or(r)
+        }
+    };
+    if d.dot(n) > 0.0 { d } else { r }
+}
+
 /// How light splits where a ray meets a dielectric: what the tree records as `fresnel`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Fresnel {
@@ -145,6 +176,36 @@ mod tests {
             last = f.reflectance;
         }
         assert!(last > 0.9);
+    }
+
+    #[test]
+    fn glossy_directions_spread_with_roughness_and_stay_above_the_surface() {
+        use crate::material::GlossyLobe;
+        let r = DVec3::new(1.0, 1.0, 0.0).normalize();
+        for lobe in [GlossyLobe::Square, GlossyLobe::Phong] {
+            let spread = |rough: f64| {
+                (0..400)
+                    .map(|i| {
+                        let u = [f64::from(i % 20) / 20.0 + 0.025, f64::from(i / 20) / 20.0 + 0.025];
+                        let d = glossy(r, DVec3::Y, rough, lobe, u);
+                        assert!(d.dot(DVec3::Y) > 0.0 && (d.length() - 1.0).abs() < 1e-12);
+                        d.angle_between(r)
+                    })
+                    .sum::<f64>()
+                    / 400.0
+            };
+            let (small, large) = (spread(0.05), spread(0.5));
+            assert!(small < large && small > 0.0, "{lobe:?}: {small} vs {large}");
+        }
+    }
+
+    #[test]
+    fn the_basis_is_orthonormal() {
+        for w in [DVec3::Z, -DVec3::Z, DVec3::new(0.3, -0.4, 0.866).normalize(), DVec3::X] {
+            let (a, b) = basis(w);
+            assert!(a.dot(b).abs() < 1e-12 && a.dot(w).abs() < 1e-12 && b.dot(w).abs() < 1e-12);
+            assert!((a.length() - 1.0).abs() < 1e-12 && (b.length() - 1.0).abs() < 1e-12);
+        }
     }
 
     #[test]

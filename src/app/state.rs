@@ -3,6 +3,7 @@
 
 use super::scenes::SceneSource;
 use crate::diagram::PlaneChoice;
+use crate::raytree::PixelTrace;
 use crate::raytree::RayId;
 use crate::render::trace_pixel;
 use crate::{RayTree, Scene};
@@ -31,13 +32,23 @@ impl LiveSettings {
     }
 }
 
-/// A picked pixel and its recorded tree.
+/// A picked pixel and its recorded trees.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pick {
     /// The pixel.
     pub pixel: (u32, u32),
-    /// Its ray tree, traced in the scene as it is now.
-    pub tree: RayTree,
+    /// Its samples' ray trees, traced in the scene as it is now.
+    pub trace: PixelTrace,
+    /// The sample shown and stepped through.
+    pub sample: usize,
+}
+
+impl Pick {
+    /// The tree of the sample shown.
+    #[must_use]
+    pub fn tree(&self) -> &RayTree {
+        &self.trace.samples[self.sample.min(self.trace.samples.len() - 1)]
+    }
 }
 
 /// Everything the user can do.
@@ -63,6 +74,8 @@ pub enum Command {
     Tick(f32),
     /// Select a ray of the tree; the timeline jumps to it.
     SelectRay(RayId),
+    /// Show and step through another sample of the picked pixel.
+    SelectSample(usize),
     /// The cross-section plane.
     SetPlane(PlaneChoice),
     /// Load a scene (the last good one stays if it fails).
@@ -133,13 +146,13 @@ impl AppState {
 
     /// The last step of the picked tree (0 without a pick).
     pub fn last_step(&self) -> usize {
-        self.pick.as_ref().map_or(0, |p| p.tree.events.len())
+        self.pick.as_ref().map_or(0, |p| p.tree().events.len())
     }
 
     /// What the current step says, in words.
     pub fn caption(&self) -> String {
         match &self.pick {
-            Some(p) => crate::diagram::caption(&self.scene, &p.tree, self.step),
+            Some(p) => crate::diagram::caption(&self.scene, p.tree(), self.step),
             None => "Click a pixel of the render to trace it.".into(),
         }
     }
@@ -163,6 +176,16 @@ impl AppState {
             Command::SetPlaySpeed(s) => self.play_speed = s.clamp(0.25, 60.0),
             Command::Tick(dt) => self.tick(dt),
             Command::SelectRay(id) => self.select(id),
+            Command::SelectSample(k) => {
+                if let Some(pick) = &mut self.pick
+                    && k < pick.trace.samples.len()
+                {
+                    pick.sample = k;
+                    self.step = pick.tree().events.len();
+                    self.selected = Some(0);
+                    self.playing = false;
+                }
+            }
             Command::SetPlane(p) => self.plane = p,
             Command::LoadScene(source) => self.load(source, true),
             Command::ReloadScene => self.load(self.source.clone(), false),
@@ -186,28 +209,29 @@ impl AppState {
     }
 
     fn pick_pixel(&mut self, x: u32, y: u32) {
-        let Ok(tree) = trace_pixel(&self.scene, x, y) else { return };
-        self.step = tree.events.len();
+        let Ok(trace) = trace_pixel(&self.scene, x, y) else { return };
+        let pick = Pick { pixel: (x, y), trace, sample: 0 };
+        self.step = pick.tree().events.len();
         self.selected = Some(0);
         self.playing = false;
-        self.pick = Some(Pick { pixel: (x, y), tree });
+        self.pick = Some(pick);
     }
 
     /// Moves the timeline; the ray being worked on at that step becomes the selection.
     fn step_to(&mut self, k: usize) {
         let Some(pick) = &self.pick else { return };
-        self.step = k.min(pick.tree.events.len());
-        self.selected = self.step.checked_sub(1).map(|i| pick.tree.events[i].ray());
+        self.step = k.min(pick.tree().events.len());
+        self.selected = self.step.checked_sub(1).map(|i| pick.tree().events[i].ray());
     }
 
     /// Selects a ray and jumps to the step where its hit (or miss) is known.
     fn select(&mut self, id: RayId) {
         let Some(pick) = &self.pick else { return };
-        if id >= pick.tree.rays.len() {
+        if id >= pick.tree().rays.len() {
             return;
         }
         let resolved =
-            pick.tree.events.iter().position(|e| {
+            pick.tree().events.iter().position(|e| {
                 e.ray() == id && matches!(e, crate::Event::Hit { .. } | crate::Event::Miss { .. })
             });
         if let Some(i) = resolved {
@@ -273,7 +297,7 @@ impl AppState {
                 if step < self.last_step() {
                     self.step_to(step);
                     if let Some(s) =
-                        selected.filter(|s| self.pick.as_ref().is_some_and(|p| *s < p.tree.rays.len()))
+                        selected.filter(|s| self.pick.as_ref().is_some_and(|p| *s < p.tree().rays.len()))
                     {
                         self.selected = Some(s);
                     }

@@ -17,6 +17,12 @@ use std::time::Instant;
 struct DynNoop(Box<dyn Observer + Send>);
 
 impl Observer for DynNoop {
+    fn sample_started(&mut self, sample: &rayscope::sampling::CameraSample) {
+        self.0.sample_started(sample);
+    }
+    fn sample_finished(&mut self, color: Color) {
+        self.0.sample_finished(color);
+    }
     fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
         self.0.ray_started(kind, depth, ray, weight, light);
     }
@@ -124,12 +130,13 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<E
     println!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |");
     println!("|---|---:|");
     for scene in &loaded {
-        let tree = trace_pixel(scene, width / 2, height / 2)?;
+        let trace = trace_pixel(scene, width / 2, height / 2)?;
+        let tree = trace.tree();
         let options = rayscope::diagram::DiagramOptions::default();
         let samples: Vec<f64> = (0..21)
             .map(|_| {
                 let start = Instant::now();
-                std::hint::black_box(rayscope::diagram::draw(scene, &tree, &options).ok());
+                std::hint::black_box(rayscope::diagram::draw(scene, tree, &options).ok());
                 start.elapsed().as_secs_f64()
             })
             .skip(1)
@@ -159,8 +166,10 @@ fn app_figures(scenes: &[Scene]) -> Result<()> {
         let click: Vec<f64> = (0..21)
             .map(|_| {
                 let start = Instant::now();
-                if let Ok(tree) = trace_pixel(&full, 400, 300) {
-                    std::hint::black_box(rayscope::diagram::draw_with_layout(&full, &tree, &options).ok());
+                if let Ok(trace) = trace_pixel(&full, 400, 300) {
+                    std::hint::black_box(
+                        rayscope::diagram::draw_with_layout(&full, trace.tree(), &options).ok(),
+                    );
                 }
                 start.elapsed().as_secs_f64()
             })

@@ -62,13 +62,26 @@ pub fn render(scene: &Scene, output: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn trace(scene: &Scene, (x, y): (u32, u32), json: bool) -> Result<ExitCode> {
-    let tree = trace_pixel(scene, x, y)?;
+/// The tree of sample `k`, or an error naming how many samples there are.
+fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscope::RayTree> {
+    trace.sample(k).with_context(|| {
+        format!(
+            "--sample {k}: this pixel has samples 0 to {} ({} per pixel)",
+            trace.samples.len() - 1,
+            trace.samples.len()
+        )
+    })
+}
+
+pub fn trace(scene: &Scene, (x, y): (u32, u32), sample: usize, json: bool) -> Result<ExitCode> {
+    let trace = trace_pixel(scene, x, y)?;
+    sample_of(&trace, sample)?;
     if json {
-        let text = serde_json::to_string_pretty(&tree).context("cannot serialise the ray tree")?;
+        let text =
+            serde_json::to_string_pretty(&trace.to_json(sample)).context("cannot serialise the ray tree")?;
         println!("{text}");
     } else {
-        print!("{}", tree.to_text());
+        print!("{}", trace.to_text(sample));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -102,6 +115,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
 pub struct DiagramRequest {
     pub pixel: (u32, u32),
     pub step: Option<usize>,
+    pub sample: usize,
     pub all_steps: bool,
     pub gif: bool,
     pub plane: PlaneChoice,
@@ -111,7 +125,8 @@ pub struct DiagramRequest {
 }
 
 pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<ExitCode> {
-    let tree = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
+    let trace = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
+    let tree = sample_of(&trace, req.sample)?.clone();
     let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
     let mut options = DiagramOptions {
         plane: req.plane,

@@ -49,6 +49,9 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// The sample whose tree is shown in full (all samples are summarised).
+        #[arg(long, default_value_t = 0)]
+        sample: usize,
         #[command(flatten)]
         overrides: Overrides,
     },
@@ -62,6 +65,9 @@ enum Command {
         /// Draw the state after this many events (default: the last step, the whole tree).
         #[arg(long, conflicts_with = "all_steps")]
         step: Option<usize>,
+        /// The sample of the pixel to draw.
+        #[arg(long, default_value_t = 0)]
+        sample: usize,
         /// Write every step: OUT-000.png, OUT-001.png, ...
         #[arg(long)]
         all_steps: bool,
@@ -119,6 +125,22 @@ struct Overrides {
     /// Maximum recursion depth (0: ray casting).
     #[arg(long)]
     max_depth: Option<u32>,
+    /// Samples per pixel (anti-aliasing and the distributed effects).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Where the samples go in the pixel.
+    #[arg(long, value_enum)]
+    sampler: Option<SamplerArg>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum SamplerArg {
+    /// A regular grid.
+    Regular,
+    /// Uniformly random.
+    Random,
+    /// Jittered: one random sample in each cell of a grid.
+    Stratified,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,6 +205,20 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
         }
         scene.settings.max_depth = d;
     }
+    if let Some(n) = overrides.spp {
+        let max = rayscope::scene::spec::MAX_SAMPLES;
+        if n == 0 || n > max {
+            bail!("--spp {n}: must be between 1 and {max}");
+        }
+        scene.settings.samples_per_pixel = n;
+    }
+    if let Some(s) = overrides.sampler {
+        scene.settings.sampler = Some(match s {
+            SamplerArg::Regular => rayscope::sampling::Sampler::Regular,
+            SamplerArg::Random => rayscope::sampling::Sampler::Random,
+            SamplerArg::Stratified => rayscope::sampling::Sampler::Stratified,
+        });
+    }
     Ok(scene)
 }
 
@@ -196,14 +232,15 @@ pub fn run() -> Result<ExitCode> {
             let scene = load_scene(scene.as_deref(), overrides)?;
             with_threads(threads, || commands::render(&scene, &output))
         }
-        Some(Command::Trace { scene, pixel, format, overrides }) => {
+        Some(Command::Trace { scene, pixel, format, sample, overrides }) => {
             let scene = load_scene(scene.as_deref(), overrides)?;
-            commands::trace(&scene, pixel, format == Format::Json)
+            commands::trace(&scene, pixel, sample, format == Format::Json)
         }
         Some(Command::Diagram {
             scene,
             pixel,
             step,
+            sample,
             all_steps,
             gif,
             plane,
@@ -222,6 +259,7 @@ pub fn run() -> Result<ExitCode> {
             let request = commands::DiagramRequest {
                 pixel,
                 step,
+                sample,
                 all_steps,
                 gif,
                 plane,

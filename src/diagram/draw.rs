@@ -118,7 +118,11 @@ pub(super) fn draw(
     let font = (h / 50.0).clamp(11.0, 18.0) as f32;
     let caption_h = f64::from(font) * 2.6;
     let area = (0.0, 0.0, w, h - caption_h);
-    let sections: Vec<Section> = scene.objects.iter().map(|o| section(&o.shape, plane)).collect();
+    let sections: Vec<Section> = scene
+        .objects
+        .iter()
+        .map(|o| section(&o.shape, plane, tree.sample.camera.time.unwrap_or(scene.camera.shutter[0])))
+        .collect();
     let hit_objects: Vec<usize> =
         tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| h.object.index)).collect();
     let size = scene_size(scene, tree);

@@ -32,10 +32,11 @@ pub enum Section {
     },
 }
 
-/// The cut of `shape` by `plane`.
+/// The cut of `shape` by `plane`, with moving objects where they are at `time`.
 #[must_use]
-pub fn section(shape: &Shape, plane: &CrossSection) -> Section {
+pub fn section(shape: &Shape, plane: &CrossSection, time: f64) -> Section {
     match shape {
+        Shape::MovingSphere(m) => section(&Shape::Sphere(m.at(time)), plane, time),
         Shape::Sphere(s) => {
             let d = plane.distance(s.center);
             if d.abs() < s.radius {

@@ -11,5 +11,5 @@ pub use aabox::AaBox;
 pub use plane::Plane;
 pub use ray::{Ray, RayKind, SurfacePoint, gamma, offset_origin, spawn_ray, spawn_ray_to};
 pub use shape::Shape;
-pub use sphere::Sphere;
+pub use sphere::{MovingSphere, Sphere};
 pub use triangle::Triangle;

@@ -22,13 +22,23 @@ pub struct Ray {
     /// Hits at or beyond this parameter are ignored (infinite for most rays; the distance
     /// to the light for shadow rays).
     pub t_max: f64,
+    /// The moment in the shutter interval the ray belongs to (moving objects are where they
+    /// are at this time); every ray spawned from it inherits it.
+    pub time: f64,
 }
 
 impl Ray {
     /// A ray from `origin` along the unit vector `direction`, unbounded.
     #[must_use]
     pub fn new(origin: DVec3, direction: DVec3) -> Self {
-        Ray { origin, direction, t_max: f64::INFINITY }
+        Ray { origin, direction, t_max: f64::INFINITY, time: 0.0 }
+    }
+
+    /// The same ray at another time.
+    #[must_use]
+    pub fn at_time(mut self, time: f64) -> Self {
+        self.time = time;
+        self
     }
 
     /// The point at parameter `t`.
@@ -123,10 +133,10 @@ pub fn spawn_ray_to(surface: &SurfacePoint, target: DVec3) -> Ray {
     let to_target = target - origin;
     let distance = to_target.length();
     if distance > 0.0 && distance.is_finite() {
-        Ray { origin, direction: to_target / distance, t_max: distance }
+        Ray { origin, direction: to_target / distance, t_max: distance, time: 0.0 }
     } else {
         // The light sits on the surface point itself: nothing can lie between them.
-        Ray { origin, direction: surface.normal, t_max: 0.0 }
+        Ray { origin, direction: surface.normal, t_max: 0.0, time: 0.0 }
     }
 }
 

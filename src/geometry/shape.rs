@@ -1,6 +1,6 @@
 //! The closed set of shapes a scene can hold.
 
-use super::{AaBox, Plane, Ray, Sphere, SurfacePoint, Triangle};
+use super::{AaBox, MovingSphere, Plane, Ray, Sphere, SurfacePoint, Triangle};
 
 /// A shape: one of the four primitives of the course.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,6 +13,8 @@ pub enum Shape {
     Triangle(Triangle),
     /// See [`AaBox`].
     Box(AaBox),
+    /// See [`MovingSphere`]: a separate variant, so static spheres pay nothing for motion.
+    MovingSphere(MovingSphere),
 }
 
 impl Shape {
@@ -25,6 +27,7 @@ impl Shape {
             Shape::Plane(p) => p.intersect(ray),
             Shape::Triangle(t) => t.intersect(ray),
             Shape::Box(b) => b.intersect(ray),
+            Shape::MovingSphere(m) => m.at(ray.time).intersect(ray),
         }
     }
 
@@ -36,6 +39,7 @@ impl Shape {
             Shape::Plane(p) => p.surface(ray, t),
             Shape::Triangle(tr) => tr.surface(ray, t),
             Shape::Box(b) => b.surface(ray, t),
+            Shape::MovingSphere(m) => m.at(ray.time).surface(ray, t),
         }
     }
 
@@ -47,6 +51,7 @@ impl Shape {
             Shape::Plane(_) => "plane",
             Shape::Triangle(_) => "triangle",
             Shape::Box(_) => "box",
+            Shape::MovingSphere(_) => "sphere",
         }
     }
 }

@@ -57,6 +57,25 @@ impl Sphere {
     }
 }
 
+/// A sphere moving in a straight line: at time `t` its centre is `center + t·velocity`
+/// (so `center` at time 0 and `center_end` at time 1 in scene files).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovingSphere {
+    /// The sphere at time 0.
+    pub start: Sphere,
+    /// Motion of the centre per unit of time.
+    pub velocity: DVec3,
+}
+
+impl MovingSphere {
+    /// The sphere at `time`.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, time: f64) -> Sphere {
+        Sphere { center: self.start.center + self.velocity * time, radius: self.start.radius }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,15 +7,18 @@
 //! Serialised as JSON it is the schema of `rayscope trace --format json`
 //! (see `docs/trace-format.md`).
 
+pub mod pixel;
 pub mod recorder;
 mod snapshot;
 mod text;
 
+pub use pixel::PixelTrace;
 pub use recorder::Recorder;
 
 use crate::Color;
 use crate::geometry::RayKind;
 use crate::optics::Fresnel;
+use crate::sampling::CameraSample;
 use crate::tracer::Stop;
 use glam::DVec3;
 use serde::Serialize;
@@ -69,6 +72,9 @@ pub struct RayRecord {
     /// For shadow rays: the index of the light aimed at.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub light: Option<usize>,
+    /// For shadow rays to area lights: the point chosen on the light.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light_point: Option<DVec3>,
     /// For shadow rays: the object that blocked the light, or `None` if it got through.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub blocked: Option<Option<ObjectRef>>,
@@ -161,15 +167,38 @@ impl Event {
     }
 }
 
-/// The full record of one pixel.
+/// A point an area light's shadow ray was aimed at.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LightPoint {
+    /// The shadow ray.
+    pub ray: RayId,
+    /// The light.
+    pub light: usize,
+    /// The point on it.
+    pub point: DVec3,
+}
+
+/// A sample's values: where and when it looked, and the light points its shadow rays chose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampleValues {
+    /// Position in the pixel, lens point, time.
+    #[serde(flatten)]
+    pub camera: CameraSample,
+    /// The points chosen on area lights, one per shadow ray to an area light.
+    pub light_points: Vec<LightPoint>,
+}
+
+/// The full record of one camera sample of a pixel: its rays and its event log.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RayTree {
     /// Scene name.
     pub scene: String,
     /// The pixel `[x, y]`.
     pub pixel: [u32; 2],
-    /// The pixel's linear colour: exactly what the renderer writes for it.
+    /// The sample's linear colour (for a one-sample pixel, exactly what the renderer writes).
     pub color: Color,
+    /// The sample's values.
+    pub sample: SampleValues,
     /// Every recorded ray; `rays[0]` is the primary ray.
     pub rays: Vec<RayRecord>,
     /// The recursion, step by step.

@@ -1,8 +1,9 @@
 //! The observer that records a [`RayTree`].
 
-use super::{Event, HitRecord, ObjectRef, RayId, RayRecord, RayTree};
+use super::{Event, HitRecord, LightPoint, ObjectRef, PixelTrace, RayId, RayRecord, RayTree, SampleValues};
 use crate::geometry::{Ray, RayKind};
 use crate::optics::Fresnel;
+use crate::sampling::CameraSample;
 use crate::tracer::{HitInfo, Observer, Stop};
 use crate::{Color, Scene};
 
@@ -10,37 +11,90 @@ use crate::{Color, Scene};
 /// lights has a few hundred rays; the cap bounds memory for pathological scenes.
 pub const DEFAULT_RAY_CAP: usize = 100_000;
 
-/// Builds the ray tree and event log of one pixel from the tracer's reports.
+/// Builds the ray tree and event log of each sample of one pixel from the tracer's reports.
 pub struct Recorder<'a> {
     scene: &'a Scene,
+    /// Finished samples.
+    done: Vec<RayTree>,
+    /// The sample being traced.
+    sample: Option<CameraSample>,
     rays: Vec<RayRecord>,
     events: Vec<Event>,
     /// Open rays, innermost last; `None` for a ray past the cap (not recorded).
     stack: Vec<Option<RayId>>,
+    /// The most rays kept over all samples, and how many are kept so far.
     cap: usize,
+    kept: usize,
     unrecorded: u64,
 }
 
 impl<'a> Recorder<'a> {
-    /// A recorder that keeps at most `cap` rays.
+    /// A recorder that keeps at most `cap` rays over all samples of the pixel.
     #[must_use]
     pub fn new(scene: &'a Scene, cap: usize) -> Self {
-        Recorder { scene, rays: Vec::new(), events: Vec::new(), stack: Vec::new(), cap, unrecorded: 0 }
+        Recorder {
+            scene,
+            done: Vec::new(),
+            sample: None,
+            rays: Vec::new(),
+            events: Vec::new(),
+            stack: Vec::new(),
+            cap,
+            kept: 0,
+            unrecorded: 0,
+        }
     }
 
-    /// The finished tree of pixel `(x, y)`, whose colour is `color`.
+    /// The finished record of pixel `(x, y)`, whose colour (the average of its samples) is
+    /// `color`.
     #[must_use]
-    pub fn finish(self, pixel: [u32; 2], color: Color) -> RayTree {
-        RayTree {
+    pub fn finish(mut self, pixel: [u32; 2], color: Color) -> PixelTrace {
+        if self.sample.is_some() || !self.rays.is_empty() {
+            self.close_sample(color);
+        }
+        let settings = &self.scene.settings;
+        PixelTrace {
             scene: self.scene.name.clone(),
             pixel,
             color,
-            rays: self.rays,
-            events: self.events,
-            ray_cap: self.cap,
-            truncated: self.unrecorded > 0,
-            unrecorded_rays: self.unrecorded,
+            samples_per_pixel: settings.samples_per_pixel,
+            sampler: settings.sampler(),
+            samples: self
+                .done
+                .into_iter()
+                .map(|mut t| {
+                    t.pixel = pixel;
+                    t
+                })
+                .collect(),
         }
+    }
+
+    fn close_sample(&mut self, color: Color) {
+        let camera = self.sample.take().unwrap_or(CameraSample {
+            index: 0,
+            position: [0.5, 0.5],
+            lens: None,
+            time: None,
+        });
+        let rays = std::mem::take(&mut self.rays);
+        let light_points = rays
+            .iter()
+            .filter_map(|r| Some(LightPoint { ray: r.id, light: r.light?, point: r.light_point? }))
+            .collect();
+        let unrecorded = std::mem::take(&mut self.unrecorded);
+        self.done.push(RayTree {
+            scene: self.scene.name.clone(),
+            pixel: [0, 0],
+            color,
+            sample: SampleValues { camera, light_points },
+            rays,
+            events: std::mem::take(&mut self.events),
+            ray_cap: self.cap,
+            truncated: unrecorded > 0,
+            unrecorded_rays: unrecorded,
+        });
+        self.stack.clear();
     }
 
     fn object(&self, index: usize) -> ObjectRef {
@@ -63,14 +117,26 @@ impl Observer for Recorder<'_> {
         true
     }
 
+    fn sample_started(&mut self, sample: &CameraSample) {
+        self.sample = Some(*sample);
+    }
+
+    fn sample_finished(&mut self, color: Color) {
+        self.close_sample(color);
+    }
+
     fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
-        if self.rays.len() >= self.cap {
+        if self.kept >= self.cap {
             self.unrecorded += 1;
             self.stack.push(None);
             return;
         }
         let parent = self.stack.iter().rev().find_map(|id| *id);
         let id = self.rays.len();
+        self.kept += 1;
+        let light_point = light
+            .filter(|l| self.scene.lights.get(*l).is_some_and(|l| l.is_area()))
+            .map(|_| ray.at(ray.t_max));
         self.rays.push(RayRecord {
             id,
             parent,
@@ -81,6 +147,7 @@ impl Observer for Recorder<'_> {
             weight,
             hit: None,
             light,
+            light_point,
             blocked: light.map(|_| None),
             fresnel: None,
             local: None,

@@ -30,7 +30,7 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
-fn round_floats(value: &mut Value, digits: i32) {
+pub(super) fn round_floats(value: &mut Value, digits: i32) {
     match value {
         Value::Number(n) if n.is_f64() => {
             if let Some(x) = n.as_f64().map(|x| round_significant(x, digits))

@@ -6,10 +6,13 @@ use super::spec::{
     MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MaterialRef, MaterialSpec, ObjectSpec, SceneSpec, ShapeKind, Vec3Spec,
 };
 use super::{Object, Scene, Settings};
-use crate::geometry::{AaBox, Plane, Shape, Sphere, Triangle};
-use crate::{Camera, Color, Material, PointLight};
+use crate::geometry::{AaBox, MovingSphere, Plane, Shape, Sphere, Triangle};
+use crate::light::{Light, LightArea};
+use crate::scene::spec::{LightKind, LightSpec};
+use crate::{Camera, Color, Environment, Material};
 use glam::DVec3;
 use std::collections::HashMap;
+use std::path::Path;
 
 /// A problem before it is located in the source.
 #[derive(Debug, Clone)]
@@ -77,7 +80,12 @@ impl Checker {
 
 /// Checks `spec` and builds the scene, or returns every problem found.
 /// On success also returns the warnings (problems that do not stop rendering).
-pub(crate) fn build(spec: &SceneSpec, name: &str) -> Result<(Scene, Vec<Problem>), Vec<Problem>> {
+/// Relative paths (the environment image) are resolved against `base`, the scene's folder.
+pub(crate) fn build(
+    spec: &SceneSpec,
+    name: &str,
+    base: &Path,
+) -> Result<(Scene, Vec<Problem>), Vec<Problem>> {
     let mut ck = Checker::default();
     let root = JsonPath::default();
     let camera = camera(&mut ck, spec, &root.key("camera"));
@@ -87,16 +95,16 @@ pub(crate) fn build(spec: &SceneSpec, name: &str) -> Result<(Scene, Vec<Problem>
         .lights
         .iter()
         .enumerate()
-        .map(|(i, l)| {
-            let p = root.key("lights").index(i);
-            PointLight {
-                name: l.name.clone(),
-                position: ck.vector(&p.key("position"), l.position),
-                color: ck.color(&p.key("color"), l.color),
-                intensity: ck.non_negative(&p.key("intensity"), l.intensity),
-            }
-        })
+        .map(|(i, l)| light(&mut ck, l, &root.key("lights").index(i)))
         .collect();
+    let environment = spec.environment.as_ref().and_then(|e| {
+        let p = root.key("environment");
+        let intensity = ck.non_negative(&p.key("intensity"), e.intensity);
+        let rotation = ck.number(&p.key("rotation"), e.rotation, |_| true, "a number");
+        Environment::load(&base.join(&e.image), intensity, rotation)
+            .map_err(|msg| ck.error(&p.key("image"), msg))
+            .ok()
+    });
     // Named materials first, in name order; inline ones are appended as objects use them.
     let mut materials = Vec::new();
     let mut by_name = HashMap::new();
@@ -138,6 +146,7 @@ pub(crate) fn build(spec: &SceneSpec, name: &str) -> Result<(Scene, Vec<Problem>
         camera: camera.expect("camera problems are reported above"),
         background,
         settings,
+        environment,
         lights,
         materials,
         objects,
@@ -161,9 +170,20 @@ fn camera(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<Camera> {
         ck.error(&p.key("look_at"), "equals camera.position: the camera has no view direction");
         return None;
     }
-    let camera = Camera::look_at(position, look_at, up, fov, c.width, c.height);
+    let mut camera = Camera::look_at(position, look_at, up, fov, c.width, c.height);
     if camera.is_none() && position.is_finite() && look_at.is_finite() {
         ck.error(&p.key("up"), format!("{:?} is parallel to the view direction", c.up));
+    }
+    let aperture = ck.non_negative(&p.key("aperture"), c.aperture);
+    let focus = c.focus_distance.map(|f| ck.number(&p.key("focus_distance"), f, |f| f > 0.0, "> 0"));
+    let [t0, t1] = [0, 1].map(|i| ck.number(&p.key("shutter").index(i), c.shutter[i], |_| true, "a number"));
+    if t1 < t0 {
+        ck.error(&p.key("shutter"), format!("must be [t0, t1] with t0 ≤ t1, got [{t0}, {t1}]"));
+    }
+    if let Some(cam) = &mut camera {
+        cam.aperture = aperture;
+        cam.focus_distance = focus.unwrap_or(cam.focus_distance);
+        cam.shutter = [t0, t1];
     }
     camera
 }
@@ -173,7 +193,18 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
     if s.max_depth > MAX_DEPTH_LIMIT {
         ck.error(&p.key("max_depth"), format!("must be at most {MAX_DEPTH_LIMIT}, got {}", s.max_depth));
     }
-    Settings { max_depth: s.max_depth, cutoff: ck.unit(&p.key("cutoff"), s.cutoff) }
+    if !(1..=crate::scene::spec::MAX_SAMPLES).contains(&s.samples_per_pixel) {
+        ck.error(
+            &p.key("samples_per_pixel"),
+            format!("must be between 1 and {}, got {}", crate::scene::spec::MAX_SAMPLES, s.samples_per_pixel),
+        );
+    }
+    Settings {
+        max_depth: s.max_depth,
+        cutoff: ck.unit(&p.key("cutoff"), s.cutoff),
+        samples_per_pixel: s.samples_per_pixel.max(1),
+        sampler: s.sampler,
+    }
 }
 
 fn material(ck: &mut Checker, m: &MaterialSpec, p: &JsonPath) -> Material {
@@ -188,13 +219,67 @@ fn material(ck: &mut Checker, m: &MaterialSpec, p: &JsonPath) -> Material {
         reflective: m.reflective.map_or(d.reflective, |x| ck.unit(&p.key("reflective"), x)),
         transparency: m.transparency.map_or(d.transparency, |x| ck.unit(&p.key("transparency"), x)),
         ior: m.ior.map_or(d.ior, |x| ck.number(&p.key("ior"), x, |x| x > 0.0, "> 0")),
+        roughness: m.roughness.map_or(d.roughness, |x| ck.unit(&p.key("roughness"), x)),
+        glossy: m.glossy.unwrap_or(d.glossy),
+    }
+}
+
+fn light(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> Light {
+    let (kind, allowed): (&str, &[&str]) = match l.kind {
+        LightKind::Point => ("point", &[]),
+        LightKind::Rect => ("rect", &["u", "v"]),
+        LightKind::Sphere => ("sphere", &["radius"]),
+    };
+    for (field, set) in [("u", l.u.is_some()), ("v", l.v.is_some()), ("radius", l.radius.is_some())] {
+        if set && !allowed.contains(&field) {
+            ck.error(&p.key(field), format!("a {kind} light has no `{field}`"));
+        }
+    }
+    for field in allowed {
+        let set = match *field {
+            "u" => l.u.is_some(),
+            "v" => l.v.is_some(),
+            _ => l.radius.is_some(),
+        };
+        if !set {
+            ck.error(p, format!("a {kind} light needs `{field}`"));
+        }
+    }
+    let area = match l.kind {
+        LightKind::Point => LightArea::Point,
+        LightKind::Rect => {
+            let u = ck.vector(&p.key("u"), l.u.unwrap_or([1.0, 0.0, 0.0]));
+            let v = ck.vector(&p.key("v"), l.v.unwrap_or([0.0, 0.0, 1.0]));
+            if l.u.is_some()
+                && l.v.is_some()
+                && u.cross(v).length_squared() == 0.0
+                && u.is_finite()
+                && v.is_finite()
+            {
+                ck.error(
+                    &p.key("v"),
+                    format!("the edges u and v must span an area, got u = {u:?} and v = {v:?}"),
+                );
+            }
+            LightArea::Rect { u, v }
+        }
+        LightKind::Sphere => LightArea::Sphere {
+            radius: ck.number(&p.key("radius"), l.radius.unwrap_or(1.0), |r| r > 0.0, "> 0"),
+        },
+    };
+    Light {
+        name: l.name.clone(),
+        position: ck.vector(&p.key("position"), l.position),
+        color: ck.color(&p.key("color"), l.color),
+        intensity: ck.non_negative(&p.key("intensity"), l.intensity),
+        area,
     }
 }
 
 /// The fields each shape type takes; the others are refused, naming the type.
 fn fields_of(kind: ShapeKind) -> &'static [&'static str] {
     match kind {
-        ShapeKind::Sphere => &["center", "radius"],
+        ShapeKind::Sphere => &["center", "radius", "center_end"],
         ShapeKind::Plane => &["point", "normal"],
         ShapeKind::Triangle => &["vertices"],
         ShapeKind::Box => &["min", "max"],
@@ -215,6 +300,7 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
     let present = [
         ("center", o.center.is_some()),
         ("radius", o.radius.is_some()),
+        ("center_end", o.center_end.is_some()),
         ("point", o.point.is_some()),
         ("normal", o.normal.is_some()),
         ("vertices", o.vertices.is_some()),
@@ -239,7 +325,14 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
             }
             let center = ck.vector(&p.key("center"), o.center?);
             let radius = ck.number(&p.key("radius"), o.radius?, |r| r > 0.0, "> 0");
-            Shape::Sphere(Sphere { center, radius })
+            let sphere = Sphere { center, radius };
+            match o.center_end {
+                Some(end) => {
+                    let velocity = ck.vector(&p.key("center_end"), end) - center;
+                    Shape::MovingSphere(MovingSphere { start: sphere, velocity })
+                }
+                None => Shape::Sphere(sphere),
+            }
         }
         ShapeKind::Plane => {
             if !need("normal", o.normal.is_some()) {

@@ -23,7 +23,8 @@ pub use error::{Diagnostic, SceneError};
 pub use spec::SceneSpec;
 
 use crate::geometry::{Ray, Shape};
-use crate::{Camera, Color, Material, PointLight};
+use crate::sampling::Sampler;
+use crate::{Camera, Color, Environment, Light, Material};
 use locate::{JsonPath, Segment, line_column, locate};
 use std::path::Path;
 
@@ -41,13 +42,30 @@ pub struct Object {
     pub material: usize,
 }
 
-/// When the recursion stops.
+/// When the recursion stops, and how pixels are sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// Deepest level of reflected/refracted rays; 0 is pure ray casting.
     pub max_depth: u32,
     /// Branches whose weight falls below this are not traced.
     pub cutoff: f64,
+    /// Samples per pixel.
+    pub samples_per_pixel: u32,
+    /// The sampler asked for (see [`Settings::sampler`] for the one used).
+    pub sampler: Option<Sampler>,
+}
+
+impl Settings {
+    /// The sampler used: the one asked for, else `regular` for one sample (the pixel
+    /// centre, exactly as a Whitted tracer does) and `stratified` for more.
+    #[must_use]
+    pub fn sampler(&self) -> Sampler {
+        self.sampler.unwrap_or(if self.samples_per_pixel <= 1 {
+            Sampler::Regular
+        } else {
+            Sampler::Stratified
+        })
+    }
 }
 
 /// A validated scene, ready to trace.
@@ -61,8 +79,10 @@ pub struct Scene {
     pub background: Color,
     /// Recursion settings.
     pub settings: Settings,
-    /// Point lights.
-    pub lights: Vec<PointLight>,
+    /// What rays that hit nothing see instead of `background`.
+    pub environment: Option<Environment>,
+    /// Lights.
+    pub lights: Vec<Light>,
     /// Materials: named ones in name order, then inline ones.
     pub materials: Vec<Material>,
     /// Objects, in file order (their index is the object id in ray trees).
@@ -79,7 +99,8 @@ impl Scene {
         let locate_all = |problems: Vec<build::Problem>| -> Vec<Diagnostic> {
             problems.into_iter().map(|p| diagnostic(src, file, &p.path, p.message)).collect()
         };
-        match build::build(&spec, &name) {
+        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) => {
                 scene.warnings = locate_all(warnings);
                 Ok(scene)
@@ -100,7 +121,7 @@ impl Scene {
     pub fn from_spec(spec: &SceneSpec) -> Result<Scene, SceneError> {
         let src = serde_json::to_string_pretty(spec).unwrap_or_default();
         let name = spec.name.as_deref().unwrap_or("scene");
-        match build::build(spec, name) {
+        match build::build(spec, name, Path::new("")) {
             Ok((scene, _)) => Ok(scene),
             Err(problems) => Err(SceneError::Invalid(
                 problems.into_iter().map(|p| diagnostic(&src, "<spec>", &p.path, p.message)).collect(),
@@ -120,6 +141,16 @@ impl Scene {
     pub fn with_image_size(mut self, width: u32, height: u32) -> Scene {
         self.camera = self.camera.with_size(width, height);
         self
+    }
+
+    /// The colour of a ray that hits nothing: the environment map, or the background.
+    #[inline]
+    #[must_use]
+    pub fn miss_color(&self, direction: glam::DVec3) -> Color {
+        match &self.environment {
+            Some(env) => env.lookup(direction),
+            None => self.background,
+        }
     }
 
     /// The nearest hit: object index and `t`.

@@ -14,6 +14,8 @@ use std::fmt;
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 /// Deepest recursion accepted.
 pub const MAX_DEPTH_LIMIT: u32 = 64;
+/// Most samples per pixel accepted.
+pub const MAX_SAMPLES: u32 = 16384;
 
 /// Three numbers: a point, a vector or a linear RGB colour.
 pub type Vec3Spec = [f64; 3];
@@ -31,9 +33,12 @@ pub struct SceneSpec {
     /// Colour of rays that hit nothing (default black).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub background: Option<Vec3Spec>,
-    /// Recursion settings.
+    /// Recursion and sampling settings.
     #[serde(default)]
     pub settings: SettingsSpec,
+    /// A latitude–longitude image seen by rays that hit nothing (instead of `background`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<EnvironmentSpec>,
     /// Point lights.
     #[serde(default)]
     pub lights: Vec<LightSpec>,
@@ -61,6 +66,13 @@ pub struct CameraSpec {
     pub width: u32,
     /// Image height in pixels (default 480).
     pub height: u32,
+    /// Lens diameter for depth of field (default 0: pinhole).
+    pub aperture: f64,
+    /// Distance of the plane in focus (default: the distance to `look_at`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub focus_distance: Option<f64>,
+    /// Shutter interval `[t0, t1]` for motion blur (default `[0, 0]`: no blur).
+    pub shutter: [f64; 2],
 }
 
 impl Default for CameraSpec {
@@ -72,6 +84,9 @@ impl Default for CameraSpec {
             fov: 45.0,
             width: 640,
             height: 480,
+            aperture: 0.0,
+            focus_distance: None,
+            shutter: [0.0; 2],
         }
     }
 }
@@ -85,18 +100,54 @@ pub struct SettingsSpec {
     /// A branch whose weight (its factor in the pixel colour) is below this is not traced
     /// (default 0.001).
     pub cutoff: f64,
+    /// Samples per pixel, averaged with a box filter (default 1).
+    pub samples_per_pixel: u32,
+    /// Where the samples go: `regular`, `random` or `stratified` (default: `regular` for one
+    /// sample, which is the pixel centre, and `stratified` for more).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampler: Option<crate::sampling::Sampler>,
 }
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        SettingsSpec { max_depth: 5, cutoff: 1e-3 }
+        SettingsSpec { max_depth: 5, cutoff: 1e-3, samples_per_pixel: 1, sampler: None }
     }
+}
+
+/// `environment`: a latitude–longitude PNG.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    /// The PNG, relative to the scene file.
+    pub image: String,
+    /// Multiplies the image (default 1).
+    #[serde(default = "one")]
+    pub intensity: f64,
+    /// Turn about the vertical axis in degrees (default 0).
+    #[serde(default)]
+    pub rotation: f64,
+}
+
+/// The `type` of a light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LightKind {
+    /// A point (the default).
+    #[default]
+    Point,
+    /// A parallelogram with edges `u` and `v` centred on `position`.
+    Rect,
+    /// A ball of `radius` around `position`.
+    Sphere,
 }
 
 /// One entry of `lights`: a point light.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
+    /// `point` (default), `rect` or `sphere`.
+    #[serde(default, rename = "type")]
+    pub kind: LightKind,
     /// Name shown by the debugger.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
@@ -108,6 +159,15 @@ pub struct LightSpec {
     /// Brightness (default 1).
     #[serde(default = "one")]
     pub intensity: f64,
+    /// `rect` lights: first edge.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u: Option<Vec3Spec>,
+    /// `rect` lights: second edge.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v: Option<Vec3Spec>,
+    /// `sphere` lights: radius.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
 }
 
 fn white() -> Vec3Spec {
@@ -139,6 +199,10 @@ pub struct MaterialSpec {
     pub transparency: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ior: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glossy: Option<crate::material::GlossyLobe>,
 }
 
 /// An object's `material`: the name of an entry of `materials`, or a material inline.
@@ -208,6 +272,9 @@ pub struct ObjectSpec {
     pub center: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
+    /// Spheres only: the centre at time 1 (the sphere moves in a straight line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center_end: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub point: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -230,6 +297,7 @@ impl ObjectSpec {
             material: None,
             center: None,
             radius: None,
+            center_end: None,
             point: None,
             normal: None,
             vertices: None,

@@ -25,7 +25,8 @@ pub use observer::{HitInfo, NoObserver, Observer, Stop};
 pub use stats::RayStats;
 
 use crate::geometry::{Ray, RayKind, SurfacePoint, spawn_ray, spawn_ray_to};
-use crate::optics::{Fresnel, reflect};
+use crate::optics::{Fresnel, glossy, reflect};
+use crate::sampling::{CameraSample, DimensionCounter, SampleRng};
 use crate::{Color, Scene};
 
 /// Traces rays through one scene, reporting to an observer and counting rays.
@@ -33,6 +34,8 @@ pub struct Tracer<'a, O: Observer> {
     scene: &'a Scene,
     observer: O,
     stats: RayStats,
+    /// The current sample's random numbers (area-light points, glossy directions).
+    dims: DimensionCounter,
 }
 
 /// A secondary ray about to be traced.
@@ -45,7 +48,21 @@ struct Branch {
 impl<'a, O: Observer> Tracer<'a, O> {
     /// A tracer for `scene`.
     pub fn new(scene: &'a Scene, observer: O) -> Self {
-        Tracer { scene, observer, stats: RayStats::default() }
+        Tracer {
+            scene,
+            observer,
+            stats: RayStats::default(),
+            dims: DimensionCounter::new(SampleRng::new(0, 0)),
+        }
+    }
+
+    /// Traces one camera sample: `ray` is its primary ray, `rng` its random numbers.
+    pub fn trace_sample(&mut self, sample: &CameraSample, rng: SampleRng, ray: &Ray) -> Color {
+        self.dims = DimensionCounter::new(rng);
+        self.observer.sample_started(sample);
+        let color = self.trace_primary(ray);
+        self.observer.sample_finished(color);
+        color
     }
 
     /// The rays traced so far.
@@ -73,7 +90,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
         self.observer.ray_started(kind, depth, ray, weight, None);
         let Some((object, t)) = self.scene.intersect(ray) else {
             self.observer.ray_missed();
-            let color = self.scene.background;
+            let color = self.scene.miss_color(ray.direction);
             self.observer.ray_finished(color, Some(Stop::Miss));
             return color;
         };
@@ -106,7 +123,10 @@ impl<'a, O: Observer> Tracer<'a, O> {
         for (index, light) in scene.lights.iter().enumerate() {
             let radiance = light.radiance();
             local += material.ambient * material.color * radiance;
-            let to_light = spawn_ray_to(surface, light.position);
+            // An area light is sampled: one shadow ray to one random point on it.
+            let target =
+                if light.is_area() { light.sample_point(self.dims.next_2d()) } else { light.position };
+            let to_light = spawn_ray_to(surface, target).at_time(ray.time);
             if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
                 let l = to_light.direction;
                 let n_dot_l = n.dot(l);
@@ -132,7 +152,10 @@ impl<'a, O: Observer> Tracer<'a, O> {
         }
 
         // 2–3. The reflected and refracted branches and their weights.
-        let reflected = reflect(u, n);
+        let mut reflected = reflect(u, n);
+        if material.roughness > 0.0 {
+            reflected = glossy(reflected, n, material.roughness, material.glossy, self.dims.next_2d());
+        }
         let mut branches: [Option<Branch>; 2] = [None, None];
         let (kr, kt) = (material.reflective, material.transparency);
         if kt > 0.0 {
@@ -145,16 +168,25 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 (Some(_), false) => (0.0, kt),
             };
             if wr > 0.0 {
-                branches[0] =
-                    Some(Branch { kind: RayKind::Reflected, ray: spawn_ray(surface, reflected), factor: wr });
+                branches[0] = Some(Branch {
+                    kind: RayKind::Reflected,
+                    ray: spawn_ray(surface, reflected).at_time(ray.time),
+                    factor: wr,
+                });
             }
             if let Some(dir) = refracted.filter(|_| wt > 0.0) {
-                branches[1] =
-                    Some(Branch { kind: RayKind::Refracted, ray: spawn_ray(surface, dir), factor: wt });
+                branches[1] = Some(Branch {
+                    kind: RayKind::Refracted,
+                    ray: spawn_ray(surface, dir).at_time(ray.time),
+                    factor: wt,
+                });
             }
         } else {
-            branches[0] =
-                Some(Branch { kind: RayKind::Reflected, ray: spawn_ray(surface, reflected), factor: kr });
+            branches[0] = Some(Branch {
+                kind: RayKind::Reflected,
+                ray: spawn_ray(surface, reflected).at_time(ray.time),
+                factor: kr,
+            });
         }
 
         let mut color = local;

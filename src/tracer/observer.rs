@@ -9,6 +9,7 @@
 use crate::Color;
 use crate::geometry::{Ray, RayKind};
 use crate::optics::Fresnel;
+use crate::sampling::CameraSample;
 use serde::Serialize;
 
 /// A hit as reported to the observer.
@@ -69,6 +70,16 @@ pub trait Observer {
         false
     }
 
+    /// A camera sample of the pixel starts; its primary ray follows.
+    #[inline(always)]
+    fn sample_started(&mut self, sample: &CameraSample) {
+        let _ = sample;
+    }
+    /// The sample's primary ray returned `color`.
+    #[inline(always)]
+    fn sample_finished(&mut self, color: Color) {
+        let _ = color;
+    }
     /// A ray of `kind` at recursion `depth` starts; `weight` is its factor in the pixel
     /// colour; `light` is the light a shadow ray is aimed at.
     #[inline(always)]
@@ -115,6 +126,12 @@ impl Observer for NoObserver {}
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn wants_nearest_blocker(&self) -> bool {
         (**self).wants_nearest_blocker()
+    }
+    fn sample_started(&mut self, sample: &CameraSample) {
+        (**self).sample_started(sample);
+    }
+    fn sample_finished(&mut self, color: Color) {
+        (**self).sample_finished(color);
     }
     fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
         (**self).ray_started(kind, depth, ray, weight, light);

@@ -15,7 +15,7 @@ fn mirror_glass() -> AppState {
 }
 
 fn kinds(state: &AppState) -> HashSet<RayKind> {
-    state.pick.as_ref().unwrap().tree.rays.iter().map(|r| r.kind).collect()
+    state.pick.as_ref().unwrap().tree().rays.iter().map(|r| r.kind).collect()
 }
 
 fn temp_scene(name: &str, text: &str) -> PathBuf {
@@ -31,8 +31,8 @@ fn picking_a_pixel_shows_its_whole_tree_with_the_primary_ray_selected() {
     let mut s = mirror_glass();
     s.apply(Command::PickPixel(320, 240));
     let pick = s.pick.as_ref().unwrap();
-    assert_eq!(pick.tree.color, rayscope::render(&s.scene).get(320, 240).unwrap());
-    assert_eq!(s.step, pick.tree.events.len());
+    assert_eq!(pick.tree().color, rayscope::render(&s.scene).get(320, 240).unwrap());
+    assert_eq!(s.step, pick.tree().events.len());
     assert_eq!(s.selected, Some(0));
     assert!(
         kinds(&s)
@@ -46,7 +46,7 @@ fn stepping_moves_through_the_log_and_selects_the_ray_being_worked_on() {
     s.apply(Command::StepForward); // nothing picked: no effect
     assert_eq!(s.step, 0);
     s.apply(Command::PickPixel(320, 240));
-    let events = s.pick.as_ref().unwrap().tree.events.clone();
+    let events = s.pick.as_ref().unwrap().tree().events.clone();
     s.apply(Command::StepForward);
     assert_eq!(s.step, events.len(), "the last step is the end");
     s.apply(Command::StepFirst);
@@ -65,7 +65,7 @@ fn stepping_moves_through_the_log_and_selects_the_ray_being_worked_on() {
 fn selecting_a_ray_jumps_the_timeline_to_its_hit() {
     let mut s = mirror_glass();
     s.apply(Command::PickPixel(320, 240));
-    let tree = s.pick.as_ref().unwrap().tree.clone();
+    let tree = s.pick.as_ref().unwrap().tree().clone();
     let refracted = tree.rays.iter().find(|r| r.kind == RayKind::Refracted).unwrap().id;
     s.apply(Command::SelectRay(refracted));
     assert_eq!(s.selected, Some(refracted));
@@ -209,7 +209,7 @@ fn selecting_a_node_shows_its_t() {
     let mut h = harness();
     h.run();
     click_render_centre(&mut h);
-    let tree = h.state().state.pick.as_ref().unwrap().tree.clone();
+    let tree = h.state().state.pick.as_ref().unwrap().tree().clone();
     let refracted = tree.rays.iter().find(|r| r.kind == RayKind::Refracted).unwrap();
     let t = refracted.hit.as_ref().unwrap().t;
     let title = rayscope::app::ray_title(&h.state().state.scene, refracted);

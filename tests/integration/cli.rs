@@ -180,7 +180,9 @@ fn diagram_all_steps_writes_one_png_per_step_and_a_gif() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
-    let tree = rayscope::trace_pixel(&rayscope::Scene::from_json_file(&scene).unwrap(), 320, 200).unwrap();
+    let tree = rayscope::trace_pixel(&rayscope::Scene::from_json_file(&scene).unwrap(), 320, 200)
+        .unwrap()
+        .into_tree();
     let pngs = std::fs::read_dir(&dir)
         .unwrap()
         .filter(|e| e.as_ref().unwrap().path().extension().unwrap() == "png")

@@ -14,7 +14,7 @@ fn plane_of(
     choice: PlaneChoice,
 ) -> (rayscope::Scene, rayscope::RayTree, CrossSection) {
     let s = shipped(scene, 320, 200);
-    let tree = trace_pixel(&s, x, y).unwrap();
+    let tree = trace_pixel(&s, x, y).unwrap().into_tree();
     let plane = CrossSection::choose(&s, &tree, choice);
     (s, tree, plane)
 }
@@ -23,7 +23,7 @@ fn plane_of(
 fn a_sphere_cut_at_distance_d_is_a_circle_of_radius_sqrt_r2_minus_d2() {
     let (_, _, plane) = plane_of("lecture-2d", 160, 100, PlaneChoice::Incidence);
     let center = plane.origin + plane.u * 3.0 + plane.v * -1.5 + plane.normal * 0.6;
-    match section(&Shape::Sphere(Sphere { center, radius: 1.0 }), &plane) {
+    match section(&Shape::Sphere(Sphere { center, radius: 1.0 }), &plane, 0.0) {
         Section::Circle { center: c, radius } => {
             assert!((radius - (1.0f64 - 0.36).sqrt()).abs() < 1e-12);
             assert!((c.x - 3.0).abs() < 1e-12 && (c.y + 1.5).abs() < 1e-12);
@@ -32,7 +32,7 @@ fn a_sphere_cut_at_distance_d_is_a_circle_of_radius_sqrt_r2_minus_d2() {
     }
     let far = plane.origin + plane.normal * 1.5;
     assert!(
-        matches!(section(&Shape::Sphere(Sphere { center: far, radius: 1.0 }), &plane), Section::Missed { distance } if (distance - 0.5).abs() < 1e-12)
+        matches!(section(&Shape::Sphere(Sphere { center: far, radius: 1.0 }), &plane, 0.0), Section::Missed { distance } if (distance - 0.5).abs() < 1e-12)
     );
 }
 
@@ -69,7 +69,7 @@ fn the_first_reflected_and_refracted_rays_lie_in_the_plane_of_incidence() {
 #[test]
 fn a_miss_falls_back_to_the_horizontal_plane_and_says_why() {
     let s = shipped("lecture-2d", 320, 200);
-    let tree = trace_pixel(&s, 0, 0).unwrap();
+    let tree = trace_pixel(&s, 0, 0).unwrap().into_tree();
     assert!(tree.rays[0].hit.is_none());
     let plane = CrossSection::choose(&s, &tree, PlaneChoice::Incidence);
     assert_eq!(plane.choice, PlaneChoice::Horizontal);
@@ -95,7 +95,7 @@ fn there_is_a_step_per_event_and_every_step_differs_from_the_one_before() {
 
 fn golden(name: &str, scene: &str, pixel: (u32, u32), step: Option<usize>, plane: PlaneChoice) {
     let s = shipped(scene, 320, 200);
-    let tree = trace_pixel(&s, pixel.0, pixel.1).unwrap();
+    let tree = trace_pixel(&s, pixel.0, pixel.1).unwrap().into_tree();
     let step = match step {
         Some(k) => k,
         None => tree.events.len(),
@@ -130,7 +130,7 @@ fn golden_lecture_2d_first_step() {
 #[test]
 fn golden_lecture_2d_middle_step() {
     let s = shipped("lecture-2d", 320, 200);
-    let middle = trace_pixel(&s, 160, 100).unwrap().events.len() / 2;
+    let middle = trace_pixel(&s, 160, 100).unwrap().into_tree().events.len() / 2;
     golden("lecture-2d-step-middle", "lecture-2d", (160, 100), Some(middle), PlaneChoice::Incidence);
 }
 
@@ -154,7 +154,7 @@ fn the_centre_of_lecture_2d_tells_the_whole_story_in_one_plane() {
     // Its image is 641×401 so that pixel (320, 200) looks exactly along the view direction,
     // in the plane of the sphere centres, the eye and the light.
     let s = rayscope::Scene::from_json_file(super::common::scene_path("lecture-2d")).unwrap();
-    let tree = trace_pixel(&s, 320, 200).unwrap();
+    let tree = trace_pixel(&s, 320, 200).unwrap().into_tree();
     let plane = CrossSection::choose(&s, &tree, PlaneChoice::Incidence);
     assert!(tree.rays.len() > 10);
     for r in &tree.rays {

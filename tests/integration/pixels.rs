@@ -14,7 +14,7 @@ fn every_pixel_tree_color_equals_the_rendered_pixel_bit_for_bit() {
         let image = render(&scene);
         for y in 0..36 {
             for x in 0..48 {
-                let tree = trace_pixel(&scene, x, y).unwrap();
+                let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
                 let pixel = image.get(x, y).unwrap();
                 assert_eq!(
                     tree.color.to_array().map(f64::to_bits),
@@ -37,19 +37,19 @@ fn the_image_is_the_same_whatever_the_thread_count() {
     assert_eq!(one, run(2));
     assert_eq!(one, run(3));
     // And the trees of a pixel, traced from inside a busy pool, are the same too.
-    let a = trace_pixel(&scene, 48, 36).unwrap();
+    let a = trace_pixel(&scene, 48, 36).unwrap().into_tree();
     let b = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap()
-        .install(|| trace_pixel(&scene, 48, 36).unwrap());
+        .install(|| trace_pixel(&scene, 48, 36).unwrap().into_tree());
     assert_eq!(a, b);
 }
 
 #[test]
 fn centre_of_mirror_glass_holds_every_ray_kind_and_a_fresnel_split() {
     let scene = shipped("mirror-glass", 640, 480);
-    let tree = trace_pixel(&scene, 320, 240).unwrap();
+    let tree = trace_pixel(&scene, 320, 240).unwrap().into_tree();
     let kinds: HashSet<RayKind> = tree.rays.iter().map(|r| r.kind).collect();
     for k in [RayKind::Primary, RayKind::Shadow, RayKind::Reflected, RayKind::Refracted] {
         assert!(kinds.contains(&k), "no {k:?} ray");
@@ -63,7 +63,7 @@ fn centre_of_mirror_glass_holds_every_ray_kind_and_a_fresnel_split() {
 fn some_pixel_of_mirror_glass_shows_total_internal_reflection() {
     let scene = shipped("mirror-glass", 80, 60);
     let found = (0..60).flat_map(|y| (0..80).map(move |x| (x, y))).find(|&(x, y)| {
-        let tree = trace_pixel(&scene, x, y).unwrap();
+        let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
         tree.rays
             .iter()
             .any(|r| r.fresnel.is_some_and(|f| f.total_internal_reflection && f.reflectance == 1.0))
@@ -74,7 +74,7 @@ fn some_pixel_of_mirror_glass_shows_total_internal_reflection() {
 #[test]
 fn a_one_pixel_image_looks_straight_down_the_view_direction() {
     let scene = shipped("lecture-2d", 1, 1);
-    let tree = trace_pixel(&scene, 0, 0).unwrap();
+    let tree = trace_pixel(&scene, 0, 0).unwrap().into_tree();
     assert_eq!(tree.rays[0].direction, scene.camera.forward);
     assert_eq!(tree.color, render(&scene).get(0, 0).unwrap());
 }
@@ -84,10 +84,10 @@ fn max_depth_zero_is_ray_casting() {
     let mut scene = shipped("mirror-glass", 32, 24);
     scene.settings.max_depth = 0;
     for (x, y) in [(16, 12), (8, 12), (28, 20)] {
-        let tree = trace_pixel(&scene, x, y).unwrap();
+        let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
         assert!(tree.rays.iter().all(|r| matches!(r.kind, RayKind::Primary | RayKind::Shadow)), "({x}, {y})");
     }
-    let centre = trace_pixel(&scene, 16, 12).unwrap();
+    let centre = trace_pixel(&scene, 16, 12).unwrap().into_tree();
     assert_eq!(centre.rays[0].stop, Some(rayscope::tracer::Stop::MaxDepth));
 }
 
@@ -95,7 +95,7 @@ fn max_depth_zero_is_ray_casting() {
 fn the_event_log_replays_the_recursion_in_order() {
     let scene = shipped("mirror-glass", 64, 48);
     for (x, y) in [(32, 24), (20, 30), (10, 10)] {
-        let tree = trace_pixel(&scene, x, y).unwrap();
+        let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
         check_log(&tree);
     }
 }
@@ -133,9 +133,9 @@ fn check_log(tree: &RayTree) {
 #[test]
 fn the_ray_cap_is_reported_not_silent() {
     let scene = shipped("mirror-glass", 64, 48);
-    let full = trace_pixel(&scene, 32, 24).unwrap();
+    let full = trace_pixel(&scene, 32, 24).unwrap().into_tree();
     assert!(!full.truncated);
-    let capped = trace_pixel_capped(&scene, 32, 24, 3).unwrap();
+    let capped = trace_pixel_capped(&scene, 32, 24, 3).unwrap().into_tree();
     assert_eq!(capped.rays.len(), 3);
     assert!(capped.truncated);
     assert_eq!(capped.unrecorded_rays as usize, full.rays.len() - 3);
@@ -157,7 +157,7 @@ fn no_nan_reaches_any_colour_or_tree_in_the_shipped_scenes() {
         let rendered = render_with(&scene, || NoObserver, &|| {});
         assert!(rendered.image.pixels.iter().all(|c| c.is_finite()), "{name}");
         for (x, y) in [(0, 0), (20, 15), (39, 29), (5, 25)] {
-            let json = serde_json::to_string(&trace_pixel(&scene, x, y).unwrap()).unwrap();
+            let json = serde_json::to_string(&trace_pixel(&scene, x, y).unwrap().into_tree()).unwrap();
             assert!(!json.contains("NaN") && !json.contains("null,null"), "{name} ({x},{y})");
         }
     }

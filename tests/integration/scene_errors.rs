@@ -89,7 +89,7 @@ fn fields_of_another_shape_and_missing_fields_are_named() {
         r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "normal": [0, 1, 0] } ] }"#,
     );
     assert!(
-        e[0].contains("objects[0].normal: a sphere has no `normal` (its fields: center, radius)"),
+        e[0].contains("objects[0].normal: a sphere has no `normal` (its fields: center, radius, center_end)"),
         "{}",
         e[0]
     );

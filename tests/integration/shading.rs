@@ -23,7 +23,7 @@ fn shadow_rays(tree: &RayTree) -> Vec<&RayRecord> {
 
 #[test]
 fn an_occluder_between_the_point_and_the_light_blocks_it() {
-    let tree = trace_pixel(&floor_scene([1.0, 2.0, 0.0]), 0, 0).unwrap();
+    let tree = trace_pixel(&floor_scene([1.0, 2.0, 0.0]), 0, 0).unwrap().into_tree();
     let shadow = shadow_rays(&tree)[0];
     assert_eq!(shadow.stop, Some(Stop::Blocked));
     let blocker = shadow.blocked.clone().flatten().expect("blocked");
@@ -38,13 +38,13 @@ fn an_occluder_between_the_point_and_the_light_blocks_it() {
 
 #[test]
 fn an_occluder_beside_the_shadow_ray_does_not_block_it() {
-    let tree = trace_pixel(&floor_scene([1.0, 2.0, 2.0]), 0, 0).unwrap();
+    let tree = trace_pixel(&floor_scene([1.0, 2.0, 2.0]), 0, 0).unwrap().into_tree();
     assert_eq!(shadow_rays(&tree)[0].stop, Some(Stop::ReachedLight));
 }
 
 #[test]
 fn an_occluder_behind_the_light_does_not_block_it() {
-    let tree = trace_pixel(&floor_scene([3.0, 6.0, 0.0]), 0, 0).unwrap();
+    let tree = trace_pixel(&floor_scene([3.0, 6.0, 0.0]), 0, 0).unwrap().into_tree();
     let shadow = shadow_rays(&tree)[0];
     assert_eq!(shadow.stop, Some(Stop::ReachedLight));
     assert!(shadow.hit.is_none());
@@ -62,7 +62,7 @@ fn the_fewer_lights_reach_a_point_the_darker_it_is() {
                  "objects": [ {{ "type": "plane", "normal": [0, 1, 0] }} {occluders} ] }}"#
         ))
     };
-    let none = trace_pixel(&make(""), 0, 0).unwrap().color.x;
+    let none = trace_pixel(&make(""), 0, 0).unwrap().into_tree().color.x;
     let one = trace_pixel(&make(r#", { "type": "sphere", "center": [1, 2, 0], "radius": 0.3 }"#), 0, 0)
         .unwrap()
         .color
@@ -88,7 +88,7 @@ fn local_colour_is_ambient_plus_lambert_plus_phong() {
              "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1,
                             "material": { "color": [0.5, 0.25, 1], "ambient": 0.1, "diffuse": 0.7, "specular": 0.3, "shininess": 10 } } ] }"#,
     );
-    let tree = trace_pixel(&s, 0, 0).unwrap();
+    let tree = trace_pixel(&s, 0, 0).unwrap().into_tree();
     let (c, light) = (DVec3::new(0.5, 0.25, 1.0), DVec3::new(1.0, 0.5, 0.25) * 2.0);
     // L = (3, 0, 4)/5, so N·L = 0.8; R = reflect(−L, N) = (−0.6, 0, 0.8); V = +z, R·V = 0.8.
     let expected = (0.1 * c + 0.7 * 0.8 * c + DVec3::splat(0.3 * 0.8f64.powi(10))) * light;
@@ -111,7 +111,7 @@ fn check_colour_sums(tree: &RayTree) {
 fn reflected_and_refracted_rays_follow_the_laws_and_their_weights() {
     let scene = shipped("mirror-glass", 160, 120);
     for (x, y) in [(80, 60), (70, 50), (95, 75), (40, 55), (120, 40)] {
-        let tree = trace_pixel(&scene, x, y).unwrap();
+        let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
         check_colour_sums(&tree);
         for child in tree.rays.iter().filter(|r| matches!(r.kind, RayKind::Reflected | RayKind::Refracted)) {
             let parent = &tree.rays[child.parent.unwrap()];
@@ -143,7 +143,7 @@ fn total_internal_reflection_sends_all_energy_to_the_reflected_ray() {
     let mut seen = 0;
     for y in 0..60 {
         for x in 0..80 {
-            let tree = trace_pixel(&scene, x, y).unwrap();
+            let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
             for r in tree.rays.iter().filter(|r| r.fresnel.is_some_and(|f| f.total_internal_reflection)) {
                 let kids: Vec<_> = tree.children(r.id).filter(|c| c.kind != RayKind::Shadow).collect();
                 assert!(kids.iter().all(|c| c.kind == RayKind::Reflected));
@@ -160,10 +160,10 @@ fn total_internal_reflection_sends_all_energy_to_the_reflected_ray() {
 #[test]
 fn branches_below_the_cutoff_are_not_traced() {
     let mut scene = shipped("mirror-glass", 64, 48);
-    let before = trace_pixel(&scene, 32, 24).unwrap();
+    let before = trace_pixel(&scene, 32, 24).unwrap().into_tree();
     assert!(before.children(0).any(|c| c.kind == RayKind::Reflected), "R = 0.04 is traced at cutoff 0.001");
     scene.settings.cutoff = 0.05;
-    let after = trace_pixel(&scene, 32, 24).unwrap();
+    let after = trace_pixel(&scene, 32, 24).unwrap().into_tree();
     assert!(!after.children(0).any(|c| c.kind == RayKind::Reflected), "R = 0.04 < 0.05 is cut");
     assert!(after.rays.iter().all(|r| r.weight >= 0.05));
 }

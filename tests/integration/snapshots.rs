@@ -6,7 +6,7 @@ use rayscope::trace_pixel;
 
 fn snap(scene: &str, x: u32, y: u32) -> serde_json::Value {
     let s = shipped(scene, 160, 120);
-    trace_pixel(&s, x, y).unwrap().snapshot()
+    trace_pixel(&s, x, y).unwrap().into_tree().snapshot()
 }
 
 #[test]

@@ -79,7 +79,7 @@ impl DiagramView {
         let key = Key { version: state.scene_version, pixel: pick.pixel, options: options.clone() };
         if self.key.as_ref() != Some(&key) {
             let start = Instant::now();
-            if let Ok(drawing) = draw_with_layout(&state.scene, &pick.tree, &options) {
+            if let Ok(drawing) = draw_with_layout(&state.scene, pick.tree(), &options) {
                 let image = egui::ColorImage::from_rgba_premultiplied(
                     [pw as usize, ph as usize],
                     drawing.pixmap.data(),

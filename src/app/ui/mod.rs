@@ -215,14 +215,14 @@ impl RayscopeUi {
         };
         let stem = format!("{}-{}-{}", self.state.scene.name, pick.pixel.0, pick.pixel.1);
         let steps: Vec<usize> =
-            if all { (0..=pick.tree.events.len()).collect() } else { vec![self.state.step] };
+            if all { (0..=pick.tree().events.len()).collect() } else { vec![self.state.step] };
         let dir = PathBuf::from(&self.export_dir);
         let mut written = 0;
         for step in &steps {
             let options =
                 crate::diagram::DiagramOptions { plane: self.state.plane, step: *step, ..Default::default() };
             let path = dir.join(format!("{stem}-{step:03}.png"));
-            match crate::diagram::draw(&self.state.scene, &pick.tree, &options) {
+            match crate::diagram::draw(&self.state.scene, pick.tree(), &options) {
                 Ok(p) if p.save_png(&path).is_ok() => written += 1,
                 Ok(_) => {
                     self.status = Some(format!("cannot write {}", path.display()));

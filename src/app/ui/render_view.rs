@@ -119,7 +119,7 @@ impl RenderView {
                 Stroke::new(2.0, Color32::from_rgb(220, 40, 140)),
                 egui::StrokeKind::Outside,
             );
-            let hit = state.selected.and_then(|id| pick.tree.rays.get(id)).and_then(|r| r.hit.as_ref());
+            let hit = state.selected.and_then(|id| pick.tree().rays.get(id)).and_then(|r| r.hit.as_ref());
             if let Some((px, py)) = hit.and_then(|h| state.scene.camera.project(h.point)) {
                 let at = to_screen(px as f32, py as f32);
                 painter.circle_stroke(at, 6.0, Stroke::new(2.0, Color32::from_rgb(80, 200, 255)));

@@ -34,7 +34,7 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
         ui.label("Click a pixel of the render to see its rays.");
         return None;
     };
-    let tree = &pick.tree;
+    let tree = pick.tree();
     ui.label(format!("pixel ({}, {}): color {}", pick.pixel.0, pick.pixel.1, rgb(tree.color)));
     if tree.truncated {
         ui.colored_label(

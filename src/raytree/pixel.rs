@@ -1,0 +1,130 @@
+//! The recording of a whole pixel: one ray tree per sample, and their average.
+
+use super::RayTree;
+use crate::Color;
+use crate::sampling::Sampler;
+use serde::Serialize;
+use serde_json::Value;
+
+/// What `trace_pixel` returns: every sample's tree; `color` is their average, exactly the
+/// rendered pixel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PixelTrace {
+    /// Scene name.
+    pub scene: String,
+    /// The pixel `[x, y]`.
+    pub pixel: [u32; 2],
+    /// The pixel's linear colour: exactly what the renderer writes for it.
+    pub color: Color,
+    /// Samples per pixel.
+    pub samples_per_pixel: u32,
+    /// How the samples were placed.
+    pub sampler: Sampler,
+    /// One tree per sample, in sample order.
+    pub samples: Vec<RayTree>,
+}
+
+impl PixelTrace {
+    /// The tree of sample `k` (sample 0 is the one drawn by default).
+    #[must_use]
+    pub fn sample(&self, k: usize) -> Option<&RayTree> {
+        self.samples.get(k)
+    }
+
+    /// The tree of the first sample: the whole story of a one-sample (Whitted) pixel.
+    ///
+    /// # Panics
+    /// Never: a pixel always has at least one sample.
+    #[must_use]
+    pub fn tree(&self) -> &RayTree {
+        &self.samples[0]
+    }
+
+    /// Takes the first sample's tree.
+    #[must_use]
+    pub fn into_tree(mut self) -> RayTree {
+        self.samples.swap_remove(0)
+    }
+
+    /// Whether any sample hit the cap on recorded rays.
+    #[must_use]
+    pub fn truncated(&self) -> bool {
+        self.samples.iter().any(|s| s.truncated)
+    }
+
+    /// The JSON of `rayscope trace`: the pixel, every sample (each with its values, rays and
+    /// events), and at the top level the `rays` and `events` of sample `shown`.
+    #[must_use]
+    pub fn to_json(&self, shown: usize) -> Value {
+        let mut value = serde_json::to_value(self).unwrap_or(Value::Null);
+        if let (Value::Object(map), Some(tree)) = (&mut value, self.samples.get(shown)) {
+            map.insert("sample".into(), Value::from(shown));
+            map.insert("truncated".into(), Value::from(self.truncated()));
+            map.insert("ray_cap".into(), Value::from(tree.ray_cap));
+            map.insert(
+                "unrecorded_rays".into(),
+                Value::from(self.samples.iter().map(|s| s.unrecorded_rays).sum::<u64>()),
+            );
+            map.insert("rays".into(), serde_json::to_value(&tree.rays).unwrap_or(Value::Null));
+            map.insert("events".into(), serde_json::to_value(&tree.events).unwrap_or(Value::Null));
+        }
+        value
+    }
+
+    /// [`PixelTrace::to_json`] of sample 0 with floats rounded for snapshots.
+    #[must_use]
+    pub fn snapshot(&self) -> Value {
+        let mut value = self.to_json(0);
+        super::snapshot::round_floats(&mut value, super::snapshot::SNAPSHOT_DIGITS);
+        value
+    }
+
+    /// A summary of every sample, then the indented tree of sample `shown`.
+    #[must_use]
+    pub fn to_text(&self, shown: usize) -> String {
+        let mut out = String::new();
+        if self.samples.len() > 1 {
+            let c = self.color;
+            out.push_str(&format!(
+                "pixel ({}, {}) of '{}': color ({:.4}, {:.4}, {:.4}), the average of {} {} samples\n",
+                self.pixel[0],
+                self.pixel[1],
+                self.scene,
+                c.x,
+                c.y,
+                c.z,
+                self.samples.len(),
+                self.sampler.name()
+            ));
+            for s in &self.samples {
+                let v = &s.sample.camera;
+                let lens = v.lens.map_or(String::new(), |l| format!("  lens ({:.3}, {:.3})", l[0], l[1]));
+                let time = v.time.map_or(String::new(), |t| format!("  time {t:.3}"));
+                let lights = if s.sample.light_points.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "  {} light point{}",
+                        s.sample.light_points.len(),
+                        if s.sample.light_points.len() == 1 { "" } else { "s" }
+                    )
+                };
+                out.push_str(&format!(
+                    "  sample {:>3} at ({:.3}, {:.3}){lens}{time}{lights}: color ({:.4}, {:.4}, {:.4}), {} rays\n",
+                    v.index,
+                    v.position[0],
+                    v.position[1],
+                    s.color.x,
+                    s.color.y,
+                    s.color.z,
+                    s.rays.len()
+                ));
+            }
+            out.push_str(&format!("\nsample {shown}:\n"));
+        }
+        if let Some(tree) = self.samples.get(shown) {
+            out.push_str(&tree.to_text());
+        }
+        out
+    }
+}

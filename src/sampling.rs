@@ -1,0 +1,185 @@
+//! Deterministic random numbers and the pixel samplers.
+//!
+//! Every random number is a pure function of (pixel, sample, dimension): a hash, not a
+//! stream, so images and ray trees are the same for any thread count and tile order, and a
+//! pixel can be re-traced alone. Dimensions 0–1 place the sample in the pixel, 2–3 on the
+//! lens, 4 in the shutter interval; later ones are handed out in the order the tracer asks
+//! for them (area-light points, glossy directions), which is itself deterministic.
+
+use serde::{Deserialize, Serialize};
+
+/// Where and when one camera sample of a pixel looks from: what the ray tree of a sample
+/// records as its sample values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CameraSample {
+    /// Index of the sample in its pixel.
+    pub index: u32,
+    /// Position inside the pixel, in `[0, 1)²` from its top-left corner.
+    pub position: [f64; 2],
+    /// Point on the lens, in the unit disk (`None` for a pinhole camera).
+    pub lens: Option<[f64; 2]>,
+    /// Time in the shutter interval (`None` for an instantaneous shutter).
+    pub time: Option<f64>,
+}
+
+/// How the samples of a pixel are placed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sampler {
+    /// A regular √N × √N grid: the same as rendering larger and scaling down.
+    Regular,
+    /// Uniformly random positions.
+    Random,
+    /// Jittered: one random position in each cell of the grid.
+    Stratified,
+}
+
+impl Sampler {
+    /// The name used in scene files and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Sampler::Regular => "regular",
+            Sampler::Random => "random",
+            Sampler::Stratified => "stratified",
+        }
+    }
+
+    /// Position of sample `index` of `count` inside the pixel, in `[0, 1)²`; `rng` gives the
+    /// sample's random numbers.
+    #[must_use]
+    pub fn position(self, index: u32, count: u32, rng: &SampleRng) -> [f64; 2] {
+        let (cols, rows) = grid(count);
+        let (cx, cy) = (f64::from(index % cols), f64::from(index / cols));
+        match self {
+            Sampler::Regular => [(cx + 0.5) / f64::from(cols), (cy + 0.5) / f64::from(rows)],
+            Sampler::Random => [rng.get(0), rng.get(1)],
+            Sampler::Stratified => [(cx + rng.get(0)) / f64::from(cols), (cy + rng.get(1)) / f64::from(rows)],
+        }
+    }
+}
+
+/// The grid for `count` samples: `cols × rows ≥ count`, as square as possible.
+#[must_use]
+pub fn grid(count: u32) -> (u32, u32) {
+    let cols = (f64::from(count.max(1)).sqrt().ceil() as u32).max(1);
+    (cols, count.max(1).div_ceil(cols))
+}
+
+/// SplitMix64's finaliser: a well-mixed 64-bit hash.
+#[inline]
+#[must_use]
+pub fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The random numbers of one sample of one pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SampleRng {
+    key: u64,
+}
+
+/// The first dimension handed out by [`DimensionCounter`] (0–4 are fixed, see the module docs).
+pub const FIRST_FREE_DIMENSION: u32 = 5;
+
+impl SampleRng {
+    /// The numbers of sample `sample` of the pixel with linear index `pixel`.
+    #[must_use]
+    pub fn new(pixel: u64, sample: u32) -> SampleRng {
+        SampleRng {
+            key: mix64(
+                pixel.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ mix64(u64::from(sample) + 0x632b_e59b_d9b4_e019),
+            ),
+        }
+    }
+
+    /// The number for `dimension`, uniform in `[0, 1)`.
+    #[inline]
+    #[must_use]
+    pub fn get(&self, dimension: u32) -> f64 {
+        let bits = mix64(self.key ^ mix64(u64::from(dimension).wrapping_add(0xd1b5_4a32_d192_ed03)));
+        (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// Hands out the dimensions after the fixed ones, in the order they are asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DimensionCounter {
+    rng: SampleRng,
+    next: u32,
+}
+
+impl DimensionCounter {
+    /// A counter over `rng`'s free dimensions.
+    #[must_use]
+    pub fn new(rng: SampleRng) -> Self {
+        DimensionCounter { rng, next: FIRST_FREE_DIMENSION }
+    }
+
+    /// The next pair of numbers.
+    pub fn next_2d(&mut self) -> [f64; 2] {
+        let d = self.next;
+        self.next += 2;
+        [self.rng.get(d), self.rng.get(d + 1)]
+    }
+}
+
+/// A point on the unit disk from two uniform numbers (Shirley's concentric map, which keeps
+/// strata intact).
+#[must_use]
+pub fn concentric_disk(u: [f64; 2]) -> [f64; 2] {
+    let (a, b) = (2.0 * u[0] - 1.0, 2.0 * u[1] - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return [0.0, 0.0];
+    }
+    let (r, phi) = if a.abs() > b.abs() {
+        (a, std::f64::consts::FRAC_PI_4 * (b / a))
+    } else {
+        (b, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b))
+    };
+    [r * phi.cos(), r * phi.sin()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_uniform_and_depend_on_every_key_part() {
+        let r = SampleRng::new(12345, 3);
+        let mean: f64 = (0..10_000).map(|d| r.get(d)).sum::<f64>() / 10_000.0;
+        assert!((mean - 0.5).abs() < 0.01, "{mean}");
+        assert_ne!(r.get(7), SampleRng::new(12346, 3).get(7));
+        assert_ne!(r.get(7), SampleRng::new(12345, 4).get(7));
+        assert_ne!(r.get(7), r.get(8));
+        assert_eq!(r.get(7), SampleRng::new(12345, 3).get(7), "a pure function");
+        assert!((0..1000).all(|d| (0.0..1.0).contains(&r.get(d))));
+    }
+
+    #[test]
+    fn stratified_samples_fill_every_cell_once() {
+        let (cols, rows) = grid(16);
+        assert_eq!((cols, rows), (4, 4));
+        let mut cells = vec![0; 16];
+        for i in 0..16 {
+            let p = Sampler::Stratified.position(i, 16, &SampleRng::new(7, i));
+            cells[(p[1] * 4.0) as usize * 4 + (p[0] * 4.0) as usize] += 1;
+        }
+        assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn one_regular_sample_is_the_pixel_centre() {
+        assert_eq!(Sampler::Regular.position(0, 1, &SampleRng::new(1, 0)), [0.5, 0.5]);
+    }
+
+    #[test]
+    fn the_concentric_map_stays_in_the_disk() {
+        for i in 0..100 {
+            let p = concentric_disk([f64::from(i % 10) / 9.0, f64::from(i / 10) / 9.0]);
+            assert!(p[0].hypot(p[1]) <= 1.0 + 1e-12);
+        }
+    }
+}
