@@ -5,6 +5,7 @@ mod app;
 mod cli;
 mod common;
 mod diagram;
+mod distributed;
 mod pixels;
 mod robustness;
 mod scene_errors;
