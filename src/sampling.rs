@@ -59,11 +59,21 @@ impl Sampler {
     }
 }
 
-/// The grid for `count` samples: `cols × rows ≥ count`, as square as possible.
+/// The grid for `count` samples: the most nearly square `cols × rows` with exactly `count`
+/// cells (32 is 8 × 4), or, when only a thin strip would do (a prime count), the square
+/// grid `⌈√count⌉` wide with its last row partly used.
 #[must_use]
 pub fn grid(count: u32) -> (u32, u32) {
-    let cols = (f64::from(count.max(1)).sqrt().ceil() as u32).max(1);
-    (cols, count.max(1).div_ceil(cols))
+    let count = count.max(1);
+    let root = f64::from(count).sqrt();
+    let rows = (1..=root as u32).rev().find(|r| count % r == 0).unwrap_or(1);
+    let cols = count / rows;
+    if f64::from(cols) <= 2.0 * root || count <= 3 {
+        (cols, rows)
+    } else {
+        let cols = root.ceil() as u32;
+        (cols, count.div_ceil(cols))
+    }
 }
 
 /// SplitMix64's finaliser: a well-mixed 64-bit hash.
@@ -168,6 +178,16 @@ mod tests {
             cells[(p[1] * 4.0) as usize * 4 + (p[0] * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn grids_are_as_square_as_the_count_allows() {
+        assert_eq!(grid(1), (1, 1));
+        assert_eq!(grid(16), (4, 4));
+        assert_eq!(grid(32), (8, 4));
+        assert_eq!(grid(12), (4, 3));
+        assert_eq!(grid(2), (2, 1));
+        assert_eq!(grid(13), (4, 4), "a prime count falls back to a square grid");
     }
 
     #[test]

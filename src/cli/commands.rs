@@ -138,8 +138,8 @@ pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<Exi
     };
     let draw_one = |options: &DiagramOptions| -> Result<tiny_skia::Pixmap> {
         Ok(match &image {
-            Some(image) => diagram::side_by_side(scene, &tree, image, options)?,
-            None => diagram::draw(scene, &tree, options)?,
+            Some(image) => diagram::side_by_side(scene, &trace, req.sample, image, options)?,
+            None => diagram::draw_pixel(scene, &trace, req.sample, options)?.pixmap,
         })
     };
     let save = |pixmap: &tiny_skia::Pixmap, path: &Path| -> Result<()> {

@@ -9,7 +9,8 @@ use super::section::{Section, section};
 use super::{DiagramOptions, Drawing, DrawnRay};
 use crate::geometry::RayKind;
 use crate::image::linear_to_srgb8;
-use crate::raytree::{Event, RayRecord, RayTree};
+use crate::light::LightArea;
+use crate::raytree::{Event, PixelTrace, RayRecord, RayTree};
 use crate::{Color, Scene};
 use glam::{DVec2, DVec3};
 
@@ -108,6 +109,7 @@ fn scene_size(scene: &Scene, tree: &RayTree) -> f64 {
 pub(super) fn draw(
     scene: &Scene,
     tree: &RayTree,
+    pixel: Option<&PixelTrace>,
     plane: &CrossSection,
     options: &DiagramOptions,
 ) -> Option<Drawing> {
@@ -136,7 +138,15 @@ pub(super) fn draw(
             pts.push(plane.project(e));
         }
     }
-    pts.extend(scene.lights.iter().map(|l| plane.project(l.position)));
+    for l in &scene.lights {
+        pts.push(plane.project(l.position));
+        if let LightArea::Rect { u, v } = l.area {
+            pts.extend(
+                [(-0.5, -0.5), (0.5, 0.5), (0.5, -0.5), (-0.5, 0.5)]
+                    .map(|(a, b)| plane.project(l.position + u * a + v * b)),
+            );
+        }
+    }
     for (i, s) in sections.iter().enumerate() {
         if !whole_scene && !hit_objects.contains(&i) {
             continue;
@@ -237,15 +247,35 @@ pub(super) fn draw(
     c.circle(eye, 7.0, Some(INK), None);
     c.queue_label(eye, "eye", font, INK, 0);
 
-    // Lights.
+    // Lights; an area light's outline is projected too.
     for (i, l) in scene.lights.iter().enumerate() {
         let at = px(l.position);
         let d = plane.distance(l.position);
         let col = srgb(l.color.clamp(Color::ZERO, Color::ONE) * 0.6 + Color::splat(0.4));
+        match l.area {
+            LightArea::Rect { u, v } => {
+                let corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+                    .map(|(a, b)| px(l.position + u * a + v * b));
+                c.polygon(&corners, [255, 236, 140, 200], (col, 2.0));
+            }
+            LightArea::Sphere { radius } => {
+                c.circle(at, radius * frame.scale, Some([255, 236, 140, 200]), Some((col, 2.0)))
+            }
+            LightArea::Point => {}
+        }
         c.circle(at, 9.0, Some([255, 220, 60, 255]), Some((col, 3.0)));
         let off = if d.abs() > tolerance { format!(" ({:.2} off plane)", d.abs()) } else { String::new() };
         let name = l.name.as_deref().map_or(format!("light {i}"), |n| format!("light {i} '{n}'"));
         c.queue_label(at, &format!("{name}{off}"), font, INK, 1);
+    }
+
+    // What the pixel's other samples did, faintly: their primary rays and shadow-ray spread.
+    if let Some(trace) = pixel.filter(|t| t.samples.len() > 1) {
+        super::insets::other_samples(&mut c, trace, tree, &|p| px(p), &|o, d| {
+            frame
+                .exit(plane.project(o), DVec2::new(d.dot(plane.u), d.dot(plane.v)))
+                .map(|e| frame.pixel_of(e))
+        });
     }
 
     // Rays, in spawn order, as far as the step has revealed them.
@@ -274,6 +304,10 @@ pub(super) fn draw(
     keep.extend(scene.lights.iter().map(|l| px(l.position)));
     keep.extend(tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| px(h.point))));
     let taken = legend.draw(&mut c, if banner { (0.0, 0.0, w, legend.height + 16.0) } else { area }, &keep);
+    let taken = match pixel.filter(|t| t.samples.len() > 1) {
+        Some(trace) => super::insets::sample_insets(&mut c, trace, tree, view, &keep, taken, font),
+        None => taken,
+    };
     scale_bar(&mut c, &frame, view, &keep, taken, font);
     c.place_labels();
     // Caption strip.

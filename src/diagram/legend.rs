@@ -10,16 +10,23 @@ use crate::raytree::RayTree;
 use glam::DVec2;
 
 /// A pixel rectangle: left, top, width, height.
-type Area = (f64, f64, f64, f64);
+pub(super) type Area = (f64, f64, f64, f64);
 
 /// Corners in order of preference: top-left first, for the legend.
-const LEGEND_CORNERS: [usize; 4] = [0, 1, 2, 3];
+pub(super) const LEGEND_CORNERS: [usize; 4] = [0, 1, 2, 3];
 /// Bottom-right first, for the scale bar.
-const SCALE_CORNERS: [usize; 4] = [3, 2, 1, 0];
+pub(super) const SCALE_CORNERS: [usize; 4] = [3, 2, 1, 0];
 
 /// The corner of `area` for a `w × h` box that covers the fewest of `keep` and does not
 /// overlap `taken`; the earliest of `order` on ties.
-fn corner(area: Area, w: f64, h: f64, keep: &[DVec2], taken: Option<Area>, order: [usize; 4]) -> Area {
+pub(super) fn corner(
+    area: Area,
+    w: f64,
+    h: f64,
+    keep: &[DVec2],
+    taken: Option<Area>,
+    order: [usize; 4],
+) -> Area {
     let m = 8.0;
     let (x0, y0, aw, ah) = area;
     let corners = [

@@ -10,6 +10,7 @@ mod canvas;
 mod caption;
 mod draw;
 mod frame;
+mod insets;
 mod legend;
 pub mod plane;
 pub mod section;
@@ -19,7 +20,7 @@ pub use caption::caption;
 pub use draw::kind_color;
 pub use plane::{CrossSection, PlaneChoice};
 
-use crate::raytree::{RayId, RayTree};
+use crate::raytree::{PixelTrace, RayId, RayTree};
 use crate::{Image, Scene};
 use glam::DVec2;
 use tiny_skia::Pixmap;
@@ -70,6 +71,14 @@ pub enum DiagramError {
         step: usize,
         /// The last step.
         last: usize,
+    },
+    /// The requested sample does not exist.
+    #[error("sample {sample} does not exist: this pixel has samples 0 to {}", count - 1)]
+    NoSuchSample {
+        /// Requested.
+        sample: usize,
+        /// Samples of the pixel.
+        count: usize,
     },
     /// The size is zero or too large.
     #[error("diagram size {0}x{1}: each side must be between 64 and 8192 pixels")]
@@ -150,16 +159,43 @@ pub fn draw_with_layout(
     }
     let plane = CrossSection::choose(scene, tree, options.plane);
     let options = DiagramOptions { step, ..options.clone() };
-    draw::draw(scene, tree, &plane, &options).ok_or(DiagramError::BadSize(w, h))
+    draw::draw(scene, tree, None, &plane, &options).ok_or(DiagramError::BadSize(w, h))
+}
+
+/// Draws sample `sample` of a traced pixel like [`draw_with_layout`], and, when the pixel
+/// has several samples, what they share: the sample positions inside the pixel (regular,
+/// random and stratified look different at a glance), the lens points, the other samples'
+/// primary rays, and the spread of the shadow rays to area lights.
+pub fn draw_pixel(
+    scene: &Scene,
+    trace: &PixelTrace,
+    sample: usize,
+    options: &DiagramOptions,
+) -> Result<Drawing, DiagramError> {
+    let count = trace.samples.len();
+    let tree = trace.sample(sample).ok_or(DiagramError::NoSuchSample { sample, count })?;
+    let last = tree.events.len();
+    let step = if options.step == usize::MAX { last } else { options.step };
+    if step > last {
+        return Err(DiagramError::NoSuchStep { step, last });
+    }
+    let (w, h) = (options.width, options.height);
+    if !(64..=8192).contains(&w) || !(64..=8192).contains(&h) {
+        return Err(DiagramError::BadSize(w, h));
+    }
+    let plane = CrossSection::choose(scene, tree, options.plane);
+    let options = DiagramOptions { step, ..options.clone() };
+    draw::draw(scene, tree, Some(trace), &plane, &options).ok_or(DiagramError::BadSize(w, h))
 }
 
 /// The lecture's slide layout: the render with the pixel marked, beside the diagram.
 pub fn side_by_side(
     scene: &Scene,
-    tree: &RayTree,
+    trace: &PixelTrace,
+    sample: usize,
     image: &Image,
     options: &DiagramOptions,
 ) -> Result<Pixmap, DiagramError> {
-    let diagram = draw(scene, tree, options)?;
-    slide::beside(image, tree.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
+    let diagram = draw_pixel(scene, trace, sample, options)?.pixmap;
+    slide::beside(image, trace.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
 }

@@ -269,3 +269,40 @@ fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     assert_eq!(h.state().state.scene.name, "after", "the edit on disk was not picked up");
     assert!(h.state().status.as_deref().unwrap_or("").contains("reloaded"));
 }
+
+#[test]
+fn a_sample_of_a_sampled_pixel_can_be_chosen_and_stepped_through() {
+    let mut s = AppState::new(SceneSource::File(scene_path("soft-shadows")));
+    s.apply(Command::SetImageSize(96, 72));
+    s.apply(Command::PickPixel(30, 50));
+    let pick = s.pick.as_ref().unwrap();
+    assert_eq!(pick.trace.samples.len(), 16);
+    assert_eq!(pick.trace.color, rayscope::render(&s.scene).get(30, 50).unwrap());
+    s.apply(Command::SelectSample(5));
+    let pick = s.pick.as_ref().unwrap();
+    assert_eq!(pick.tree().sample.camera.index, 5);
+    assert_eq!(s.step, pick.tree().events.len());
+    s.apply(Command::StepFirst);
+    s.apply(Command::StepForward);
+    assert!(s.caption().starts_with("Primary ray #0 leaves the eye"), "{}", s.caption());
+    s.apply(Command::SelectSample(99));
+    assert_eq!(s.pick.as_ref().unwrap().sample, 5, "an unknown sample changes nothing");
+}
+
+#[test]
+fn the_sample_slider_in_the_ui_moves_to_another_sample() {
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut ui = RayscopeUi::new(SceneSource::File(scene_path("soft-shadows")), &scenes, None);
+    ui.dispatch(Command::SetImageSize(96, 72));
+    ui.dispatch(Command::PickPixel(30, 50));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 860.0))
+        .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+    h.run();
+    h.get_by_label_contains("the average of 16 stratified samples");
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "sample").focus();
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().state.pick.as_ref().unwrap().sample, 1);
+}

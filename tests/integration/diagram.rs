@@ -163,3 +163,64 @@ fn the_centre_of_lecture_2d_tells_the_whole_story_in_one_plane() {
     }
     assert!(s.lights.iter().all(|l| plane.distance(l.position).abs() < 1e-9));
 }
+
+fn golden_pixel(name: &str, scene: &str, pixel: (u32, u32), spp: u32) {
+    let mut s = shipped(scene, 320, 200);
+    s.settings.samples_per_pixel = spp;
+    let trace = trace_pixel(&s, pixel.0, pixel.1).unwrap();
+    let options = DiagramOptions { width: 960, height: 600, ..DiagramOptions::default() };
+    let pixmap = rayscope::diagram::draw_pixel(&s, &trace, 0, &options).unwrap().pixmap;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/integration/goldens")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_GOLDENS").is_some() {
+        pixmap.save_png(&path).unwrap();
+    }
+    let expected = tiny_skia::Pixmap::load_png(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
+    if expected.data() != pixmap.data() {
+        let new = path.with_extension("new.png");
+        pixmap.save_png(&new).unwrap();
+        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
+    }
+}
+
+#[test]
+fn golden_soft_shadows_with_the_spread_of_shadow_rays_and_the_pixel_samples() {
+    golden_pixel("soft-shadows-samples", "soft-shadows", (105, 150), 16);
+}
+
+#[test]
+fn golden_depth_of_field_with_lens_samples() {
+    golden_pixel("depth-of-field-lens", "depth-of-field", (40, 130), 16);
+}
+
+#[test]
+fn the_sample_positions_of_different_samplers_draw_differently() {
+    let draw_with = |sampler| {
+        let mut s = shipped("aa-edges", 160, 120);
+        s.settings.samples_per_pixel = 16;
+        s.settings.sampler = Some(sampler);
+        let trace = trace_pixel(&s, 60, 60).unwrap();
+        rayscope::diagram::draw_pixel(
+            &s,
+            &trace,
+            0,
+            &DiagramOptions { width: 640, height: 400, ..DiagramOptions::default() },
+        )
+        .unwrap()
+        .pixmap
+        .data()
+        .to_vec()
+    };
+    use rayscope::sampling::Sampler;
+    let (regular, random, stratified) =
+        (draw_with(Sampler::Regular), draw_with(Sampler::Random), draw_with(Sampler::Stratified));
+    assert_ne!(regular, random);
+    assert_ne!(random, stratified);
+    assert_ne!(regular, stratified);
+    let s = shipped("soft-shadows", 64, 48);
+    let trace = trace_pixel(&s, 10, 10).unwrap();
+    let e = rayscope::diagram::draw_pixel(&s, &trace, 16, &DiagramOptions::default()).err().unwrap();
+    assert_eq!(e.to_string(), "sample 16 does not exist: this pixel has samples 0 to 15");
+}

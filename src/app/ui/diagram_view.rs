@@ -2,7 +2,7 @@
 //! selected ray highlighted; click a ray to select it, scroll to zoom, drag to pan.
 
 use crate::app::state::{AppState, Command};
-use crate::diagram::{DiagramOptions, DrawnRay, PlaneChoice, draw_with_layout};
+use crate::diagram::{DiagramOptions, DrawnRay, PlaneChoice, draw_pixel};
 use egui::{Color32, Sense, Vec2};
 use glam::DVec2;
 use std::time::Instant;
@@ -12,6 +12,7 @@ use std::time::Instant;
 struct Key {
     version: u64,
     pixel: (u32, u32),
+    sample: usize,
     options: DiagramOptions,
 }
 
@@ -76,10 +77,15 @@ impl DiagramView {
             zoom: self.zoom,
             pan: self.pan,
         };
-        let key = Key { version: state.scene_version, pixel: pick.pixel, options: options.clone() };
+        let key = Key {
+            version: state.scene_version,
+            pixel: pick.pixel,
+            sample: pick.sample,
+            options: options.clone(),
+        };
         if self.key.as_ref() != Some(&key) {
             let start = Instant::now();
-            if let Ok(drawing) = draw_with_layout(&state.scene, pick.tree(), &options) {
+            if let Ok(drawing) = draw_pixel(&state.scene, &pick.trace, pick.sample, &options) {
                 let image = egui::ColorImage::from_rgba_premultiplied(
                     [pw as usize, ph as usize],
                     drawing.pixmap.data(),

@@ -35,14 +35,34 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
         return None;
     };
     let tree = pick.tree();
-    ui.label(format!("pixel ({}, {}): color {}", pick.pixel.0, pick.pixel.1, rgb(tree.color)));
+    ui.label(format!("pixel ({}, {}): color {}", pick.pixel.0, pick.pixel.1, rgb(pick.trace.color)));
+    let mut command = None;
+    let count = pick.trace.samples.len();
+    if count > 1 {
+        ui.label(format!("the average of {count} {} samples", pick.trace.sampler.name()));
+        let mut k = pick.sample;
+        if ui.add(egui::Slider::new(&mut k, 0..=count - 1).text("sample")).changed() {
+            command = Some(Command::SelectSample(k));
+        }
+        let v = &tree.sample.camera;
+        let mut values = format!("at ({:.3}, {:.3}) in the pixel", v.position[0], v.position[1]);
+        if let Some(l) = v.lens {
+            values.push_str(&format!(", lens ({:.3}, {:.3})", l[0], l[1]));
+        }
+        if let Some(t) = v.time {
+            values.push_str(&format!(", time {t:.3}"));
+        }
+        if !tree.sample.light_points.is_empty() {
+            values.push_str(&format!(", {} light point(s)", tree.sample.light_points.len()));
+        }
+        ui.label(format!("{values}: color {}", rgb(tree.color)));
+    }
     if tree.truncated {
         ui.colored_label(
             egui::Color32::RED,
             format!("{} rays were not recorded (cap {})", tree.unrecorded_rays, tree.ray_cap),
         );
     }
-    let mut command = None;
     let height = ui.available_height();
     egui::ScrollArea::vertical().id_salt("tree-scroll").max_height(height * 0.55).show(ui, |ui| {
         if let Some(root) = tree.rays.first() {
