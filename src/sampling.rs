@@ -66,7 +66,7 @@ impl Sampler {
 pub fn grid(count: u32) -> (u32, u32) {
     let count = count.max(1);
     let root = f64::from(count).sqrt();
-    let rows = (1..=root as u32).rev().find(|r| count % r == 0).unwrap_or(1);
+    let rows = (1..=root as u32).rev().find(|r| count.is_multiple_of(*r)).unwrap_or(1);
     let cols = count / rows;
     if f64::from(cols) <= 2.0 * root || count <= 3 {
         (cols, rows)
