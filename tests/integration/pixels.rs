@@ -14,14 +14,16 @@ fn every_pixel_tree_color_equals_the_rendered_pixel_bit_for_bit() {
         let image = render(&scene);
         for y in 0..36 {
             for x in 0..48 {
-                let tree = trace_pixel(&scene, x, y).unwrap().into_tree();
+                let trace = trace_pixel(&scene, x, y).unwrap();
                 let pixel = image.get(x, y).unwrap();
                 assert_eq!(
-                    tree.color.to_array().map(f64::to_bits),
+                    trace.color.to_array().map(f64::to_bits),
                     pixel.to_array().map(f64::to_bits),
                     "{name} ({x}, {y})"
                 );
-                assert_eq!(tree.rays[0].color, tree.color, "the primary ray returns the pixel colour");
+                for tree in &trace.samples {
+                    assert_eq!(tree.rays[0].color, tree.color, "each sample's primary ray returns its colour");
+                }
             }
         }
     }
