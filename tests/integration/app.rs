@@ -213,10 +213,11 @@ fn selecting_a_node_shows_its_t() {
     let refracted = tree.rays.iter().find(|r| r.kind == RayKind::Refracted).unwrap();
     let t = refracted.hit.as_ref().unwrap().t;
     let title = rayscope::app::ray_title(&h.state().state.scene, refracted);
-    h.get_by_label(&title).click();
+    // The tree node is the first widget with this title (the details panel may repeat it).
+    h.get_all_by_label(&title).next().expect("the refracted ray's node").click();
     h.run();
     assert_eq!(h.state().state.selected, Some(refracted.id));
-    h.get_by_label(&format!("{t:.5}"));
+    assert!(h.query_all_by_label(&format!("{t:.5}")).count() >= 1, "the details show t = {t:.5}");
 }
 
 #[test]
