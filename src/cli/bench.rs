@@ -85,21 +85,31 @@ fn shipped_scenes() -> Vec<PathBuf> {
     found
 }
 
-pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<ExitCode> {
-    let paths = if scenes.is_empty() { shipped_scenes() } else { scenes.to_vec() };
+pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option<u32>) -> Result<ExitCode> {
     let all = rayon::current_num_threads();
     let (one, many) = (pool(1)?, pool(all)?);
-    println!("rayscope bench: {width}x{height}, median of {runs} runs, 1 thread and {all} threads");
+    let mut loaded: Vec<Scene> = Vec::new();
+    for p in if scenes.is_empty() { shipped_scenes() } else { scenes.to_vec() } {
+        let mut scene = Scene::from_json_file(&p)?.with_image_size(width, height);
+        // By default: the Whitted scenes, or with --spp the scenes made for sampling.
+        if scenes.is_empty() && (scene.settings.samples_per_pixel > 1) != spp.is_some() {
+            continue;
+        }
+        if let Some(n) = spp {
+            scene.settings.samples_per_pixel = n;
+        }
+        loaded.push(scene);
+    }
+    let per_pixel = spp.map_or("the scene's samples per pixel".into(), |n| format!("{n} samples per pixel"));
+    println!(
+        "rayscope bench: {width}x{height}, {per_pixel}, median of {runs} runs, 1 thread and {all} threads"
+    );
     println!();
     println!(
         "| scene | rays | Mrays/s, 1 thread | Mrays/s, {all} threads | speed-up | dyn no-op / no-op (1 thread) | trace_pixel (centre) |"
     );
     println!("|---|---:|---:|---:|---:|---:|---:|");
-    let mut loaded: Vec<Scene> = Vec::new();
-    for p in &paths {
-        loaded.push(Scene::from_json_file(p)?.with_image_size(width, height));
-    }
-    if paths.is_empty() {
+    if loaded.is_empty() {
         loaded.push(Scene::builtin_default().with_image_size(width, height));
     }
     for scene in &loaded {
@@ -126,25 +136,13 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize) -> Result<E
             trace_us
         );
     }
-    println!();
-    println!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |");
-    println!("|---|---:|");
-    for scene in &loaded {
-        let trace = trace_pixel(scene, width / 2, height / 2)?;
-        let tree = trace.tree();
-        let options = rayscope::diagram::DiagramOptions::default();
-        let samples: Vec<f64> = (0..21)
-            .map(|_| {
-                let start = Instant::now();
-                std::hint::black_box(rayscope::diagram::draw(scene, tree, &options).ok());
-                start.elapsed().as_secs_f64()
-            })
-            .skip(1)
-            .collect();
-        println!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3);
+    match spp {
+        None => {
+            diagram_figures(&loaded, width, height)?;
+            app_figures(&loaded)?;
+        }
+        Some(_) => linearity(&loaded, runs, &many),
     }
-    println!();
-    app_figures(&loaded)?;
     println!();
     println!("rays = primary + shadow + reflected + refracted, counted by the tracer.");
     println!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the");
@@ -189,4 +187,49 @@ fn app_figures(scenes: &[Scene]) -> Result<()> {
         println!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3);
     }
     Ok(())
+}
+
+/// Drawing the last step of the centre pixel's diagram at 1280x800 on one thread.
+fn diagram_figures(scenes: &[Scene], width: u32, height: u32) -> Result<()> {
+    println!();
+    println!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |");
+    println!("|---|---:|");
+    for scene in scenes {
+        let trace = trace_pixel(scene, width / 2, height / 2)?;
+        let options = rayscope::diagram::DiagramOptions::default();
+        let samples: Vec<f64> = (0..21)
+            .map(|_| {
+                let start = Instant::now();
+                std::hint::black_box(rayscope::diagram::draw(scene, trace.tree(), &options).ok());
+                start.elapsed().as_secs_f64()
+            })
+            .skip(1)
+            .collect();
+        println!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3);
+    }
+    println!();
+    Ok(())
+}
+
+/// How render time grows with samples per pixel: the time at N samples over N times the
+/// time at one (1.00 is exactly linear), all threads.
+fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
+    println!();
+    println!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |");
+    println!("|---|---:|---:|---:|");
+    for scene in scenes {
+        let at = |n: u32| {
+            let mut s = scene.clone();
+            s.settings.samples_per_pixel = n;
+            pool.install(|| time(runs, || render_with(&s, || NoObserver, &|| {}))).0
+        };
+        let (t1, t4, t16) = (at(1), at(4), at(16));
+        println!(
+            "| {} | {:.0} ms | {:.2} | {:.2} |",
+            scene.name,
+            t1 * 1e3,
+            t4 / (4.0 * t1),
+            t16 / (16.0 * t1)
+        );
+    }
 }

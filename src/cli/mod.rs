@@ -99,7 +99,8 @@ enum Command {
     },
     /// Measure rays per second for scenes, on one thread and on all threads.
     Bench {
-        /// Scene files (default: every scenes/*.json shipped).
+        /// Scene files (default: the shipped one-sample scenes, or with --spp the shipped
+        /// sampled ones).
         scenes: Vec<PathBuf>,
         /// Image width.
         #[arg(long, default_value_t = 1024)]
@@ -110,6 +111,9 @@ enum Command {
         /// Timed runs per measurement (the median is reported).
         #[arg(long, default_value_t = 5)]
         runs: usize,
+        /// Samples per pixel for every scene; also reports how time grows with it.
+        #[arg(long)]
+        spp: Option<u32>,
     },
 }
 
@@ -270,7 +274,9 @@ pub fn run() -> Result<ExitCode> {
             commands::diagram(&scene, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
-        Some(Command::Bench { scenes, width, height, runs }) => bench::run(&scenes, width, height, runs),
+        Some(Command::Bench { scenes, width, height, runs, spp }) => {
+            bench::run(&scenes, width, height, runs, spp)
+        }
     }
 }
 

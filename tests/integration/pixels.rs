@@ -22,7 +22,10 @@ fn every_pixel_tree_color_equals_the_rendered_pixel_bit_for_bit() {
                     "{name} ({x}, {y})"
                 );
                 for tree in &trace.samples {
-                    assert_eq!(tree.rays[0].color, tree.color, "each sample's primary ray returns its colour");
+                    assert_eq!(
+                        tree.rays[0].color, tree.color,
+                        "each sample's primary ray returns its colour"
+                    );
                 }
             }
         }
