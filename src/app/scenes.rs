@@ -45,13 +45,7 @@ impl SceneSource {
 
 /// The built-in scene and every `*.json` in `dir`, sorted by name.
 pub fn shipped_scenes(dir: &Path) -> Vec<SceneSource> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "json"))
-                .collect()
-        })
-        .unwrap_or_default();
-    files.sort();
-    std::iter::once(SceneSource::Builtin).chain(files.into_iter().map(SceneSource::File)).collect()
+    std::iter::once(SceneSource::Builtin)
+        .chain(crate::scene::scene_files(dir).into_iter().map(SceneSource::File))
+        .collect()
 }

@@ -73,23 +73,15 @@ fn pool(threads: usize) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start the thread pool")
 }
 
-fn shipped_scenes() -> Vec<PathBuf> {
-    let mut found: Vec<PathBuf> = std::fs::read_dir("scenes")
-        .map(|dir| {
-            dir.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "json"))
-                .collect()
-        })
-        .unwrap_or_default();
-    found.sort();
-    found
-}
-
 pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option<u32>) -> Result<ExitCode> {
     let all = rayon::current_num_threads();
     let (one, many) = (pool(1)?, pool(all)?);
     let mut loaded: Vec<Scene> = Vec::new();
-    for p in if scenes.is_empty() { shipped_scenes() } else { scenes.to_vec() } {
+    for p in if scenes.is_empty() {
+        rayscope::scene::scene_files(std::path::Path::new("scenes"))
+    } else {
+        scenes.to_vec()
+    } {
         let mut scene = Scene::from_json_file(&p)?.with_image_size(width, height);
         // By default: the Whitted scenes, or with --spp the scenes made for sampling.
         if scenes.is_empty() && (scene.settings.samples_per_pixel > 1) != spp.is_some() {

@@ -2,7 +2,7 @@
 
 use super::progress::RowProgress;
 use anyhow::{Context, Result};
-use rayscope::diagram::{self, DiagramOptions, PlaneChoice};
+use rayscope::diagram::{self, DiagramOptions};
 use rayscope::render::{render_with, trace_pixel};
 use rayscope::tracer::NoObserver;
 use rayscope::{Scene, SceneError};
@@ -111,25 +111,12 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     }
 }
 
-/// What `rayscope diagram` was asked to draw.
-pub struct DiagramRequest {
-    pub pixel: (u32, u32),
-    pub step: Option<usize>,
-    pub sample: usize,
-    pub all_steps: bool,
-    pub gif: bool,
-    pub plane: PlaneChoice,
-    pub size: (u32, u32),
-    pub side_by_side: bool,
-    pub whole_scene: bool,
-}
-
-pub fn diagram(scene: &Scene, req: &DiagramRequest, output: &Path) -> Result<ExitCode> {
+pub fn diagram(scene: &Scene, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
     let trace = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
     let tree = sample_of(&trace, req.sample)?.clone();
     let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
     let mut options = DiagramOptions {
-        plane: req.plane,
+        plane: req.plane.into(),
         step: req.step.unwrap_or(usize::MAX),
         width: req.size.0,
         height: req.size.1,

@@ -59,33 +59,8 @@ enum Command {
     Diagram {
         /// Scene file (JSON); the built-in default scene if omitted.
         scene: Option<PathBuf>,
-        /// The pixel, as X,Y from the top-left corner.
-        #[arg(long, value_parser = parse_pixel)]
-        pixel: (u32, u32),
-        /// Draw the state after this many events (default: the last step, the whole tree).
-        #[arg(long, conflicts_with = "all_steps")]
-        step: Option<usize>,
-        /// The sample of the pixel to draw.
-        #[arg(long, default_value_t = 0)]
-        sample: usize,
-        /// Write every step: OUT-000.png, OUT-001.png, ...
-        #[arg(long)]
-        all_steps: bool,
-        /// With --all-steps, also write the steps as an animated GIF, OUT.gif.
-        #[arg(long, requires = "all_steps")]
-        gif: bool,
-        /// The cross-section plane.
-        #[arg(long, value_enum, default_value_t = PlaneArg::Incidence)]
-        plane: PlaneArg,
-        /// Diagram size, WxH.
-        #[arg(long, value_parser = parse_size, default_value = "1280x800")]
-        size: (u32, u32),
-        /// Put the 3D render, with the pixel marked, to the left of the diagram.
-        #[arg(long)]
-        side_by_side: bool,
-        /// Frame the whole scene, not just what the rays meet.
-        #[arg(long)]
-        whole_scene: bool,
+        #[command(flatten)]
+        request: DiagramArgs,
         /// Output PNG (with --all-steps, the pattern for the step files).
         #[arg(short, long, default_value = "diagram.png")]
         output: PathBuf,
@@ -115,6 +90,38 @@ enum Command {
         #[arg(long)]
         spp: Option<u32>,
     },
+}
+
+/// What `rayscope diagram` draws.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct DiagramArgs {
+    /// The pixel, as X,Y from the top-left corner.
+    #[arg(long, value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Draw the state after this many events (default: the last step, the whole tree).
+    #[arg(long, conflicts_with = "all_steps")]
+    pub step: Option<usize>,
+    /// The sample of the pixel to draw.
+    #[arg(long, default_value_t = 0)]
+    pub sample: usize,
+    /// Write every step: OUT-000.png, OUT-001.png, ...
+    #[arg(long)]
+    pub all_steps: bool,
+    /// With --all-steps, also write the steps as an animated GIF, OUT.gif.
+    #[arg(long, requires = "all_steps")]
+    pub gif: bool,
+    /// The cross-section plane.
+    #[arg(long, value_enum, default_value_t = PlaneArg::Incidence)]
+    pub plane: PlaneArg,
+    /// Diagram size, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "1280x800")]
+    pub size: (u32, u32),
+    /// Put the 3D render, with the pixel marked, to the left of the diagram.
+    #[arg(long)]
+    pub side_by_side: bool,
+    /// Frame the whole scene, not just what the rays meet.
+    #[arg(long)]
+    pub whole_scene: bool,
 }
 
 /// Settings that override the scene file.
@@ -156,13 +163,23 @@ enum Format {
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum PlaneArg {
+pub enum PlaneArg {
     /// The plane of incidence at the first hit (eye, primary ray, normal).
     Incidence,
     /// The camera's horizontal plane through the primary ray.
     Horizontal,
     /// The camera's vertical plane through the primary ray.
     Vertical,
+}
+
+impl From<PlaneArg> for rayscope::diagram::PlaneChoice {
+    fn from(p: PlaneArg) -> Self {
+        match p {
+            PlaneArg::Incidence => rayscope::diagram::PlaneChoice::Incidence,
+            PlaneArg::Horizontal => rayscope::diagram::PlaneChoice::Horizontal,
+            PlaneArg::Vertical => rayscope::diagram::PlaneChoice::Vertical,
+        }
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -240,37 +257,8 @@ pub fn run() -> Result<ExitCode> {
             let scene = load_scene(scene.as_deref(), overrides)?;
             commands::trace(&scene, pixel, sample, format == Format::Json)
         }
-        Some(Command::Diagram {
-            scene,
-            pixel,
-            step,
-            sample,
-            all_steps,
-            gif,
-            plane,
-            size,
-            side_by_side,
-            whole_scene,
-            output,
-            overrides,
-        }) => {
+        Some(Command::Diagram { scene, request, output, overrides }) => {
             let scene = load_scene(scene.as_deref(), overrides)?;
-            let plane = match plane {
-                PlaneArg::Incidence => rayscope::diagram::PlaneChoice::Incidence,
-                PlaneArg::Horizontal => rayscope::diagram::PlaneChoice::Horizontal,
-                PlaneArg::Vertical => rayscope::diagram::PlaneChoice::Vertical,
-            };
-            let request = commands::DiagramRequest {
-                pixel,
-                step,
-                sample,
-                all_steps,
-                gif,
-                plane,
-                size,
-                side_by_side,
-                whole_scene,
-            };
             commands::diagram(&scene, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),

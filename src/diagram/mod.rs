@@ -148,6 +148,14 @@ pub fn draw_with_layout(
     tree: &RayTree,
     options: &DiagramOptions,
 ) -> Result<Drawing, DiagramError> {
+    let options = checked(tree, options)?;
+    let plane = CrossSection::choose(scene, tree, options.plane);
+    draw::draw(scene, tree, None, &plane, &options)
+        .ok_or(DiagramError::BadSize(options.width, options.height))
+}
+
+/// The options with the step resolved (`usize::MAX`: the last), or what is wrong with them.
+fn checked(tree: &RayTree, options: &DiagramOptions) -> Result<DiagramOptions, DiagramError> {
     let last = tree.events.len();
     let step = if options.step == usize::MAX { last } else { options.step };
     if step > last {
@@ -157,9 +165,7 @@ pub fn draw_with_layout(
     if !(64..=8192).contains(&w) || !(64..=8192).contains(&h) {
         return Err(DiagramError::BadSize(w, h));
     }
-    let plane = CrossSection::choose(scene, tree, options.plane);
-    let options = DiagramOptions { step, ..options.clone() };
-    draw::draw(scene, tree, None, &plane, &options).ok_or(DiagramError::BadSize(w, h))
+    Ok(DiagramOptions { step, ..options.clone() })
 }
 
 /// Draws sample `sample` of a traced pixel like [`draw_with_layout`], and, when the pixel
@@ -174,18 +180,10 @@ pub fn draw_pixel(
 ) -> Result<Drawing, DiagramError> {
     let count = trace.samples.len();
     let tree = trace.sample(sample).ok_or(DiagramError::NoSuchSample { sample, count })?;
-    let last = tree.events.len();
-    let step = if options.step == usize::MAX { last } else { options.step };
-    if step > last {
-        return Err(DiagramError::NoSuchStep { step, last });
-    }
-    let (w, h) = (options.width, options.height);
-    if !(64..=8192).contains(&w) || !(64..=8192).contains(&h) {
-        return Err(DiagramError::BadSize(w, h));
-    }
+    let options = checked(tree, options)?;
     let plane = CrossSection::choose(scene, tree, options.plane);
-    let options = DiagramOptions { step, ..options.clone() };
-    draw::draw(scene, tree, Some(trace), &plane, &options).ok_or(DiagramError::BadSize(w, h))
+    draw::draw(scene, tree, Some(trace), &plane, &options)
+        .ok_or(DiagramError::BadSize(options.width, options.height))
 }
 
 /// The lecture's slide layout: the render with the pixel marked, beside the diagram.

@@ -31,6 +31,20 @@ use std::path::Path;
 /// The built-in scene used when no scene file is given.
 pub const DEFAULT_SCENE_JSON: &str = include_str!("../../scenes/default.json");
 
+/// The scene files (`*.json`) in `dir`, sorted by name; none if it cannot be read.
+#[must_use]
+pub fn scene_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
 /// An object: a shape, a material and an optional name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {

@@ -106,20 +106,7 @@ fn golden(name: &str, scene: &str, pixel: (u32, u32), step: Option<usize>, plane
         &DiagramOptions { plane, step, width: 960, height: 600, ..DiagramOptions::default() },
     )
     .unwrap();
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/integration/goldens")
-        .join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDENS").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        pixmap.save_png(&path).unwrap();
-    }
-    let expected = tiny_skia::Pixmap::load_png(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
-    if expected.data() != pixmap.data() {
-        let new = path.with_extension("new.png");
-        pixmap.save_png(&new).unwrap();
-        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
-    }
+    compare_with_golden(name, &pixmap);
 }
 
 #[test]
@@ -170,19 +157,7 @@ fn golden_pixel(name: &str, scene: &str, pixel: (u32, u32), spp: u32) {
     let trace = trace_pixel(&s, pixel.0, pixel.1).unwrap();
     let options = DiagramOptions { width: 960, height: 600, ..DiagramOptions::default() };
     let pixmap = rayscope::diagram::draw_pixel(&s, &trace, 0, &options).unwrap().pixmap;
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/integration/goldens")
-        .join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDENS").is_some() {
-        pixmap.save_png(&path).unwrap();
-    }
-    let expected = tiny_skia::Pixmap::load_png(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
-    if expected.data() != pixmap.data() {
-        let new = path.with_extension("new.png");
-        pixmap.save_png(&new).unwrap();
-        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
-    }
+    compare_with_golden(name, &pixmap);
 }
 
 #[test]
@@ -223,4 +198,23 @@ fn the_sample_positions_of_different_samplers_draw_differently() {
     let trace = trace_pixel(&s, 10, 10).unwrap();
     let e = rayscope::diagram::draw_pixel(&s, &trace, 16, &DiagramOptions::default()).err().unwrap();
     assert_eq!(e.to_string(), "sample 16 does not exist: this pixel has samples 0 to 15");
+}
+
+/// Exact comparison with `tests/integration/goldens/NAME.png` (`UPDATE_GOLDENS=1` rewrites
+/// it); a mismatch leaves the new drawing beside the golden as NAME.new.png.
+fn compare_with_golden(name: &str, pixmap: &tiny_skia::Pixmap) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/integration/goldens")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_GOLDENS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        pixmap.save_png(&path).unwrap();
+    }
+    let expected = tiny_skia::Pixmap::load_png(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
+    if expected.data() != pixmap.data() {
+        let new = path.with_extension("new.png");
+        pixmap.save_png(&new).unwrap();
+        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
+    }
 }
