@@ -31,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod accel;
 #[cfg(feature = "app")]
 pub mod app;
 pub mod camera;

@@ -128,6 +128,7 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
             trace_us
         );
     }
+    acceleration(&loaded, runs, &many);
     match spp {
         None => {
             diagram_figures(&loaded, width, height)?;
@@ -222,6 +223,32 @@ fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
             t1 * 1e3,
             t4 / (4.0 * t1),
             t16 / (16.0 * t1)
+        );
+    }
+}
+
+/// For the scenes that build a bounding volume hierarchy: rays per second with it and with
+/// every object tested, all threads, in the same run.
+fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
+    let accelerated: Vec<&Scene> = scenes.iter().filter(|s| s.acceleration.is_some()).collect();
+    if accelerated.is_empty() {
+        return;
+    }
+    println!();
+    println!("| scene | objects | Mrays/s, BVH | Mrays/s, every object | speed-up |");
+    println!("|---|---:|---:|---:|---:|");
+    for scene in accelerated {
+        let plain = scene.clone().without_acceleration();
+        let (tb, r) = pool.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
+        let (tp, _) = pool.install(|| time(runs.min(3), || render_with(&plain, || NoObserver, &|| {})));
+        let rays = r.stats.total() as f64;
+        println!(
+            "| {} | {} | {:.2} | {:.2} | {:.1}x |",
+            scene.name,
+            scene.objects.len(),
+            rays / tb / 1e6,
+            rays / tp / 1e6,
+            tp / tb
         );
     }
 }

@@ -151,6 +151,7 @@ pub(crate) fn build(
         materials,
         objects,
         warnings: Vec::new(),
+        acceleration: None,
     };
     Ok((scene, ck.warnings))
 }

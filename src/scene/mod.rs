@@ -22,6 +22,7 @@ pub mod spec;
 pub use error::{Diagnostic, SceneError};
 pub use spec::SceneSpec;
 
+use crate::accel::{BVH_THRESHOLD, Bvh};
 use crate::geometry::{Ray, Shape};
 use crate::sampling::Sampler;
 use crate::{Camera, Color, Environment, Light, Material};
@@ -103,6 +104,10 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Problems that do not stop rendering (a degenerate triangle, say).
     pub warnings: Vec<Diagnostic>,
+    /// The bounding volume hierarchy over `objects`, built when there are enough of them
+    /// (see [`crate::accel`]). After changing `objects` or the shutter, call
+    /// [`Scene::rebuild_acceleration`].
+    pub acceleration: Option<Bvh>,
 }
 
 impl Scene {
@@ -117,6 +122,7 @@ impl Scene {
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) => {
                 scene.warnings = locate_all(warnings);
+                scene.rebuild_acceleration();
                 Ok(scene)
             }
             Err(problems) => Err(SceneError::Invalid(locate_all(problems))),
@@ -136,7 +142,10 @@ impl Scene {
         let src = serde_json::to_string_pretty(spec).unwrap_or_default();
         let name = spec.name.as_deref().unwrap_or("scene");
         match build::build(spec, name, Path::new("")) {
-            Ok((scene, _)) => Ok(scene),
+            Ok((mut scene, _)) => {
+                scene.rebuild_acceleration();
+                Ok(scene)
+            }
             Err(problems) => Err(SceneError::Invalid(
                 problems.into_iter().map(|p| diagnostic(&src, "<spec>", &p.path, p.message)).collect(),
             )),
@@ -167,10 +176,29 @@ impl Scene {
         }
     }
 
-    /// The nearest hit: object index and `t`.
+    /// Builds (or drops) the bounding volume hierarchy for the objects as they are now: one
+    /// is built from [`BVH_THRESHOLD`] bounded objects on.
+    pub fn rebuild_acceleration(&mut self) {
+        let bounded = self.objects.iter().filter(|o| !matches!(o.shape, Shape::Plane(_))).count();
+        self.acceleration =
+            (bounded >= BVH_THRESHOLD).then(|| Bvh::build(&self.objects, self.camera.shutter));
+    }
+
+    /// This scene traced by testing every object (the baseline the hierarchy is measured
+    /// against).
+    #[must_use]
+    pub fn without_acceleration(mut self) -> Scene {
+        self.acceleration = None;
+        self
+    }
+
+    /// The nearest hit: object index and `t` (on equal `t`, the lower index).
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<(usize, f64)> {
+        if let Some(bvh) = &self.acceleration {
+            return bvh.intersect(&self.objects, ray);
+        }
         let mut best: Option<(usize, f64)> = None;
         let mut probe = *ray;
         for (i, object) in self.objects.iter().enumerate() {
@@ -186,6 +214,9 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn occluded(&self, ray: &Ray) -> Option<(usize, f64)> {
+        if let Some(bvh) = &self.acceleration {
+            return bvh.occluded(&self.objects, ray);
+        }
         self.objects.iter().enumerate().find_map(|(i, o)| o.shape.intersect(ray).map(|t| (i, t)))
     }
 

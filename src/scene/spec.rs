@@ -27,6 +27,9 @@ pub struct SceneSpec {
     /// Shown in titles and trace output; defaults to the file name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// What the scene is for, in words (not used by the tracer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
     /// The pinhole camera.
     #[serde(default)]
     pub camera: CameraSpec,

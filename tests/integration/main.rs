@@ -1,5 +1,6 @@
 //! Integration tests: one binary, a module per subject.
 
+mod accel;
 #[cfg(feature = "app")]
 mod app;
 mod cli;

@@ -1,0 +1,240 @@
+//! Bounding volumes: a bounding volume hierarchy over the objects that have bounds.
+//!
+//! The lecture's remedy for "every ray is tested against every object": bounding boxes,
+//! nested. A scene with few objects keeps the plain loop (it is faster there, and models no
+//! more than the scene needs); from [`BVH_THRESHOLD`] bounded objects on, the scene builds a
+//! [`Bvh`]. Infinite planes have no bounds and are always tested. The hierarchy returns
+//! exactly the hit the plain loop returns (nearest `t`, the lower object index on a tie), so
+//! images and trees do not depend on it.
+
+mod aabb;
+
+pub use aabb::Aabb;
+
+use crate::geometry::Ray;
+use crate::scene::Object;
+
+/// The number of bounded objects from which a scene builds a hierarchy.
+pub const BVH_THRESHOLD: usize = 12;
+/// Objects per leaf at most.
+const LEAF_SIZE: usize = 4;
+/// Bins per axis for the surface area heuristic.
+const BINS: usize = 12;
+
+/// The bin of centroid coordinate `c` in `[lo, hi]`.
+fn bin_of(c: f64, lo: f64, hi: f64) -> usize {
+    (((c - lo) / (hi - lo)) * BINS as f64).clamp(0.0, BINS as f64 - 1.0) as usize
+}
+
+/// Partitions `items` by the best binned surface-area-heuristic split over the three axes
+/// and returns the split point, or `None` if every centroid falls into one place or a leaf
+/// is cheaper.
+fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
+    let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
+    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins on the left)
+    for axis in 0..3 {
+        let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+        if hi - lo <= 0.0 {
+            continue;
+        }
+        let mut counts = [0usize; BINS];
+        let mut boxes = [Aabb::EMPTY; BINS];
+        for (_, b) in items.iter() {
+            let k = bin_of(b.centre()[axis], lo, hi);
+            counts[k] += 1;
+            boxes[k] = boxes[k].union(b);
+        }
+        for left_bins in 1..BINS {
+            let nl: usize = counts[..left_bins].iter().sum();
+            let nr: usize = counts[left_bins..].iter().sum();
+            if nl == 0 || nr == 0 {
+                continue;
+            }
+            let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+            let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+            let cost = bl.area() * nl as f64 + br.area() * nr as f64;
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, left_bins));
+            }
+        }
+    }
+    let (cost, axis, left_bins) = best?;
+    if cost >= bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE {
+        return None;
+    }
+    let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+    // A stable partition keeps the build deterministic.
+    let (mut left, right): (Vec<_>, Vec<_>) =
+        items.iter().partition(|(_, b)| bin_of(b.centre()[axis], lo, hi) < left_bins);
+    let mid = left.len();
+    left.extend(right);
+    items.copy_from_slice(&left);
+    Some(mid)
+}
+
+/// A node: a box and either two children or a run of objects.
+#[derive(Debug, Clone, PartialEq)]
+struct Node {
+    bounds: Aabb,
+    /// Leaf: `first..first + count` in `order`; inner: `count == 0`, children at `first`
+    /// and `first + 1`.
+    first: u32,
+    count: u32,
+}
+
+/// A bounding volume hierarchy (median split on the widest axis of the centroids).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    /// Object indices, in leaf order.
+    order: Vec<u32>,
+    /// Objects without bounds (planes), tested on every ray.
+    unbounded: Vec<u32>,
+}
+
+impl Bvh {
+    /// Builds the hierarchy; `time` is the shutter interval moving objects are bounded over.
+    /// Objects are referred to by their index in `objects`.
+    #[must_use]
+    pub fn build(objects: &[Object], time: [f64; 2]) -> Bvh {
+        let mut items: Vec<(u32, Aabb)> = Vec::new();
+        let mut unbounded = Vec::new();
+        for (i, o) in objects.iter().enumerate() {
+            match Aabb::of(&o.shape, time) {
+                Some(b) => items.push((i as u32, b)),
+                None => unbounded.push(i as u32),
+            }
+        }
+        let mut bvh = Bvh { nodes: Vec::new(), order: Vec::with_capacity(items.len()), unbounded };
+        if !items.is_empty() {
+            bvh.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+            bvh.split(0, &mut items);
+        }
+        bvh
+    }
+
+    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)]) {
+        let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
+        if items.len() <= LEAF_SIZE {
+            self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
+            self.order.extend(items.iter().map(|(i, _)| *i));
+            return;
+        }
+        let mid = match sah_split(items, &bounds) {
+            Some(mid) => mid,
+            None => {
+                // All centroids in one place, or no split pays: split at the median.
+                let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
+                let axis = centroids.widest_axis();
+                let mid = items.len() / 2;
+                items.select_nth_unstable_by(mid, |a, b| {
+                    a.1.centre()[axis].total_cmp(&b.1.centre()[axis]).then(a.0.cmp(&b.0))
+                });
+                mid
+            }
+        };
+        let first = self.nodes.len() as u32;
+        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+        self.nodes[node] = Node { bounds, first, count: 0 };
+        let (left, right) = items.split_at_mut(mid);
+        self.split(first as usize, left);
+        self.split(first as usize + 1, right);
+    }
+
+    /// The nearest hit `(object, t)` among `shapes`, exactly as a plain loop finds it.
+    #[must_use]
+    pub fn intersect(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        let consider = |i: u32, best: &mut Option<(usize, f64)>| {
+            let i = i as usize;
+            let mut probe = *ray;
+            if let Some((_, t)) = *best {
+                probe.t_max = t.next_up(); // ties are kept: the lower index wins below
+            }
+            if let Some(t) = objects[i].shape.intersect(&probe) {
+                let better = match *best {
+                    None => true,
+                    Some((bi, bt)) => t < bt || (t == bt && i < bi),
+                };
+                if better {
+                    *best = Some((i, t));
+                }
+            }
+        };
+        for &i in &self.unbounded {
+            consider(i, &mut best);
+        }
+        if self.nodes.is_empty() {
+            return best;
+        }
+        let inv = ray.direction.recip();
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            let limit = best.map_or(ray.t_max, |(_, t)| t);
+            if !node.bounds.hit(ray, inv, limit) {
+                continue;
+            }
+            if node.count > 0 {
+                for k in node.first..node.first + node.count {
+                    consider(self.order[k as usize], &mut best);
+                }
+            } else if top + 2 <= stack.len() {
+                // Visit the nearer child first.
+                let (a, b) = (node.first, node.first + 1);
+                let da = self.nodes[a as usize].bounds.entry(ray, inv);
+                let db = self.nodes[b as usize].bounds.entry(ray, inv);
+                let (near, far) = if da <= db { (a, b) } else { (b, a) };
+                stack[top] = far;
+                stack[top + 1] = near;
+                top += 2;
+            }
+        }
+        best
+    }
+
+    /// Any hit before `ray.t_max`.
+    #[must_use]
+    pub fn occluded(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
+        for &i in &self.unbounded {
+            if let Some(t) = objects[i as usize].shape.intersect(ray) {
+                return Some((i as usize, t));
+            }
+        }
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let inv = ray.direction.recip();
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if !node.bounds.hit(ray, inv, ray.t_max) {
+                continue;
+            }
+            if node.count > 0 {
+                for k in node.first..node.first + node.count {
+                    let i = self.order[k as usize] as usize;
+                    if let Some(t) = objects[i].shape.intersect(ray) {
+                        return Some((i, t));
+                    }
+                }
+            } else if top + 2 <= stack.len() {
+                stack[top] = node.first;
+                stack[top + 1] = node.first + 1;
+                top += 2;
+            }
+        }
+        None
+    }
+
+    /// Nodes in the hierarchy.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+}
