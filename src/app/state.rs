@@ -264,10 +264,9 @@ impl AppState {
                 self.source = source;
                 self.loaded = scene;
                 self.error = None;
+                // A reload keeps the user's size, depth and lights (unless the lights changed).
                 if reset_settings || !same_lights {
                     self.settings = LiveSettings::of(&self.loaded);
-                } else {
-                    // A reload keeps the user's size, depth and lights.
                 }
                 self.rebuild();
             }
