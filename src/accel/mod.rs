@@ -18,6 +18,9 @@ use crate::scene::Object;
 pub const BVH_THRESHOLD: usize = 12;
 /// Objects per leaf at most.
 const LEAF_SIZE: usize = 4;
+/// The deepest a node may be: past `MAX_DEPTH - 32` the build splits at the median, which
+/// halves the objects at every level, so no tree gets deeper than this.
+const MAX_DEPTH: usize = 96;
 /// Bins per axis for the surface area heuristic.
 const BINS: usize = 12;
 
@@ -108,19 +111,20 @@ impl Bvh {
         let mut bvh = Bvh { nodes: Vec::new(), order: Vec::with_capacity(items.len()), unbounded };
         if !items.is_empty() {
             bvh.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
-            bvh.split(0, &mut items);
+            bvh.split(0, &mut items, 0);
         }
         bvh
     }
 
-    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)]) {
+    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)], depth: usize) {
         let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
         if items.len() <= LEAF_SIZE {
             self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
             self.order.extend(items.iter().map(|(i, _)| *i));
             return;
         }
-        let mid = match sah_split(items, &bounds) {
+        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds) } else { None };
+        let mid = match sah {
             Some(mid) => mid,
             None => {
                 // All centroids in one place, or no split pays: split at the median.
@@ -138,98 +142,85 @@ impl Bvh {
         self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
         self.nodes[node] = Node { bounds, first, count: 0 };
         let (left, right) = items.split_at_mut(mid);
-        self.split(first as usize, left);
-        self.split(first as usize + 1, right);
+        self.split(first as usize, left, depth + 1);
+        self.split(first as usize + 1, right, depth + 1);
     }
 
-    /// The nearest hit `(object, t)` among `shapes`, exactly as a plain loop finds it.
+    /// The nearest hit `(object, t)` among `objects`, exactly as a plain loop finds it.
     #[must_use]
     pub fn intersect(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
-        let consider = |i: u32, best: &mut Option<(usize, f64)>| {
+        let mut consider = |i: u32| {
             let i = i as usize;
             let mut probe = *ray;
-            if let Some((_, t)) = *best {
+            if let Some((_, t)) = best {
                 probe.t_max = t.next_up(); // ties are kept: the lower index wins below
             }
-            if let Some(t) = objects[i].shape.intersect(&probe) {
-                let better = match *best {
-                    None => true,
-                    Some((bi, bt)) => t < bt || (t == bt && i < bi),
-                };
-                if better {
-                    *best = Some((i, t));
-                }
+            if let Some(t) = objects[i].shape.intersect(&probe)
+                && best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
+            {
+                best = Some((i, t));
             }
+            Some(best.map_or(ray.t_max, |(_, t)| t))
         };
+        self.traverse(ray, true, &mut consider);
+        best
+    }
+
+    /// Any hit before `ray.t_max` (the first found).
+    #[must_use]
+    pub fn occluded(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
+        let mut found = None;
+        self.traverse(ray, false, &mut |i| {
+            let i = i as usize;
+            found = objects[i].shape.intersect(ray).map(|t| (i, t));
+            if found.is_some() { None } else { Some(ray.t_max) }
+        });
+        found
+    }
+
+    /// Offers every object whose boxes the ray meets to `visit`, the unbounded ones first;
+    /// `visit` returns the current limit on `t` (boxes entered beyond it are skipped) or
+    /// `None` to stop. With `nearest_first` the nearer child of a node is visited first.
+    fn traverse(&self, ray: &Ray, nearest_first: bool, visit: &mut dyn FnMut(u32) -> Option<f64>) {
+        let mut limit = ray.t_max;
         for &i in &self.unbounded {
-            consider(i, &mut best);
+            match visit(i) {
+                Some(l) => limit = l,
+                None => return,
+            }
         }
         if self.nodes.is_empty() {
-            return best;
+            return;
         }
         let inv = ray.direction.recip();
-        let mut stack = [0u32; 64];
+        // The build keeps the depth below MAX_DEPTH, so two pushes per level always fit.
+        let mut stack = [0u32; 2 * MAX_DEPTH + 2];
         let mut top = 1;
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            let limit = best.map_or(ray.t_max, |(_, t)| t);
             if !node.bounds.hit(ray, inv, limit) {
                 continue;
             }
             if node.count > 0 {
                 for k in node.first..node.first + node.count {
-                    consider(self.order[k as usize], &mut best);
-                }
-            } else if top + 2 <= stack.len() {
-                // Visit the nearer child first.
-                let (a, b) = (node.first, node.first + 1);
-                let da = self.nodes[a as usize].bounds.entry(ray, inv);
-                let db = self.nodes[b as usize].bounds.entry(ray, inv);
-                let (near, far) = if da <= db { (a, b) } else { (b, a) };
-                stack[top] = far;
-                stack[top + 1] = near;
-                top += 2;
-            }
-        }
-        best
-    }
-
-    /// Any hit before `ray.t_max`.
-    #[must_use]
-    pub fn occluded(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
-        for &i in &self.unbounded {
-            if let Some(t) = objects[i as usize].shape.intersect(ray) {
-                return Some((i as usize, t));
-            }
-        }
-        if self.nodes.is_empty() {
-            return None;
-        }
-        let inv = ray.direction.recip();
-        let mut stack = [0u32; 64];
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let node = &self.nodes[stack[top] as usize];
-            if !node.bounds.hit(ray, inv, ray.t_max) {
-                continue;
-            }
-            if node.count > 0 {
-                for k in node.first..node.first + node.count {
-                    let i = self.order[k as usize] as usize;
-                    if let Some(t) = objects[i].shape.intersect(ray) {
-                        return Some((i, t));
+                    match visit(self.order[k as usize]) {
+                        Some(l) => limit = l,
+                        None => return,
                     }
                 }
-            } else if top + 2 <= stack.len() {
-                stack[top] = node.first;
-                stack[top + 1] = node.first + 1;
-                top += 2;
+                continue;
             }
+            let (a, b) = (node.first, node.first + 1);
+            let far_first = nearest_first
+                && self.nodes[b as usize].bounds.entry(ray, inv)
+                    < self.nodes[a as usize].bounds.entry(ray, inv);
+            let (near, far) = if far_first { (b, a) } else { (a, b) };
+            stack[top] = far;
+            stack[top + 1] = near;
+            top += 2;
         }
-        None
     }
 
     /// Nodes in the hierarchy.

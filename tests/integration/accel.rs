@@ -83,3 +83,22 @@ fn moving_spheres_are_bounded_over_the_whole_shutter() {
         "the sphere that moved from x = 0 to x = 5 is at 4.5 at t = 0.9"
     );
 }
+
+#[test]
+fn a_lopsided_scene_that_makes_a_deep_tree_still_finds_every_hit() {
+    // Spheres at x = 1.03^i: each split peels off the outermost few, so the surface area
+    // heuristic alone would build a very deep tree.
+    let objects: Vec<String> = (0..400)
+        .map(|i| format!(r#"{{ "type": "sphere", "center": [{}, 0, 0], "radius": 0.001 }}"#, 1.03f64.powi(i)))
+        .collect();
+    let scene =
+        Scene::from_json_str(&format!(r#"{{ "objects": [{}] }}"#, objects.join(",")), "deep.json").unwrap();
+    let plain = scene.clone().without_acceleration();
+    for i in 0..400 {
+        let x = 1.03f64.powi(i);
+        let ray = Ray::new(DVec3::new(x, 5.0, 0.0), -DVec3::Y);
+        assert_eq!(scene.intersect(&ray).map(|(k, _)| k), Some(i as usize), "sphere {i}");
+        assert_eq!(scene.intersect(&ray), plain.intersect(&ray));
+        assert!(scene.occluded(&ray).is_some());
+    }
+}
