@@ -11,6 +11,14 @@ fn text(o: &Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
 
+/// Width and height of a PNG file, read from its header.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", path.display());
+    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (word(16), word(20))
+}
+
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("rayscope-test-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -33,10 +41,7 @@ fn every_shipped_scene_renders_to_a_png_of_the_asked_size() {
             "40",
         ]);
         assert!(o.status.success(), "{name}: {}", text(&o));
-        let bytes = std::fs::read(&out).unwrap();
-        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-        assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 64);
-        assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 40);
+        assert_eq!(png_size(&out), (64, 40));
     }
 }
 
@@ -211,10 +216,8 @@ fn diagram_side_by_side_puts_the_render_left_of_the_diagram() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
-    let bytes = std::fs::read(&out).unwrap();
     // The 320x240 render scaled to the diagram's height of 480 is 640 wide.
-    assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 640 + 640);
-    assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 480);
+    assert_eq!(png_size(&out), (640 + 640, 480));
 }
 
 #[test]
