@@ -149,8 +149,19 @@ fn harness() -> Harness<'static, RayscopeUi> {
         .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui)
 }
 
+/// Lets the background render finish, so that nothing changes between frames.
+fn wait_for_render(h: &mut Harness<'static, RayscopeUi>) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while !h.state().render_complete() && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    h.run();
+}
+
 /// Clicks the centre of the render, as a user would.
 fn click_render_centre(h: &mut Harness<'static, RayscopeUi>) {
+    wait_for_render(h);
     let centre = h.get_by_label("Render").rect().center();
     h.event(egui::Event::PointerMoved(centre));
     h.event(egui::Event::PointerButton {

@@ -75,7 +75,8 @@ impl RenderView {
             (true, d) => format!("Render {w}×{h}: pass 1/{d}…"),
             (false, _) => format!("Render {w}×{h}: rendering…"),
         };
-        ui.label(status);
+        // One line, always: the image must not move when the status text changes.
+        ui.add(egui::Label::new(status).truncate());
         let avail = ui.available_size() - Vec2::new(0.0, 24.0);
         let aspect = w as f32 / h as f32;
         let size = if avail.x / avail.y.max(1.0) > aspect {
@@ -184,7 +185,7 @@ impl RenderView {
                 self.zoom
             ),
         };
-        ui.label(egui::RichText::new(readout).monospace());
+        ui.add(egui::Label::new(egui::RichText::new(readout).monospace()).truncate());
         command
     }
 }
