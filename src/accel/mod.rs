@@ -150,7 +150,7 @@ impl Bvh {
     #[must_use]
     pub fn intersect(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
-        let mut consider = |i: u32| {
+        let consider = |i: u32| {
             let i = i as usize;
             let mut probe = *ray;
             if let Some((_, t)) = best {
@@ -163,7 +163,7 @@ impl Bvh {
             }
             Some(best.map_or(ray.t_max, |(_, t)| t))
         };
-        self.traverse(ray, true, &mut consider);
+        self.traverse(ray, true, consider);
         best
     }
 
@@ -171,7 +171,7 @@ impl Bvh {
     #[must_use]
     pub fn occluded(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
         let mut found = None;
-        self.traverse(ray, false, &mut |i| {
+        self.traverse(ray, false, |i| {
             let i = i as usize;
             found = objects[i].shape.intersect(ray).map(|t| (i, t));
             if found.is_some() { None } else { Some(ray.t_max) }
@@ -182,7 +182,8 @@ impl Bvh {
     /// Offers every object whose boxes the ray meets to `visit`, the unbounded ones first;
     /// `visit` returns the current limit on `t` (boxes entered beyond it are skipped) or
     /// `None` to stop. With `nearest_first` the nearer child of a node is visited first.
-    fn traverse(&self, ray: &Ray, nearest_first: bool, visit: &mut dyn FnMut(u32) -> Option<f64>) {
+    #[inline]
+    fn traverse(&self, ray: &Ray, nearest_first: bool, mut visit: impl FnMut(u32) -> Option<f64>) {
         let mut limit = ray.t_max;
         for &i in &self.unbounded {
             match visit(i) {

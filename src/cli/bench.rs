@@ -109,7 +109,11 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
         let (tn, _) = many.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
         let (td, rd) =
             one.install(|| time(runs, || render_with(scene, || DynNoop(Box::new(Opaque)), &|| {})));
-        assert_eq!(r.image, rd.image, "observers must not change the image");
+        anyhow::ensure!(
+            r.image == rd.image,
+            "{}: the observer changed the image (a bug: please report it)",
+            scene.name
+        );
         let rays = r.stats.total() as f64;
         let trace_runs = 50;
         let start = Instant::now();

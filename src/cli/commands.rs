@@ -113,7 +113,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
 
 pub fn diagram(scene: &Scene, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
     let trace = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
-    let tree = sample_of(&trace, req.sample)?.clone();
+    let tree = sample_of(&trace, req.sample)?;
     let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
     let mut options = DiagramOptions {
         plane: req.plane.into(),
@@ -135,7 +135,7 @@ pub fn diagram(scene: &Scene, req: &super::DiagramArgs, output: &Path) -> Result
     if req.all_steps {
         let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
         let dir = output.parent().unwrap_or(Path::new(""));
-        let count = diagram::step_count(&tree);
+        let count = diagram::step_count(tree);
         let mut frames = Vec::new();
         for step in 0..count {
             options.step = step;

@@ -128,13 +128,19 @@ impl Drawing {
     /// The drawn ray nearest to `p` within `tolerance` pixels.
     #[must_use]
     pub fn ray_at(&self, p: DVec2, tolerance: f64) -> Option<RayId> {
-        self.rays
-            .iter()
-            .map(|r| (r.distance_to(p), r.id))
-            .filter(|(d, _)| *d <= tolerance)
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, id)| id)
+        ray_at(&self.rays, p, tolerance)
     }
+}
+
+/// Of the drawn `rays`, the one nearest to `p` within `tolerance` pixels (what a click on
+/// the diagram selects).
+#[must_use]
+pub fn ray_at(rays: &[DrawnRay], p: DVec2, tolerance: f64) -> Option<RayId> {
+    rays.iter()
+        .map(|r| (r.distance_to(p), r.id))
+        .filter(|(d, _)| *d <= tolerance)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, id)| id)
 }
 
 /// Draws step `options.step` (the last step if `usize::MAX`).

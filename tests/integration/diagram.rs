@@ -218,3 +218,17 @@ fn compare_with_golden(name: &str, pixmap: &tiny_skia::Pixmap) {
         panic!("{name} differs from its golden; the new drawing is at {}", new.display());
     }
 }
+
+#[test]
+fn a_click_on_a_drawn_ray_finds_that_ray() {
+    // A floor pixel: the primary ray and, from its end, two shadow rays.
+    let (s, tree, _) = plane_of("shadows", 160, 170, PlaneChoice::Incidence);
+    assert!(tree.rays.iter().skip(1).all(|r| r.kind == RayKind::Shadow));
+    let options = DiagramOptions { width: 800, height: 500, ..DiagramOptions::default() };
+    let drawing = rayscope::diagram::draw_with_layout(&s, &tree, &options).unwrap();
+    let primary = drawing.rays.iter().find(|r| r.id == 0).unwrap();
+    let middle = (primary.start + primary.end) * 0.5;
+    assert_eq!(drawing.ray_at(middle, 4.0), Some(0));
+    assert_eq!(rayscope::diagram::ray_at(&drawing.rays, middle + glam::DVec2::new(0.0, 3.0), 4.0), Some(0));
+    assert_eq!(drawing.ray_at(glam::DVec2::new(-50.0, -50.0), 4.0), None, "far from every ray");
+}

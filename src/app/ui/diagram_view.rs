@@ -2,7 +2,7 @@
 //! selected ray highlighted; click a ray to select it, scroll to zoom, drag to pan.
 
 use crate::app::state::{AppState, Command};
-use crate::diagram::{DiagramOptions, DrawnRay, PlaneChoice, draw_pixel};
+use crate::diagram::{DiagramOptions, DrawnRay, PlaneChoice, draw_pixel, ray_at};
 use egui::{Color32, Sense, Vec2};
 use glam::DVec2;
 use std::time::Instant;
@@ -127,13 +127,8 @@ impl DiagramView {
             && let Some(p) = response.interact_pointer_pos()
         {
             let at = (p - rect.min) * ppp;
-            let hit = self
-                .rays
-                .iter()
-                .map(|r| (r.distance_to(DVec2::new(f64::from(at.x), f64::from(at.y))), r.id))
-                .filter(|(d, _)| *d <= 8.0 * f64::from(ppp))
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((_, id)) = hit {
+            let at = DVec2::new(f64::from(at.x), f64::from(at.y));
+            if let Some(id) = ray_at(&self.rays, at, 8.0 * f64::from(ppp)) {
                 command = Some(Command::SelectRay(id));
             }
         }

@@ -3,7 +3,6 @@
 
 use crate::app::state::{AppState, Command};
 use crate::app::worker::Pass;
-use crate::image::linear_to_srgb8;
 use crate::{Color, Image};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 
@@ -34,12 +33,15 @@ impl Default for RenderView {
     }
 }
 
+/// The render as egui shows it: the same sRGB bytes the PNG export writes.
 fn to_color_image(image: &Image) -> egui::ColorImage {
-    let mut rgba = Vec::with_capacity(image.pixels.len() * 4);
-    for c in &image.pixels {
-        rgba.extend_from_slice(&[linear_to_srgb8(c.x), linear_to_srgb8(c.y), linear_to_srgb8(c.z), 255]);
+    match image.to_pixmap() {
+        // Opaque, so premultiplied and straight alpha coincide.
+        Some(p) => {
+            egui::ColorImage::from_rgba_premultiplied([p.width() as usize, p.height() as usize], p.data())
+        }
+        None => egui::ColorImage::new([1, 1], vec![egui::Color32::BLACK]),
     }
-    egui::ColorImage::from_rgba_unmultiplied([image.width as usize, image.height as usize], &rgba)
 }
 
 impl RenderView {
