@@ -42,6 +42,9 @@ pub struct Material {
     pub roughness: f64,
     /// How the blurred direction is chosen.
     pub glossy: GlossyLobe,
+    /// Where transparent volumes overlap (water filling a glass), the medium of the one
+    /// with the higher priority is the one a ray travels in (Schmidt and Budge, 2002).
+    pub priority: u32,
 }
 
 /// The distribution of glossy reflected directions.
@@ -69,6 +72,7 @@ impl Default for Material {
             ior: 1.5,
             roughness: 0.0,
             glossy: GlossyLobe::Square,
+            priority: 0,
         }
     }
 }

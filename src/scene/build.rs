@@ -205,6 +205,9 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
         cutoff: ck.unit(&p.key("cutoff"), s.cutoff),
         samples_per_pixel: s.samples_per_pixel.max(1),
         sampler: s.sampler,
+        ray_budget: crate::limits::ray_budget(s.ray_budget)
+            .map_err(|m| ck.error(&p.key("ray_budget"), m))
+            .unwrap_or(crate::limits::DEFAULT_RAY_BUDGET),
     }
 }
 
@@ -222,6 +225,7 @@ fn material(ck: &mut Checker, m: &MaterialSpec, p: &JsonPath) -> Material {
         ior: m.ior.map_or(d.ior, |x| ck.number(&p.key("ior"), x, |x| x > 0.0, "> 0")),
         roughness: m.roughness.map_or(d.roughness, |x| ck.unit(&p.key("roughness"), x)),
         glossy: m.glossy.unwrap_or(d.glossy),
+        priority: m.priority.unwrap_or(d.priority),
     }
 }
 

@@ -68,6 +68,8 @@ pub struct Settings {
     pub samples_per_pixel: u32,
     /// The sampler asked for (see [`Settings::sampler`] for the one used).
     pub sampler: Option<Sampler>,
+    /// The most rays one pixel may trace, over all its samples.
+    pub ray_budget: u64,
 }
 
 impl Settings {

@@ -10,12 +10,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
 use std::fmt;
 
-/// Largest image side accepted, to keep a typo from allocating gigabytes.
-pub const MAX_IMAGE_SIDE: u32 = 16384;
-/// Deepest recursion accepted.
-pub const MAX_DEPTH_LIMIT: u32 = 64;
-/// Most samples per pixel accepted.
-pub const MAX_SAMPLES: u32 = 16384;
+pub use crate::limits::{MAX_DEPTH as MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_SAMPLES};
 
 /// Three numbers: a point, a vector or a linear RGB colour.
 pub type Vec3Spec = [f64; 3];
@@ -109,11 +104,21 @@ pub struct SettingsSpec {
     /// sample, which is the pixel centre, and `stratified` for more).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sampler: Option<crate::sampling::Sampler>,
+    /// The most rays one pixel may trace, over all its samples (default
+    /// [`DEFAULT_RAY_BUDGET`](crate::limits::DEFAULT_RAY_BUDGET)). A pixel that reaches it
+    /// stops tracing; its tree says so and `render` counts it.
+    pub ray_budget: u64,
 }
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        SettingsSpec { max_depth: 5, cutoff: 1e-3, samples_per_pixel: 1, sampler: None }
+        SettingsSpec {
+            max_depth: 5,
+            cutoff: 1e-3,
+            samples_per_pixel: 1,
+            sampler: None,
+            ray_budget: crate::limits::DEFAULT_RAY_BUDGET,
+        }
     }
 }
 
@@ -206,6 +211,8 @@ pub struct MaterialSpec {
     pub roughness: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub glossy: Option<crate::material::GlossyLobe>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub priority: Option<u32>,
 }
 
 /// An object's `material`: the name of an entry of `materials`, or a material inline.

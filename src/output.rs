@@ -1,0 +1,299 @@
+//! Writing output files without losing what was there.
+//!
+//! Every file rayscope writes (render PNGs, diagram steps, GIFs, trace JSON, the app's
+//! exports) goes through here: the bytes go to a temporary file in the same folder, which
+//! is flushed to disk and then renamed over the target. A write that fails part way (a
+//! full disk, a file-size limit) removes the temporary file and leaves the old one whole.
+//! A [`StagedFiles`] set does the same for several files at once: nothing is renamed into
+//! place until every file of the set has been written.
+
+use std::fs::{File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// Creating, writing or renaming the file failed.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file asked for.
+        path: PathBuf,
+        /// What the system said.
+        #[source]
+        source: io::Error,
+    },
+    /// The output is one of the run's inputs.
+    #[error("refusing to write {}: it is the {what} this run reads", path.display())]
+    WouldOverwriteInput {
+        /// The output asked for.
+        path: PathBuf,
+        /// What the input is ("scene file", "environment image").
+        what: String,
+    },
+}
+
+/// Where an output goes: a file, or standard output for the path `-`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Target {
+    /// Standard output.
+    Stdout,
+    /// A file, replaced whole.
+    File(PathBuf),
+}
+
+impl Target {
+    /// `-` is standard output, as command-line tools have it; anything else is a file.
+    #[must_use]
+    pub fn from_arg(path: &Path) -> Target {
+        if path.as_os_str() == "-" { Target::Stdout } else { Target::File(path.to_owned()) }
+    }
+
+    /// How messages name it.
+    #[must_use]
+    pub fn display(&self) -> String {
+        match self {
+            Target::Stdout => "standard output".into(),
+            Target::File(p) => p.display().to_string(),
+        }
+    }
+}
+
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new.
+fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
+    loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let temp = dir.join(format!(".{name}.rayscope-{}-{n}.tmp", std::process::id()));
+        match OpenOptions::new().write(true).create_new(true).open(&temp) {
+            Ok(file) => return Ok((temp, file)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// Writes a temporary file beside `path` with `write`, flushed and synced; removes it on
+/// failure. Returns the temporary file's path.
+fn write_temp(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<PathBuf> {
+    let (temp, file) = create_temp(path)?;
+    let result = (|| {
+        let mut out = BufWriter::new(file);
+        write(&mut out)?;
+        let file = out.into_inner().map_err(io::IntoInnerError::into_error)?;
+        file.sync_all()
+    })();
+    match result {
+        Ok(()) => Ok(temp),
+        Err(e) => {
+            let _ = std::fs::remove_file(&temp);
+            Err(e)
+        }
+    }
+}
+
+/// Replaces `path` whole with what `write` writes, or leaves it as it was.
+pub fn write_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
+    let err = |source| OutputError::Write { path: path.to_owned(), source };
+    let temp = write_temp(path, write).map_err(err)?;
+    std::fs::rename(&temp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        err(e)
+    })
+}
+
+/// Writes to `target`: a file replaced whole, or standard output.
+pub fn write_target(target: &Target, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
+    match target {
+        Target::File(path) => write_file(path, write),
+        Target::Stdout => {
+            let stdout = io::stdout();
+            let mut lock = stdout.lock();
+            write(&mut lock)
+                .and_then(|()| lock.flush())
+                .map_err(|source| OutputError::Write { path: PathBuf::from("standard output"), source })
+        }
+    }
+}
+
+/// Several files written as one: each goes to a temporary file, and only
+/// [`StagedFiles::commit`] renames them into place. Dropped without a commit (an error, a
+/// panic), it removes its temporary files, so the old files stay as they were.
+#[derive(Debug, Default)]
+pub struct StagedFiles {
+    staged: Vec<(PathBuf, PathBuf)>,
+}
+
+impl StagedFiles {
+    /// An empty set.
+    #[must_use]
+    pub fn new() -> Self {
+        StagedFiles::default()
+    }
+
+    /// Writes the future `path` to a temporary file.
+    pub fn stage(
+        &mut self,
+        path: &Path,
+        write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+    ) -> Result<(), OutputError> {
+        let temp =
+            write_temp(path, write).map_err(|source| OutputError::Write { path: path.to_owned(), source })?;
+        self.staged.push((temp, path.to_owned()));
+        Ok(())
+    }
+
+    /// How many files are staged.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.staged.len()
+    }
+
+    /// Whether no file is staged.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.staged.is_empty()
+    }
+
+    /// Renames every staged file into place.
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        let staged = std::mem::take(&mut self.staged);
+        let mut rest = staged.iter();
+        for (temp, path) in rest.by_ref() {
+            if let Err(source) = std::fs::rename(temp, path) {
+                let _ = std::fs::remove_file(temp);
+                for (temp, _) in rest {
+                    let _ = std::fs::remove_file(temp);
+                }
+                return Err(OutputError::Write { path: path.clone(), source });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for StagedFiles {
+    fn drop(&mut self) {
+        for (temp, _) in &self.staged {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+}
+
+/// The canonical form of `path`, also for a file that does not exist yet (its folder's
+/// canonical form joined with its name).
+fn canonical(path: &Path) -> Option<PathBuf> {
+    if let Ok(p) = path.canonicalize() {
+        return Some(p);
+    }
+    let name = path.file_name()?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(dir.canonicalize().ok()?.join(name))
+}
+
+/// Refuses an output that is one of the run's inputs (compared as canonical paths, so
+/// `./a/../scene.json` and a symbolic link to it are caught too). `inputs` pairs each
+/// input file with what it is.
+pub fn refuse_inputs(output: &Path, inputs: &[(PathBuf, &str)]) -> Result<(), OutputError> {
+    let Some(out) = canonical(output) else { return Ok(()) };
+    for (input, what) in inputs {
+        if canonical(input).is_some_and(|i| i == out) {
+            return Err(OutputError::WouldOverwriteInput { path: output.to_owned(), what: (*what).to_owned() });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("rayscope-output-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn leftovers(dir: &Path) -> Vec<String> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_whole() {
+        let dir = temp_dir("fail");
+        let path = dir.join("out.png");
+        std::fs::write(&path, b"old contents").unwrap();
+        let result = write_file(&path, &mut |w: &mut dyn Write| {
+            w.write_all(b"half of the new")?;
+            Err(io::Error::other("disk full"))
+        });
+        assert!(matches!(result, Err(OutputError::Write { .. })));
+        assert_eq!(std::fs::read(&path).unwrap(), b"old contents");
+        assert!(leftovers(&dir).is_empty());
+    }
+
+    #[test]
+    fn a_successful_write_replaces_the_file() {
+        let dir = temp_dir("ok");
+        let path = dir.join("out.json");
+        std::fs::write(&path, b"old").unwrap();
+        write_file(&path, |w: &mut dyn Write| w.write_all(b"new")).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        assert!(leftovers(&dir).is_empty());
+    }
+
+    #[test]
+    fn a_staged_set_lands_whole_or_not_at_all() {
+        let dir = temp_dir("set");
+        let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+        std::fs::write(&a, b"old a").unwrap();
+        let mut set = StagedFiles::new();
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"new a")).unwrap();
+        assert!(set.stage(&b, |_: &mut dyn Write| Err(io::Error::other("full"))).is_err());
+        drop(set);
+        assert_eq!(std::fs::read(&a).unwrap(), b"old a");
+        assert!(!b.exists() && leftovers(&dir).is_empty());
+
+        let mut set = StagedFiles::new();
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"new a")).unwrap();
+        set.stage(&b, |w: &mut dyn Write| w.write_all(b"new b")).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"old a", "nothing lands before the commit");
+        set.commit().unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"new a");
+        assert_eq!(std::fs::read(&b).unwrap(), b"new b");
+    }
+
+    #[test]
+    fn an_input_is_never_an_output() {
+        let dir = temp_dir("inputs");
+        let scene = dir.join("scene.json");
+        std::fs::write(&scene, b"{}").unwrap();
+        let inputs = [(scene.clone(), "scene file")];
+        let same = dir.join(".").join("scene.json");
+        let err = refuse_inputs(&same, &inputs).unwrap_err();
+        assert!(err.to_string().contains("it is the scene file this run reads"), "{err}");
+        assert!(refuse_inputs(&dir.join("render.png"), &inputs).is_ok());
+        assert!(refuse_inputs(&dir.join("missing-dir").join("x.png"), &inputs).is_ok());
+    }
+
+    #[test]
+    fn dash_is_standard_output() {
+        assert_eq!(Target::from_arg(Path::new("-")), Target::Stdout);
+        assert_eq!(Target::from_arg(Path::new("./-")), Target::File(PathBuf::from("./-")));
+    }
+}
