@@ -15,14 +15,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Why an output could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
-    /// Creating, writing or renaming the file failed.
-    #[error("cannot write {}: {source}", path.display())]
+    /// Creating, writing or renaming the file failed. (The cause is part of the message,
+    /// not a separate `source`, so that error chains do not print it twice.)
+    #[error("cannot write {}: {cause}", path.display())]
     Write {
         /// The file asked for.
         path: PathBuf,
         /// What the system said.
-        #[source]
-        source: io::Error,
+        cause: io::Error,
     },
     /// The output is one of the run's inputs.
     #[error("refusing to write {}: it is the {what} this run reads", path.display())]
@@ -100,8 +100,11 @@ fn write_temp(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>)
 }
 
 /// Replaces `path` whole with what `write` writes, or leaves it as it was.
-pub fn write_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
-    let err = |source| OutputError::Write { path: path.to_owned(), source };
+pub fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), OutputError> {
+    let err = |source| OutputError::Write { path: path.to_owned(), cause: source };
     let temp = write_temp(path, write).map_err(err)?;
     std::fs::rename(&temp, path).map_err(|e| {
         let _ = std::fs::remove_file(&temp);
@@ -110,15 +113,19 @@ pub fn write_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<
 }
 
 /// Writes to `target`: a file replaced whole, or standard output.
-pub fn write_target(target: &Target, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
+pub fn write_target(
+    target: &Target,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), OutputError> {
     match target {
         Target::File(path) => write_file(path, write),
         Target::Stdout => {
             let stdout = io::stdout();
             let mut lock = stdout.lock();
-            write(&mut lock)
-                .and_then(|()| lock.flush())
-                .map_err(|source| OutputError::Write { path: PathBuf::from("standard output"), source })
+            write(&mut lock).and_then(|()| lock.flush()).map_err(|source| OutputError::Write {
+                path: PathBuf::from("standard output"),
+                cause: source,
+            })
         }
     }
 }
@@ -144,8 +151,8 @@ impl StagedFiles {
         path: &Path,
         write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> Result<(), OutputError> {
-        let temp =
-            write_temp(path, write).map_err(|source| OutputError::Write { path: path.to_owned(), source })?;
+        let temp = write_temp(path, write)
+            .map_err(|source| OutputError::Write { path: path.to_owned(), cause: source })?;
         self.staged.push((temp, path.to_owned()));
         Ok(())
     }
@@ -162,18 +169,52 @@ impl StagedFiles {
         self.staged.is_empty()
     }
 
-    /// Renames every staged file into place.
+    /// Puts every staged file in place, or none: a target that is not a file (a folder)
+    /// fails the set before anything moves, the files being replaced are set aside first,
+    /// and a rename that fails part way puts them back.
     pub fn commit(mut self) -> Result<(), OutputError> {
         let staged = std::mem::take(&mut self.staged);
-        let mut rest = staged.iter();
-        for (temp, path) in rest.by_ref() {
-            if let Err(source) = std::fs::rename(temp, path) {
+        let fail = |path: &Path, source| OutputError::Write { path: path.to_owned(), cause: source };
+        let clean = |staged: &[(PathBuf, PathBuf)]| {
+            for (temp, _) in staged {
                 let _ = std::fs::remove_file(temp);
-                for (temp, _) in rest {
-                    let _ = std::fs::remove_file(temp);
-                }
-                return Err(OutputError::Write { path: path.clone(), source });
             }
+        };
+        if let Some((_, path)) = staged.iter().find(|(_, p)| p.exists() && !p.is_file()) {
+            clean(&staged);
+            return Err(fail(path, io::Error::other("a folder or device is in the way")));
+        }
+        // Set the old files aside, so that a failure below can restore them.
+        let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();
+        let restore = |aside: &[(PathBuf, PathBuf)]| {
+            for (backup, path) in aside {
+                let _ = std::fs::rename(backup, path);
+            }
+        };
+        for (_, path) in staged.iter().filter(|(_, p)| p.is_file()) {
+            let backup = create_temp(path).map(|(backup, _)| backup);
+            if let Err(source) = backup.and_then(|backup| {
+                std::fs::rename(path, &backup)?;
+                aside.push((backup, path.clone()));
+                Ok(())
+            }) {
+                restore(&aside);
+                clean(&staged);
+                return Err(fail(path, source));
+            }
+        }
+        for (i, (temp, path)) in staged.iter().enumerate() {
+            if let Err(source) = std::fs::rename(temp, path) {
+                for (_, placed) in &staged[..i] {
+                    let _ = std::fs::remove_file(placed);
+                }
+                restore(&aside);
+                clean(&staged[i..]);
+                return Err(fail(path, source));
+            }
+        }
+        for (backup, _) in &aside {
+            let _ = std::fs::remove_file(backup);
         }
         Ok(())
     }
@@ -208,7 +249,10 @@ pub fn refuse_inputs(output: &Path, inputs: &[(PathBuf, &str)]) -> Result<(), Ou
     let Some(out) = canonical(output) else { return Ok(()) };
     for (input, what) in inputs {
         if canonical(input).is_some_and(|i| i == out) {
-            return Err(OutputError::WouldOverwriteInput { path: output.to_owned(), what: (*what).to_owned() });
+            return Err(OutputError::WouldOverwriteInput {
+                path: output.to_owned(),
+                what: (*what).to_owned(),
+            });
         }
     }
     Ok(())

@@ -190,13 +190,16 @@ impl AppState {
             Command::LoadScene(source) => self.load(source, true),
             Command::ReloadScene => self.load(self.source.clone(), false),
             Command::SetMaxDepth(d) => {
-                self.settings.max_depth = d.min(crate::scene::spec::MAX_DEPTH_LIMIT);
+                // The same limit as scene files and the command line; the slider clamps to it.
+                self.settings.max_depth = crate::limits::max_depth(d).unwrap_or(crate::limits::MAX_DEPTH);
                 self.rebuild();
             }
             Command::SetImageSize(w, h) => {
-                let max = crate::scene::spec::MAX_IMAGE_SIDE;
-                self.settings.width = w.clamp(1, max);
-                self.settings.height = h.clamp(1, max);
+                let side = |v: u32| {
+                    crate::limits::image_side(v).unwrap_or(v.clamp(1, crate::limits::MAX_IMAGE_SIDE))
+                };
+                self.settings.width = side(w);
+                self.settings.height = side(h);
                 self.rebuild();
             }
             Command::SetLight(i, on) => {

@@ -2,6 +2,7 @@
 //! cost of the observer hooks. Every figure is the median of several runs, and every ratio
 //! compares two measurements taken in the same run of the same build.
 
+use super::io::outln;
 use anyhow::{Context, Result};
 use rayscope::Scene;
 use rayscope::geometry::{Ray, RayKind};
@@ -93,14 +94,14 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
         loaded.push(scene);
     }
     let per_pixel = spp.map_or("the scene's samples per pixel".into(), |n| format!("{n} samples per pixel"));
-    println!(
+    outln!(
         "rayscope bench: {width}x{height}, {per_pixel}, median of {runs} runs, 1 thread and {all} threads"
-    );
-    println!();
-    println!(
+    )?;
+    outln!("")?;
+    outln!(
         "| scene | rays | Mrays/s, 1 thread | Mrays/s, {all} threads | speed-up | dyn no-op / no-op (1 thread) | trace_pixel (centre) |"
-    );
-    println!("|---|---:|---:|---:|---:|---:|---:|");
+    )?;
+    outln!("|---|---:|---:|---:|---:|---:|---:|")?;
     if loaded.is_empty() {
         loaded.push(Scene::builtin_default().with_image_size(width, height));
     }
@@ -121,7 +122,7 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
             std::hint::black_box(trace_pixel(scene, width / 2, height / 2)?);
         }
         let trace_us = start.elapsed().as_secs_f64() / f64::from(trace_runs) * 1e6;
-        println!(
+        outln!(
             "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
             scene.name,
             r.stats.total(),
@@ -130,20 +131,20 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
             t1 / tn,
             td / t1,
             trace_us
-        );
+        )?;
     }
-    acceleration(&loaded, runs, &many);
+    acceleration(&loaded, runs, &many)?;
     match spp {
         None => {
             diagram_figures(&loaded, width, height)?;
             app_figures(&loaded)?;
         }
-        Some(_) => linearity(&loaded, runs, &many),
+        Some(_) => linearity(&loaded, runs, &many)?,
     }
-    println!();
-    println!("rays = primary + shadow + reflected + refracted, counted by the tracer.");
-    println!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the");
-    println!("monomorphised no-op observer rendering uses; above 1 shows what the generic observer saves.");
+    outln!("")?;
+    outln!("rays = primary + shadow + reflected + refracted, counted by the tracer.")?;
+    outln!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the")?;
+    outln!("monomorphised no-op observer rendering uses; above 1 shows what the generic observer saves.")?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -151,10 +152,10 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
 /// draw its last step at a typical panel size) and a full progressive render (every pass,
 /// coarse to fine) of each scene at 800x600.
 fn app_figures(scenes: &[Scene]) -> Result<()> {
-    println!(
+    outln!(
         "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |"
-    );
-    println!("|---|---:|---:|");
+    )?;
+    outln!("|---|---:|---:|")?;
     for scene in scenes {
         let full = scene.clone().with_image_size(800, 600);
         let options = rayscope::diagram::DiagramOptions { width: 700, height: 700, ..Default::default() };
@@ -181,16 +182,16 @@ fn app_figures(scenes: &[Scene]) -> Result<()> {
             })
             .skip(1)
             .collect();
-        println!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3);
+        outln!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3)?;
     }
     Ok(())
 }
 
 /// Drawing the last step of the centre pixel's diagram at 1280x800 on one thread.
 fn diagram_figures(scenes: &[Scene], width: u32, height: u32) -> Result<()> {
-    println!();
-    println!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |");
-    println!("|---|---:|");
+    outln!("")?;
+    outln!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |")?;
+    outln!("|---|---:|")?;
     for scene in scenes {
         let trace = trace_pixel(scene, width / 2, height / 2)?;
         let options = rayscope::diagram::DiagramOptions::default();
@@ -202,18 +203,18 @@ fn diagram_figures(scenes: &[Scene], width: u32, height: u32) -> Result<()> {
             })
             .skip(1)
             .collect();
-        println!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3);
+        outln!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3)?;
     }
-    println!();
+    outln!("")?;
     Ok(())
 }
 
 /// How render time grows with samples per pixel: the time at N samples over N times the
 /// time at one (1.00 is exactly linear), all threads.
-fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
-    println!();
-    println!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |");
-    println!("|---|---:|---:|---:|");
+fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
+    outln!("")?;
+    outln!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |")?;
+    outln!("|---|---:|---:|---:|")?;
     for scene in scenes {
         let at = |n: u32| {
             let mut s = scene.clone();
@@ -221,38 +222,40 @@ fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
             pool.install(|| time(runs, || render_with(&s, || NoObserver, &|| {}))).0
         };
         let (t1, t4, t16) = (at(1), at(4), at(16));
-        println!(
+        outln!(
             "| {} | {:.0} ms | {:.2} | {:.2} |",
             scene.name,
             t1 * 1e3,
             t4 / (4.0 * t1),
             t16 / (16.0 * t1)
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// For the scenes that build a bounding volume hierarchy: rays per second with it and with
 /// every object tested, all threads, in the same run.
-fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) {
+fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
     let accelerated: Vec<&Scene> = scenes.iter().filter(|s| s.acceleration.is_some()).collect();
     if accelerated.is_empty() {
-        return;
+        return Ok(());
     }
-    println!();
-    println!("| scene | objects | Mrays/s, BVH | Mrays/s, every object | speed-up |");
-    println!("|---|---:|---:|---:|---:|");
+    outln!("")?;
+    outln!("| scene | objects | Mrays/s, BVH | Mrays/s, every object | speed-up |")?;
+    outln!("|---|---:|---:|---:|---:|")?;
     for scene in accelerated {
         let plain = scene.clone().without_acceleration();
         let (tb, r) = pool.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
         let (tp, _) = pool.install(|| time(runs.min(3), || render_with(&plain, || NoObserver, &|| {})));
         let rays = r.stats.total() as f64;
-        println!(
+        outln!(
             "| {} | {} | {:.2} | {:.2} | {:.1}x |",
             scene.name,
             scene.objects.len(),
             rays / tb / 1e6,
             rays / tp / 1e6,
             tp / tb
-        );
+        )?;
     }
+    Ok(())
 }

@@ -1,12 +1,15 @@
 //! The `render`, `trace` and `check` commands.
 
+use super::io::{StdoutClosed, note, outln};
 use super::progress::RowProgress;
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use rayscope::diagram::{self, DiagramOptions};
-use rayscope::render::{render_with, trace_pixel};
+use rayscope::output::{OutputError, StagedFiles, Target, refuse_inputs, write_target};
+use rayscope::render::{trace_pixel, try_render_with};
 use rayscope::tracer::NoObserver;
 use rayscope::{Scene, SceneError};
-use std::path::Path;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -21,7 +24,7 @@ pub fn app(scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
     match app::run(source, &scenes_dir) {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(e) => {
-            eprintln!("rayscope: {e}");
+            note!("rayscope: {e}");
             Ok(ExitCode::FAILURE)
         }
     }
@@ -30,7 +33,7 @@ pub fn app(scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
 /// Without the `app` feature there is no window: say where to go instead.
 #[cfg(not(feature = "app"))]
 pub fn app(_scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
-    println!(
+    outln!(
         "rayscope: a step-through ray debugger.\n\n\
          This build has no debugger window (it was built without the `app` feature). Use:\n  \
          rayscope render [SCENE] -o out.png      render a scene (the built-in default if none)\n  \
@@ -38,27 +41,66 @@ pub fn app(_scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
          rayscope diagram [SCENE] --pixel X,Y    draw the pixel's rays in a 2D cross-section\n  \
          rayscope check  SCENE                   validate a scene file\n\n\
          Run `rayscope --help` for every option."
-    );
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn render(scene: &Scene, output: &Path) -> Result<ExitCode> {
+/// The files a run reads, which none of its outputs may replace.
+pub struct Inputs {
+    files: Vec<(PathBuf, &'static str)>,
+}
+
+impl Inputs {
+    /// The scene file (if any) and the files it names.
+    pub fn of(scene_file: Option<&Path>, scene: &Scene) -> Inputs {
+        let files: Vec<(PathBuf, &'static str)> =
+            scene_file.map(|p| (p.to_owned(), "scene file")).into_iter().collect();
+        let _ = scene; // the environment image joins the list once scenes record their files
+        Inputs { files }
+    }
+
+    /// Where `output` goes, refusing an input of the run.
+    fn target(&self, output: &Path) -> Result<Target> {
+        let target = Target::from_arg(output);
+        if let Target::File(path) = &target {
+            refuse_inputs(path, &self.files)?;
+        }
+        Ok(target)
+    }
+}
+
+/// Writes to `target`; a reader that closed standard output ends the run quietly.
+fn emit(target: &Target, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<()> {
+    write_target(target, write).map_err(|e| match (&target, &e) {
+        (Target::Stdout, OutputError::Write { cause, .. }) if cause.kind() == io::ErrorKind::BrokenPipe => {
+            StdoutClosed.into()
+        }
+        _ => e.into(),
+    })
+}
+
+pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode> {
+    let target = inputs.target(output)?;
     let progress = RowProgress::new(scene.camera.height);
     let start = Instant::now();
-    let rendered = render_with(scene, || NoObserver, &|| progress.row_done());
+    let rendered = try_render_with(scene, || NoObserver, &|| progress.row_done())?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
-    rendered.image.save_png(output)?;
-    eprintln!(
+    emit(&target, |w| rendered.image.write_png(w).map_err(io::Error::other))?;
+    note!(
         "rendered '{}' at {}x{} to {} in {:.2} s ({} rays, {:.2} Mrays/s)",
         scene.name,
         scene.camera.width,
         scene.camera.height,
-        output.display(),
+        target.display(),
         seconds,
         rendered.stats.total(),
         rendered.stats.total() as f64 / seconds.max(1e-9) / 1e6
     );
+    if rendered.budget_exhausted_pixels > 0 {
+        let (n, budget) = (rendered.budget_exhausted_pixels, scene.settings.ray_budget);
+        note!("{n} pixels hit the ray budget (settings.ray_budget = {budget})");
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -67,21 +109,39 @@ fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscop
     trace.sample(k).with_context(|| {
         format!(
             "--sample {k}: this pixel has samples 0 to {} ({} per pixel)",
-            trace.samples.len() - 1,
+            trace.samples.len().saturating_sub(1),
             trace.samples.len()
         )
     })
 }
 
-pub fn trace(scene: &Scene, (x, y): (u32, u32), sample: usize, json: bool) -> Result<ExitCode> {
-    let trace = trace_pixel(scene, x, y)?;
+/// Traces `--pixel`, naming the argument when it is outside the image.
+fn trace_arg(scene: &Scene, (x, y): (u32, u32)) -> Result<rayscope::raytree::PixelTrace> {
+    trace_pixel(scene, x, y).map_err(|e| anyhow::anyhow!("--pixel {x},{y}: {e}"))
+}
+
+pub fn trace(
+    scene: &Scene,
+    inputs: &Inputs,
+    pixel: (u32, u32),
+    sample: usize,
+    json: bool,
+    output: &Path,
+) -> Result<ExitCode> {
+    let target = inputs.target(output)?;
+    let trace = trace_arg(scene, pixel)?;
     sample_of(&trace, sample)?;
-    if json {
-        let text =
-            serde_json::to_string_pretty(&trace.to_json(sample)).context("cannot serialise the ray tree")?;
-        println!("{text}");
-    } else {
-        print!("{}", trace.to_text(sample));
+    emit(&target, |w| {
+        if json {
+            // `io::Error::from` keeps the kind of an I/O failure (a closed pipe) inside serde's error.
+            serde_json::to_writer_pretty(&mut *w, &trace.to_json(sample)).map_err(io::Error::from)?;
+            w.write_all(b"\n")
+        } else {
+            w.write_all(trace.to_text(sample).as_bytes())
+        }
+    })?;
+    if let Target::File(path) = &target {
+        note!("wrote {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -90,16 +150,16 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     match Scene::from_json_file(path) {
         Ok(scene) => {
             for w in &scene.warnings {
-                eprintln!("warning: {w}");
+                note!("warning: {w}");
             }
-            println!("{}: ok: {}", path.display(), scene.summary());
+            outln!("{}: ok: {}", path.display(), scene.summary())?;
             Ok(ExitCode::SUCCESS)
         }
         Err(SceneError::Invalid(diagnostics)) => {
             for d in &diagnostics {
-                eprintln!("error: {d}");
+                note!("error: {d}");
             }
-            eprintln!(
+            note!(
                 "{}: {} problem{} found",
                 path.display(),
                 diagnostics.len(),
@@ -111,8 +171,13 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     }
 }
 
-pub fn diagram(scene: &Scene, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
-    let trace = trace_pixel(scene, req.pixel.0, req.pixel.1)?;
+fn png_bytes(pixmap: &tiny_skia::Pixmap) -> io::Result<Vec<u8>> {
+    pixmap.encode_png().map_err(io::Error::other)
+}
+
+pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
+    let target = inputs.target(output)?;
+    let trace = trace_arg(scene, req.pixel)?;
     let tree = sample_of(&trace, req.sample)?;
     let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
     let mut options = DiagramOptions {
@@ -129,31 +194,48 @@ pub fn diagram(scene: &Scene, req: &super::DiagramArgs, output: &Path) -> Result
             None => diagram::draw_pixel(scene, &trace, req.sample, options)?.pixmap,
         })
     };
-    let save = |pixmap: &tiny_skia::Pixmap, path: &Path| -> Result<()> {
-        pixmap.save_png(path).with_context(|| format!("cannot write PNG {}", path.display()))
+    if !req.all_steps {
+        let pixmap = draw_one(&options)?;
+        emit(&target, |w| w.write_all(&png_bytes(&pixmap)?))?;
+        if let Target::File(path) = &target {
+            note!("wrote {}", path.display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let Target::File(output) = target else {
+        bail!("-o -: --all-steps writes one file per step; give a file name such as steps/diagram.png")
     };
-    if req.all_steps {
-        let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
-        let dir = output.parent().unwrap_or(Path::new(""));
-        let count = diagram::step_count(tree);
-        let mut frames = Vec::new();
-        for step in 0..count {
-            options.step = step;
-            let pixmap = draw_one(&options)?;
-            save(&pixmap, &dir.join(format!("{stem}-{step:03}.png")))?;
-            if req.gif {
-                frames.push(pixmap);
-            }
-        }
-        eprintln!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
+    let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
+    let dir = output.parent().unwrap_or(Path::new("")).to_owned();
+    let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
+    let gif_path = dir.join(format!("{stem}.gif"));
+    let count = diagram::step_count(tree);
+    // Every file is staged first: a run that fails part way leaves the previous set.
+    let mut staged = StagedFiles::new();
+    let mut frames = Vec::new();
+    for step in 0..count {
+        options.step = step;
+        let pixmap = draw_one(&options)?;
+        let path = step_path(step);
+        refuse_inputs(&path, &inputs.files)?;
+        staged.stage(&path, |w| w.write_all(&png_bytes(&pixmap)?))?;
         if req.gif {
-            let path = dir.join(format!("{stem}.gif"));
-            super::animation::write_gif(&path, &frames)?;
-            eprintln!("wrote {}", path.display());
+            frames.push(pixmap);
         }
-    } else {
-        save(&draw_one(&options)?, output)?;
-        eprintln!("wrote {}", output.display());
+    }
+    if req.gif {
+        refuse_inputs(&gif_path, &inputs.files)?;
+        staged.stage(&gif_path, |w| super::animation::write_gif(w, &frames))?;
+    }
+    staged.commit()?;
+    // Steps left over from an earlier, longer run are not part of this set.
+    let mut stale = count;
+    while std::fs::remove_file(step_path(stale)).is_ok() {
+        stale += 1;
+    }
+    note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
+    if req.gif {
+        note!("wrote {}", gif_path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -3,11 +3,12 @@
 mod animation;
 mod bench;
 mod commands;
+pub mod io;
 mod progress;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use rayscope::Scene;
+use rayscope::{Scene, limits};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -30,7 +31,7 @@ enum Command {
     Render {
         /// Scene file (JSON); the built-in default scene if omitted.
         scene: Option<PathBuf>,
-        /// Output PNG.
+        /// Output PNG (`-`: standard output).
         #[arg(short, long, default_value = "render.png")]
         output: PathBuf,
         #[command(flatten)]
@@ -52,6 +53,9 @@ enum Command {
         /// The sample whose tree is shown in full (all samples are summarised).
         #[arg(long, default_value_t = 0)]
         sample: usize,
+        /// Write to this file instead of standard output (`-`: standard output).
+        #[arg(short, long, default_value = "-")]
+        output: PathBuf,
         #[command(flatten)]
         overrides: Overrides,
     },
@@ -61,7 +65,7 @@ enum Command {
         scene: Option<PathBuf>,
         #[command(flatten)]
         request: DiagramArgs,
-        /// Output PNG (with --all-steps, the pattern for the step files).
+        /// Output PNG (with --all-steps, the pattern for the step files; `-`: standard output).
         #[arg(short, long, default_value = "diagram.png")]
         output: PathBuf,
         #[command(flatten)]
@@ -197,40 +201,56 @@ fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     Ok((n(x)?, n(y)?))
 }
 
+/// A checked command-line value, or an error naming the argument.
+fn checked<T>(arg: &str, value: T, check: impl Fn(T) -> Result<T, String>) -> Result<T>
+where
+    T: Copy + std::fmt::Display,
+{
+    check(value).map_err(|message| anyhow::anyhow!("{arg} {value}: {message}"))
+}
+
+/// The image size the overrides ask for, keeping the scene's aspect ratio when only one
+/// side is given.
+fn image_size(overrides: Overrides, (w0, h0): (u32, u32)) -> Result<(u32, u32)> {
+    let width = overrides.width.map(|w| checked("--width", w, limits::image_side)).transpose()?;
+    let height = overrides.height.map(|h| checked("--height", h, limits::image_side)).transpose()?;
+    let scaled = |a: u32, b0: u32, a0: u32| {
+        let side = (u64::from(a) * u64::from(b0) + u64::from(a0) / 2) / u64::from(a0).max(1);
+        u32::try_from(side.clamp(1, u64::from(limits::MAX_IMAGE_SIDE))).unwrap_or(limits::MAX_IMAGE_SIDE)
+    };
+    Ok(match (width, height) {
+        (Some(w), Some(h)) => (w, h),
+        (Some(w), None) => (w, scaled(w, h0, w0)),
+        (None, Some(h)) => (scaled(h, w0, h0), h),
+        (None, None) => (w0, h0),
+    })
+}
+
+/// Checks the overrides before any scene is read, so a bad argument is named at once.
+fn check_overrides(overrides: Overrides) -> Result<()> {
+    image_size(overrides, (1, 1))?;
+    if let Some(d) = overrides.max_depth {
+        checked("--max-depth", d, limits::max_depth)?;
+    }
+    if let Some(n) = overrides.spp {
+        checked("--spp", n, limits::samples)?;
+    }
+    Ok(())
+}
+
 /// Loads the scene at `path`, or the built-in default, and applies the overrides.
 fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
+    check_overrides(overrides)?;
     let mut scene = match path {
         Some(p) => Scene::from_json_file(p)?,
         None => Scene::builtin_default(),
     };
-    let (w0, h0) = (scene.camera.width, scene.camera.height);
-    let (w, h) = match (overrides.width, overrides.height) {
-        (Some(w), Some(h)) => (w, h),
-        (Some(w), None) => {
-            (w, ((u64::from(w) * u64::from(h0) + u64::from(w0) / 2) / u64::from(w0)).max(1) as u32)
-        }
-        (None, Some(h)) => {
-            (((u64::from(h) * u64::from(w0) + u64::from(h0) / 2) / u64::from(h0)).max(1) as u32, h)
-        }
-        (None, None) => (w0, h0),
-    };
-    let max = rayscope::scene::spec::MAX_IMAGE_SIDE;
-    if w == 0 || h == 0 || w > max || h > max {
-        bail!("image size {w}x{h}: each side must be between 1 and {max} pixels");
-    }
+    let (w, h) = image_size(overrides, (scene.camera.width, scene.camera.height))?;
     scene = scene.with_image_size(w, h);
     if let Some(d) = overrides.max_depth {
-        let limit = rayscope::scene::spec::MAX_DEPTH_LIMIT;
-        if d > limit {
-            bail!("--max-depth {d}: must be at most {limit}");
-        }
         scene.settings.max_depth = d;
     }
     if let Some(n) = overrides.spp {
-        let max = rayscope::scene::spec::MAX_SAMPLES;
-        if n == 0 || n > max {
-            bail!("--spp {n}: must be between 1 and {max}");
-        }
         scene.settings.samples_per_pixel = n;
     }
     if let Some(s) = overrides.sampler {
@@ -245,37 +265,63 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
 
 /// Parses the arguments and runs the command.
 pub fn run() -> Result<ExitCode> {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help, version and usage errors; printing them must not panic either.
+            let _ = e.print();
+            return Ok(ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)));
+        }
+    };
     match cli.command {
         None => commands::app(None),
         Some(Command::App { scene }) => commands::app(scene),
         Some(Command::Render { scene, output, overrides, threads }) => {
-            let scene = load_scene(scene.as_deref(), overrides)?;
-            with_threads(threads, || commands::render(&scene, &output))
+            let pool = thread_pool(threads)?;
+            let path = scene;
+            let scene = load_scene(path.as_deref(), overrides)?;
+            let inputs = commands::Inputs::of(path.as_deref(), &scene);
+            let render = || commands::render(&scene, &inputs, &output);
+            match pool {
+                Some(pool) => pool.install(render),
+                None => render(),
+            }
         }
-        Some(Command::Trace { scene, pixel, format, sample, overrides }) => {
-            let scene = load_scene(scene.as_deref(), overrides)?;
-            commands::trace(&scene, pixel, sample, format == Format::Json)
+        Some(Command::Trace { scene, pixel, format, sample, output, overrides }) => {
+            let path = scene;
+            let scene = load_scene(path.as_deref(), overrides)?;
+            let inputs = commands::Inputs::of(path.as_deref(), &scene);
+            commands::trace(&scene, &inputs, pixel, sample, format == Format::Json, &output)
         }
         Some(Command::Diagram { scene, request, output, overrides }) => {
-            let scene = load_scene(scene.as_deref(), overrides)?;
-            commands::diagram(&scene, &request, &output)
+            checked("--size", request.size.0, limits::diagram_side)
+                .and_then(|_| checked("--size", request.size.1, limits::diagram_side))?;
+            let path = scene;
+            let scene = load_scene(path.as_deref(), overrides)?;
+            let inputs = commands::Inputs::of(path.as_deref(), &scene);
+            commands::diagram(&scene, &inputs, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
         Some(Command::Bench { scenes, width, height, runs, spp }) => {
+            checked("--width", width, limits::image_side)?;
+            checked("--height", height, limits::image_side)?;
+            checked("--runs", runs, limits::bench_runs)?;
+            if let Some(n) = spp {
+                checked("--spp", n, limits::samples)?;
+            }
             bench::run(&scenes, width, height, runs, spp)
         }
     }
 }
 
-fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
-    match threads {
-        None => f(),
-        Some(0) => bail!("--threads must be at least 1"),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .context("cannot start the thread pool")?
-            .install(f),
-    }
+/// The pool for `--threads N` (checked before anything is started), or `None` for the
+/// default pool of one thread per core.
+fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> {
+    let Some(n) = threads else { return Ok(None) };
+    checked("--threads", n, limits::threads)?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map(Some)
+        .with_context(|| format!("cannot start {n} worker threads"))
 }

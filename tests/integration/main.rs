@@ -3,12 +3,19 @@
 mod accel;
 #[cfg(feature = "app")]
 mod app;
+#[cfg(feature = "cli")]
 mod cli;
+#[cfg(feature = "cli")]
+mod cli_safety;
 mod common;
 mod diagram;
+mod diagram_limits;
 mod distributed;
+mod fuzz;
+mod numbers;
 mod pixels;
 mod robustness;
 mod scene_errors;
+mod scene_limits;
 mod shading;
 mod snapshots;

@@ -207,7 +207,8 @@ impl RayscopeUi {
         });
     }
 
-    /// Saves the current step, or every step, of the diagram as PNGs.
+    /// Saves the current step, or every step, of the diagram as PNGs. The files are staged
+    /// and land together, so a failure part way leaves what the folder held before.
     fn export_diagram(&mut self, all: bool) {
         let Some(pick) = &self.state.pick else {
             self.status = Some("pick a pixel first".into());
@@ -217,27 +218,31 @@ impl RayscopeUi {
         let steps: Vec<usize> =
             if all { (0..=pick.tree().events.len()).collect() } else { vec![self.state.step] };
         let dir = PathBuf::from(&self.export_dir);
-        let mut written = 0;
+        let mut staged = crate::output::StagedFiles::new();
         for step in &steps {
             let options =
                 crate::diagram::DiagramOptions { plane: self.state.plane, step: *step, ..Default::default() };
             let path = dir.join(format!("{stem}-{step:03}.png"));
-            match crate::diagram::draw(&self.state.scene, pick.tree(), &options) {
-                Ok(p) if p.save_png(&path).is_ok() => written += 1,
-                Ok(_) => {
-                    self.status = Some(format!("cannot write {}", path.display()));
-                    return;
-                }
-                Err(e) => {
-                    self.status = Some(e.to_string());
-                    return;
-                }
+            let written = crate::diagram::draw(&self.state.scene, pick.tree(), &options)
+                .map_err(|e| e.to_string())
+                .and_then(|pixmap| {
+                    let png =
+                        pixmap.encode_png().map_err(|e| format!("cannot encode {}: {e}", path.display()))?;
+                    staged.stage(&path, |w| w.write_all(&png)).map_err(|e| e.to_string())
+                });
+            if let Err(message) = written {
+                self.status = Some(message);
+                return;
             }
         }
-        self.status = Some(format!(
-            "saved {written} diagram step{} to {}",
-            if written == 1 { "" } else { "s" },
-            dir.display()
-        ));
+        let written = staged.len();
+        self.status = Some(match staged.commit() {
+            Ok(()) => format!(
+                "saved {written} diagram step{} to {}",
+                if written == 1 { "" } else { "s" },
+                dir.display()
+            ),
+            Err(e) => e.to_string(),
+        });
     }
 }

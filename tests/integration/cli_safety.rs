@@ -1,0 +1,261 @@
+//! The binary under hostile conditions: closed and full standard output, failed writes,
+//! outputs that name an input, `-o -`, and arguments out of range. Nothing the user made is
+//! lost and nothing panics.
+
+use super::common::scene_path;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rayscope"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rayscope-safety-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn shadows() -> String {
+    scene_path("shadows").to_str().unwrap().to_owned()
+}
+
+/// No panic message, no abort, and an exit code a shell script can read (0 or 1).
+fn assert_clean(o: &Output, what: &str) {
+    let t = text(o);
+    assert!(!t.contains("panicked") && !t.contains("memory allocation"), "{what}: {t}");
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{what}: exit {:?}: {t}", o.status.code());
+}
+
+fn temp_files(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect()
+}
+
+#[test]
+fn a_reader_that_closes_the_pipe_ends_the_run_quietly_with_success() {
+    let mut child = bin()
+        .args(["trace", &shadows(), "--pixel", "10,10", "--format", "json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 10];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then the pipe closes
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(o.stderr.is_empty(), "{}", text(&o));
+}
+
+#[test]
+fn a_full_standard_output_is_a_clean_error() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else { return };
+    let o = bin().args(["check", &shadows()]).stdout(full).output().unwrap();
+    assert_clean(&o, "check > /dev/full");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("cannot write to standard output"), "{}", text(&o));
+}
+
+#[test]
+fn a_full_standard_error_does_not_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else { return };
+    let out = temp_dir("stderr").join("r.png");
+    let o = bin()
+        .args(["render", &shadows(), "--width", "16", "-o", out.to_str().unwrap()])
+        .stderr(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let o = bin().args(["check", "/nonexistent/scene.json"]).stderr(Stdio::null()).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn a_failed_write_leaves_the_previous_png_whole() {
+    let dir = temp_dir("fsize");
+    let out = dir.join("existing.png");
+    assert!(run(&["render", &shadows(), "--width", "64", "-o", out.to_str().unwrap()]).status.success());
+    let before = std::fs::read(&out).unwrap();
+    // A 2000-byte file-size limit: the new, larger PNG cannot be written.
+    let Ok(o) = Command::new("prlimit")
+        .args(["--fsize=2000", "--", env!("CARGO_BIN_EXE_rayscope")])
+        .args(["render", &shadows(), "--width", "640", "-o", out.to_str().unwrap()])
+        .output()
+    else {
+        return; // no prlimit on this machine
+    };
+    assert_clean(&o, "render under a file-size limit");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("cannot write"), "{}", text(&o));
+    assert_eq!(std::fs::read(&out).unwrap(), before, "the previous PNG was damaged");
+    assert!(temp_files(&dir).is_empty(), "temporary files left: {:?}", temp_files(&dir));
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused() {
+    let dir = temp_dir("victim");
+    let victim = dir.join("victim.json");
+    std::fs::copy(scene_path("shadows"), &victim).unwrap();
+    let original = std::fs::read(&victim).unwrap();
+    let v = victim.to_str().unwrap();
+    let dotted = format!("{}/./victim.json", dir.display());
+    for args in [
+        vec!["render", v, "--width", "16", "-o", v],
+        vec!["render", v, "--width", "16", "-o", &dotted],
+        vec!["trace", v, "--pixel", "1,1", "-o", v],
+        vec!["diagram", v, "--pixel", "1,1", "-o", v],
+    ] {
+        let o = run(&args);
+        assert_clean(&o, &args.join(" "));
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert!(text(&o).contains("it is the scene file this run reads"), "{}", text(&o));
+        assert_eq!(std::fs::read(&victim).unwrap(), original, "{args:?} damaged the scene");
+    }
+}
+
+#[test]
+fn dash_means_standard_output() {
+    let dir = temp_dir("dash");
+    let o =
+        bin().current_dir(&dir).args(["render", &shadows(), "--width", "32", "-o", "-"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(&o.stdout[..8], b"\x89PNG\r\n\x1a\n");
+    let o =
+        bin().current_dir(&dir).args(["diagram", &shadows(), "--pixel", "5,5", "-o", "-"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(&o.stdout[..8], b"\x89PNG\r\n\x1a\n");
+    let o = bin()
+        .current_dir(&dir)
+        .args(["trace", &shadows(), "--pixel", "5,5", "--format", "json", "-o", "-"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(serde_json::from_slice::<serde_json::Value>(&o.stdout).is_ok());
+    assert!(!dir.join("-").exists(), "a file named - was created");
+    let o = bin()
+        .current_dir(&dir)
+        .args(["diagram", &shadows(), "--pixel", "5,5", "--all-steps", "-o", "-"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("--all-steps writes one file per step"), "{}", text(&o));
+}
+
+#[test]
+fn trace_writes_its_output_file_whole() {
+    let dir = temp_dir("trace-o");
+    let out = dir.join("t.json");
+    let o = run(&["trace", &shadows(), "--pixel", "5,5", "--format", "json", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let value: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(value["pixel"], serde_json::json!([5, 5]));
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn all_steps_replace_the_previous_set_whole() {
+    let dir = temp_dir("steps");
+    let out = dir.join("d.png");
+    let scene = scene_path("mirror-glass");
+    let args = |pixel: &str| {
+        vec![
+            "diagram".to_owned(),
+            scene.to_str().unwrap().to_owned(),
+            "--pixel".into(),
+            pixel.into(),
+            "--size".into(),
+            "160x100".into(),
+            "--all-steps".into(),
+            "--gif".into(),
+            "-o".into(),
+            out.to_str().unwrap().to_owned(),
+        ]
+    };
+    let steps = |dir: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("d-") && n.ends_with(".png"))
+            .collect();
+        names.sort();
+        names
+    };
+    // The glass sphere's centre pixel: a long tree. Then a background pixel: a short one.
+    let long = bin().args(args("320,240")).output().unwrap();
+    assert!(long.status.success(), "{}", text(&long));
+    let long_count = steps(&dir).len();
+    let short = bin().args(args("2,2")).output().unwrap();
+    assert!(short.status.success(), "{}", text(&short));
+    let short_count = steps(&dir).len();
+    assert!(short_count < long_count, "{short_count} vs {long_count}");
+    assert!(text(&short).contains(&format!("wrote {short_count} steps")), "{}", text(&short));
+    let gif = std::fs::read(dir.join("d.gif")).unwrap();
+    assert_eq!(gif.last(), Some(&0x3b), "the GIF has its trailer");
+    // A run that fails part way (the last step cannot be written: its name is a folder)
+    // leaves the previous set exactly as it was.
+    let before: Vec<Vec<u8>> = steps(&dir).iter().map(|n| std::fs::read(dir.join(n)).unwrap()).collect();
+    std::fs::create_dir(dir.join(format!("d-{:03}.png", long_count - 1))).unwrap();
+    let failed = bin().args(args("320,240")).output().unwrap();
+    assert_clean(&failed, "a failing --all-steps");
+    assert_eq!(failed.status.code(), Some(1), "{}", text(&failed));
+    let after: Vec<Vec<u8>> = steps(&dir)
+        .iter()
+        .filter(|n| dir.join(n).is_file())
+        .map(|n| std::fs::read(dir.join(n)).unwrap())
+        .collect();
+    assert_eq!(before, after, "a failed run changed the previous set");
+    assert!(temp_files(&dir).is_empty(), "{:?}", temp_files(&dir));
+}
+
+#[test]
+fn out_of_range_arguments_are_named_before_any_work() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["bench", "--width", "0", "--height", "10", "--runs", "1"],
+            "--width 0: must be between 1 and 16384",
+        ),
+        (
+            &["bench", "--width", "10", "--height", "0", "--runs", "1"],
+            "--height 0: must be between 1 and 16384",
+        ),
+        (&["bench", "--width", "100000", "--height", "100000", "--runs", "1"], "--width 100000"),
+        (&["bench", "--runs", "0"], "--runs 0"),
+        (&["render", "--threads", "100000", "-o", "/dev/null"], "--threads 100000: must be between 1 and"),
+        (&["render", "--threads", "0", "-o", "/dev/null"], "--threads 0"),
+        (&["render", "--width", "0", "-o", "/dev/null"], "--width 0"),
+        (&["render", "--spp", "0", "-o", "/dev/null"], "--spp 0"),
+        (&["render", "--max-depth", "65", "-o", "/dev/null"], "--max-depth 65: must be between 0 and 64"),
+        (&["trace", "--pixel", "5000,1"], "--pixel 5000,1: pixel (5000, 1) is outside the 640x480 image"),
+        (&["diagram", "--pixel", "1,1", "--size", "100000x10", "-o", "/dev/null"], "--size 100000"),
+    ];
+    for (args, expected) in cases {
+        let start = std::time::Instant::now();
+        let o = run(args);
+        assert_clean(&o, &args.join(" "));
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains(expected), "{args:?}: {}", text(&o));
+        // Refused at once, not after starting 100,000 threads or allocating gigabytes.
+        assert!(start.elapsed().as_secs() < 20, "{args:?} took {:?}", start.elapsed());
+    }
+}
+
+#[test]
+fn a_missing_scene_names_its_cause_once() {
+    let o = run(&["check", "nope.json"]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(t.matches("No such file or directory").count(), 1, "{t}");
+}
