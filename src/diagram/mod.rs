@@ -8,6 +8,7 @@
 
 mod canvas;
 mod caption;
+mod clip;
 mod draw;
 mod frame;
 mod insets;
