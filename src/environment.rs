@@ -9,8 +9,28 @@
 //! along −z) and latitude `acos(y)` (the top row is straight up).
 
 use crate::Color;
+use crate::limits::MAX_ENVIRONMENT_BYTES;
 use glam::DVec3;
 use std::path::Path;
+
+/// The eight bytes every PNG file starts with.
+const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+
+/// The image size a PNG's header (its first chunk, `IHDR`) claims, read without decoding.
+pub fn png_size(bytes: &[u8]) -> Result<(u32, u32), String> {
+    if bytes.get(..8) != Some(&PNG_SIGNATURE[..]) {
+        return Err("not a PNG file (it does not start with the PNG signature)".into());
+    }
+    // Signature, then the IHDR chunk: length (4 bytes), "IHDR", width and height (big-endian).
+    if bytes.get(12..16) != Some(&b"IHDR"[..]) {
+        return Err("not a valid PNG file (its first chunk is not the IHDR header)".into());
+    }
+    let word = |at: usize| bytes.get(at..at + 4).and_then(|b| b.try_into().ok()).map(u32::from_be_bytes);
+    match (word(16), word(20)) {
+        (Some(width), Some(height)) => Ok((width, height)),
+        _ => Err("not a valid PNG file (its header is cut short)".into()),
+    }
+}
 
 /// A decoded latitude–longitude map.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,9 +54,19 @@ fn srgb_to_linear(c: u8) -> f64 {
 
 impl Environment {
     /// Reads a PNG; the error says what went wrong with which file.
+    ///
+    /// Only a regular file of at most [`MAX_ENVIRONMENT_BYTES`] is read, and the size its
+    /// header claims is checked against
+    /// [`MAX_ENVIRONMENT_TEXELS`](crate::limits::MAX_ENVIRONMENT_TEXELS) before anything is
+    /// decoded, so a small file that claims a huge image cannot exhaust memory.
     pub fn load(path: &Path, intensity: f64, rotation_degrees: f64) -> Result<Environment, String> {
-        let pixmap = tiny_skia::Pixmap::load_png(path)
-            .map_err(|e| format!("cannot read PNG {}: {e}", path.display()))?;
+        let name = crate::limits::shorten(&path.to_string_lossy()).into_owned();
+        let fail = |problem: String| format!("cannot read PNG {name}: {problem}");
+        let bytes =
+            crate::scene::read_regular_file(path, MAX_ENVIRONMENT_BYTES).map_err(|e| fail(e.to_string()))?;
+        let (width, height) = png_size(&bytes).map_err(fail)?;
+        crate::limits::environment_texels(width, height).map_err(fail)?;
+        let pixmap = tiny_skia::Pixmap::decode_png(&bytes).map_err(|e| fail(e.to_string()))?;
         let texels = pixmap
             .pixels()
             .iter()
@@ -91,6 +121,18 @@ mod tests {
         let e = two_tone();
         assert_eq!(e.lookup(DVec3::Y), Color::splat(2.0));
         assert_eq!(e.lookup(-DVec3::Y), Color::new(2.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn the_header_size_is_read_without_decoding() {
+        let mut png = PNG_SIGNATURE.to_vec();
+        png.extend_from_slice(&[0, 0, 0, 13]);
+        png.extend_from_slice(b"IHDR");
+        png.extend_from_slice(&65535u32.to_be_bytes());
+        png.extend_from_slice(&65535u32.to_be_bytes());
+        assert_eq!(png_size(&png), Ok((65535, 65535)));
+        assert!(png_size(&png[..20]).unwrap_err().contains("cut short"));
+        assert!(png_size(b"GIF89a........").unwrap_err().contains("not a PNG file"));
     }
 
     #[test]

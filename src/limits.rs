@@ -98,6 +98,192 @@ pub fn name(value: &str) -> Result<&str, String> {
     }
 }
 
+/// Hits farther along a ray than this are ignored. With every coordinate within
+/// [`MAX_COORDINATE`] a real hit is far closer; only a surface nearly parallel to a ray
+/// (a plane tilted by 1e-300) meets it farther, and a point so far out would overflow what
+/// is computed from it. Each bounce moves at most this far, so no point of a ray tree,
+/// even 64 bounces deep, is farther from the origin than about 10³².
+pub const MAX_RAY_DISTANCE: f64 = 1e30;
+/// Smallest length of a direction (`camera.up`, a plane's `normal`): a shorter vector
+/// cannot be normalised reliably.
+pub const MIN_DIRECTION_LENGTH: f64 = 1e-100;
+/// The vertical field of view is less than this, in degrees (and more than 0).
+pub const MAX_FOV_DEGREES: f64 = 180.0;
+/// Smallest index of refraction (`1 / MAX_IOR`, so that every ratio of two indices stays
+/// within `[1/10⁴, 10⁴]`).
+pub const MIN_IOR: f64 = 1.0 / MAX_IOR;
+/// Largest environment rotation magnitude, in degrees.
+pub const MAX_ROTATION_DEGREES: f64 = 360.0;
+/// Longest piece of user text (a name, a field) echoed in a message, in characters;
+/// longer ones are shortened by [`shorten`].
+pub const MAX_ECHO_CHARS: usize = 60;
+/// Most names listed in one message (the known materials, say).
+pub const MAX_LISTED_NAMES: usize = 12;
+
+/// A number as messages print it: the shortest text that reads back as the same `f64`,
+/// in exponent form when that is much shorter (`1e308`, `1.5e-12`, but `200` and `0.001`).
+#[must_use]
+pub fn fmt_number(x: f64) -> String {
+    let plain = format!("{x}");
+    if !x.is_finite() || x == 0.0 {
+        return plain;
+    }
+    let exponent = format!("{x:e}");
+    if exponent.len() + 3 <= plain.len() { exponent } else { plain }
+}
+
+/// Three numbers as messages print them: `[x, y, z]`.
+#[must_use]
+pub fn fmt_vector(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", fmt_number(v[0]), fmt_number(v[1]), fmt_number(v[2]))
+}
+
+/// User text as messages echo it: itself if short, else its first [`MAX_ECHO_CHARS`]
+/// characters, `…` and the full length.
+#[must_use]
+pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(MAX_ECHO_CHARS) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((cut, _)) => {
+            std::borrow::Cow::Owned(format!("{}… ({} characters)", &text[..cut], text.chars().count()))
+        }
+    }
+}
+
+/// Names as messages list them: shortened, comma-separated, at most [`MAX_LISTED_NAMES`]
+/// of them and then how many more there are.
+#[must_use]
+pub fn fmt_names<'a>(names: impl ExactSizeIterator<Item = &'a str>) -> String {
+    let total = names.len();
+    let mut out: Vec<String> = names.take(MAX_LISTED_NAMES).map(|n| shorten(n).into_owned()).collect();
+    if total > MAX_LISTED_NAMES {
+        out.push(format!("and {} more", total - MAX_LISTED_NAMES));
+    }
+    out.join(", ")
+}
+
+fn finite(x: f64) -> Result<f64, String> {
+    if x.is_finite() { Ok(x) } else { Err(format!("must be a finite number, got {}", fmt_number(x))) }
+}
+
+fn float_between(x: f64, min: f64, max: f64, unit: &str) -> Result<f64, String> {
+    if finite(x)? < min || x > max {
+        Err(format!(
+            "must be between {} and {}{unit}, got {}",
+            fmt_number(min),
+            fmt_number(max),
+            fmt_number(x)
+        ))
+    } else {
+        Ok(x)
+    }
+}
+
+/// `x` in `(0, max]` (`positive`) or `[0, max]`, worded as "must be > 0" or "must be ≥ 0"
+/// below and "must be at most …" above; `what` is prefixed ("colour components ").
+fn up_to(x: f64, max: f64, positive: bool, what: &str) -> Result<f64, String> {
+    let x = finite(x)?;
+    if positive && x <= 0.0 {
+        Err(format!("{what}must be > 0, got {}", fmt_number(x)))
+    } else if x < 0.0 {
+        Err(format!("{what}must be ≥ 0, got {}", fmt_number(x)))
+    } else if x > max {
+        Err(format!("{what}must be at most {}, got {}", fmt_number(max), fmt_number(x)))
+    } else {
+        Ok(x)
+    }
+}
+
+/// A coordinate or a vector component: `[-MAX_COORDINATE, MAX_COORDINATE]`.
+pub fn coordinate(x: f64) -> Result<f64, String> {
+    float_between(x, -MAX_COORDINATE, MAX_COORDINATE, "")
+}
+
+/// A radius or a distance that must be positive: `(0, MAX_COORDINATE]`.
+pub fn positive_length(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_COORDINATE, true, "")
+}
+
+/// A length that may be zero (the aperture): `[0, MAX_COORDINATE]`.
+pub fn length(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_COORDINATE, false, "")
+}
+
+/// A colour component (background, light and material colours): `[0, MAX_RADIANCE]`.
+pub fn colour_component(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_RADIANCE, false, "colour components ")
+}
+
+/// A light's or the environment's intensity: `[0, MAX_RADIANCE]`.
+pub fn intensity(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_RADIANCE, false, "")
+}
+
+/// A material's ambient, diffuse or specular coefficient: `[0, MAX_COEFFICIENT]`.
+pub fn coefficient(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_COEFFICIENT, false, "")
+}
+
+/// The Phong exponent: `[0, MAX_SHININESS]`.
+pub fn shininess(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_SHININESS, false, "")
+}
+
+/// A weight or fraction (reflective, transparency, roughness, cutoff): `[0, 1]`.
+pub fn fraction(x: f64) -> Result<f64, String> {
+    float_between(x, 0.0, 1.0, "")
+}
+
+/// An index of refraction: `[MIN_IOR, MAX_IOR]`.
+pub fn ior(x: f64) -> Result<f64, String> {
+    float_between(x, MIN_IOR, MAX_IOR, "")
+}
+
+/// A shutter time: `[-MAX_TIME, MAX_TIME]`.
+pub fn time(x: f64) -> Result<f64, String> {
+    float_between(x, -MAX_TIME, MAX_TIME, "")
+}
+
+/// The vertical field of view: `(0, MAX_FOV_DEGREES)`, both ends excluded (its tangent
+/// stays finite).
+pub fn fov(x: f64) -> Result<f64, String> {
+    if finite(x)? <= 0.0 || x >= MAX_FOV_DEGREES {
+        Err(format!("must be between 0 and {} degrees, got {}", fmt_number(MAX_FOV_DEGREES), fmt_number(x)))
+    } else {
+        Ok(x)
+    }
+}
+
+/// The environment's rotation: `[-MAX_ROTATION_DEGREES, MAX_ROTATION_DEGREES]`.
+pub fn rotation(x: f64) -> Result<f64, String> {
+    float_between(x, -MAX_ROTATION_DEGREES, MAX_ROTATION_DEGREES, " degrees")
+}
+
+/// The size of a file about to be read, against the limit `max` for its kind.
+pub fn file_size(bytes: u64, max: u64) -> Result<u64, String> {
+    if bytes > max {
+        let mib = if max >= 1 << 20 { format!(" ({} MiB)", max >> 20) } else { String::new() };
+        Err(format!("too large: {bytes} bytes, the limit is {max} bytes{mib}"))
+    } else {
+        Ok(bytes)
+    }
+}
+
+/// An environment image's size, from its header: at most [`MAX_ENVIRONMENT_TEXELS`].
+pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
+    let texels = u64::from(width) * u64::from(height);
+    if width == 0 || height == 0 {
+        Err(format!("the image is {width} × {height} texels: it has no texels"))
+    } else if texels > MAX_ENVIRONMENT_TEXELS {
+        Err(format!(
+            "the image is {width} × {height} = {texels} texels, more than the limit of \
+             {MAX_ENVIRONMENT_TEXELS} (8192 × 4096)"
+        ))
+    } else {
+        Ok(texels)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,5 +308,49 @@ mod tests {
             name(&"x".repeat(MAX_NAME_CHARS + 1)).unwrap_err(),
             "must be at most 200 characters, got 201"
         );
+    }
+
+    #[test]
+    fn numbers_print_short_and_exact() {
+        assert_eq!(fmt_number(1e308), "1e308");
+        assert_eq!(fmt_number(1.5e-12), "1.5e-12");
+        assert_eq!(fmt_number(-1.0), "-1");
+        assert_eq!(fmt_number(200.0), "200");
+        assert_eq!(fmt_number(1000.0), "1000");
+        assert_eq!(fmt_number(0.001), "0.001");
+        assert_eq!(fmt_number(1e9), "1e9");
+        assert_eq!(fmt_number(0.1 + 0.2), "0.30000000000000004");
+        assert_eq!(fmt_number(f64::NAN), "NaN");
+        assert_eq!(fmt_vector([0.0, 2.0, -1e-300]), "[0, 2, -1e-300]");
+        for x in [1e308, 1.5e-12, 123_456_789.125, 5e-324, -0.0] {
+            assert_eq!(fmt_number(x).parse::<f64>().map(f64::to_bits), Ok(x.to_bits()));
+        }
+    }
+
+    #[test]
+    fn long_text_is_shortened_with_its_length() {
+        assert_eq!(shorten("glass"), "glass");
+        let long = "é".repeat(1_000_000);
+        let short = shorten(&long);
+        assert!(short.chars().count() < MAX_ECHO_CHARS + 30, "{short}");
+        assert!(short.ends_with("… (1000000 characters)"), "{short}");
+        let names: Vec<String> = (0..20).map(|i| format!("m{i}")).collect();
+        assert!(fmt_names(names.iter().map(String::as_str)).ends_with("m11, and 8 more"));
+    }
+
+    #[test]
+    fn magnitudes_are_bounded_with_messages_that_say_how() {
+        assert_eq!(coordinate(1e200).unwrap_err(), "must be between -1e9 and 1e9, got 1e200");
+        assert_eq!(positive_length(-1.0).unwrap_err(), "must be > 0, got -1");
+        assert_eq!(intensity(1e308).unwrap_err(), "must be at most 1e6, got 1e308");
+        assert_eq!(colour_component(-0.5).unwrap_err(), "colour components must be ≥ 0, got -0.5");
+        assert_eq!(fov(f64::INFINITY).unwrap_err(), "must be a finite number, got inf");
+        assert_eq!(fov(180.0).unwrap_err(), "must be between 0 and 180 degrees, got 180");
+        assert!(fov(0.0).is_err() && fov(5e-324).is_ok() && fov(180f64.next_down()).is_ok());
+        assert_eq!(ior(0.0).unwrap_err(), "must be between 0.01 and 100, got 0");
+        assert!(fraction(1.0).is_ok() && fraction(1.5).is_err() && time(-MAX_TIME).is_ok());
+        assert!(environment_texels(65535, 65535).unwrap_err().contains("4294836225 texels"));
+        assert!(environment_texels(8192, 4096).is_ok() && environment_texels(0, 4).is_err());
+        assert!(file_size(MAX_SCENE_BYTES + 1, MAX_SCENE_BYTES).unwrap_err().contains("64 MiB"));
     }
 }

@@ -1,25 +1,38 @@
 //! Validation: from a [`SceneSpec`] (what the file says) to a [`Scene`] (what is traced).
 //! Every problem is collected with its JSON path, so one run reports them all.
+//!
+//! Every number is checked against its range in [`crate::limits`], so that nothing derived
+//! from an accepted scene (a colour, a ray, a hit) can overflow; a value out of range is
+//! reported once, at its own path, and nothing derived from it is checked (no misleading
+//! second error).
 
 use super::locate::JsonPath;
 use super::spec::{
-    MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MaterialRef, MaterialSpec, ObjectSpec, SceneSpec, ShapeKind, Vec3Spec,
+    LightKind, LightSpec, MaterialRef, MaterialSpec, ObjectSpec, SceneSpec, ShapeKind, Vec3Spec,
 };
 use super::{Object, Scene, Settings};
 use crate::geometry::{AaBox, MovingSphere, Plane, Shape, Sphere, Triangle};
 use crate::light::{Light, LightArea};
-use crate::scene::spec::{LightKind, LightSpec};
+use crate::limits::{self, fmt_names, fmt_number, fmt_vector, shorten};
 use crate::{Camera, Color, Environment, Material};
 use glam::DVec3;
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::path::Path;
 
 /// A problem before it is located in the source.
 #[derive(Debug, Clone)]
 pub(crate) struct Problem {
+    /// Where it is.
     pub path: JsonPath,
+    /// What is wrong.
     pub message: String,
+    /// For a name used twice: where it was used first.
+    pub first: Option<JsonPath>,
 }
+
+/// A check of one number: the value, or a message saying its range.
+type Rule = fn(f64) -> Result<f64, String>;
 
 #[derive(Default)]
 struct Checker {
@@ -29,52 +42,76 @@ struct Checker {
 
 impl Checker {
     fn error(&mut self, path: &JsonPath, message: impl Into<String>) {
-        self.problems.push(Problem { path: path.clone(), message: message.into() });
+        self.problems.push(Problem { path: path.clone(), message: message.into(), first: None });
     }
 
-    fn vector(&mut self, path: &JsonPath, v: Vec3Spec) -> DVec3 {
-        if let Some(i) = v.iter().position(|c| !c.is_finite()) {
-            self.error(&path.index(i), format!("must be a finite number, got {}", v[i]));
+    /// The value if `result` holds one; otherwise its message is reported at `path`.
+    fn check<T>(&mut self, path: &JsonPath, result: Result<T, String>) -> Option<T> {
+        result.map_err(|message| self.error(path, message)).ok()
+    }
+
+    /// `x` checked by `rule` (returned as it is either way: the scene is not built when
+    /// anything was reported).
+    fn number(&mut self, path: &JsonPath, x: f64, rule: Rule) -> f64 {
+        self.check(path, rule(x)).unwrap_or(x)
+    }
+
+    /// Each component checked by `rule`, at its index; `None` if any is out of range.
+    fn components(&mut self, path: &JsonPath, v: Vec3Spec, rule: Rule) -> Option<DVec3> {
+        let ok = (0..3).filter(|&i| self.check(&path.index(i), rule(v[i])).is_some()).count() == 3;
+        ok.then(|| DVec3::from_array(v))
+    }
+
+    fn point(&mut self, path: &JsonPath, v: Vec3Spec) -> Option<DVec3> {
+        self.components(path, v, limits::coordinate)
+    }
+
+    fn color(&mut self, path: &JsonPath, v: Vec3Spec) -> Option<Color> {
+        self.components(path, v, limits::colour_component)
+    }
+
+    /// A unit vector along `v`, which must be long enough to normalise.
+    fn direction(&mut self, path: &JsonPath, v: Vec3Spec) -> Option<DVec3> {
+        let d = self.point(path, v)?;
+        let length = d.length();
+        if length == 0.0 {
+            self.error(path, format!("must be a non-zero direction, got {}", fmt_vector(v)));
+        } else if length < limits::MIN_DIRECTION_LENGTH {
+            self.error(
+                path,
+                format!(
+                    "must be a direction of length at least {}, got {}",
+                    fmt_number(limits::MIN_DIRECTION_LENGTH),
+                    fmt_vector(v)
+                ),
+            );
         }
-        DVec3::from_array(v)
+        d.try_normalize().filter(|_| length >= limits::MIN_DIRECTION_LENGTH)
     }
 
-    fn direction(&mut self, path: &JsonPath, v: Vec3Spec) -> DVec3 {
-        let d = self.vector(path, v);
-        match d.try_normalize() {
-            Some(n) => n,
-            None => {
-                if d.is_finite() {
-                    self.error(path, format!("must be a non-zero direction, got {v:?}"));
+    /// A name shown by the debugger: at most [`limits::MAX_NAME_CHARS`] characters.
+    fn name(&mut self, path: &JsonPath, name: Option<&str>) {
+        if let Some(name) = name {
+            self.check(path, limits::name(name));
+        }
+    }
+
+    /// Every name used by more than one element of the list at `list`.
+    fn unique<'a>(&mut self, list: &JsonPath, names: impl Iterator<Item = Option<&'a str>>) {
+        let mut first = HashMap::new();
+        for (i, name) in names.enumerate() {
+            let Some(name) = name else { continue };
+            match first.entry(name) {
+                Entry::Vacant(e) => {
+                    e.insert(i);
                 }
-                DVec3::Y
+                Entry::Occupied(e) => self.problems.push(Problem {
+                    path: list.index(i).key("name"),
+                    message: format!("the name `{}` is used twice", shorten(name)),
+                    first: Some(list.index(*e.get()).key("name")),
+                }),
             }
         }
-    }
-
-    fn color(&mut self, path: &JsonPath, v: Vec3Spec) -> Color {
-        let c = self.vector(path, v);
-        if let Some(i) = v.iter().position(|c| *c < 0.0) {
-            self.error(&path.index(i), format!("colour components must be ≥ 0, got {}", v[i]));
-        }
-        c
-    }
-
-    fn number(&mut self, path: &JsonPath, x: f64, ok: impl Fn(f64) -> bool, rule: &str) -> f64 {
-        if !x.is_finite() {
-            self.error(path, format!("must be a finite number, got {x}"));
-        } else if !ok(x) {
-            self.error(path, format!("must be {rule}, got {x}"));
-        }
-        x
-    }
-
-    fn unit(&mut self, path: &JsonPath, x: f64) -> f64 {
-        self.number(path, x, |x| (0.0..=1.0).contains(&x), "between 0 and 1")
-    }
-
-    fn non_negative(&mut self, path: &JsonPath, x: f64) -> f64 {
-        self.number(path, x, |x| x >= 0.0, "≥ 0")
     }
 }
 
@@ -88,62 +125,24 @@ pub(crate) fn build(
 ) -> Result<(Scene, Vec<Problem>), Vec<Problem>> {
     let mut ck = Checker::default();
     let root = JsonPath::default();
+    ck.name(&root.key("name"), spec.name.as_deref());
     let camera = camera(&mut ck, spec, &root.key("camera"));
-    let background = spec.background.map_or(Color::ZERO, |b| ck.color(&root.key("background"), b));
+    let background =
+        spec.background.map_or(Color::ZERO, |b| ck.color(&root.key("background"), b).unwrap_or_default());
     let settings = settings(&mut ck, spec, &root.key("settings"));
-    let lights = spec
-        .lights
-        .iter()
-        .enumerate()
-        .map(|(i, l)| light(&mut ck, l, &root.key("lights").index(i)))
-        .collect();
-    let environment = spec.environment.as_ref().and_then(|e| {
-        let p = root.key("environment");
-        let intensity = ck.non_negative(&p.key("intensity"), e.intensity);
-        let rotation = ck.number(&p.key("rotation"), e.rotation, |_| true, "a number");
-        Environment::load(&base.join(&e.image), intensity, rotation)
-            .map_err(|msg| ck.error(&p.key("image"), msg))
-            .ok()
-    });
-    // Named materials first, in name order; inline ones are appended as objects use them.
-    let mut materials = Vec::new();
-    let mut by_name = HashMap::new();
-    for (name, m) in &spec.materials {
-        by_name.insert(name.as_str(), materials.len());
-        let mut mat = material(&mut ck, m, &root.key("materials").key(name));
-        mat.name = Some(name.clone());
-        materials.push(mat);
-    }
-    let mut default_material = None;
-    let mut objects = Vec::with_capacity(spec.objects.len());
-    for (i, o) in spec.objects.iter().enumerate() {
-        let p = root.key("objects").index(i);
-        let material = match &o.material {
-            Some(MaterialRef::Named(n)) => by_name.get(n.as_str()).copied().unwrap_or_else(|| {
-                let known: Vec<_> = spec.materials.keys().map(String::as_str).collect();
-                let known = if known.is_empty() { "none are defined".into() } else { known.join(", ") };
-                ck.error(&p.key("material"), format!("no material named `{n}` (known: {known})"));
-                0
-            }),
-            Some(MaterialRef::Inline(m)) => {
-                materials.push(material(&mut ck, m, &p.key("material")));
-                materials.len() - 1
-            }
-            None => *default_material.get_or_insert_with(|| {
-                materials.push(Material::default());
-                materials.len() - 1
-            }),
-        };
-        if let Some(shape) = shape(&mut ck, o, &p) {
-            objects.push(Object { name: o.name.clone(), shape, material });
-        }
-    }
-    if !ck.problems.is_empty() {
-        return Err(ck.problems);
-    }
+    let environment = environment(&mut ck, spec, base, &root.key("environment"));
+    let lights_path = root.key("lights");
+    let lights =
+        spec.lights.iter().enumerate().map(|(i, l)| light(&mut ck, l, &lights_path.index(i))).collect();
+    ck.unique(&lights_path, spec.lights.iter().map(|l| l.name.as_deref()));
+    let (materials, objects) = objects(&mut ck, spec, &root);
+    let camera = match camera {
+        Some(camera) if ck.problems.is_empty() => camera,
+        _ => return Err(ck.problems),
+    };
     let scene = Scene {
         name: spec.name.clone().unwrap_or_else(|| name.to_owned()),
-        camera: camera.expect("camera problems are reported above"),
+        camera,
         background,
         settings,
         environment,
@@ -156,80 +155,161 @@ pub(crate) fn build(
     Ok((scene, ck.warnings))
 }
 
-fn camera(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<Camera> {
-    let c = &spec.camera;
-    let position = ck.vector(&p.key("position"), c.position);
-    let look_at = ck.vector(&p.key("look_at"), c.look_at);
-    let up = ck.direction(&p.key("up"), c.up);
-    let fov = ck.number(&p.key("fov"), c.fov, |f| f > 0.0 && f < 180.0, "between 0 and 180 degrees");
-    for (key, side) in [("width", c.width), ("height", c.height)] {
-        if side == 0 || side > MAX_IMAGE_SIDE {
-            ck.error(&p.key(key), format!("must be between 1 and {MAX_IMAGE_SIDE} pixels, got {side}"));
+/// The materials (named ones first, in name order; inline ones appended as objects use
+/// them) and the objects.
+fn objects(ck: &mut Checker, spec: &SceneSpec, root: &JsonPath) -> (Vec<Material>, Vec<Object>) {
+    let mut materials = Vec::new();
+    let mut by_name = HashMap::new();
+    for (name, m) in &spec.materials {
+        let p = root.key("materials").key(name);
+        if let Err(message) = limits::name(name) {
+            ck.error(&p, format!("the name {message}"));
+        }
+        by_name.insert(name.as_str(), materials.len());
+        let mut mat = material(ck, m, &p);
+        mat.name = Some(name.clone());
+        materials.push(mat);
+    }
+    let mut default_material = None;
+    let mut objects = Vec::with_capacity(spec.objects.len());
+    for (i, o) in spec.objects.iter().enumerate() {
+        let p = root.key("objects").index(i);
+        ck.name(&p.key("name"), o.name.as_deref());
+        let material = match &o.material {
+            Some(MaterialRef::Named(n)) => by_name.get(n.as_str()).copied().unwrap_or_else(|| {
+                let known = if spec.materials.is_empty() {
+                    "none are defined".into()
+                } else {
+                    fmt_names(spec.materials.keys().map(String::as_str))
+                };
+                ck.error(&p.key("material"), format!("no material named `{}` (known: {known})", shorten(n)));
+                0
+            }),
+            Some(MaterialRef::Inline(m)) => {
+                materials.push(material(ck, m, &p.key("material")));
+                materials.len() - 1
+            }
+            None => *default_material.get_or_insert_with(|| {
+                materials.push(Material::default());
+                materials.len() - 1
+            }),
+        };
+        if let Some(shape) = shape(ck, o, &p) {
+            objects.push(Object { name: o.name.clone(), shape, material });
         }
     }
-    if (look_at - position).length_squared() == 0.0 {
-        ck.error(&p.key("look_at"), "equals camera.position: the camera has no view direction");
+    ck.unique(&root.key("objects"), spec.objects.iter().map(|o| o.name.as_deref()));
+    (materials, objects)
+}
+
+fn camera(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<Camera> {
+    let c = &spec.camera;
+    let position = ck.point(&p.key("position"), c.position);
+    let look_at = ck.point(&p.key("look_at"), c.look_at);
+    let up = ck.direction(&p.key("up"), c.up);
+    let fov = ck.check(&p.key("fov"), limits::fov(c.fov));
+    let width = ck.check(&p.key("width"), limits::image_side(c.width));
+    let height = ck.check(&p.key("height"), limits::image_side(c.height));
+    let lens = lens(ck, spec, p);
+    // Nothing derived from a value out of range is checked: its own error names the cause.
+    let (position, look_at) = (position?, look_at?);
+    if (look_at - position).try_normalize().is_none() {
+        let message = if look_at == position {
+            "equals camera.position: the camera has no view direction".to_owned()
+        } else {
+            format!(
+                "is too close to camera.position ({} away) to give a view direction",
+                fmt_vector((look_at - position).to_array())
+            )
+        };
+        ck.error(&p.key("look_at"), message);
         return None;
     }
-    let mut camera = Camera::look_at(position, look_at, up, fov, c.width, c.height);
-    if camera.is_none() && position.is_finite() && look_at.is_finite() {
-        ck.error(&p.key("up"), format!("{:?} is parallel to the view direction", c.up));
-    }
-    let aperture = ck.non_negative(&p.key("aperture"), c.aperture);
-    let focus = c.focus_distance.map(|f| ck.number(&p.key("focus_distance"), f, |f| f > 0.0, "> 0"));
-    let [t0, t1] = [0, 1].map(|i| ck.number(&p.key("shutter").index(i), c.shutter[i], |_| true, "a number"));
+    let Some(mut camera) = Camera::look_at(position, look_at, up?, fov?, width?, height?) else {
+        ck.error(&p.key("up"), format!("{} is parallel to the view direction", fmt_vector(c.up)));
+        return None;
+    };
+    let (aperture, focus, shutter) = lens?;
+    camera.aperture = aperture;
+    camera.focus_distance = focus.unwrap_or(camera.focus_distance);
+    camera.shutter = shutter;
+    Some(camera)
+}
+
+/// The camera's aperture, focus distance (if given) and shutter interval.
+fn lens(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<(f64, Option<f64>, [f64; 2])> {
+    let c = &spec.camera;
+    let aperture = ck.check(&p.key("aperture"), limits::length(c.aperture));
+    let focus = c.focus_distance.map(|f| ck.check(&p.key("focus_distance"), limits::positive_length(f)));
+    let shutter = p.key("shutter");
+    let t0 = ck.check(&shutter.index(0), limits::time(c.shutter[0]));
+    let t1 = ck.check(&shutter.index(1), limits::time(c.shutter[1]));
+    let (t0, t1) = (t0?, t1?);
     if t1 < t0 {
-        ck.error(&p.key("shutter"), format!("must be [t0, t1] with t0 ≤ t1, got [{t0}, {t1}]"));
+        ck.error(
+            &shutter,
+            format!("must be [t0, t1] with t0 ≤ t1, got [{}, {}]", fmt_number(t0), fmt_number(t1)),
+        );
+        return None;
     }
-    if let Some(cam) = &mut camera {
-        cam.aperture = aperture;
-        cam.focus_distance = focus.unwrap_or(cam.focus_distance);
-        cam.shutter = [t0, t1];
-    }
-    camera
+    let focus = match focus {
+        Some(f) => Some(f?),
+        None => None,
+    };
+    Some((aperture?, focus, [t0, t1]))
 }
 
 fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
     let s = &spec.settings;
-    if s.max_depth > MAX_DEPTH_LIMIT {
-        ck.error(&p.key("max_depth"), format!("must be at most {MAX_DEPTH_LIMIT}, got {}", s.max_depth));
-    }
-    if !(1..=crate::scene::spec::MAX_SAMPLES).contains(&s.samples_per_pixel) {
-        ck.error(
-            &p.key("samples_per_pixel"),
-            format!("must be between 1 and {}, got {}", crate::scene::spec::MAX_SAMPLES, s.samples_per_pixel),
-        );
-    }
     Settings {
-        max_depth: s.max_depth,
-        cutoff: ck.unit(&p.key("cutoff"), s.cutoff),
-        samples_per_pixel: s.samples_per_pixel.max(1),
+        max_depth: ck.check(&p.key("max_depth"), limits::max_depth(s.max_depth)).unwrap_or(0),
+        cutoff: ck.number(&p.key("cutoff"), s.cutoff, limits::fraction),
+        samples_per_pixel: ck
+            .check(&p.key("samples_per_pixel"), limits::samples(s.samples_per_pixel))
+            .unwrap_or(1),
         sampler: s.sampler,
-        ray_budget: crate::limits::ray_budget(s.ray_budget)
-            .map_err(|m| ck.error(&p.key("ray_budget"), m))
-            .unwrap_or(crate::limits::DEFAULT_RAY_BUDGET),
+        ray_budget: ck
+            .check(&p.key("ray_budget"), limits::ray_budget(s.ray_budget))
+            .unwrap_or(limits::DEFAULT_RAY_BUDGET),
     }
+}
+
+fn environment(ck: &mut Checker, spec: &SceneSpec, base: &Path, p: &JsonPath) -> Option<Environment> {
+    let e = spec.environment.as_ref()?;
+    let intensity = ck.number(&p.key("intensity"), e.intensity, limits::intensity);
+    let rotation = ck.number(&p.key("rotation"), e.rotation, limits::rotation);
+    Environment::load(&base.join(&e.image), intensity, rotation)
+        .map_err(|msg| ck.error(&p.key("image"), msg))
+        .ok()
 }
 
 fn material(ck: &mut Checker, m: &MaterialSpec, p: &JsonPath) -> Material {
     let d = Material::default();
-    Material {
+    let mut number = |key: &str, x: Option<f64>, default: f64, rule: Rule| {
+        x.map_or(default, |x| ck.number(&p.key(key), x, rule))
+    };
+    let mut material = Material {
         name: None,
-        color: m.color.map_or(d.color, |c| ck.color(&p.key("color"), c)),
-        ambient: m.ambient.map_or(d.ambient, |x| ck.non_negative(&p.key("ambient"), x)),
-        diffuse: m.diffuse.map_or(d.diffuse, |x| ck.non_negative(&p.key("diffuse"), x)),
-        specular: m.specular.map_or(d.specular, |x| ck.non_negative(&p.key("specular"), x)),
-        shininess: m.shininess.map_or(d.shininess, |x| ck.non_negative(&p.key("shininess"), x)),
-        reflective: m.reflective.map_or(d.reflective, |x| ck.unit(&p.key("reflective"), x)),
-        transparency: m.transparency.map_or(d.transparency, |x| ck.unit(&p.key("transparency"), x)),
-        ior: m.ior.map_or(d.ior, |x| ck.number(&p.key("ior"), x, |x| x > 0.0, "> 0")),
-        roughness: m.roughness.map_or(d.roughness, |x| ck.unit(&p.key("roughness"), x)),
+        color: d.color,
+        ambient: number("ambient", m.ambient, d.ambient, limits::coefficient),
+        diffuse: number("diffuse", m.diffuse, d.diffuse, limits::coefficient),
+        specular: number("specular", m.specular, d.specular, limits::coefficient),
+        shininess: number("shininess", m.shininess, d.shininess, limits::shininess),
+        reflective: number("reflective", m.reflective, d.reflective, limits::fraction),
+        transparency: number("transparency", m.transparency, d.transparency, limits::fraction),
+        ior: number("ior", m.ior, d.ior, limits::ior),
+        roughness: number("roughness", m.roughness, d.roughness, limits::fraction),
         glossy: m.glossy.unwrap_or(d.glossy),
         priority: m.priority.unwrap_or(d.priority),
+    };
+    if let Some(c) = m.color {
+        material.color = ck.color(&p.key("color"), c).unwrap_or_default();
     }
+    material
 }
 
 fn light(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> Light {
+    ck.name(&p.key("name"), l.name.as_deref());
     let (kind, allowed): (&str, &[&str]) = match l.kind {
         LightKind::Point => ("point", &[]),
         LightKind::Rect => ("rect", &["u", "v"]),
@@ -238,46 +318,46 @@ fn light(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> Light {
     for (field, set) in [("u", l.u.is_some()), ("v", l.v.is_some()), ("radius", l.radius.is_some())] {
         if set && !allowed.contains(&field) {
             ck.error(&p.key(field), format!("a {kind} light has no `{field}`"));
-        }
-    }
-    for field in allowed {
-        let set = match *field {
-            "u" => l.u.is_some(),
-            "v" => l.v.is_some(),
-            _ => l.radius.is_some(),
-        };
-        if !set {
+        } else if !set && allowed.contains(&field) {
             ck.error(p, format!("a {kind} light needs `{field}`"));
         }
     }
     let area = match l.kind {
         LightKind::Point => LightArea::Point,
-        LightKind::Rect => {
-            let u = ck.vector(&p.key("u"), l.u.unwrap_or([1.0, 0.0, 0.0]));
-            let v = ck.vector(&p.key("v"), l.v.unwrap_or([0.0, 0.0, 1.0]));
-            if l.u.is_some()
-                && l.v.is_some()
-                && u.cross(v).length_squared() == 0.0
-                && u.is_finite()
-                && v.is_finite()
-            {
-                ck.error(
-                    &p.key("v"),
-                    format!("the edges u and v must span an area, got u = {u:?} and v = {v:?}"),
-                );
-            }
-            LightArea::Rect { u, v }
-        }
+        LightKind::Rect => rect(ck, l, p),
         LightKind::Sphere => LightArea::Sphere {
-            radius: ck.number(&p.key("radius"), l.radius.unwrap_or(1.0), |r| r > 0.0, "> 0"),
+            radius: ck.number(&p.key("radius"), l.radius.unwrap_or(1.0), limits::positive_length),
         },
     };
     Light {
         name: l.name.clone(),
-        position: ck.vector(&p.key("position"), l.position),
-        color: ck.color(&p.key("color"), l.color),
-        intensity: ck.non_negative(&p.key("intensity"), l.intensity),
+        position: ck.point(&p.key("position"), l.position).unwrap_or_default(),
+        color: ck.color(&p.key("color"), l.color).unwrap_or_default(),
+        intensity: ck.number(&p.key("intensity"), l.intensity, limits::intensity),
         area,
+    }
+}
+
+/// A rect light's edges, which must span an area.
+fn rect(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> LightArea {
+    let (Some(u), Some(v)) = (l.u, l.v) else {
+        return LightArea::Rect { u: DVec3::X, v: DVec3::Z };
+    };
+    match (ck.point(&p.key("u"), u), ck.point(&p.key("v"), v)) {
+        (Some(eu), Some(ev)) => {
+            if eu.cross(ev).length_squared() == 0.0 {
+                ck.error(
+                    &p.key("v"),
+                    format!(
+                        "the edges u and v must span an area, got u = {} and v = {}",
+                        fmt_vector(u),
+                        fmt_vector(v)
+                    ),
+                );
+            }
+            LightArea::Rect { u: eu, v: ev }
+        }
+        _ => LightArea::Rect { u: DVec3::X, v: DVec3::Z },
     }
 }
 
@@ -300,6 +380,8 @@ fn kind_name(kind: ShapeKind) -> &'static str {
     }
 }
 
+/// The shape of an object, if its fields are all there (wrong values are reported, and
+/// then the shape is built anyway: the scene is not, as there are problems).
 fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
     let kind = kind_name(o.kind);
     let present = [
@@ -316,73 +398,72 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
     for (field, _) in present.iter().filter(|(f, set)| *set && !allowed.contains(f)) {
         ck.error(&p.key(field), format!("a {kind} has no `{field}` (its fields: {})", allowed.join(", ")));
     }
-    let mut need = |field: &str, set: bool| {
-        if !set {
-            ck.error(p, format!("a {kind} needs `{field}`"));
-        }
-        set
+    let required: &[&str] = match o.kind {
+        ShapeKind::Sphere => &["center", "radius"],
+        ShapeKind::Plane => &["normal"],
+        ShapeKind::Triangle => &["vertices"],
+        ShapeKind::Box => &["min", "max"],
     };
-    let shape = match o.kind {
-        ShapeKind::Sphere => {
-            let (has_c, has_r) = (need("center", o.center.is_some()), need("radius", o.radius.is_some()));
-            if !(has_c && has_r) {
-                return None;
-            }
-            let center = ck.vector(&p.key("center"), o.center?);
-            let radius = ck.number(&p.key("radius"), o.radius?, |r| r > 0.0, "> 0");
-            let sphere = Sphere { center, radius };
-            match o.center_end {
-                Some(end) => {
-                    let velocity = ck.vector(&p.key("center_end"), end) - center;
-                    Shape::MovingSphere(MovingSphere { start: sphere, velocity })
-                }
-                None => Shape::Sphere(sphere),
-            }
-        }
+    let mut complete = true;
+    for field in required.iter().filter(|f| !present.iter().any(|(g, set)| g == *f && *set)) {
+        ck.error(p, format!("a {kind} needs `{field}`"));
+        complete = false;
+    }
+    if !complete {
+        return None;
+    }
+    Some(match o.kind {
+        ShapeKind::Sphere => sphere(ck, o, p)?,
         ShapeKind::Plane => {
-            if !need("normal", o.normal.is_some()) {
-                return None;
-            }
-            let point = ck.vector(&p.key("point"), o.point.unwrap_or([0.0; 3]));
-            let normal = ck.direction(&p.key("normal"), o.normal?);
+            let point = ck.point(&p.key("point"), o.point.unwrap_or([0.0; 3])).unwrap_or_default();
+            let normal = ck.direction(&p.key("normal"), o.normal?).unwrap_or(DVec3::Y);
             Shape::Plane(Plane { point, normal })
         }
-        ShapeKind::Triangle => {
-            if !need("vertices", o.vertices.is_some()) {
-                return None;
-            }
-            let vs = o.vertices?;
-            let vp = p.key("vertices");
-            let vertices = [0, 1, 2].map(|i| ck.vector(&vp.index(i), vs[i]));
-            let triangle = Triangle { vertices };
-            if triangle.normal().is_none() && vertices.iter().all(|v| v.is_finite()) {
-                ck.warnings.push(Problem {
-                    path: vp,
-                    message: "the triangle is degenerate (zero area) and will never be hit".into(),
-                });
-            }
-            Shape::Triangle(triangle)
+        ShapeKind::Triangle => triangle(ck, o.vertices?, &p.key("vertices")),
+        ShapeKind::Box => aabox(ck, o.min?, o.max?, p),
+    })
+}
+
+fn sphere(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
+    let center = ck.point(&p.key("center"), o.center?).unwrap_or_default();
+    let radius = ck.number(&p.key("radius"), o.radius?, limits::positive_length);
+    let sphere = Sphere { center, radius };
+    Some(match o.center_end {
+        Some(end) => {
+            let end = ck.point(&p.key("center_end"), end).unwrap_or(center);
+            Shape::MovingSphere(MovingSphere { start: sphere, velocity: end - center })
         }
-        ShapeKind::Box => {
-            let (has_min, has_max) = (need("min", o.min.is_some()), need("max", o.max.is_some()));
-            if !(has_min && has_max) {
-                return None;
-            }
-            let min = ck.vector(&p.key("min"), o.min?);
-            let max = ck.vector(&p.key("max"), o.max?);
-            if let Some(axis) = (0..3).find(|&a| max[a] <= min[a]) {
-                ck.error(
-                    &p.key("max"),
-                    format!(
-                        "must exceed min on every axis; on axis {} max is {} and min is {}",
-                        ["x", "y", "z"][axis],
-                        max[axis],
-                        min[axis]
-                    ),
-                );
-            }
-            Shape::Box(AaBox { min, max })
-        }
-    };
-    Some(shape)
+        None => Shape::Sphere(sphere),
+    })
+}
+
+fn triangle(ck: &mut Checker, vs: [Vec3Spec; 3], p: &JsonPath) -> Shape {
+    let checked = [0, 1, 2].map(|i| ck.point(&p.index(i), vs[i]));
+    let triangle = Triangle { vertices: checked.map(Option::unwrap_or_default) };
+    if triangle.normal().is_none() && checked.iter().all(Option::is_some) {
+        ck.warnings.push(Problem {
+            path: p.clone(),
+            message: "the triangle is degenerate (zero area) and will never be hit".into(),
+            first: None,
+        });
+    }
+    Shape::Triangle(triangle)
+}
+
+fn aabox(ck: &mut Checker, min: Vec3Spec, max: Vec3Spec, p: &JsonPath) -> Shape {
+    let (lo, hi) = (ck.point(&p.key("min"), min), ck.point(&p.key("max"), max));
+    if let (Some(lo), Some(hi)) = (lo, hi)
+        && let Some(axis) = (0..3).find(|&a| hi[a] <= lo[a])
+    {
+        ck.error(
+            &p.key("max"),
+            format!(
+                "must exceed min on every axis; on axis {} max is {} and min is {}",
+                ["x", "y", "z"][axis],
+                fmt_number(hi[axis]),
+                fmt_number(lo[axis])
+            ),
+        );
+    }
+    Shape::Box(AaBox { min: lo.unwrap_or_default(), max: hi.unwrap_or(DVec3::ONE) })
 }

@@ -31,13 +31,17 @@ impl fmt::Display for Diagnostic {
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// The file could not be read.
-    #[error("cannot read scene file {}: {source}", path.display())]
+    /// The file could not be read: it is missing, not a regular file (a directory, a
+    /// device, a FIFO), or larger than [`MAX_SCENE_BYTES`](crate::limits::MAX_SCENE_BYTES).
+    ///
+    /// The message includes the cause, which is therefore not also given as the error's
+    /// `source()` (a report that prints the chain would say it twice).
+    #[error("cannot read scene file {}: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
+        /// What went wrong.
+        cause: std::io::Error,
     },
     /// The text is not a valid scene; every problem found is listed.
     #[error("{}", list(.0))]

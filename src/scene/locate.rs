@@ -1,6 +1,7 @@
 //! Finding the line and column of a JSON path in the source text, so that errors found
 //! after parsing (a negative radius, a missing material) still point into the file.
 
+use crate::limits::shorten;
 use std::fmt;
 
 /// One step of a JSON path.
@@ -34,6 +35,8 @@ impl JsonPath {
     }
 }
 
+/// Paths print their keys shortened (see [`shorten`]), so a huge key cannot make a huge
+/// message.
 impl fmt::Display for JsonPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.0.is_empty() {
@@ -41,8 +44,8 @@ impl fmt::Display for JsonPath {
         }
         for (i, seg) in self.0.iter().enumerate() {
             match seg {
-                Segment::Key(k) if i == 0 => write!(f, "{k}")?,
-                Segment::Key(k) => write!(f, ".{k}")?,
+                Segment::Key(k) if i == 0 => write!(f, "{}", shorten(k))?,
+                Segment::Key(k) => write!(f, ".{}", shorten(k))?,
                 Segment::Index(n) => write!(f, "[{n}]")?,
             }
         }
@@ -79,6 +82,41 @@ pub fn locate(src: &str, path: &JsonPath) -> usize {
 pub fn locate_key(src: &str, path: &JsonPath, key: &str) -> Option<usize> {
     let mut cursor = Cursor { s: src.as_bytes(), i: locate(src, path) };
     cursor.key_offset(key)
+}
+
+/// The members of the object at `path`, in source order, each with the byte offset of its
+/// key (duplicates included: serde keeps only the last of them). Empty if the value at
+/// `path` is not an object.
+#[must_use]
+pub fn object_keys(src: &str, path: &JsonPath) -> Vec<(String, usize)> {
+    let mut cursor = Cursor { s: src.as_bytes(), i: 0 };
+    cursor.ws();
+    let mut keys = Vec::new();
+    if path.0.iter().any(|seg| cursor.enter(seg).is_none()) || cursor.peek() != Some(b'{') {
+        return keys;
+    }
+    cursor.i += 1;
+    loop {
+        cursor.ws();
+        let start = cursor.i;
+        let Some(name) = cursor.string() else { break };
+        keys.push((name, start));
+        cursor.ws();
+        if cursor.peek() != Some(b':') {
+            break;
+        }
+        cursor.i += 1;
+        cursor.ws();
+        if cursor.skip_value().is_none() {
+            break;
+        }
+        cursor.ws();
+        if cursor.peek() != Some(b',') {
+            break;
+        }
+        cursor.i += 1;
+    }
+    keys
 }
 
 /// A minimal JSON walker: enough to step into members and elements and skip values.
@@ -144,17 +182,26 @@ impl Cursor<'_> {
         }
     }
 
-    /// Reads a string literal (escapes are kept raw, which is enough to compare keys).
+    /// Reads a string literal and returns its value (escapes decoded).
     fn string(&mut self) -> Option<String> {
         (self.peek() == Some(b'"')).then(|| self.i += 1)?;
         let start = self.i;
+        let mut escaped = false;
         while let Some(c) = self.peek() {
             match c {
-                b'\\' => self.i += 2,
+                b'\\' => {
+                    escaped = true;
+                    self.i += 2;
+                }
                 b'"' => {
-                    let text = String::from_utf8_lossy(&self.s[start..self.i]).into_owned();
+                    let raw = &self.s[start..self.i];
                     self.i += 1;
-                    return Some(text);
+                    return Some(if escaped {
+                        serde_json::from_slice(&self.s[start - 1..self.i])
+                            .unwrap_or_else(|_| String::from_utf8_lossy(raw).into_owned())
+                    } else {
+                        String::from_utf8_lossy(raw).into_owned()
+                    });
                 }
                 _ => self.i += 1,
             }
@@ -212,6 +259,25 @@ mod tests {
     fn a_missing_part_falls_back_to_the_deepest_existing_value() {
         let p = path(&[Segment::Key("objects".into()), Segment::Index(1), Segment::Key("zz".into())]);
         assert_eq!(line_column(SRC, locate(SRC, &p)), (5, 5));
+    }
+
+    #[test]
+    fn lists_every_key_of_an_object_with_duplicates_and_escapes() {
+        let src = "{ \"materials\": { \"a\": {}, \"b\": [1, 2], \"\\u0061\": 3 } }";
+        let keys = object_keys(src, &path(&[Segment::Key("materials".into())]));
+        let names: Vec<&str> = keys.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(names, ["a", "b", "a"]);
+        assert_eq!(&src[keys[2].1..keys[2].1 + 8], "\"\\u0061\"");
+        assert!(object_keys(src, &path(&[Segment::Key("zz".into())])).is_empty());
+        assert!(
+            object_keys(src, &path(&[Segment::Key("materials".into()), Segment::Key("b".into())])).is_empty()
+        );
+    }
+
+    #[test]
+    fn long_keys_are_shortened_in_paths() {
+        let p = path(&[Segment::Key("materials".into()), Segment::Key("x".repeat(1000))]);
+        assert!(p.to_string().ends_with("… (1000 characters)"), "{p}");
     }
 
     #[test]

@@ -16,17 +16,20 @@
 
 mod build;
 mod error;
+mod file;
 pub mod locate;
 pub mod spec;
 
 pub use error::{Diagnostic, SceneError};
+pub use file::read_regular_file;
 pub use spec::SceneSpec;
 
 use crate::accel::{BVH_THRESHOLD, Bvh};
 use crate::geometry::{Ray, Shape};
+use crate::limits::{self, shorten};
 use crate::sampling::Sampler;
 use crate::{Camera, Color, Environment, Light, Material};
-use locate::{JsonPath, Segment, line_column, locate};
+use locate::{JsonPath, Segment, line_column, locate, object_keys};
 use std::path::Path;
 
 /// The built-in scene used when no scene file is given.
@@ -114,29 +117,45 @@ pub struct Scene {
 
 impl Scene {
     /// Parses and validates scene JSON. `file` names the source in error messages.
+    ///
+    /// A leading UTF-8 byte-order mark is skipped (lines and columns are counted without
+    /// it, as editors show them). A material name defined twice in `materials` is an
+    /// error at its second definition; serde alone would keep the last silently.
     pub fn from_json_str(src: &str, file: &str) -> Result<Scene, SceneError> {
+        let src = src.strip_prefix('\u{feff}').unwrap_or(src);
         let name = Path::new(file).file_stem().map_or("scene".into(), |s| s.to_string_lossy());
         let spec = parse(src, file)?;
         let locate_all = |problems: Vec<build::Problem>| -> Vec<Diagnostic> {
-            problems.into_iter().map(|p| diagnostic(src, file, &p.path, p.message)).collect()
+            problems.into_iter().map(|p| diagnostic(src, file, &p)).collect()
         };
         let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        let mut diagnostics = duplicate_materials(src, file);
         match build::build(&spec, &name, base) {
-            Ok((mut scene, warnings)) => {
+            Ok((mut scene, warnings)) if diagnostics.is_empty() => {
                 scene.warnings = locate_all(warnings);
                 scene.rebuild_acceleration();
                 Ok(scene)
             }
-            Err(problems) => Err(SceneError::Invalid(locate_all(problems))),
+            Ok(_) => Err(SceneError::Invalid(diagnostics)),
+            Err(problems) => {
+                diagnostics.extend(locate_all(problems));
+                Err(SceneError::Invalid(diagnostics))
+            }
         }
     }
 
     /// Reads, parses and validates a scene file.
+    ///
+    /// Only a regular file of at most [`MAX_SCENE_BYTES`](limits::MAX_SCENE_BYTES) is read
+    /// (see [`read_regular_file`]); anything else is a [`SceneError::Io`]. Text that is not
+    /// UTF-8 is an error at the line and column of the first bad byte.
     pub fn from_json_file(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let src = std::fs::read_to_string(path)
-            .map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
-        Scene::from_json_str(&src, &path.display().to_string())
+        let bytes = read_regular_file(path, limits::MAX_SCENE_BYTES)
+            .map_err(|cause| SceneError::Io { path: path.to_owned(), cause })?;
+        let file = path.display().to_string();
+        let src = utf8(bytes, &file)?;
+        Scene::from_json_str(&src, &file)
     }
 
     /// Validates a scene written in code. Errors carry the JSON path but no position.
@@ -148,9 +167,9 @@ impl Scene {
                 scene.rebuild_acceleration();
                 Ok(scene)
             }
-            Err(problems) => Err(SceneError::Invalid(
-                problems.into_iter().map(|p| diagnostic(&src, "<spec>", &p.path, p.message)).collect(),
-            )),
+            Err(problems) => {
+                Err(SceneError::Invalid(problems.iter().map(|p| diagnostic(&src, "<spec>", p)).collect()))
+            }
         }
     }
 
@@ -195,9 +214,14 @@ impl Scene {
     }
 
     /// The nearest hit: object index and `t` (on equal `t`, the lower index).
+    ///
+    /// Hits farther than [`MAX_RAY_DISTANCE`](limits::MAX_RAY_DISTANCE) are ignored: a
+    /// plane tilted by 1e-300 from a ray meets it 1e300 away, and points so far out would
+    /// overflow what is computed from them. Every scene the limits accept ends well inside.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<(usize, f64)> {
+        let ray = &within_reach(ray);
         if let Some(bvh) = &self.acceleration {
             return bvh.intersect(&self.objects, ray);
         }
@@ -212,10 +236,12 @@ impl Scene {
         best
     }
 
-    /// Any hit before `ray.t_max` (the first object found, in object order).
+    /// Any hit before `ray.t_max` (the first object found, in object order); like
+    /// [`Scene::intersect`], nothing beyond [`MAX_RAY_DISTANCE`](limits::MAX_RAY_DISTANCE).
     #[inline]
     #[must_use]
     pub fn occluded(&self, ray: &Ray) -> Option<(usize, f64)> {
+        let ray = &within_reach(ray);
         if let Some(bvh) = &self.acceleration {
             return bvh.occluded(&self.objects, ray);
         }
@@ -263,6 +289,12 @@ impl Scene {
     }
 }
 
+/// `ray` with hits beyond [`limits::MAX_RAY_DISTANCE`] ignored.
+#[inline]
+fn within_reach(ray: &Ray) -> Ray {
+    Ray { t_max: ray.t_max.min(limits::MAX_RAY_DISTANCE), ..*ray }
+}
+
 fn plural(kind: &str) -> &'static str {
     if kind.ends_with('x') { "es" } else { "s" }
 }
@@ -277,7 +309,9 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
         let full = inner.to_string();
         let suffix = format!(" at line {} column {}", inner.line(), inner.column());
         let message = full.strip_suffix(&suffix).unwrap_or(&full).to_owned();
-        let (line, column) = if inner.line() > 0 {
+        // A wrong number of elements is found at the end of the array: point at its start.
+        let counted = message.starts_with("expected ") && message.contains(", got ");
+        let (line, column) = if inner.line() > 0 && !counted {
             (inner.line(), inner.column().max(1))
         } else {
             line_column(src, locate(src, &path))
@@ -287,7 +321,7 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             line,
             column,
             path: path.to_string(),
-            message,
+            message: tidy(&message),
         }])
     })?;
     // Trailing garbage after the document is an error too.
@@ -301,6 +335,96 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
         }])
     })?;
     Ok(spec)
+}
+
+/// A serde message with what it echoes from the file made short: numbers between
+/// backticks are printed by [`limits::fmt_number`] (serde would print `1e308` with 309
+/// digits), and long quoted text is shortened by [`shorten`].
+fn tidy(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(512));
+    let mut rest = message;
+    while let Some(open) = rest.find(['`', '"']) {
+        let quote = rest.as_bytes()[open];
+        let body = &rest[open + 1..];
+        let close = match quote {
+            b'`' => body.find('`'),
+            _ => closing_quote(body),
+        };
+        let Some(close) = close else { break };
+        let quoted = &body[..close];
+        out.push_str(&rest[..=open]);
+        match quoted.parse::<f64>() {
+            Ok(x) if quote == b'`' && quoted.bytes().any(|b| b.is_ascii_digit()) => {
+                out.push_str(&limits::fmt_number(x));
+            }
+            _ => out.push_str(&shorten(quoted)),
+        }
+        out.push(char::from(quote));
+        rest = &body[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The byte offset of the `"` that closes a Debug-escaped string whose body is `s`.
+fn closing_quote(s: &str) -> Option<usize> {
+    let mut escaped = false;
+    for (i, c) in s.char_indices() {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' => escaped = true,
+            '"' => return Some(i),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The text of a scene file, or an error at the first byte that is not UTF-8.
+fn utf8(bytes: Vec<u8>, file: &str) -> Result<String, SceneError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let valid = std::str::from_utf8(&bytes[..offset]).unwrap_or_default();
+        let valid = valid.strip_prefix('\u{feff}').unwrap_or(valid);
+        let (line, column) = line_column(valid, valid.len());
+        SceneError::Invalid(vec![Diagnostic {
+            file: file.into(),
+            line,
+            column,
+            path: "(root)".into(),
+            message: format!(
+                "the file is not UTF-8 text: byte 0x{:02X} at byte offset {offset} is not valid UTF-8",
+                bytes[offset]
+            ),
+        }])
+    })
+}
+
+/// A material name defined twice in `materials`, at each later definition.
+fn duplicate_materials(src: &str, file: &str) -> Vec<Diagnostic> {
+    let materials = JsonPath::default().key("materials");
+    let mut first = std::collections::HashMap::new();
+    let mut found = Vec::new();
+    for (name, offset) in object_keys(src, &materials) {
+        match first.get(&name) {
+            None => {
+                first.insert(name, offset);
+            }
+            Some(&at) => {
+                let (line, column) = line_column(src, offset);
+                let (first_line, first_column) = line_column(src, at);
+                found.push(Diagnostic {
+                    file: file.into(),
+                    line,
+                    column,
+                    path: materials.key(&name).to_string(),
+                    message: format!("defined twice (first at line {first_line}, column {first_column})"),
+                });
+            }
+        }
+    }
+    found
 }
 
 fn convert_path(path: &serde_path_to_error::Path) -> JsonPath {
@@ -317,7 +441,14 @@ fn convert_path(path: &serde_path_to_error::Path) -> JsonPath {
     )
 }
 
-fn diagnostic(src: &str, file: &str, path: &JsonPath, message: String) -> Diagnostic {
-    let (line, column) = line_column(src, locate(src, path));
-    Diagnostic { file: file.into(), line, column, path: path.to_string(), message }
+/// A problem located in `src`; one that refers to another place (a name used twice) says
+/// where that is.
+fn diagnostic(src: &str, file: &str, problem: &build::Problem) -> Diagnostic {
+    let (line, column) = line_column(src, locate(src, &problem.path));
+    let mut message = problem.message.clone();
+    if let Some(other) = &problem.first {
+        let (l, c) = line_column(src, locate(src, other));
+        message.push_str(&format!(" (first at {other}, line {l}, column {c})"));
+    }
+    Diagnostic { file: file.into(), line, column, path: problem.path.to_string(), message }
 }

@@ -5,7 +5,7 @@
 //! They are public so that a scene can also be written in code. See `docs/scene-format.md`
 //! for the whole format with an example of every type.
 
-use serde::de::{self, MapAccess, Visitor};
+use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -29,7 +29,7 @@ pub struct SceneSpec {
     #[serde(default)]
     pub camera: CameraSpec,
     /// Colour of rays that hit nothing (default black).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_rgb")]
     pub background: Option<Vec3Spec>,
     /// Recursion and sampling settings.
     #[serde(default)]
@@ -40,7 +40,8 @@ pub struct SceneSpec {
     /// Point lights.
     #[serde(default)]
     pub lights: Vec<LightSpec>,
-    /// Named, reusable materials.
+    /// Named, reusable materials. (A name defined twice is an error, found in the source
+    /// text: see [`Scene::from_json_str`](crate::Scene::from_json_str).)
     #[serde(default)]
     pub materials: BTreeMap<String, MaterialSpec>,
     /// The objects.
@@ -53,10 +54,13 @@ pub struct SceneSpec {
 #[serde(deny_unknown_fields, default)]
 pub struct CameraSpec {
     /// The eye (default `[0, 0, 5]`).
+    #[serde(deserialize_with = "xyz")]
     pub position: Vec3Spec,
     /// The point looked at (default the origin).
+    #[serde(deserialize_with = "xyz")]
     pub look_at: Vec3Spec,
     /// Up direction (default `[0, 1, 0]`).
+    #[serde(deserialize_with = "xyz")]
     pub up: Vec3Spec,
     /// Vertical field of view in degrees (default 45).
     pub fov: f64,
@@ -70,6 +74,7 @@ pub struct CameraSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub focus_distance: Option<f64>,
     /// Shutter interval `[t0, t1]` for motion blur (default `[0, 0]`: no blur).
+    #[serde(deserialize_with = "shutter")]
     pub shutter: [f64; 2],
 }
 
@@ -160,18 +165,19 @@ pub struct LightSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Where the light is (required).
+    #[serde(deserialize_with = "xyz")]
     pub position: Vec3Spec,
     /// Linear RGB colour (default white).
-    #[serde(default = "white")]
+    #[serde(default = "white", deserialize_with = "rgb")]
     pub color: Vec3Spec,
     /// Brightness (default 1).
     #[serde(default = "one")]
     pub intensity: f64,
     /// `rect` lights: first edge.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub u: Option<Vec3Spec>,
     /// `rect` lights: second edge.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub v: Option<Vec3Spec>,
     /// `sphere` lights: radius.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -191,7 +197,7 @@ fn one() -> f64 {
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct MaterialSpec {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_rgb")]
     pub color: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ambient: Option<f64>,
@@ -278,22 +284,22 @@ pub struct ObjectSpec {
     pub name: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<MaterialRef>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub center: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// Spheres only: the centre at time 1 (the sphere moves in a straight line).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub center_end: Option<Vec3Spec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub point: Option<Vec3Spec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub normal: Option<Vec3Spec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_vertices")]
     pub vertices: Option<[Vec3Spec; 3]>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub min: Option<Vec3Spec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub max: Option<Vec3Spec>,
 }
 
@@ -353,4 +359,100 @@ impl ObjectSpec {
         self.material = Some(MaterialRef::Named(name.to_owned()));
         self
     }
+}
+
+/// Reads exactly `N` elements, and says how many there were otherwise ("expected 3
+/// numbers [x, y, z], got 4"): serde alone would say "trailing characters".
+struct Exactly<T, const N: usize> {
+    /// What the elements are, with their form: `numbers [x, y, z]`.
+    what: &'static str,
+    element: std::marker::PhantomData<T>,
+}
+
+impl<'de, T: Deserialize<'de> + Copy + Default, const N: usize> Visitor<'de> for Exactly<T, N> {
+    type Value = [T; N];
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{N} {}", self.what)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[T; N], A::Error> {
+        let mut out = [T::default(); N];
+        let mut count = 0;
+        while count < N {
+            match seq.next_element()? {
+                Some(x) => out[count] = x,
+                None => break,
+            }
+            count += 1;
+        }
+        if count == N {
+            while seq.next_element::<de::IgnoredAny>()?.is_some() {
+                count += 1;
+            }
+        }
+        if count == N {
+            Ok(out)
+        } else {
+            Err(de::Error::custom(format!("expected {N} {}, got {count}", self.what)))
+        }
+    }
+}
+
+fn exactly<'de, D: Deserializer<'de>, T: Deserialize<'de> + Copy + Default, const N: usize>(
+    deserializer: D,
+    what: &'static str,
+) -> Result<[T; N], D::Error> {
+    deserializer.deserialize_seq(Exactly::<T, N> { what, element: std::marker::PhantomData })
+}
+
+/// A point or vector in a scene file.
+#[derive(Clone, Copy, Default)]
+struct Xyz(Vec3Spec);
+
+impl<'de> Deserialize<'de> for Xyz {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        exactly(deserializer, "numbers [x, y, z]").map(Xyz)
+    }
+}
+
+/// A colour in a scene file.
+#[derive(Clone, Copy, Default)]
+struct Rgb(Vec3Spec);
+
+impl<'de> Deserialize<'de> for Rgb {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        exactly(deserializer, "numbers [r, g, b]").map(Rgb)
+    }
+}
+
+fn xyz<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec3Spec, D::Error> {
+    Xyz::deserialize(deserializer).map(|v| v.0)
+}
+
+fn opt_xyz<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<Vec3Spec>, D::Error> {
+    Option::<Xyz>::deserialize(deserializer).map(|v| v.map(|v| v.0))
+}
+
+fn rgb<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec3Spec, D::Error> {
+    Rgb::deserialize(deserializer).map(|v| v.0)
+}
+
+fn opt_rgb<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<Vec3Spec>, D::Error> {
+    Option::<Rgb>::deserialize(deserializer).map(|v| v.map(|v| v.0))
+}
+
+fn opt_vertices<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<[Vec3Spec; 3]>, D::Error> {
+    struct Vertices([Vec3Spec; 3]);
+    impl<'de> Deserialize<'de> for Vertices {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let vs: [Xyz; 3] = exactly(deserializer, "vertices [[x, y, z], [x, y, z], [x, y, z]]")?;
+            Ok(Vertices(vs.map(|v| v.0)))
+        }
+    }
+    Option::<Vertices>::deserialize(deserializer).map(|v| v.map(|v| v.0))
+}
+
+fn shutter<'de, D: Deserializer<'de>>(deserializer: D) -> Result<[f64; 2], D::Error> {
+    exactly(deserializer, "numbers [t0, t1]")
 }

@@ -78,7 +78,7 @@ fn degenerate_cameras_are_refused() {
     let e = errors(r#"{ "camera": { "position": [1, 2, 3], "look_at": [1, 2, 3] } }"#);
     assert!(e[0].contains("camera.look_at: equals camera.position"), "{}", e[0]);
     let e = errors(r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 5, 0], "up": [0, 2, 0] } }"#);
-    assert!(e[0].contains("camera.up: [0.0, 2.0, 0.0] is parallel to the view direction"), "{}", e[0]);
+    assert!(e[0].contains("camera.up: [0, 2, 0] is parallel to the view direction"), "{}", e[0]);
     let e = errors(r#"{ "camera": { "width": 0 } }"#);
     assert!(e[0].contains("camera.width: must be between 1 and 16384 pixels, got 0"), "{}", e[0]);
 }
@@ -104,7 +104,7 @@ fn numbers_too_large_for_a_double_and_wrong_types_are_reported() {
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 1e999, 0], "radius": 1 } ] }"#);
     assert!(e[0].contains("number out of range"), "{}", e[0]);
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0], "radius": 1 } ] }"#);
-    assert!(e[0].contains("objects[0].center") && e[0].contains("expected an array of length 3"), "{}", e[0]);
+    assert!(e[0].ends_with("objects[0].center: expected 3 numbers [x, y, z], got 2"), "{}", e[0]);
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": "one" } ] }"#);
     assert!(e[0].contains("objects[0].radius: invalid type: string \"one\", expected f64"), "{}", e[0]);
 }
@@ -155,4 +155,190 @@ fn every_shipped_scene_and_the_builtin_default_are_valid() {
         assert!(s.warnings.is_empty(), "{name}: {:?}", s.warnings);
     }
     assert!(!Scene::builtin_default().objects.is_empty());
+}
+
+#[test]
+fn a_wrong_number_of_elements_says_how_many_were_expected_and_given() {
+    let src =
+        "{ \"objects\": [\n  { \"type\": \"sphere\",\n    \"center\": [0, 0, 0, 1], \"radius\": 1 } ] }";
+    let e = errors(src);
+    assert_eq!(e, ["bad.json: line 3, column 15: objects[0].center: expected 3 numbers [x, y, z], got 4"]);
+    let e =
+        errors(r#"{ "objects": [ { "type": "triangle", "vertices": [[0, 0, 0], [1, 0], [0, 1, 0]] } ] }"#);
+    assert!(e[0].ends_with("objects[0].vertices[1]: expected 3 numbers [x, y, z], got 2"), "{}", e[0]);
+    let e = errors(r#"{ "objects": [ { "type": "triangle", "vertices": [[0, 0, 0], [1, 0, 0]] } ] }"#);
+    assert!(
+        e[0].ends_with("objects[0].vertices: expected 3 vertices [[x, y, z], [x, y, z], [x, y, z]], got 2"),
+        "{}",
+        e[0]
+    );
+    let e = errors(r#"{ "background": [1, 1, 1, 1] }"#);
+    assert!(e[0].ends_with("background: expected 3 numbers [r, g, b], got 4"), "{}", e[0]);
+    let e = errors(r#"{ "camera": { "shutter": [0] } }"#);
+    assert!(e[0].ends_with("camera.shutter: expected 2 numbers [t0, t1], got 1"), "{}", e[0]);
+    let e = errors(r#"{ "lights": [ { "position": 5 } ] }"#);
+    assert!(
+        e[0].contains("lights[0].position: invalid type: integer `5`, expected 3 numbers [x, y, z]"),
+        "{}",
+        e[0]
+    );
+    let e = errors(r#"{ "lights": [ { "position": [0, "up", 0] } ] }"#);
+    assert!(e[0].contains("lights[0].position[1]: invalid type: string \"up\", expected f64"), "{}", e[0]);
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_and_positions_stay_right() {
+    let src = format!("\u{feff}{SPHERES}");
+    let e = errors(&src);
+    let line = line_of(SPHERES, "\"radius\": -1");
+    assert_eq!(e, [format!("bad.json: line {line}, column 17: objects[2].radius: must be > 0, got -1")]);
+    let ok = format!("\u{feff}{}", r#"{ "camera": { "fov": 30 } }"#);
+    assert!(Scene::from_json_str(&ok, "bom.json").is_ok());
+    let e = errors("\u{feff}{ \"camera\": { \"fov\": 0 } }");
+    assert!(e[0].starts_with("bad.json: line 1, column 22: camera.fov:"), "{}", e[0]);
+}
+
+#[test]
+fn an_unreadable_file_names_its_cause_once() {
+    let e = Scene::from_json_file("nope.json").unwrap_err();
+    let message = e.to_string();
+    assert!(message.starts_with("cannot read scene file nope.json: "), "{message}");
+    assert_eq!(message.matches("os error 2").count(), 1, "{message}");
+    // The cause is in the message, so it is not given again as the source (anyhow's `{:#}`
+    // and other reports print the whole chain).
+    assert!(std::error::Error::source(&e).is_none());
+}
+
+#[test]
+fn invalid_utf8_is_reported_at_its_line_and_column() {
+    let path = std::env::temp_dir().join(format!("rayscope-latin1-{}.json", std::process::id()));
+    std::fs::write(&path, b"{\n  \"name\": \"caf\xe9\"\n}").unwrap();
+    let e = Scene::from_json_file(&path).unwrap_err();
+    std::fs::remove_file(&path).unwrap();
+    let d = e.diagnostics();
+    assert_eq!(d.len(), 1, "{e}");
+    assert_eq!((d[0].line, d[0].column, d[0].path.as_str()), (2, 15, "(root)"));
+    assert_eq!(d[0].message, "the file is not UTF-8 text: byte 0xE9 at byte offset 16 is not valid UTF-8");
+}
+
+#[test]
+fn echoed_values_are_short() {
+    let e = errors(r#"{ "camera": { "fov": 1e308 } }"#);
+    assert!(e[0].ends_with("camera.fov: must be between 0 and 180 degrees, got 1e308"), "{}", e[0]);
+    let e = errors(r#"{ "camera": { "width": 1e308 } }"#);
+    assert!(e[0].contains("camera.width: invalid type: floating point `1e308`, expected u32"), "{}", e[0]);
+    let long = "x".repeat(1_000_000);
+    for src in [
+        format!(
+            r#"{{ "objects": [ {{ "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "{long}" }} ] }}"#
+        ),
+        format!(r#"{{ "objects": [ {{ "type": "sphere", "{long}": 1 }} ] }}"#),
+        format!(r#"{{ "camera": {{ "fov": "{long}" }} }}"#),
+        format!(r#"{{ "materials": {{ "{long}": {{ "ior": 0 }} }} }}"#),
+        format!(r#"{{ "objects": [ {{ "type": "{long}" }} ] }}"#),
+    ] {
+        let e = errors(&src);
+        let joined = e.join("\n");
+        assert!(joined.len() < 1000, "{} characters:\n{}", joined.len(), &joined[..2000.min(joined.len())]);
+        assert!(joined.contains("… (1000000 characters)"), "{joined}");
+    }
+}
+
+#[test]
+fn vectors_print_as_json_arrays() {
+    let e = errors(
+        r#"{ "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [4, 0, 0] } ] }"#,
+    );
+    assert!(
+        e[0].ends_with(
+            "lights[0].v: the edges u and v must span an area, got u = [2, 0, 0] and v = [4, 0, 0]"
+        ),
+        "{}",
+        e[0]
+    );
+    let e = errors(r#"{ "objects": [ { "type": "plane", "normal": [0, 0, 0] } ] }"#);
+    assert!(e[0].ends_with("objects[0].normal: must be a non-zero direction, got [0, 0, 0]"), "{}", e[0]);
+}
+
+#[test]
+fn a_material_defined_twice_is_an_error_at_its_second_definition() {
+    let src = "{ \"materials\": {\n    \"glass\": { \"ior\": 1.5 },\n    \"red\": {},\n    \"glass\": { \"ior\": 1.3 } } }";
+    let e = errors(src);
+    assert_eq!(e, ["bad.json: line 4, column 5: materials.glass: defined twice (first at line 2, column 5)"]);
+    // Listed with the other problems.
+    let e = errors(&src.replace("\"red\": {}", "\"red\": { \"ior\": -1 }"));
+    assert_eq!(e.len(), 2, "{e:?}");
+}
+
+#[test]
+fn object_and_light_names_used_twice_name_both_places() {
+    let src = r#"{
+  "lights": [ { "name": "key", "position": [0, 5, 0] },
+              { "name": "key", "position": [0, 6, 0] } ],
+  "objects": [
+    { "type": "sphere", "name": "ball", "center": [0, 0, 0], "radius": 1 },
+    { "type": "sphere", "center": [2, 0, 0], "radius": 1 },
+    { "type": "sphere", "name": "ball", "center": [4, 0, 0], "radius": 1 }
+  ]
+}"#;
+    let e = errors(src);
+    assert_eq!(
+        e,
+        [
+            "bad.json: line 3, column 25: lights[1].name: the name `key` is used twice (first at lights[0].name, line 2, column 25)",
+            "bad.json: line 7, column 33: objects[2].name: the name `ball` is used twice (first at objects[0].name, line 5, column 33)",
+        ]
+    );
+}
+
+#[test]
+fn names_are_limited_in_length() {
+    let long = "n".repeat(201);
+    let src = format!(
+        r#"{{ "name": "{long}", "lights": [ {{ "name": "{long}", "position": [0, 5, 0] }} ],
+             "materials": {{ "{long}": {{}} }},
+             "objects": [ {{ "type": "plane", "name": "{long}", "normal": [0, 1, 0] }} ] }}"#
+    );
+    let e = errors(&src);
+    assert_eq!(e.len(), 4, "{e:?}");
+    for (d, path) in e.iter().zip(["name", "lights[0].name", "materials.nnnn", "objects[0].name"]) {
+        assert!(d.contains(path) && d.ends_with("must be at most 200 characters, got 201"), "{d}");
+    }
+    let ok = "n".repeat(200);
+    assert!(Scene::from_json_str(&format!(r#"{{ "name": "{ok}" }}"#), "ok.json").is_ok());
+}
+
+#[test]
+fn magnitudes_are_limited_so_nothing_overflows() {
+    let e = errors(r#"{ "background": [1e308, 0, 0], "materials": { "m": { "ambient": 1e308 } } }"#);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].ends_with("background[0]: colour components must be at most 1e6, got 1e308"), "{}", e[0]);
+    assert!(e[1].ends_with("materials.m.ambient: must be at most 1000, got 1e308"), "{}", e[1]);
+    let e = errors(
+        r#"{ "objects": [ { "type": "box", "min": [-1e308, -1e308, -1e308], "max": [1e308, 1, 1] } ] }"#,
+    );
+    assert_eq!(e.len(), 4, "{e:?}");
+    assert!(e[0].ends_with("objects[0].min[0]: must be between -1e9 and 1e9, got -1e308"), "{}", e[0]);
+    let e = errors(
+        r#"{ "lights": [ { "position": [0, 1, 0], "intensity": 1e7 } ], "settings": { "max_depth": 65 } }"#,
+    );
+    assert!(e[0].ends_with("settings.max_depth: must be between 0 and 64, got 65"), "{}", e[0]);
+    assert!(e[1].ends_with("lights[0].intensity: must be at most 1e6, got 1e7"), "{}", e[1]);
+}
+
+#[test]
+fn an_overflowing_camera_names_the_real_cause() {
+    let e = errors(r#"{ "camera": { "position": [1e200, 0, 0], "look_at": [-1e200, 0, 0] } }"#);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].ends_with("camera.position[0]: must be between -1e9 and 1e9, got 1e200"), "{}", e[0]);
+    assert!(e[1].ends_with("camera.look_at[0]: must be between -1e9 and 1e9, got -1e200"), "{}", e[1]);
+    assert!(!e.join("\n").contains("parallel"));
+    // At the limits, the camera works.
+    let s = Scene::from_json_str(
+        r#"{ "camera": { "position": [1e9, 1e9, 1e9], "look_at": [-1e9, -1e9, -1e9] } }"#,
+        "c.json",
+    );
+    assert!(s.is_ok(), "{:?}", s.err().map(|e| e.to_string()));
+    let e = errors(r#"{ "camera": { "position": [1e-300, 0, 0], "look_at": [2e-300, 0, 0] } }"#);
+    assert!(e[0].contains("camera.look_at: is too close to camera.position"), "{}", e[0]);
 }
