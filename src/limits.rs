@@ -16,10 +16,14 @@ pub const MAX_SAMPLES: u32 = 16384;
 pub const MAX_THREADS: usize = 1024;
 /// Most timed runs per `bench` measurement.
 pub const MAX_BENCH_RUNS: usize = 1000;
+/// Smallest diagram side, in pixels (room for the legend and a caption).
+pub const MIN_DIAGRAM_SIDE: u32 = 64;
 /// Largest diagram side, in pixels.
 pub const MAX_DIAGRAM_SIDE: u32 = 8192;
 /// Longest object, material, light or scene name, in characters.
 pub const MAX_NAME_CHARS: usize = 200;
+/// Most problems (or warnings) listed for one scene; the rest are counted.
+pub const MAX_DIAGNOSTICS: usize = 100;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
 /// Largest environment image file read, in bytes.
@@ -60,7 +64,7 @@ pub fn image_side(value: u32) -> Result<u32, String> {
 
 /// One side of a diagram.
 pub fn diagram_side(value: u32) -> Result<u32, String> {
-    between(value, 16, MAX_DIAGRAM_SIDE, " pixels")
+    between(value, MIN_DIAGRAM_SIDE, MAX_DIAGRAM_SIDE, " pixels")
 }
 
 /// The recursion depth limit.

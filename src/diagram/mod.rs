@@ -82,7 +82,11 @@ pub enum DiagramError {
         count: usize,
     },
     /// The size is zero or too large.
-    #[error("diagram size {0}x{1}: each side must be between 64 and 8192 pixels")]
+    #[error(
+        "diagram size {0}x{1}: each side must be between {min} and {max} pixels",
+        min = crate::limits::MIN_DIAGRAM_SIDE,
+        max = crate::limits::MAX_DIAGRAM_SIDE
+    )]
     BadSize(u32, u32),
 }
 
@@ -169,7 +173,7 @@ fn checked(tree: &RayTree, options: &DiagramOptions) -> Result<DiagramOptions, D
         return Err(DiagramError::NoSuchStep { step, last });
     }
     let (w, h) = (options.width, options.height);
-    if !(64..=8192).contains(&w) || !(64..=8192).contains(&h) {
+    if crate::limits::diagram_side(w).is_err() || crate::limits::diagram_side(h).is_err() {
         return Err(DiagramError::BadSize(w, h));
     }
     Ok(DiagramOptions { step, ..options.clone() })

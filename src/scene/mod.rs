@@ -125,8 +125,23 @@ impl Scene {
         let src = src.strip_prefix('\u{feff}').unwrap_or(src);
         let name = Path::new(file).file_stem().map_or("scene".into(), |s| s.to_string_lossy());
         let spec = parse(src, file)?;
+        // Locating a problem scans the source, so only the first ones are located and the
+        // rest are counted: 20,000 copies of a bad object stay a quick, readable answer.
         let locate_all = |problems: Vec<build::Problem>| -> Vec<Diagnostic> {
-            problems.into_iter().map(|p| diagnostic(src, file, &p)).collect()
+            let total = problems.len();
+            let max = crate::limits::MAX_DIAGNOSTICS;
+            let mut located: Vec<Diagnostic> =
+                problems.iter().take(max).map(|p| diagnostic(src, file, p)).collect();
+            if total > max {
+                located.push(Diagnostic {
+                    file: file.into(),
+                    line: 1,
+                    column: 1,
+                    path: "(root)".into(),
+                    message: format!("and {} more like these, not shown", total - max),
+                });
+            }
+            located
         };
         let base = Path::new(file).parent().unwrap_or(Path::new(""));
         let mut diagnostics = duplicate_materials(src, file);
@@ -411,6 +426,7 @@ fn duplicate_materials(src: &str, file: &str) -> Vec<Diagnostic> {
             None => {
                 first.insert(name, offset);
             }
+            Some(_) if found.len() >= crate::limits::MAX_DIAGNOSTICS => break,
             Some(&at) => {
                 let (line, column) = line_column(src, offset);
                 let (first_line, first_column) = line_column(src, at);

@@ -102,7 +102,8 @@ fn mutate_value(rng: &mut Rng, mut doc: Value) -> String {
     if all.is_empty() {
         return doc.to_string();
     }
-    for _ in 0..=rng.below(3) {
+    // Usually one change, so that many mutants are still valid and reach the tracer.
+    for _ in 0..=(rng.below(4) / 3) {
         let pointer = rng.pick(&all).clone();
         let choice = rng.below(12);
         let (parent, key) = pointer.rsplit_once('/').unwrap_or(("", ""));
@@ -239,11 +240,12 @@ fn trace_is_finite(trace: &PixelTrace) -> Result<(), String> {
     Ok(())
 }
 
-/// What the commands do with one input; an `Err` is a broken promise.
-fn exercise(bytes: &[u8]) -> Result<(), String> {
+/// What the commands do with one input: whether the scene was accepted (and rendered),
+/// or an `Err` for a broken promise.
+fn exercise(bytes: &[u8]) -> Result<bool, String> {
     let scene = match std::str::from_utf8(bytes) {
         Ok(text) => Scene::from_json_str(text.strip_prefix('\u{feff}').unwrap_or(text), "fuzz.json"),
-        Err(_) => return Ok(()), // the file reader refuses invalid UTF-8 (tested in scene_errors)
+        Err(_) => return Ok(false), // the file reader refuses invalid UTF-8 (tested in scene_errors)
     };
     let scene = match scene {
         Ok(scene) => scene,
@@ -256,7 +258,7 @@ fn exercise(bytes: &[u8]) -> Result<(), String> {
                     return Err(format!("a diagnostic that does not say where or is too long: {d}"));
                 }
             }
-            return Ok(());
+            return Ok(false);
         }
         Err(e) => return Err(format!("unexpected error kind: {e}")),
     };
@@ -283,7 +285,7 @@ fn exercise(bytes: &[u8]) -> Result<(), String> {
             draw(&scene, tree, &options).map_err(|e| format!("diagram: {e}"))?;
         }
     }
-    Ok(())
+    Ok(true)
 }
 
 fn env_number(name: &str, default: u64) -> u64 {
@@ -314,14 +316,24 @@ pub fn mutants(seed: u64, cases: u64) -> impl Iterator<Item = (String, Vec<u8>)>
 #[test]
 fn mutated_scenes_never_panic_never_print_non_finite_numbers_and_stay_bounded() {
     let seed = env_number("RAYSCOPE_FUZZ_SEED", 0x5eed_2026);
-    let cases = env_number("RAYSCOPE_FUZZ_CASES", 600);
+    let cases = env_number("RAYSCOPE_FUZZ_CASES", 3000);
     let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("fuzz-failures");
     let mut failures = Vec::new();
     let mut slowest = (Duration::ZERO, String::new());
+    let mut accepted = 0u64;
     let previous_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {})); // panics are collected below, not printed
     let start = Instant::now();
-    for (name, bytes) in mutants(seed, cases) {
+    // RAYSCOPE_FUZZ_ONLY=N runs case N alone (to reproduce one), and saves its input.
+    let only = std::env::var("RAYSCOPE_FUZZ_ONLY").ok().and_then(|v| v.parse::<usize>().ok());
+    for (case, (name, bytes)) in mutants(seed, cases).enumerate() {
+        if only.is_some_and(|n| n != case) {
+            continue;
+        }
+        if only.is_some() {
+            let _ = std::fs::create_dir_all(&out);
+            let _ = std::fs::write(out.join(format!("{name}.json")), &bytes);
+        }
         let case_start = Instant::now();
         let result = catch_unwind(AssertUnwindSafe(|| exercise(&bytes))).unwrap_or_else(|p| {
             let message = p
@@ -335,6 +347,7 @@ fn mutated_scenes_never_panic_never_print_non_finite_numbers_and_stay_bounded() 
         if took > slowest.0 {
             slowest = (took, name.clone());
         }
+        accepted += u64::from(result == Ok(true));
         if let Err(why) = result {
             let _ = std::fs::create_dir_all(&out);
             let _ = std::fs::write(out.join(format!("{name}.json")), &bytes);
@@ -343,7 +356,7 @@ fn mutated_scenes_never_panic_never_print_non_finite_numbers_and_stay_bounded() 
     }
     std::panic::set_hook(previous_hook);
     eprintln!(
-        "fuzz: {cases} cases in {:.1} s, slowest {} ({:.2} s)",
+        "fuzz: {cases} cases ({accepted} accepted and rendered) in {:.1} s, slowest {} ({:.2} s)",
         start.elapsed().as_secs_f64(),
         slowest.1,
         slowest.0.as_secs_f64()

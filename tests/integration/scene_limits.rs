@@ -601,3 +601,18 @@ fn bits_within(max: f64) -> impl Strategy<Value = f64> {
         if negative { -x } else { x }
     })
 }
+
+#[test]
+fn twenty_thousand_bad_objects_give_a_quick_capped_list_of_problems() {
+    let objects = vec![r#"{"type": "sphere", "center": [0, 0, 0], "radius": -1}"#; 20_000].join(",");
+    let src = format!(r#"{{"objects": [{objects}]}}"#);
+    let err = rayscope::Scene::from_json_str(&src, "many.json").unwrap_err();
+    let diagnostics = err.diagnostics();
+    assert_eq!(diagnostics.len(), rayscope::limits::MAX_DIAGNOSTICS + 1);
+    assert_eq!(diagnostics[0].path, "objects[0].radius");
+    let last = diagnostics.last().unwrap();
+    assert_eq!(
+        last.message,
+        format!("and {} more like these, not shown", 20_000 - rayscope::limits::MAX_DIAGNOSTICS)
+    );
+}
