@@ -45,6 +45,8 @@ pub struct Environment {
     pub intensity: f64,
     /// Turns the map about the vertical axis, in degrees.
     pub rotation_degrees: f64,
+    /// The image file it was read from (`None` for a map made in code).
+    pub source: Option<std::path::PathBuf>,
 }
 
 fn srgb_to_linear(c: u8) -> f64 {
@@ -81,6 +83,7 @@ impl Environment {
             texels,
             intensity,
             rotation_degrees,
+            source: Some(path.to_owned()),
         })
     }
 
@@ -113,7 +116,7 @@ mod tests {
     fn two_tone() -> Environment {
         // Top half white, bottom half red, 8 × 4.
         let texels = (0..32).map(|i| if i < 16 { Color::ONE } else { Color::new(1.0, 0.0, 0.0) }).collect();
-        Environment { width: 8, height: 4, texels, intensity: 2.0, rotation_degrees: 0.0 }
+        Environment { width: 8, height: 4, texels, intensity: 2.0, rotation_degrees: 0.0, source: None }
     }
 
     #[test]

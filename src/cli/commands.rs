@@ -53,9 +53,9 @@ pub struct Inputs {
 impl Inputs {
     /// The scene file (if any) and the files it names.
     pub fn of(scene_file: Option<&Path>, scene: &Scene) -> Inputs {
-        let files: Vec<(PathBuf, &'static str)> =
+        let mut files: Vec<(PathBuf, &'static str)> =
             scene_file.map(|p| (p.to_owned(), "scene file")).into_iter().collect();
-        let _ = scene; // the environment image joins the list once scenes record their files
+        files.extend(scene.input_files().into_iter().map(|p| (p, "environment image")));
         Inputs { files }
     }
 

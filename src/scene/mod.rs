@@ -202,6 +202,13 @@ impl Scene {
         self
     }
 
+    /// The files the scene was made from besides the scene file itself (its environment
+    /// image), which no output of a run may replace.
+    #[must_use]
+    pub fn input_files(&self) -> Vec<std::path::PathBuf> {
+        self.environment.iter().filter_map(|e| e.source.clone()).collect()
+    }
+
     /// The colour of a ray that hits nothing: the environment map, or the background.
     #[inline]
     #[must_use]

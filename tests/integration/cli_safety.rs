@@ -127,6 +127,23 @@ fn an_output_that_is_an_input_is_refused() {
 }
 
 #[test]
+fn the_environment_image_is_never_an_output() {
+    let image = scene_path("environment").with_file_name("environment.png");
+    let before = std::fs::read(&image).unwrap();
+    let o = run(&[
+        "render",
+        scene_path("environment").to_str().unwrap(),
+        "--width",
+        "16",
+        "-o",
+        image.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it is the environment image this run reads"), "{}", text(&o));
+    assert_eq!(std::fs::read(&image).unwrap(), before);
+}
+
+#[test]
 fn dash_means_standard_output() {
     let dir = temp_dir("dash");
     let o =
