@@ -1,6 +1,15 @@
-//! Rendered images: linear colour in memory, sRGB in PNG files.
+//! Rendered images: linear colour in memory (`f32` per channel), sRGB in PNG files.
+//!
+//! The tracer works in `f64`; an image stores each pixel's colour rounded to `f32`
+//! ([`as_stored`]), 12 bytes a pixel, so the largest image (16384 × 16384) takes 3.2 GB.
+//! [`Image::try_new`] reports an allocation that fails instead of aborting, and
+//! [`Image::write_png`] encodes row by row, so writing a PNG needs only a few megabytes
+//! beyond the image itself.
 
 use crate::Color;
+use glam::Vec3;
+use rayon::prelude::*;
+use std::io::Write;
 use std::path::Path;
 
 /// A linear-RGB image, row-major from the top-left pixel.
@@ -10,14 +19,30 @@ pub struct Image {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// `width × height` linear colours.
-    pub pixels: Vec<Color>,
+    /// `width × height` linear colours, each the traced `f64` colour rounded to `f32`.
+    pub pixels: Vec<Vec3>,
 }
 
-/// Why an image could not be written.
+/// Why an image could not be made or written.
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
-    /// Encoding or writing the PNG failed.
+    /// The pixels do not fit in memory.
+    #[error("cannot allocate {} for a {width}x{height} image", format_bytes(*bytes))]
+    Allocation {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+        /// The bytes its pixels need.
+        bytes: u128,
+    },
+    /// Encoding the PNG, or writing it to its destination, failed.
+    #[error("cannot write PNG: {message}")]
+    Encode {
+        /// What went wrong.
+        message: String,
+    },
+    /// Writing the PNG file failed.
     #[error("cannot write PNG {path}: {message}")]
     Write {
         /// The file.
@@ -25,6 +50,19 @@ pub enum ImageError {
         /// What went wrong.
         message: String,
     },
+}
+
+/// `bytes` in the largest decimal unit that keeps it at least 1, with one decimal
+/// ("3.2 GB").
+fn format_bytes(bytes: u128) -> String {
+    const UNITS: [&str; 8] = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB", "ZB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 1000.0 && unit + 1 < UNITS.len() {
+        value /= 1000.0;
+        unit += 1;
+    }
+    if unit == 0 { format!("{bytes} bytes") } else { format!("{value:.1} {}", UNITS[unit]) }
 }
 
 /// The sRGB transfer function applied to a linear value in `[0, 1]` (clamped), as a byte.
@@ -35,36 +73,136 @@ pub fn linear_to_srgb8(x: f64) -> u8 {
     (s * 255.0).round() as u8
 }
 
+/// A colour as an [`Image`] stores it: each channel rounded to the nearest `f32`, given
+/// back as `f64`. [`Image::get`] of a rendered pixel is exactly `as_stored` of the colour
+/// its ray tree returns.
+#[must_use]
+pub fn as_stored(color: Color) -> Color {
+    color.as_vec3().as_dvec3()
+}
+
+/// The 8-bit sRGB bytes (`r, g, b` per pixel) of a row of linear pixels.
+fn srgb_row(row: &[Vec3], out: &mut [u8]) {
+    for (c, o) in row.iter().zip(out.chunks_exact_mut(3)) {
+        o[0] = linear_to_srgb8(f64::from(c.x));
+        o[1] = linear_to_srgb8(f64::from(c.y));
+        o[2] = linear_to_srgb8(f64::from(c.z));
+    }
+}
+
+/// Rows are converted to sRGB in bands of about this many bytes (in parallel) before they
+/// are compressed.
+const PNG_BAND_BYTES: usize = 4 << 20;
+
 impl Image {
-    /// A black image.
+    /// A black image. Its pixels are allocated like any `Vec`, so if they do not fit in
+    /// memory the process aborts; [`Image::try_new`] returns an error instead.
     #[must_use]
     pub fn new(width: u32, height: u32) -> Image {
-        Image { width, height, pixels: vec![Color::ZERO; width as usize * height as usize] }
+        Image { width, height, pixels: vec![Vec3::ZERO; width as usize * height as usize] }
     }
 
-    /// The colour of pixel `(x, y)`.
+    /// A black image, or [`ImageError::Allocation`] if its pixels do not fit in memory
+    /// (or in the address space).
+    pub fn try_new(width: u32, height: u32) -> Result<Image, ImageError> {
+        let error = || ImageError::Allocation { width, height, bytes: Image::bytes_for(width, height) };
+        let count = (width as usize).checked_mul(height as usize).ok_or_else(error)?;
+        let fits = count.checked_mul(size_of::<Vec3>()).is_some_and(|b| isize::try_from(b).is_ok());
+        if !fits {
+            return Err(error());
+        }
+        let mut pixels = Vec::new();
+        pixels.try_reserve_exact(count).map_err(|_| error())?;
+        pixels.resize(count, Vec3::ZERO);
+        Ok(Image { width, height, pixels })
+    }
+
+    /// The bytes the pixels of a `width × height` image take (12 a pixel).
+    #[must_use]
+    pub fn bytes_for(width: u32, height: u32) -> u128 {
+        u128::from(width) * u128::from(height) * size_of::<Vec3>() as u128
+    }
+
+    /// The colour of pixel `(x, y)`: the stored `f32` colour as `f64`.
     #[must_use]
     pub fn get(&self, x: u32, y: u32) -> Option<Color> {
-        (x < self.width && y < self.height).then(|| self.pixels[(y * self.width + x) as usize])
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        self.pixels.get(y as usize * self.width as usize + x as usize).map(|p| p.as_dvec3())
     }
 
     /// The image as an opaque 8-bit sRGB pixmap.
     #[must_use]
     pub fn to_pixmap(&self) -> Option<tiny_skia::Pixmap> {
         let mut pixmap = tiny_skia::Pixmap::new(self.width, self.height)?;
+        let mut rgb = [0; 3];
         for (dst, c) in pixmap.pixels_mut().iter_mut().zip(&self.pixels) {
-            let [r, g, b] = [c.x, c.y, c.z].map(linear_to_srgb8);
-            *dst = tiny_skia::ColorU8::from_rgba(r, g, b, 255).premultiply();
+            srgb_row(std::slice::from_ref(c), &mut rgb);
+            *dst = tiny_skia::ColorU8::from_rgba(rgb[0], rgb[1], rgb[2], 255).premultiply();
         }
         Some(pixmap)
     }
 
-    /// Writes the image as an sRGB-encoded PNG.
+    /// Why the image cannot be encoded, if it cannot.
+    fn check_encodable(&self) -> Result<(), ImageError> {
+        let expected = self.width as usize * self.height as usize;
+        let message = if expected == 0 {
+            "the image is empty".to_owned()
+        } else if self.pixels.len() != expected {
+            format!("a {}x{} image has {} pixels, not {expected}", self.width, self.height, self.pixels.len())
+        } else {
+            return Ok(());
+        };
+        Err(ImageError::Encode { message })
+    }
+
+    /// Writes the image to `w` as an 8-bit sRGB PNG (RGB, no alpha), a band of rows at a
+    /// time: beyond the image it needs a few megabytes, whatever its size. `w` is flushed
+    /// at the end; a failing `w` is an [`ImageError::Encode`].
+    pub fn write_png<W: Write>(&self, mut w: W) -> Result<(), ImageError> {
+        self.check_encodable()?;
+        let encode = |e: png::EncodingError| ImageError::Encode { message: e.to_string() };
+        let io = |e: std::io::Error| ImageError::Encode { message: e.to_string() };
+        let row_bytes = self.width as usize * 3;
+        let band_rows = (PNG_BAND_BYTES / row_bytes).max(1);
+        let mut band = Vec::new();
+        band.try_reserve_exact(band_rows * row_bytes)
+            .map_err(|e| ImageError::Encode { message: e.to_string() })?;
+        band.resize(band_rows * row_bytes, 0);
+
+        let mut encoder = png::Encoder::new(&mut w, self.width, self.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(encode)?;
+        let mut stream = writer.stream_writer().map_err(encode)?;
+        for rows in self.pixels.chunks(band_rows * self.width as usize) {
+            let out = &mut band[..rows.len() * 3];
+            out.par_chunks_mut(row_bytes)
+                .zip(rows.par_chunks(self.width as usize))
+                .for_each(|(o, row)| srgb_row(row, o));
+            stream.write_all(out).map_err(io)?;
+        }
+        stream.finish().map_err(encode)?;
+        writer.finish().map_err(encode)?;
+        w.flush().map_err(io)
+    }
+
+    /// Writes the image as an sRGB-encoded PNG file (see [`Image::write_png`]).
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), ImageError> {
         let path = path.as_ref();
-        let err = |message: String| ImageError::Write { path: path.display().to_string(), message };
-        let pixmap = self.to_pixmap().ok_or_else(|| err("the image is empty".into()))?;
-        pixmap.save_png(path).map_err(|e| err(e.to_string()))
+        let error = |message: String| ImageError::Write { path: path.display().to_string(), message };
+        self.check_encodable().map_err(|e| error(encode_message(e)))?;
+        let file = std::fs::File::create(path).map_err(|e| error(e.to_string()))?;
+        self.write_png(std::io::BufWriter::new(file)).map_err(|e| error(encode_message(e)))
+    }
+}
+
+/// The message of an encoding error, without the "cannot write PNG" prefix.
+fn encode_message(e: ImageError) -> String {
+    match e {
+        ImageError::Encode { message } | ImageError::Write { message, .. } => message,
+        other => other.to_string(),
     }
 }
 
@@ -80,5 +218,115 @@ mod tests {
         assert_eq!(linear_to_srgb8(0.002), 7); // the linear toe: 12.92 x
         assert_eq!(linear_to_srgb8(7.0), 255);
         assert_eq!(linear_to_srgb8(f64::NAN), 0);
+    }
+
+    #[test]
+    fn an_image_too_large_for_the_address_space_is_an_error_not_an_abort() {
+        let e = Image::try_new(u32::MAX, u32::MAX).unwrap_err();
+        assert!(matches!(e, ImageError::Allocation { width: u32::MAX, height: u32::MAX, .. }));
+        assert_eq!(e.to_string(), "cannot allocate 221.4 EB for a 4294967295x4294967295 image");
+        // Within usize, but past isize::MAX bytes: also refused before any allocation.
+        let e = Image::try_new(u32::MAX, 1 << 31).unwrap_err();
+        assert!(e.to_string().starts_with("cannot allocate 110.7 EB for a 4294967295x2147483648"), "{e}");
+        assert_eq!(Image::bytes_for(16384, 16384), 3_221_225_472);
+        let err =
+            ImageError::Allocation { width: 16384, height: 16384, bytes: Image::bytes_for(16384, 16384) };
+        assert_eq!(err.to_string(), "cannot allocate 3.2 GB for a 16384x16384 image");
+        let small = Image::try_new(3, 2).unwrap();
+        assert_eq!(small, Image::new(3, 2));
+        assert_eq!(small.pixels.len(), 6);
+    }
+
+    #[test]
+    fn get_gives_the_stored_f32_colour_and_none_outside() {
+        let mut image = Image::new(2, 2);
+        let c = Color::new(0.1, 1.0 / 3.0, 2.5);
+        image.pixels[3] = c.as_vec3();
+        assert_eq!(image.get(1, 1), Some(as_stored(c)));
+        assert_ne!(as_stored(c), c, "1/3 is not an f32");
+        assert_eq!(image.get(2, 0), None);
+        assert_eq!(image.get(0, 2), None);
+    }
+
+    /// A gradient with values below 0, above 1 and NaN.
+    fn test_image(width: u32, height: u32) -> Image {
+        let mut image = Image::new(width, height);
+        for (i, p) in image.pixels.iter_mut().enumerate() {
+            let t = i as f32 / (width * height) as f32;
+            *p = Vec3::new(t, 1.2 * t - 0.1, (i % 7) as f32 / 6.0);
+        }
+        if let Some(p) = image.pixels.get_mut(1) {
+            p.y = f32::NAN;
+        }
+        image
+    }
+
+    fn decode(bytes: &[u8]) -> (png::OutputInfo, Vec<u8>) {
+        let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
+        (info, buf)
+    }
+
+    #[test]
+    fn the_streamed_png_decodes_to_the_srgb_bytes_of_every_pixel() {
+        // The largest has more rows than one band holds: it is written in two.
+        for (w, h) in [(1, 1), (7, 3), (700, 2100)] {
+            let image = test_image(w, h);
+            let mut bytes = Vec::new();
+            image.write_png(&mut bytes).unwrap();
+            let (info, data) = decode(&bytes);
+            assert_eq!((info.width, info.height), (w, h));
+            assert_eq!(info.color_type, png::ColorType::Rgb);
+            let expected: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(|c| [c.x, c.y, c.z].map(|v| linear_to_srgb8(f64::from(v))))
+                .collect();
+            assert_eq!(data, expected, "{w}x{h}");
+            // The pixmap the app shows holds the same bytes.
+            let pixmap = image.to_pixmap().unwrap();
+            let rgb: Vec<u8> = pixmap.pixels().iter().flat_map(|p| [p.red(), p.green(), p.blue()]).collect();
+            assert_eq!(rgb, expected);
+        }
+    }
+
+    #[test]
+    fn png_errors_are_reported_not_panics() {
+        let mut bytes = Vec::new();
+        let e = Image::new(0, 5).write_png(&mut bytes).unwrap_err();
+        assert_eq!(e.to_string(), "cannot write PNG: the image is empty");
+        let mut broken = Image::new(4, 4);
+        broken.pixels.pop();
+        assert!(broken.write_png(&mut bytes).unwrap_err().to_string().contains("has 15 pixels, not 16"));
+
+        struct Full;
+        impl Write for Full {
+            fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+                Err(std::io::Error::new(std::io::ErrorKind::StorageFull, "disk full"))
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        let e = test_image(64, 64).write_png(Full).unwrap_err();
+        assert!(e.to_string().contains("disk full"), "{e}");
+
+        let dir = std::env::temp_dir().join(format!("rayscope-image-{}", std::process::id()));
+        let e = test_image(2, 2).save_png(dir.join("missing").join("x.png")).unwrap_err();
+        assert!(matches!(e, ImageError::Write { .. }), "{e}");
+        assert!(e.to_string().starts_with("cannot write PNG "), "{e}");
+    }
+
+    #[test]
+    fn save_png_writes_what_write_png_streams() {
+        let image = test_image(33, 17);
+        let path = std::env::temp_dir().join(format!("rayscope-image-{}.png", std::process::id()));
+        image.save_png(&path).unwrap();
+        let mut streamed = Vec::new();
+        image.write_png(&mut streamed).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), streamed);
+        let _ = std::fs::remove_file(&path);
     }
 }

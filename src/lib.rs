@@ -20,7 +20,8 @@
 //!
 //! let image = render(&scene);
 //! let trace = trace_pixel(&scene, 16, 12)?;
-//! assert_eq!(trace.color, image.get(16, 12).unwrap()); // the trace explains the pixel
+//! // The trace explains the pixel: the image stores its colour rounded to f32.
+//! assert_eq!(rayscope::image::as_stored(trace.color), image.get(16, 12).unwrap());
 //! let tree = trace.tree(); // the ray tree of its (only) sample
 //! assert_eq!(tree.rays[0].hit.as_ref().unwrap().object.name.as_deref(), Some("ball"));
 //!

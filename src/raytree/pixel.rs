@@ -20,6 +20,15 @@ pub struct PixelTrace {
     pub samples_per_pixel: u32,
     /// How the samples were placed.
     pub sampler: Sampler,
+    /// The most rays the pixel may trace (`settings.ray_budget`).
+    pub ray_budget: u64,
+    /// Whether the pixel needed more rays than its budget: then the rays still open when it
+    /// ran out (the primary ray of the last sample among them) end with
+    /// [`Stop::RayBudget`](crate::tracer::Stop::RayBudget), their colours are what they had
+    /// gathered, and no later sample was started.
+    pub budget_exhausted: bool,
+    /// Rays traced for the pixel, of every kind, over all samples (recorded or not).
+    pub traced_rays: u64,
     /// One tree per sample, in sample order.
     pub samples: Vec<RayTree>,
 }
@@ -53,7 +62,9 @@ impl PixelTrace {
     }
 
     /// The JSON of `rayscope trace`: the pixel, every sample (each with its values, rays and
-    /// events), and at the top level the `rays` and `events` of sample `shown`.
+    /// events), and at the top level the `rays` and `events` of sample `shown`, whether
+    /// recording was `truncated`, and whether the pixel's `ray_budget` ran out
+    /// (`budget_exhausted`, with its `traced_rays`).
     #[must_use]
     pub fn to_json(&self, shown: usize) -> Value {
         let mut value = serde_json::to_value(self).unwrap_or(Value::Null);
@@ -124,6 +135,13 @@ impl PixelTrace {
         }
         if let Some(tree) = self.samples.get(shown) {
             out.push_str(&tree.to_text());
+        }
+        if self.budget_exhausted {
+            out.push_str(&format!(
+                "(the pixel's ray budget ran out: it traced {} rays, settings.ray_budget = {}; \
+                 rays marked [ray_budget] were cut short and return what they had gathered)\n",
+                self.traced_rays, self.ray_budget
+            ));
         }
         out
     }

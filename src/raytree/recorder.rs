@@ -7,9 +7,12 @@ use crate::sampling::CameraSample;
 use crate::tracer::{HitInfo, Observer, Stop};
 use crate::{Color, Scene};
 
-/// Default cap on the rays recorded for one pixel. A Whitted tree of depth 5 with a few
-/// lights has a few hundred rays; the cap bounds memory for pathological scenes.
-pub const DEFAULT_RAY_CAP: usize = 100_000;
+/// Default cap on the rays recorded for one pixel, over all its samples. A Whitted tree of
+/// depth 5 with a few lights has a few hundred rays, and the busiest pixel of the shipped
+/// scenes about 1,200 (32 samples); the cap bounds memory and `trace --format json`
+/// (about 3 kB a ray, so some 30 MB at the cap) for pathological scenes, whose rays are
+/// still traced (up to the ray budget) but not kept.
+pub const DEFAULT_RAY_CAP: usize = 10_000;
 
 /// Builds the ray tree and event log of each sample of one pixel from the tracer's reports.
 pub struct Recorder<'a> {
@@ -26,12 +29,18 @@ pub struct Recorder<'a> {
     cap: usize,
     kept: usize,
     unrecorded: u64,
+    /// Rays started over all samples, recorded or not.
+    started: u64,
+    /// Whether some ray ended with [`Stop::RayBudget`].
+    budget_stop: bool,
 }
 
 impl<'a> Recorder<'a> {
-    /// A recorder that keeps at most `cap` rays over all samples of the pixel.
+    /// A recorder that keeps at most `cap` rays over all samples of the pixel, or the
+    /// scene's ray budget if that is smaller (the tracer never casts more).
     #[must_use]
     pub fn new(scene: &'a Scene, cap: usize) -> Self {
+        let budget = usize::try_from(scene.settings.ray_budget.max(1)).unwrap_or(usize::MAX);
         Recorder {
             scene,
             done: Vec::new(),
@@ -39,14 +48,18 @@ impl<'a> Recorder<'a> {
             rays: Vec::new(),
             events: Vec::new(),
             stack: Vec::new(),
-            cap,
+            cap: cap.min(budget),
             kept: 0,
             unrecorded: 0,
+            started: 0,
+            budget_stop: false,
         }
     }
 
     /// The finished record of pixel `(x, y)`, whose colour (the average of its samples) is
-    /// `color`.
+    /// `color`. Its `traced_rays` are the rays reported to the recorder, and it is
+    /// `budget_exhausted` if one of them ended with [`Stop::RayBudget`] (the tracer knows
+    /// better: [`trace_pixel`](crate::trace_pixel) takes both from it).
     #[must_use]
     pub fn finish(mut self, pixel: [u32; 2], color: Color) -> PixelTrace {
         if self.sample.is_some() || !self.rays.is_empty() {
@@ -59,6 +72,9 @@ impl<'a> Recorder<'a> {
             color,
             samples_per_pixel: settings.samples_per_pixel,
             sampler: settings.sampler(),
+            ray_budget: settings.ray_budget,
+            budget_exhausted: self.budget_stop,
+            traced_rays: self.started,
             samples: self
                 .done
                 .into_iter()
@@ -126,6 +142,7 @@ impl Observer for Recorder<'_> {
     }
 
     fn ray_started(&mut self, kind: RayKind, depth: u32, ray: &Ray, weight: f64, light: Option<usize>) {
+        self.started += 1;
         if self.kept >= self.cap {
             self.unrecorded += 1;
             self.stack.push(None);
@@ -203,6 +220,7 @@ impl Observer for Recorder<'_> {
     }
 
     fn ray_finished(&mut self, color: Color, stop: Option<Stop>) {
+        self.budget_stop |= stop == Some(Stop::RayBudget);
         if let Some(ray) = self.current() {
             ray.color = color;
             ray.stop = stop;

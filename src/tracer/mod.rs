@@ -17,6 +17,12 @@
 //! A ray's weight is the product of these factors from the eye down; a branch whose weight
 //! falls below `settings.cutoff` is not traced, and reflected/refracted rays are spawned
 //! only while `depth < settings.max_depth` (depth 0 is the primary ray).
+//!
+//! Every pixel has a ray budget, `settings.ray_budget`: the most rays of any kind (primary,
+//! shadow, reflected, refracted) it may trace over all its samples. Once it is spent no
+//! further ray is cast: a reflected or refracted ray not cast returns black, a shadow ray
+//! not cast leaves its light unseen (the hit keeps that light's ambient share only), and
+//! every ray still open then ends with [`Stop::RayBudget`]. See [`Tracer::start_pixel`].
 
 mod observer;
 mod stats;
@@ -36,6 +42,10 @@ pub struct Tracer<'a, O: Observer> {
     stats: RayStats,
     /// The current sample's random numbers (area-light points, glossy directions).
     dims: DimensionCounter,
+    /// Rays the current pixel may still trace (counts down from the budget).
+    rays_left: u64,
+    /// Whether a ray of the current pixel was not cast because the budget was spent.
+    budget_exhausted: bool,
 }
 
 /// A secondary ray about to be traced.
@@ -53,7 +63,45 @@ impl<'a, O: Observer> Tracer<'a, O> {
             observer,
             stats: RayStats::default(),
             dims: DimensionCounter::new(SampleRng::new(0, 0)),
+            rays_left: Self::budget_of(scene),
+            budget_exhausted: false,
         }
+    }
+
+    /// The per-pixel ray budget: `settings.ray_budget`, but at least the primary ray.
+    fn budget_of(scene: &Scene) -> u64 {
+        scene.settings.ray_budget.max(1)
+    }
+
+    /// Starts a new pixel: its ray budget is full again. Rays traced before the first call
+    /// count against the budget of the tracer's first pixel.
+    pub fn start_pixel(&mut self) {
+        self.rays_left = Self::budget_of(self.scene);
+        self.budget_exhausted = false;
+    }
+
+    /// Rays the current pixel may still trace.
+    #[must_use]
+    pub fn budget_left(&self) -> u64 {
+        self.rays_left
+    }
+
+    /// Rays the current pixel has traced, of every kind.
+    #[must_use]
+    pub fn pixel_rays(&self) -> u64 {
+        Self::budget_of(self.scene) - self.rays_left
+    }
+
+    /// Whether the current pixel needed a ray its budget did not allow.
+    #[must_use]
+    pub fn budget_exhausted(&self) -> bool {
+        self.budget_exhausted
+    }
+
+    /// Records that the current pixel wanted more rays than its budget (for a sample that
+    /// is not started because no ray is left).
+    pub(crate) fn mark_budget_exhausted(&mut self) {
+        self.budget_exhausted = true;
     }
 
     /// Traces one camera sample: `ray` is its primary ray, `rng` its random numbers.
@@ -83,6 +131,11 @@ impl<'a, O: Observer> Tracer<'a, O> {
 
     /// Traces one camera-side ray (primary, reflected or refracted) and shades its hit.
     fn trace(&mut self, ray: &Ray, kind: RayKind, depth: u32, weight: f64) -> Color {
+        if self.rays_left == 0 {
+            self.budget_exhausted = true;
+            return Color::ZERO;
+        }
+        self.rays_left -= 1;
         match kind {
             RayKind::Primary => self.stats.primary += 1,
             _ => self.stats.secondary += 1,
@@ -99,6 +152,8 @@ impl<'a, O: Observer> Tracer<'a, O> {
         let facing = if front_face { surface.normal } else { -surface.normal };
         self.observer.ray_hit(&HitInfo { t, object, point: surface.point, normal: facing, front_face });
         let (color, stop) = self.shade(ray, object, &surface, facing, front_face, depth, weight);
+        // Rays still open when the budget ran out: their subtree was cut short.
+        let stop = if self.budget_exhausted { Some(Stop::RayBudget) } else { stop };
         self.observer.ray_finished(color, stop);
         color
     }
@@ -202,8 +257,14 @@ impl<'a, O: Observer> Tracer<'a, O> {
         (color, if traced { None } else { Some(Stop::Cutoff) })
     }
 
-    /// Traces the shadow ray towards light `index`; true if nothing blocks it.
+    /// Traces the shadow ray towards light `index`; true if nothing blocks it. With the
+    /// pixel's ray budget spent it casts nothing and returns false (the light is unseen).
     fn light_visible(&mut self, ray: &Ray, index: usize, depth: u32, weight: f64, radiance: Color) -> bool {
+        if self.rays_left == 0 {
+            self.budget_exhausted = true;
+            return false;
+        }
+        self.rays_left -= 1;
         self.stats.shadow += 1;
         self.observer.ray_started(RayKind::Shadow, depth, ray, weight, Some(index));
         let blocker = if self.observer.wants_nearest_blocker() {

@@ -43,6 +43,11 @@ pub enum Stop {
     ReachedLight,
     /// A shadow ray stopped by an object.
     Blocked,
+    /// The pixel's ray budget (`settings.ray_budget`) ran out while this ray was open:
+    /// some ray it would have spawned (reflected, refracted or shadow, here or further
+    /// down its subtree) was not traced, so its colour is what it had gathered by then.
+    /// Every ray still open when the budget runs out, up to the primary ray, ends so.
+    RayBudget,
 }
 
 impl Stop {
@@ -56,6 +61,7 @@ impl Stop {
             Stop::Cutoff => "cutoff",
             Stop::ReachedLight => "reached_light",
             Stop::Blocked => "blocked",
+            Stop::RayBudget => "ray_budget",
         }
     }
 }

@@ -31,7 +31,10 @@ fn picking_a_pixel_shows_its_whole_tree_with_the_primary_ray_selected() {
     let mut s = mirror_glass();
     s.apply(Command::PickPixel(320, 240));
     let pick = s.pick.as_ref().unwrap();
-    assert_eq!(pick.tree().color, rayscope::render(&s.scene).get(320, 240).unwrap());
+    assert_eq!(
+        rayscope::image::as_stored(pick.tree().color),
+        rayscope::render(&s.scene).get(320, 240).unwrap()
+    );
     assert_eq!(s.step, pick.tree().events.len());
     assert_eq!(s.selected, Some(0));
     assert!(
@@ -289,7 +292,7 @@ fn a_sample_of_a_sampled_pixel_can_be_chosen_and_stepped_through() {
     s.apply(Command::PickPixel(30, 50));
     let pick = s.pick.as_ref().unwrap();
     assert_eq!(pick.trace.samples.len(), 16);
-    assert_eq!(pick.trace.color, rayscope::render(&s.scene).get(30, 50).unwrap());
+    assert_eq!(rayscope::image::as_stored(pick.trace.color), rayscope::render(&s.scene).get(30, 50).unwrap());
     s.apply(Command::SelectSample(5));
     let pick = s.pick.as_ref().unwrap();
     assert_eq!(pick.tree().sample.camera.index, 5);

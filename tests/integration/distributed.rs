@@ -16,7 +16,7 @@ fn with_sampling(mut s: Scene, spp: u32, sampler: Sampler) -> Scene {
 }
 
 fn rmse(a: &Image, b: &Image, pixels: &[usize]) -> f64 {
-    let sum: f64 = pixels.iter().map(|&i| (a.pixels[i].x - b.pixels[i].x).powi(2)).sum();
+    let sum: f64 = pixels.iter().map(|&i| f64::from(a.pixels[i].x - b.pixels[i].x).powi(2)).sum();
     (sum / pixels.len() as f64).sqrt()
 }
 
@@ -82,7 +82,8 @@ fn regular_sampling_shows_structured_error_on_a_fine_pattern() {
     // The structure: the regular grid's error is one bias repeated in every pixel (it sees
     // full coverage where the truth is a half); the stratified error is noise around zero.
     let bias = |img: &Image| {
-        all.iter().map(|&i| img.pixels[i].x - reference.pixels[i].x).sum::<f64>() / all.len() as f64
+        all.iter().map(|&i| f64::from(img.pixels[i].x - reference.pixels[i].x)).sum::<f64>()
+            / all.len() as f64
     };
     assert!(bias(&regular_image) > 0.4, "regular bias {}", bias(&regular_image));
     assert!(bias(&stratified_image).abs() < 0.1, "stratified bias {}", bias(&stratified_image));
@@ -227,7 +228,11 @@ fn every_sampled_pixel_trace_equals_the_render_and_is_thread_independent() {
         for y in 0..14 {
             for x in 0..20 {
                 let t = trace_pixel(&s, x, y).unwrap();
-                assert_eq!(t.color, image.get(x, y).unwrap(), "{name} ({x}, {y})");
+                assert_eq!(
+                    rayscope::image::as_stored(t.color),
+                    image.get(x, y).unwrap(),
+                    "{name} ({x}, {y})"
+                );
                 assert_eq!(t.samples.len(), 4);
                 let mean = t.samples.iter().map(|s| s.color).sum::<DVec3>() / 4.0;
                 assert_eq!(t.color, mean);

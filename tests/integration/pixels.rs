@@ -2,6 +2,7 @@
 
 use super::common::{scene, shipped, shipped_names};
 use rayscope::geometry::RayKind;
+use rayscope::image::as_stored;
 use rayscope::render::{render_with, trace_pixel_capped};
 use rayscope::tracer::NoObserver;
 use rayscope::{Event, RayTree, render, trace_pixel};
@@ -17,7 +18,7 @@ fn every_pixel_tree_color_equals_the_rendered_pixel_bit_for_bit() {
                 let trace = trace_pixel(&scene, x, y).unwrap();
                 let pixel = image.get(x, y).unwrap();
                 assert_eq!(
-                    trace.color.to_array().map(f64::to_bits),
+                    as_stored(trace.color).to_array().map(f64::to_bits),
                     pixel.to_array().map(f64::to_bits),
                     "{name} ({x}, {y})"
                 );
@@ -81,7 +82,7 @@ fn a_one_pixel_image_looks_straight_down_the_view_direction() {
     let scene = shipped("lecture-2d", 1, 1);
     let tree = trace_pixel(&scene, 0, 0).unwrap().into_tree();
     assert_eq!(tree.rays[0].direction, scene.camera.forward);
-    assert_eq!(tree.color, render(&scene).get(0, 0).unwrap());
+    assert_eq!(as_stored(tree.color), render(&scene).get(0, 0).unwrap());
 }
 
 #[test]
