@@ -282,7 +282,7 @@ mod tests {
         let dir = temp_dir("fail");
         let path = dir.join("out.png");
         std::fs::write(&path, b"old contents").unwrap();
-        let result = write_file(&path, &mut |w: &mut dyn Write| {
+        let result = write_file(&path, |w: &mut dyn Write| {
             w.write_all(b"half of the new")?;
             Err(io::Error::other("disk full"))
         });
