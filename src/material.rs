@@ -36,14 +36,18 @@ pub struct Material {
     pub reflective: f64,
     /// Weight of the refracted ray, in `[0, 1]`.
     pub transparency: f64,
-    /// Index of refraction of the material's inside (the outside is vacuum, 1).
+    /// Index of refraction of the material's inside. The outside is the medium the object
+    /// sits in: vacuum (1), or the transparent object around it (see
+    /// [`tracer::medium`](crate::tracer::medium)).
     pub ior: f64,
     /// Blur of the reflected ray (0: a perfect mirror).
     pub roughness: f64,
     /// How the blurred direction is chosen.
     pub glossy: GlossyLobe,
     /// Where transparent volumes overlap (water filling a glass), the medium of the one
-    /// with the higher priority is the one a ray travels in (Schmidt and Budge, 2002).
+    /// with the higher priority is the one a ray travels in (Schmidt and Budge, 2002); the
+    /// surface of a lower-priority object inside it is not there for the ray. Among equal
+    /// priorities the object entered last wins. Default 0.
     pub priority: u32,
 }
 

@@ -110,6 +110,24 @@ impl Fresnel {
         };
         (fresnel, refracted.map(|(d, _)| d))
     }
+
+    /// A surface between a medium and itself, index `n` on both sides, met by the unit
+    /// direction `u` at a surface with unit normal `n_hat` facing it: nothing is reflected
+    /// and the light goes on unbent (`cos θt = cos θi`). What the tree records where a ray
+    /// passes through a false interface of nested transparent objects.
+    #[must_use]
+    pub fn unchanged_medium(u: DVec3, n_hat: DVec3, n: f64) -> Fresnel {
+        let cos_i = (-u.dot(n_hat)).clamp(0.0, 1.0);
+        Fresnel {
+            n1: n,
+            n2: n,
+            cos_i,
+            cos_t: Some(cos_i),
+            reflectance: 0.0,
+            transmittance: 1.0,
+            total_internal_reflection: false,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -206,6 +224,15 @@ mod tests {
             assert!(a.dot(b).abs() < 1e-12 && a.dot(w).abs() < 1e-12 && b.dot(w).abs() < 1e-12);
             assert!((a.length() - 1.0).abs() < 1e-12 && (b.length() - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn an_unchanged_medium_transmits_everything_unbent() {
+        let u = DVec3::new(0.6, -0.8, 0.0);
+        let f = Fresnel::unchanged_medium(u, DVec3::Y, 1.33);
+        assert_eq!((f.n1, f.n2, f.reflectance, f.transmittance), (1.33, 1.33, 0.0, 1.0));
+        assert!((f.cos_i - 0.8).abs() < 1e-15 && f.cos_t == Some(f.cos_i));
+        assert!(!f.total_internal_reflection);
     }
 
     #[test]

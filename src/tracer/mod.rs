@@ -18,12 +18,21 @@
 //! falls below `settings.cutoff` is not traced, and reflected/refracted rays are spawned
 //! only while `depth < settings.max_depth` (depth 0 is the primary ray).
 //!
+//! Each camera-side ray travels in a medium: the transparent objects it is inside, with a
+//! priority where they overlap ([`medium`], after Schmidt and Budge, 2002). At a
+//! transparent surface `n1` is the index of the medium before it and `n2` of the medium
+//! beyond, and the Fresnel split records both. A surface where the medium does not change
+//! (a glass wall that higher-priority water overlaps) is a false interface: it is not
+//! shaded, and the ray goes on unbent as a refracted child of the same weight, with zero
+//! local colour and a recorded split of `R = 0`, `T = 1`, `n1 = n2`.
+//!
 //! Every pixel has a ray budget, `settings.ray_budget`: the most rays of any kind (primary,
 //! shadow, reflected, refracted) it may trace over all its samples. Once it is spent no
 //! further ray is cast: a reflected or refracted ray not cast returns black, a shadow ray
 //! not cast leaves its light unseen (the hit keeps that light's ambient share only), and
 //! every ray still open then ends with [`Stop::RayBudget`]. See [`Tracer::start_pixel`].
 
+pub mod medium;
 mod observer;
 mod stats;
 
@@ -34,6 +43,7 @@ use crate::geometry::{Ray, RayKind, SurfacePoint, spawn_ray, spawn_ray_to};
 use crate::optics::{Fresnel, glossy, reflect};
 use crate::sampling::{CameraSample, DimensionCounter, SampleRng};
 use crate::{Color, Scene};
+use medium::{Crossing, Media};
 
 /// Traces rays through one scene, reporting to an observer and counting rays.
 pub struct Tracer<'a, O: Observer> {
@@ -46,6 +56,8 @@ pub struct Tracer<'a, O: Observer> {
     rays_left: u64,
     /// Whether a ray of the current pixel was not cast because the budget was spent.
     budget_exhausted: bool,
+    /// The media the camera-side ray being traced is in (set before each `trace`).
+    media: Media,
 }
 
 /// A secondary ray about to be traced.
@@ -65,6 +77,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             dims: DimensionCounter::new(SampleRng::new(0, 0)),
             rays_left: Self::budget_of(scene),
             budget_exhausted: false,
+            media: Media::VACUUM,
         }
     }
 
@@ -126,6 +139,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
 
     /// The colour seen along the primary ray `ray`.
     pub fn trace_primary(&mut self, ray: &Ray) -> Color {
+        self.media = Media::VACUUM;
         self.trace(ray, RayKind::Primary, 0, 1.0)
     }
 
@@ -158,6 +172,9 @@ impl<'a, O: Observer> Tracer<'a, O> {
         color
     }
 
+    /// Shades the hit of `ray` on `object` at `surface`, whose unit normal `n` faces the
+    /// ray: the local colour, then the reflected and refracted children. Returns the colour
+    /// and why the ray has no children, if it has none.
     #[allow(clippy::too_many_arguments)]
     fn shade(
         &mut self,
@@ -172,6 +189,11 @@ impl<'a, O: Observer> Tracer<'a, O> {
         let scene = self.scene;
         let material = &scene.materials[scene.objects[object].material];
         let u = ray.direction;
+        // The media on both sides of a transparent surface; a false interface is passed.
+        let crossing = (material.transparency > 0.0).then(|| self.media.cross(scene, object, front_face));
+        if let Some(crossing) = crossing.filter(|c| !c.interface) {
+            return self.pass_through(ray, surface, n, depth, weight, &crossing);
+        }
 
         // 1. Shadow rays and the local Phong colour.
         let mut local = Color::ZERO;
@@ -187,8 +209,9 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 let n_dot_l = n.dot(l);
                 if n_dot_l > 0.0 {
                     let r = reflect(-l, n);
-                    let r_dot_v = r.dot(-u).max(0.0);
-                    let specular = if material.specular > 0.0 {
+                    // No highlight when R points away from the eye, even for n = 0.
+                    let r_dot_v = r.dot(-u);
+                    let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
                         material.specular * r_dot_v.powf(material.shininess)
                     } else {
                         0.0
@@ -213,8 +236,10 @@ impl<'a, O: Observer> Tracer<'a, O> {
         }
         let mut branches: [Option<Branch>; 2] = [None, None];
         let (kr, kt) = (material.reflective, material.transparency);
-        if kt > 0.0 {
-            let (n1, n2) = if front_face { (1.0, material.ior) } else { (material.ior, 1.0) };
+        // Reflected rays stay in this ray's media; refracted ones are in the media beyond.
+        let media = self.media;
+        let beyond = crossing.map_or(media, |c| c.after);
+        if let Some(Crossing { n1, n2, .. }) = crossing {
             let (fresnel, refracted) = Fresnel::at(u, n, n1, n2);
             self.observer.fresnel_split(&fresnel);
             let (wr, wt) = match (refracted, kr > 0.0) {
@@ -252,9 +277,39 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 continue;
             }
             traced = true;
+            self.media = if branch.kind == RayKind::Refracted { beyond } else { media };
             color += branch.factor * self.trace(&branch.ray, branch.kind, depth + 1, child_weight);
         }
+        self.media = media;
         (color, if traced { None } else { Some(Stop::Cutoff) })
+    }
+
+    /// A false interface: a transparent surface met inside a medium of higher priority
+    /// (`crossing.interface` is false). Nothing is lit, reflected or bent here, so the local
+    /// colour is zero, the recorded split is of an unchanged medium (`R = 0`, `T = 1`,
+    /// `n1 = n2`), and the ray goes on in the same direction as a refracted child of the
+    /// same weight, in the media beyond the surface. Like any child it needs
+    /// `depth < max_depth`.
+    fn pass_through(
+        &mut self,
+        ray: &Ray,
+        surface: &SurfacePoint,
+        n: glam::DVec3,
+        depth: u32,
+        weight: f64,
+        crossing: &Crossing,
+    ) -> (Color, Option<Stop>) {
+        self.observer.local_shaded(Color::ZERO);
+        if depth >= self.scene.settings.max_depth {
+            return (Color::ZERO, Some(Stop::MaxDepth));
+        }
+        self.observer.fresnel_split(&Fresnel::unchanged_medium(ray.direction, n, crossing.n1));
+        let onward = spawn_ray(surface, ray.direction).at_time(ray.time);
+        let media = self.media;
+        self.media = crossing.after;
+        let color = self.trace(&onward, RayKind::Refracted, depth + 1, weight);
+        self.media = media;
+        (color, None)
     }
 
     /// Traces the shadow ray towards light `index`; true if nothing blocks it. With the
