@@ -42,6 +42,13 @@ pub enum ImageError {
         /// What went wrong.
         message: String,
     },
+    /// The destination refused the bytes (a full disk, a closed pipe); the I/O error keeps
+    /// its kind.
+    #[error("cannot write PNG: {cause}")]
+    Output {
+        /// What the system said.
+        cause: std::io::Error,
+    },
     /// Writing the PNG file failed.
     #[error("cannot write PNG {path}: {message}")]
     Write {
@@ -162,8 +169,11 @@ impl Image {
     /// at the end; a failing `w` is an [`ImageError::Encode`].
     pub fn write_png<W: Write>(&self, mut w: W) -> Result<(), ImageError> {
         self.check_encodable()?;
-        let encode = |e: png::EncodingError| ImageError::Encode { message: e.to_string() };
-        let io = |e: std::io::Error| ImageError::Encode { message: e.to_string() };
+        let encode = |e: png::EncodingError| match e {
+            png::EncodingError::IoError(cause) => ImageError::Output { cause },
+            other => ImageError::Encode { message: other.to_string() },
+        };
+        let io = |cause: std::io::Error| ImageError::Output { cause };
         let row_bytes = self.width as usize * 3;
         let band_rows = (PNG_BAND_BYTES / row_bytes).max(1);
         let mut band = Vec::new();
@@ -188,13 +198,30 @@ impl Image {
         w.flush().map_err(io)
     }
 
-    /// Writes the image as an sRGB-encoded PNG file (see [`Image::write_png`]).
+    /// Writes the image as an sRGB-encoded PNG file (see [`Image::write_png`]), replacing
+    /// the file whole or not at all (see [`crate::output`]).
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), ImageError> {
         let path = path.as_ref();
         let error = |message: String| ImageError::Write { path: path.display().to_string(), message };
         self.check_encodable().map_err(|e| error(encode_message(e)))?;
-        let file = std::fs::File::create(path).map_err(|e| error(e.to_string()))?;
-        self.write_png(std::io::BufWriter::new(file)).map_err(|e| error(encode_message(e)))
+        crate::output::write_file(path, |w| self.write_png(w).map_err(ImageError::into_io)).map_err(|e| {
+            match e {
+                crate::output::OutputError::Write { cause, .. } => error(cause.to_string()),
+                other => error(other.to_string()),
+            }
+        })
+    }
+}
+
+impl ImageError {
+    /// As an I/O error: the system's own error for [`ImageError::Output`] (so a closed
+    /// pipe is still a closed pipe), any other wrapped.
+    #[must_use]
+    pub fn into_io(self) -> std::io::Error {
+        match self {
+            ImageError::Output { cause } => cause,
+            other => std::io::Error::other(other),
+        }
     }
 }
 
@@ -202,6 +229,7 @@ impl Image {
 fn encode_message(e: ImageError) -> String {
     match e {
         ImageError::Encode { message } | ImageError::Write { message, .. } => message,
+        ImageError::Output { cause } => cause.to_string(),
         other => other.to_string(),
     }
 }

@@ -62,6 +62,46 @@ impl Target {
 
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
+/// A writer that remembers the first error its destination gave. Encoders (PNG, JSON)
+/// wrap I/O errors in their own and lose the kind; the remembered one still says "broken
+/// pipe" or "file too large".
+struct Watched<W> {
+    inner: W,
+    failure: Option<io::Error>,
+}
+
+impl<W: Write> Watched<W> {
+    fn new(inner: W) -> Self {
+        Watched { inner, failure: None }
+    }
+
+    fn note<T>(&mut self, result: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &result
+            && self.failure.is_none()
+        {
+            self.failure = Some(io::Error::new(e.kind(), e.to_string()));
+        }
+        result
+    }
+
+    /// The destination's own error, if it gave one, else `e`.
+    fn cause(&mut self, e: io::Error) -> io::Error {
+        self.failure.take().unwrap_or(e)
+    }
+}
+
+impl<W: Write> Write for Watched<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let result = self.inner.write(buf);
+        self.note(result)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let result = self.inner.flush();
+        self.note(result)
+    }
+}
+
 /// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new.
 fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
     let dir = match path.parent() {
@@ -84,12 +124,14 @@ fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
 /// failure. Returns the temporary file's path.
 fn write_temp(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<PathBuf> {
     let (temp, file) = create_temp(path)?;
+    let mut out = Watched::new(BufWriter::new(file));
     let result = (|| {
-        let mut out = BufWriter::new(file);
         write(&mut out)?;
-        let file = out.into_inner().map_err(io::IntoInnerError::into_error)?;
-        file.sync_all()
-    })();
+        out.flush()?;
+        Ok(())
+    })()
+    .map_err(|e| out.cause(e))
+    .and_then(|()| out.inner.get_ref().sync_all());
     match result {
         Ok(()) => Ok(temp),
         Err(e) => {
@@ -120,11 +162,10 @@ pub fn write_target(
     match target {
         Target::File(path) => write_file(path, write),
         Target::Stdout => {
-            let stdout = io::stdout();
-            let mut lock = stdout.lock();
-            write(&mut lock).and_then(|()| lock.flush()).map_err(|source| OutputError::Write {
+            let mut out = Watched::new(io::stdout().lock());
+            write(&mut out).and_then(|()| out.flush()).map_err(|e| OutputError::Write {
                 path: PathBuf::from("standard output"),
-                cause: source,
+                cause: out.cause(e),
             })
         }
     }

@@ -1,7 +1,7 @@
 //! Progressive rendering on a background thread: a coarse pass first, then finer ones, so
 //! the UI shows something at once and never waits for a render.
 
-use crate::render::render_with;
+use crate::render::try_render_with;
 use crate::tracer::NoObserver;
 use crate::{Image, Scene};
 use std::sync::Arc;
@@ -64,7 +64,10 @@ impl RenderWorker {
                         }
                         let scene = job.scene.as_ref().clone().with_image_size(pw, ph);
                         let start = Instant::now();
-                        let image = render_with(&scene, || NoObserver, &|| {}).image;
+                        // An image too large for memory is skipped, never an abort; the
+                        // app's size limits make that rare.
+                        let Ok(rendered) = try_render_with(&scene, || NoObserver, &|| {}) else { break };
+                        let image = rendered.image;
                         let pass = Pass { version: job.version, divisor, image, elapsed: start.elapsed() };
                         if pass_tx.send(pass).is_err() {
                             return;

@@ -86,7 +86,7 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
     let rendered = try_render_with(scene, || NoObserver, &|| progress.row_done())?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
-    emit(&target, |w| rendered.image.write_png(w).map_err(io::Error::other))?;
+    emit(&target, |w| rendered.image.write_png(w).map_err(rayscope::image::ImageError::into_io))?;
     note!(
         "rendered '{}' at {}x{} to {} in {:.2} s ({} rays, {:.2} Mrays/s)",
         scene.name,

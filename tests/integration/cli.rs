@@ -147,7 +147,7 @@ fn an_unwritable_output_is_an_error_not_a_panic() {
     let o = rayscope(&["render", "--width", "8", "-o", "/no/such/dir/out.png"]);
     assert!(!o.status.success());
     let t = text(&o);
-    assert!(t.contains("cannot write PNG /no/such/dir/out.png") && !t.contains("panicked"), "{t}");
+    assert!(t.contains("cannot write /no/such/dir/out.png") && !t.contains("panicked"), "{t}");
 }
 
 #[test]

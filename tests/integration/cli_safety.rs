@@ -61,6 +61,22 @@ fn a_reader_that_closes_the_pipe_ends_the_run_quietly_with_success() {
 }
 
 #[test]
+fn a_png_to_a_closed_pipe_ends_quietly_too() {
+    let mut child = bin()
+        .args(["render", &shadows(), "--width", "320", "-o", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 8];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(&first, b"\x89PNG\r\n\x1a\n");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(!text(&o).contains("error"), "{}", text(&o));
+}
+
+#[test]
 fn a_full_standard_output_is_a_clean_error() {
     let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else { return };
     let o = bin().args(["check", &shadows()]).stdout(full).output().unwrap();

@@ -200,8 +200,9 @@ impl RayscopeUi {
     /// Saves the full-resolution render as a PNG in the export folder.
     fn export_render(&mut self) {
         let path = PathBuf::from(&self.export_dir).join(format!("{}-render.png", self.state.scene.name));
-        let image = crate::render(&self.state.scene);
-        self.status = Some(match image.save_png(&path) {
+        let rendered =
+            crate::render::try_render_with(&self.state.scene, || crate::tracer::NoObserver, &|| {});
+        self.status = Some(match rendered.and_then(|r| r.image.save_png(&path)) {
             Ok(()) => format!("saved {}", path.display()),
             Err(e) => e.to_string(),
         });
