@@ -43,9 +43,9 @@ pub const MAX_SHININESS: f64 = 1e6;
 pub const MAX_IOR: f64 = 100.0;
 /// Largest shutter time magnitude.
 pub const MAX_TIME: f64 = 1e9;
-/// The rays one pixel may trace, over all its samples, when the scene does not say
-/// (`settings.ray_budget`).
-pub const DEFAULT_RAY_BUDGET: u64 = 200_000;
+/// The rays one pixel may trace for each of its samples when the scene does not set
+/// `settings.ray_budget`: a Whitted tree of depth 5 with a few lights needs a few hundred.
+pub const DEFAULT_RAYS_PER_SAMPLE: u64 = 4096;
 /// Largest `settings.ray_budget`.
 pub const MAX_RAY_BUDGET: u64 = 100_000_000;
 
@@ -85,6 +85,13 @@ pub fn threads(value: usize) -> Result<usize, String> {
 /// Timed runs of a benchmark.
 pub fn bench_runs(value: usize) -> Result<usize, String> {
     between(value, 1, MAX_BENCH_RUNS, "")
+}
+
+/// The per-pixel ray budget when the scene sets none: [`DEFAULT_RAYS_PER_SAMPLE`] for each
+/// sample.
+#[must_use]
+pub fn default_ray_budget(samples_per_pixel: u32) -> u64 {
+    (DEFAULT_RAYS_PER_SAMPLE * u64::from(samples_per_pixel.max(1))).min(MAX_RAY_BUDGET)
 }
 
 /// The per-pixel ray budget.
@@ -301,7 +308,7 @@ mod tests {
         assert!(samples(0).is_err() && samples(MAX_SAMPLES + 1).is_err() && samples(4).is_ok());
         assert!(threads(0).is_err() && threads(100_000).is_err() && threads(2).is_ok());
         assert!(max_depth(MAX_DEPTH).is_ok() && max_depth(MAX_DEPTH + 1).is_err());
-        assert!(ray_budget(0).is_err() && ray_budget(DEFAULT_RAY_BUDGET).is_ok());
+        assert!(ray_budget(0).is_err() && ray_budget(default_ray_budget(MAX_SAMPLES)).is_ok());
         assert!(diagram_side(8).is_err() && diagram_side(1280).is_ok());
     }
 

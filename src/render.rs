@@ -215,11 +215,12 @@ mod tests {
 
     #[test]
     fn the_ray_budget_stops_a_pixel_whose_tree_would_never_end() {
-        let scene = deep_glass();
-        assert_eq!(scene.settings.ray_budget, crate::limits::DEFAULT_RAY_BUDGET);
+        let mut scene = deep_glass();
+        // A budget above the recording cap, to see both at work.
+        scene.settings.ray_budget = Some(200_000);
         let rendered = render_with(&scene, || NoObserver, &|| {});
         assert_eq!(rendered.budget_exhausted_pixels, 6, "every pixel that sees the glass hits the budget");
-        assert_eq!(rendered.stats.total(), 6 * scene.settings.ray_budget + 6, "the rest is 6 misses");
+        assert_eq!(rendered.stats.total(), 6 * scene.settings.ray_budget() + 6, "the rest is 6 misses");
         for (x, y) in (0..3).flat_map(|y| (0..4).map(move |x| (x, y))) {
             let trace = trace_pixel(&scene, x, y).unwrap();
             let tree = trace.tree();
@@ -230,7 +231,7 @@ mod tests {
                 continue;
             }
             assert!(trace.budget_exhausted, "({x}, {y})");
-            assert_eq!(trace.traced_rays, scene.settings.ray_budget);
+            assert_eq!(trace.traced_rays, scene.settings.ray_budget());
             assert_eq!(tree.rays[0].stop, Some(Stop::RayBudget), "the primary ray was cut short");
             assert!(tree.truncated && tree.rays.len() == DEFAULT_RAY_CAP, "recording stops at the cap");
             assert_eq!(
@@ -254,7 +255,7 @@ mod tests {
     #[test]
     fn rays_open_when_the_budget_runs_out_end_with_the_budget_stop_and_return_what_they_had() {
         let mut scene = deep_glass();
-        scene.settings.ray_budget = 40;
+        scene.settings.ray_budget = Some(40);
         let trace = trace_pixel(&scene, 2, 1).unwrap();
         let tree = trace.tree();
         assert!(trace.budget_exhausted && !tree.truncated);
@@ -291,7 +292,8 @@ mod tests {
 
     #[test]
     fn the_trace_json_of_a_budget_exhausted_pixel_is_bounded_and_says_why() {
-        let scene = deep_glass();
+        let mut scene = deep_glass();
+        scene.settings.ray_budget = Some(200_000);
         let trace = trace_pixel(&scene, 2, 1).unwrap();
         let json = serde_json::to_string_pretty(&trace.to_json(0)).unwrap();
         assert!(json.len() < 40_000_000, "{} bytes", json.len());
@@ -299,14 +301,14 @@ mod tests {
         assert_eq!(value["truncated"], true);
         assert_eq!(value["budget_exhausted"], true);
         assert_eq!(value["ray_cap"], DEFAULT_RAY_CAP);
-        assert_eq!(value["traced_rays"], scene.settings.ray_budget);
-        assert_eq!(value["unrecorded_rays"], scene.settings.ray_budget - DEFAULT_RAY_CAP as u64);
+        assert_eq!(value["traced_rays"], scene.settings.ray_budget());
+        assert_eq!(value["unrecorded_rays"], scene.settings.ray_budget() - DEFAULT_RAY_CAP as u64);
     }
 
     #[test]
     fn the_recorder_keeps_no_more_than_the_budget() {
         let mut scene = deep_glass();
-        scene.settings.ray_budget = 7;
+        scene.settings.ray_budget = Some(7);
         let tree = trace_pixel_capped(&scene, 1, 1, 1000).unwrap().into_tree();
         assert_eq!((tree.ray_cap, tree.rays.len(), tree.truncated), (7, 7, false));
     }
@@ -314,7 +316,7 @@ mod tests {
     #[test]
     fn the_budget_is_per_pixel_so_the_image_does_not_depend_on_threads() {
         let mut scene = deep_glass();
-        scene.settings.ray_budget = 5_000;
+        scene.settings.ray_budget = Some(5_000);
         let run = |threads| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -332,7 +334,7 @@ mod tests {
     fn a_sampled_pixel_stops_starting_samples_when_its_budget_is_spent() {
         let mut scene = deep_glass();
         scene.settings.samples_per_pixel = 8;
-        scene.settings.ray_budget = 300;
+        scene.settings.ray_budget = Some(300);
         let image = render(&scene);
         for (x, y) in [(1, 0), (2, 1)] {
             let trace = trace_pixel(&scene, x, y).unwrap();
@@ -344,6 +346,19 @@ mod tests {
             assert_eq!(trace.color, mean, "the average of the samples traced");
             assert_eq!(as_stored(trace.color), image.get(x, y).unwrap());
         }
+    }
+
+    #[test]
+    fn without_a_setting_the_budget_is_so_many_rays_per_sample() {
+        let mut scene = deep_glass();
+        assert_eq!(scene.settings.ray_budget(), crate::limits::DEFAULT_RAYS_PER_SAMPLE);
+        let trace = trace_pixel(&scene, 2, 1).unwrap();
+        assert!(trace.budget_exhausted && !trace.truncated());
+        assert_eq!(trace.traced_rays, crate::limits::DEFAULT_RAYS_PER_SAMPLE);
+        scene.settings.samples_per_pixel = 3;
+        assert_eq!(scene.settings.ray_budget(), 3 * crate::limits::DEFAULT_RAYS_PER_SAMPLE);
+        scene.settings.ray_budget = Some(10);
+        assert_eq!(scene.settings.ray_budget(), 10, "a budget the scene sets wins");
     }
 
     #[test]

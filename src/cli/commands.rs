@@ -98,7 +98,7 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
         rendered.stats.total() as f64 / seconds.max(1e-9) / 1e6
     );
     if rendered.budget_exhausted_pixels > 0 {
-        let (n, budget) = (rendered.budget_exhausted_pixels, scene.settings.ray_budget);
+        let (n, budget) = (rendered.budget_exhausted_pixels, scene.settings.ray_budget());
         note!("{n} pixels hit the ray budget (settings.ray_budget = {budget})");
     }
     Ok(ExitCode::SUCCESS)

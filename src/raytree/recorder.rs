@@ -40,7 +40,7 @@ impl<'a> Recorder<'a> {
     /// scene's ray budget if that is smaller (the tracer never casts more).
     #[must_use]
     pub fn new(scene: &'a Scene, cap: usize) -> Self {
-        let budget = usize::try_from(scene.settings.ray_budget.max(1)).unwrap_or(usize::MAX);
+        let budget = usize::try_from(scene.settings.ray_budget().max(1)).unwrap_or(usize::MAX);
         Recorder {
             scene,
             done: Vec::new(),
@@ -72,7 +72,7 @@ impl<'a> Recorder<'a> {
             color,
             samples_per_pixel: settings.samples_per_pixel,
             sampler: settings.sampler(),
-            ray_budget: settings.ray_budget,
+            ray_budget: settings.ray_budget(),
             budget_exhausted: self.budget_stop,
             traced_rays: self.started,
             samples: self

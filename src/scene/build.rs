@@ -268,9 +268,7 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
             .check(&p.key("samples_per_pixel"), limits::samples(s.samples_per_pixel))
             .unwrap_or(1),
         sampler: s.sampler,
-        ray_budget: ck
-            .check(&p.key("ray_budget"), limits::ray_budget(s.ray_budget))
-            .unwrap_or(limits::DEFAULT_RAY_BUDGET),
+        ray_budget: s.ray_budget.and_then(|b| ck.check(&p.key("ray_budget"), limits::ray_budget(b))),
     }
 }
 

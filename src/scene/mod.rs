@@ -71,11 +71,20 @@ pub struct Settings {
     pub samples_per_pixel: u32,
     /// The sampler asked for (see [`Settings::sampler`] for the one used).
     pub sampler: Option<Sampler>,
-    /// The most rays one pixel may trace, over all its samples.
-    pub ray_budget: u64,
+    /// The most rays one pixel may trace, over all its samples, if the scene sets it (see
+    /// [`Settings::ray_budget`] for the one used).
+    pub ray_budget: Option<u64>,
 }
 
 impl Settings {
+    /// The most rays one pixel may trace, over all its samples: the scene's
+    /// `ray_budget`, else [`crate::limits::DEFAULT_RAYS_PER_SAMPLE`] for each sample (so a
+    /// `--spp` override raises it too).
+    #[must_use]
+    pub fn ray_budget(&self) -> u64 {
+        self.ray_budget.unwrap_or_else(|| crate::limits::default_ray_budget(self.samples_per_pixel))
+    }
+
     /// The sampler used: the one asked for, else `regular` for one sample (the pixel
     /// centre, exactly as a Whitted tracer does) and `stratified` for more.
     #[must_use]

@@ -110,20 +110,15 @@ pub struct SettingsSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sampler: Option<crate::sampling::Sampler>,
     /// The most rays one pixel may trace, over all its samples (default
-    /// [`DEFAULT_RAY_BUDGET`](crate::limits::DEFAULT_RAY_BUDGET)). A pixel that reaches it
-    /// stops tracing; its tree says so and `render` counts it.
-    pub ray_budget: u64,
+    /// [`DEFAULT_RAYS_PER_SAMPLE`](crate::limits::DEFAULT_RAYS_PER_SAMPLE) for each sample).
+    /// A pixel that reaches it stops tracing; its tree says so and `render` counts it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ray_budget: Option<u64>,
 }
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        SettingsSpec {
-            max_depth: 5,
-            cutoff: 1e-3,
-            samples_per_pixel: 1,
-            sampler: None,
-            ray_budget: crate::limits::DEFAULT_RAY_BUDGET,
-        }
+        SettingsSpec { max_depth: 5, cutoff: 1e-3, samples_per_pixel: 1, sampler: None, ray_budget: None }
     }
 }
 

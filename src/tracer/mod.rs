@@ -83,7 +83,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
 
     /// The per-pixel ray budget: `settings.ray_budget`, but at least the primary ray.
     fn budget_of(scene: &Scene) -> u64 {
-        scene.settings.ray_budget.max(1)
+        scene.settings.ray_budget().max(1)
     }
 
     /// Starts a new pixel: its ray budget is full again. Rays traced before the first call

@@ -267,7 +267,7 @@ fn exercise(bytes: &[u8]) -> Result<bool, String> {
     let small = (w.min(24), (u64::from(h) * u64::from(w.min(24)) / u64::from(w)).clamp(1, 18) as u32);
     let mut scene = scene.with_image_size(small.0, small.1);
     scene.settings.samples_per_pixel = scene.settings.samples_per_pixel.min(4);
-    scene.settings.ray_budget = scene.settings.ray_budget.min(20_000);
+    scene.settings.ray_budget = Some(scene.settings.ray_budget().min(20_000));
     let rendered = render_with(&scene, || NoObserver, &|| {});
     if let Some((i, c)) = (0..rendered.image.width * rendered.image.height)
         .map(|i| (i, rendered.image.get(i % rendered.image.width, i / rendered.image.width)))
