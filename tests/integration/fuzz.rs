@@ -316,7 +316,7 @@ pub fn mutants(seed: u64, cases: u64) -> impl Iterator<Item = (String, Vec<u8>)>
 #[test]
 fn mutated_scenes_never_panic_never_print_non_finite_numbers_and_stay_bounded() {
     let seed = env_number("RAYSCOPE_FUZZ_SEED", 0x5eed_2026);
-    let cases = env_number("RAYSCOPE_FUZZ_CASES", 3000);
+    let cases = env_number("RAYSCOPE_FUZZ_CASES", 5000);
     let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("fuzz-failures");
     let mut failures = Vec::new();
     let mut slowest = (Duration::ZERO, String::new());
