@@ -40,6 +40,7 @@ pub mod diagram;
 pub mod environment;
 pub mod geometry;
 pub mod image;
+pub mod lesson;
 pub mod light;
 pub mod limits;
 pub mod material;

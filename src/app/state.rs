@@ -19,6 +19,10 @@ pub struct LiveSettings {
     pub height: u32,
     /// Which of the file's lights are on.
     pub lights_on: Vec<bool>,
+    /// Samples per pixel.
+    pub samples_per_pixel: u32,
+    /// The sampler (`None`: the scene's default).
+    pub sampler: Option<crate::sampling::Sampler>,
 }
 
 impl LiveSettings {
@@ -28,6 +32,8 @@ impl LiveSettings {
             width: scene.camera.width,
             height: scene.camera.height,
             lights_on: vec![true; scene.lights.len()],
+            samples_per_pixel: scene.settings.samples_per_pixel,
+            sampler: scene.settings.sampler,
         }
     }
 }
@@ -88,6 +94,12 @@ pub enum Command {
     SetImageSize(u32, u32),
     /// Switch a light on or off.
     SetLight(usize, bool),
+    /// Samples per pixel (lessons set it; clamped to the scene-file limit).
+    SetSamples(u32),
+    /// How the samples are placed in the pixel.
+    SetSampler(crate::sampling::Sampler),
+    /// Select a ray without moving the timeline (a lesson's `highlight`).
+    HighlightRay(RayId),
 }
 
 /// The debugger's state.
@@ -202,6 +214,21 @@ impl AppState {
                 self.settings.height = side(h);
                 self.rebuild();
             }
+            Command::SetSamples(n) => {
+                self.settings.samples_per_pixel =
+                    crate::limits::samples(n).unwrap_or(n.clamp(1, crate::limits::MAX_SAMPLES));
+                self.rebuild();
+            }
+            Command::SetSampler(s) => {
+                self.settings.sampler = Some(s);
+                self.rebuild();
+            }
+            Command::HighlightRay(id) => {
+                if self.pick.as_ref().is_some_and(|p| id < p.tree().rays.len()) {
+                    self.selected = Some(id);
+                    self.playing = false;
+                }
+            }
             Command::SetLight(i, on) => {
                 if let Some(l) = self.settings.lights_on.get_mut(i) {
                     *l = on;
@@ -281,6 +308,8 @@ impl AppState {
     fn rebuild(&mut self) {
         let mut scene = self.loaded.clone().with_image_size(self.settings.width, self.settings.height);
         scene.settings.max_depth = self.settings.max_depth;
+        scene.settings.samples_per_pixel = self.settings.samples_per_pixel;
+        scene.settings.sampler = self.settings.sampler;
         scene.lights = self
             .loaded
             .lights

@@ -4,6 +4,7 @@ mod animation;
 mod bench;
 mod commands;
 pub mod io;
+mod lesson;
 mod progress;
 
 use anyhow::{Context, Result};
@@ -93,6 +94,23 @@ enum Command {
         /// Samples per pixel for every scene; also reports how time grows with it.
         #[arg(long)]
         spp: Option<u32>,
+    },
+    /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
+    Lesson {
+        /// A lesson file: print every step resolved (its event, narration with the numbers
+        /// filled, question and answer).
+        #[arg(conflicts_with_all = ["list", "check"])]
+        lesson: Option<PathBuf>,
+        /// List the lessons of a folder: file, title, number of steps.
+        #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "lessons")]
+        list: Option<PathBuf>,
+        /// Trace every step of every lesson (a folder or one file) and resolve every anchor
+        /// and placeholder; exit 1 listing every problem.
+        #[arg(long, value_name = "DIR|FILE", num_args = 0..=1, default_missing_value = "lessons")]
+        check: Option<PathBuf>,
+        /// The folder scene names resolve from (default: the parent of the lesson's folder).
+        #[arg(long, value_name = "DIR")]
+        root: Option<PathBuf>,
     },
 }
 
@@ -311,6 +329,12 @@ pub fn run() -> Result<ExitCode> {
             }
             bench::run(&scenes, width, height, runs, spp)
         }
+        Some(Command::Lesson { lesson, list, check, root }) => match (lesson, list, check) {
+            (_, Some(dir), _) => lesson::list(&dir),
+            (_, None, Some(target)) => lesson::check(&target, root.as_deref()),
+            (Some(file), None, None) => lesson::show(&file, root.as_deref()),
+            (None, None, None) => anyhow::bail!("rayscope lesson: give a LESSON file, --list or --check"),
+        },
     }
 }
 

@@ -1,0 +1,439 @@
+//! Lessons: `lessons/NN-topic.md` files that walk through a pixel's ray tree step by step
+//! (the format is `docs/lesson-format.md`).
+//!
+//! A lesson is data: each step names a scene with overrides, a pixel and sample, a plane,
+//! the event to show (an [`Anchor`], by meaning), a ray to highlight and narration whose
+//! `{…}` placeholders are filled from the step's own trace. [`Lesson::resolve_step`]
+//! traces a step into a [`ResolvedStep`]; with the `app` feature, `commands` turns it
+//! into the debugger's existing commands. [`Lesson::check`] resolves every step, so a
+//! lesson whose anchors or numbers no longer hold fails its check.
+
+pub mod anchor;
+#[cfg(feature = "app")]
+mod commands;
+mod parse;
+pub mod placeholder;
+
+pub use anchor::Anchor;
+#[cfg(feature = "app")]
+pub use commands::commands;
+
+use crate::diagram::PlaneChoice;
+use crate::raytree::{PixelTrace, RayId};
+use crate::render::trace_pixel;
+use crate::sampling::Sampler;
+use crate::{Event, RayTree, Scene};
+use std::path::{Path, PathBuf};
+
+/// A value and the 1-based line of the lesson file that gave it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spanned<T> {
+    /// The value.
+    pub value: T,
+    /// Its line.
+    pub line: usize,
+}
+
+/// Lines of text with their 1-based line numbers.
+pub type Text = Vec<(usize, String)>;
+
+/// Which of a scene file's lights are on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Lights {
+    /// `lights: on`: every light.
+    All,
+    /// `lights: off N, …`: all but these.
+    Off(Vec<usize>),
+    /// `lights: only N, …`: only these.
+    Only(Vec<usize>),
+}
+
+/// A step's settings, with inheritance from the previous step already applied.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepSettings {
+    /// Scene name or path.
+    pub scene: Spanned<String>,
+    /// The pixel (required on the first step, then inherited).
+    pub pixel: Option<Spanned<(u32, u32)>>,
+    /// The sample shown.
+    pub sample: Spanned<usize>,
+    /// The cross-section plane.
+    pub plane: PlaneChoice,
+    /// Override of `settings.max_depth`.
+    pub max_depth: Option<Spanned<u32>>,
+    /// Override of samples per pixel.
+    pub spp: Option<Spanned<u32>>,
+    /// Override of the sampler.
+    pub sampler: Option<Sampler>,
+    /// Override of the image width.
+    pub width: Option<Spanned<u32>>,
+    /// Override of the image height.
+    pub height: Option<Spanned<u32>>,
+    /// Which lights are on.
+    pub lights: Option<Spanned<Lights>>,
+    /// The step of the event log shown (not inherited; default `last`).
+    pub show: Spanned<Anchor>,
+    /// The ray highlighted (not inherited).
+    pub highlight: Option<Spanned<RayId>>,
+}
+
+impl StepSettings {
+    fn defaults(scene: Spanned<String>) -> StepSettings {
+        let line = scene.line;
+        StepSettings {
+            scene,
+            pixel: None,
+            sample: Spanned { value: 0, line },
+            plane: PlaneChoice::Incidence,
+            max_depth: None,
+            spp: None,
+            sampler: None,
+            width: None,
+            height: None,
+            lights: None,
+            show: Spanned { value: Anchor::Last, line },
+            highlight: None,
+        }
+    }
+
+    /// What the next step starts from: everything but `show` and `highlight`.
+    fn inherited(&self) -> StepSettings {
+        StepSettings { highlight: None, ..self.clone() }
+    }
+}
+
+/// One `## Heading` of a lesson.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LessonStep {
+    /// The heading.
+    pub title: String,
+    /// The heading's line.
+    pub line: usize,
+    /// Its settings (inherited ones included).
+    pub settings: StepSettings,
+    /// Narration lines (Markdown, placeholders unfilled).
+    pub narration: Text,
+    /// The question (`? ` lines), if any.
+    pub question: Option<Text>,
+    /// Its answer (`! ` lines).
+    pub answer: Option<Text>,
+}
+
+/// A parsed lesson file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lesson {
+    /// The file it was read from (as given: errors name it so).
+    pub file: PathBuf,
+    /// `title` of the front matter.
+    pub title: String,
+    /// `lecture` of the front matter.
+    pub lecture: Option<String>,
+    /// Text before the first step (placeholders filled from the first step).
+    pub intro: Text,
+    /// The steps.
+    pub steps: Vec<LessonStep>,
+}
+
+/// A problem with a lesson, naming its file and line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}:{line}: {what}", file.display())]
+pub struct LessonError {
+    /// The lesson file.
+    pub file: PathBuf,
+    /// The 1-based line.
+    pub line: usize,
+    /// What is wrong.
+    pub what: String,
+}
+
+impl LessonError {
+    fn new(file: &Path, line: usize, what: String) -> LessonError {
+        LessonError { file: file.to_owned(), line, what }
+    }
+}
+
+/// A lesson step traced: everything the debugger needs to show it.
+#[derive(Debug, Clone)]
+pub struct ResolvedStep {
+    /// Index of the step in the lesson.
+    pub index: usize,
+    /// Its heading.
+    pub title: String,
+    /// The scene file.
+    pub scene_path: PathBuf,
+    /// The scene with the overrides applied, as traced.
+    pub scene: Scene,
+    /// The recursion depth limit used.
+    pub max_depth: u32,
+    /// Image size used.
+    pub size: (u32, u32),
+    /// Samples per pixel used.
+    pub samples_per_pixel: u32,
+    /// The sampler override, if any.
+    pub sampler: Option<Sampler>,
+    /// Which of the scene file's lights are on.
+    pub lights_on: Vec<bool>,
+    /// The pixel.
+    pub pixel: (u32, u32),
+    /// Its trace.
+    pub trace: PixelTrace,
+    /// The sample shown.
+    pub sample: usize,
+    /// The step of the sample's event log shown (events `0..step` have happened).
+    pub step: usize,
+    /// The ray highlighted, if the lesson names one.
+    pub highlight: Option<RayId>,
+    /// The cross-section plane.
+    pub plane: PlaneChoice,
+    /// The lesson's intro, filled (first step only).
+    pub intro: Option<String>,
+    /// The narration, filled.
+    pub narration: String,
+    /// The question, filled.
+    pub question: Option<String>,
+    /// The answer, filled.
+    pub answer: Option<String>,
+}
+
+impl ResolvedStep {
+    /// The tree of the sample shown.
+    #[must_use]
+    pub fn tree(&self) -> &RayTree {
+        &self.trace.samples[self.sample]
+    }
+
+    /// The last event shown (`None` at step 0).
+    #[must_use]
+    pub fn event(&self) -> Option<&Event> {
+        self.step.checked_sub(1).and_then(|i| self.tree().events.get(i))
+    }
+}
+
+/// The lesson files of `dir`: every `*.md` whose name starts with a digit, sorted by name.
+#[must_use]
+pub fn lessons_in(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.extension().is_some_and(|x| x == "md")
+                        && p.file_name()
+                            .and_then(|n| n.to_str())
+                            .is_some_and(|n| n.starts_with(|c: char| c.is_ascii_digit()))
+                        && p.is_file()
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+impl Lesson {
+    /// Parses a lesson; `file` is the name errors use.
+    pub fn from_str(src: &str, file: impl AsRef<Path>) -> Result<Lesson, LessonError> {
+        parse::parse(src, file.as_ref())
+    }
+
+    /// Reads and parses a lesson file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Lesson, LessonError> {
+        let path = path.as_ref();
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| LessonError::new(path, 1, format!("cannot read the lesson: {e}")))?;
+        Lesson::from_str(&src, path)
+    }
+
+    /// The folder scenes resolve from when none is given: the parent of the lesson's folder
+    /// (for `lessons/01-x.md`, the repository root).
+    #[must_use]
+    pub fn default_root(&self) -> PathBuf {
+        match self.file.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => {
+                dir.parent().map_or_else(|| dir.join(".."), Path::to_owned)
+            }
+            _ => PathBuf::from(".."),
+        }
+    }
+
+    /// Number of steps.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Whether the lesson has no steps (never, for a parsed lesson).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.steps.is_empty()
+    }
+
+    /// Traces step `i` (scenes found under `root`) and resolves its anchor and placeholders.
+    pub fn resolve_step(&self, i: usize, root: &Path) -> Result<ResolvedStep, LessonError> {
+        self.resolve(i, root).map_err(|mut errors| errors.swap_remove(0))
+    }
+
+    /// Every problem of the lesson: each step traced, every anchor and placeholder resolved.
+    #[must_use]
+    pub fn check(&self, root: &Path) -> Vec<LessonError> {
+        (0..self.steps.len()).filter_map(|i| self.resolve(i, root).err()).flatten().collect()
+    }
+
+    fn err(&self, line: usize, what: String) -> Vec<LessonError> {
+        vec![LessonError::new(&self.file, line, what)]
+    }
+
+    /// Where a step's scene is: `scenes/NAME.json`, `lessons/scenes/NAME.json`, or a path
+    /// ending in `.json` relative to `root`.
+    fn scene_path(&self, name: &Spanned<String>, root: &Path) -> Result<PathBuf, Vec<LessonError>> {
+        let n = &name.value;
+        let candidates = if n.ends_with(".json") {
+            vec![root.join(n)]
+        } else {
+            vec![
+                root.join("scenes").join(format!("{n}.json")),
+                root.join("lessons/scenes").join(format!("{n}.json")),
+            ]
+        };
+        candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+            let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
+            self.err(name.line, format!("scene `{n}`: no such file (looked for {})", tried.join(" and ")))
+        })
+    }
+
+    fn resolve(&self, i: usize, root: &Path) -> Result<ResolvedStep, Vec<LessonError>> {
+        let Some(step) = self.steps.get(i) else {
+            return Err(self.err(1, format!("no step {i}: the lesson has {} steps", self.steps.len())));
+        };
+        let s = &step.settings;
+        let scene_path = self.scene_path(&s.scene, root)?;
+        let loaded = Scene::from_json_file(&scene_path)
+            .map_err(|e| self.err(s.scene.line, format!("scene `{}`: {e}", s.scene.value)))?;
+        let (w0, h0) = (loaded.camera.width, loaded.camera.height);
+        let scaled = |a: u32, b0: u32, a0: u32| {
+            let side = (u64::from(a) * u64::from(b0) + u64::from(a0) / 2) / u64::from(a0).max(1);
+            u32::try_from(side.clamp(1, u64::from(crate::limits::MAX_IMAGE_SIDE)))
+                .unwrap_or(crate::limits::MAX_IMAGE_SIDE)
+        };
+        let size = match (s.width.as_ref().map(|w| w.value), s.height.as_ref().map(|h| h.value)) {
+            (Some(w), Some(h)) => (w, h),
+            (Some(w), None) => (w, scaled(w, h0, w0)),
+            (None, Some(h)) => (scaled(h, w0, h0), h),
+            (None, None) => (w0, h0),
+        };
+        let mut lights_on = vec![true; loaded.lights.len()];
+        if let Some(l) = &s.lights {
+            let (list, on) = match &l.value {
+                Lights::All => (&Vec::new(), true),
+                Lights::Off(list) => (list, false),
+                Lights::Only(list) => (list, true),
+            };
+            if matches!(l.value, Lights::Only(_)) {
+                lights_on.fill(false);
+            }
+            for &n in list {
+                let Some(slot) = lights_on.get_mut(n) else {
+                    let count = loaded.lights.len();
+                    return Err(self.err(
+                        l.line,
+                        format!(
+                            "lights: no light {n}: the scene has {count} (0 to {})",
+                            count.saturating_sub(1)
+                        ),
+                    ));
+                };
+                *slot = on;
+            }
+        }
+        // Exactly what the debugger does with its live settings (`AppState::rebuild`).
+        let mut scene = loaded.clone().with_image_size(size.0, size.1);
+        scene.settings.max_depth = s.max_depth.as_ref().map_or(loaded.settings.max_depth, |d| d.value);
+        if let Some(n) = &s.spp {
+            scene.settings.samples_per_pixel = n.value;
+        }
+        if let Some(sampler) = s.sampler {
+            scene.settings.sampler = Some(sampler);
+        }
+        scene.lights =
+            loaded.lights.iter().zip(&lights_on).filter(|(_, on)| **on).map(|(l, _)| l.clone()).collect();
+        let Some(pixel) = &s.pixel else {
+            return Err(self.err(step.line, "no `pixel: X, Y` given".into()));
+        };
+        let (x, y) = pixel.value;
+        let trace =
+            trace_pixel(&scene, x, y).map_err(|e| self.err(pixel.line, format!("pixel {x}, {y}: {e}")))?;
+        let sample = s.sample.value;
+        let Some(tree) = trace.sample(sample) else {
+            return Err(self.err(
+                s.sample.line,
+                format!(
+                    "sample {sample}: this pixel has samples 0 to {}",
+                    trace.samples.len().saturating_sub(1)
+                ),
+            ));
+        };
+        let mut errors = Vec::new();
+        let shown = s.show.value.resolve(tree).unwrap_or_else(|why| {
+            errors.push(LessonError::new(
+                &self.file,
+                s.show.line,
+                format!("anchor `{}`: {why}", s.show.value),
+            ));
+            tree.events.len()
+        });
+        let highlight = s.highlight.as_ref().and_then(|h| {
+            if h.value < tree.rays.len() {
+                Some(h.value)
+            } else {
+                errors.push(LessonError::new(
+                    &self.file,
+                    h.line,
+                    format!("highlight `ray {}`: the tree has {} rays", h.value, tree.rays.len()),
+                ));
+                None
+            }
+        });
+        let source = placeholder::Source { scene: &scene, trace: &trace, tree };
+        let mut fill = |text: &Text| -> String {
+            let lines: Vec<String> = text
+                .iter()
+                .map(|(n, line)| {
+                    placeholder::fill(line, &source).unwrap_or_else(|whys| {
+                        errors.extend(whys.into_iter().map(|why| LessonError::new(&self.file, *n, why)));
+                        line.clone()
+                    })
+                })
+                .collect();
+            lines.join("\n")
+        };
+        let intro = (i == 0 && !self.intro.is_empty()).then(|| fill(&self.intro));
+        let narration = fill(&step.narration);
+        let question = step.question.as_ref().map(&mut fill);
+        let answer = step.answer.as_ref().map(&mut fill);
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let samples_per_pixel = scene.settings.samples_per_pixel;
+        Ok(ResolvedStep {
+            index: i,
+            title: step.title.clone(),
+            scene_path,
+            max_depth: scene.settings.max_depth,
+            size,
+            samples_per_pixel,
+            sampler: s.sampler,
+            lights_on,
+            pixel: (x, y),
+            sample,
+            step: shown,
+            highlight,
+            plane: s.plane,
+            intro,
+            narration,
+            question,
+            answer,
+            trace,
+            scene,
+        })
+    }
+}

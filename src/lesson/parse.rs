@@ -1,0 +1,228 @@
+//! Reading a lesson file: front matter, steps, settings, narration, question and answer.
+//! Every piece keeps its 1-based line number, so errors can name where they are.
+
+use super::anchor::Anchor;
+use super::{Lesson, LessonError, LessonStep, Lights, Spanned, StepSettings, Text};
+use crate::diagram::PlaneChoice;
+use crate::sampling::Sampler;
+use std::path::Path;
+
+/// Settings a step may give.
+const KEYS: &[&str] = &[
+    "scene",
+    "pixel",
+    "sample",
+    "plane",
+    "max_depth",
+    "spp",
+    "sampler",
+    "width",
+    "height",
+    "lights",
+    "show",
+    "highlight",
+];
+
+/// Parses a whole lesson; the first problem found is the error.
+pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
+    let err = |line: usize, what: String| LessonError::new(file, line, what);
+    let lines: Vec<(usize, &str)> = src.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end())).collect();
+    if lines.first().map(|(_, l)| *l) != Some("---") {
+        return Err(err(
+            1,
+            "a lesson starts with front matter: a `---` line, `title: …`, `scene: …`, `---`".into(),
+        ));
+    }
+    let close = lines
+        .iter()
+        .skip(1)
+        .position(|(_, l)| *l == "---")
+        .map(|p| p + 1)
+        .ok_or_else(|| err(1, "the front matter has no closing `---` line".into()))?;
+    let (mut title, mut lecture, mut scene) = (None, None, None);
+    for &(n, line) in &lines[1..close] {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let (key, value) =
+            split_key(line).ok_or_else(|| err(n, format!("expected `key: value`, got `{line}`")))?;
+        let value = value.to_owned();
+        match key {
+            "title" => title = Some(value),
+            "lecture" => lecture = Some(value),
+            "scene" => scene = Some(Spanned { value, line: n }),
+            _ => {
+                return Err(err(
+                    n,
+                    format!("unknown front matter key `{key}` (the keys are title, lecture, scene)"),
+                ));
+            }
+        }
+    }
+    let title =
+        title.filter(|t| !t.is_empty()).ok_or_else(|| err(1, "the front matter has no `title`".into()))?;
+    let scene = scene
+        .ok_or_else(|| err(1, "the front matter has no `scene` (the default scene of every step)".into()))?;
+
+    let body = &lines[close + 1..];
+    let first_heading = body.iter().position(|(_, l)| is_heading(l)).unwrap_or(body.len());
+    let intro = text_of(&body[..first_heading]);
+    let mut steps: Vec<LessonStep> = Vec::new();
+    let mut inherited = StepSettings::defaults(scene);
+    let mut rest = &body[first_heading..];
+    while let Some((&(heading_line, heading), after)) = rest.split_first() {
+        let end = after.iter().position(|(_, l)| is_heading(l)).unwrap_or(after.len());
+        let step = parse_step(file, heading_line, heading, &after[..end], &inherited, steps.is_empty())?;
+        inherited = step.settings.inherited();
+        steps.push(step);
+        rest = &after[end..];
+    }
+    if steps.is_empty() {
+        return Err(err(lines.len().max(1), "the lesson has no steps (each `## Heading` starts one)".into()));
+    }
+    Ok(Lesson { file: file.to_owned(), title, lecture, intro, steps })
+}
+
+fn is_heading(line: &str) -> bool {
+    line.starts_with("## ")
+}
+
+/// `key: value` with a lower-case key of letters and underscores.
+fn split_key(line: &str) -> Option<(&str, &str)> {
+    let (key, value) = line.split_once(':')?;
+    let key = key.trim();
+    (!key.is_empty() && key.chars().all(|c| c.is_ascii_lowercase() || c == '_'))
+        .then_some((key, value.trim()))
+}
+
+/// The lines as narration text, without leading and trailing blank lines.
+fn text_of(lines: &[(usize, &str)]) -> Text {
+    let start = lines.iter().position(|(_, l)| !l.trim().is_empty()).unwrap_or(lines.len());
+    let end = lines.iter().rposition(|(_, l)| !l.trim().is_empty()).map_or(start, |p| p + 1);
+    lines[start..end].iter().map(|&(n, l)| (n, l.to_owned())).collect()
+}
+
+fn parse_step(
+    file: &Path,
+    heading_line: usize,
+    heading: &str,
+    lines: &[(usize, &str)],
+    inherited: &StepSettings,
+    first: bool,
+) -> Result<LessonStep, LessonError> {
+    let err = |line: usize, what: String| LessonError::new(file, line, what);
+    let title = heading.trim_start_matches("## ").trim().to_owned();
+    if title.is_empty() {
+        return Err(err(heading_line, "a step heading needs a title".into()));
+    }
+    let mut settings = inherited.clone();
+    settings.show = Spanned { value: Anchor::Last, line: heading_line };
+    let skip = lines.iter().position(|(_, l)| !l.trim().is_empty()).unwrap_or(lines.len());
+    let mut i = skip;
+    while let Some(&(n, line)) = lines.get(i) {
+        let Some((key, value)) = split_key(line) else { break };
+        if !KEYS.contains(&key) {
+            return Err(err(
+                n,
+                format!(
+                    "unknown setting `{key}` (the settings are {}; leave a blank line before the narration)",
+                    KEYS.join(", ")
+                ),
+            ));
+        }
+        apply_setting(&mut settings, key, value, n).map_err(|what| err(n, format!("{key}: {what}")))?;
+        i += 1;
+    }
+    if first && settings.pixel.is_none() {
+        return Err(err(heading_line, "the first step needs a `pixel: X, Y`".into()));
+    }
+    let (mut narration, mut question, mut answer) = (Vec::new(), Vec::new(), Vec::new());
+    for &(n, line) in &lines[i..] {
+        if let Some(q) = line.strip_prefix("? ") {
+            question.push((n, q.trim().to_owned()));
+        } else if let Some(a) = line.strip_prefix("! ") {
+            if question.is_empty() {
+                return Err(err(n, "an answer (`! …`) needs a question (`? …`) before it".into()));
+            }
+            answer.push((n, a.trim().to_owned()));
+        } else {
+            narration.push((n, line));
+        }
+    }
+    if let (Some(&(n, _)), true) = (question.first(), answer.is_empty()) {
+        return Err(err(n, "the question has no answer (a `! …` line)".into()));
+    }
+    Ok(LessonStep {
+        title,
+        line: heading_line,
+        settings,
+        narration: text_of(&narration),
+        question: (!question.is_empty()).then_some(question),
+        answer: (!answer.is_empty()).then_some(answer),
+    })
+}
+
+fn number<T: std::str::FromStr>(value: &str) -> Result<T, String> {
+    value.trim().parse::<T>().map_err(|_| format!("`{value}` is not a whole number ≥ 0"))
+}
+
+fn indices(list: &str) -> Result<Vec<usize>, String> {
+    list.split(',').map(number::<usize>).collect()
+}
+
+fn at<T>(line: usize, value: T) -> Spanned<T> {
+    Spanned { value, line }
+}
+
+fn apply_setting(s: &mut StepSettings, key: &str, value: &str, line: usize) -> Result<(), String> {
+    match key {
+        "scene" => {
+            if value.is_empty() {
+                return Err("expected a scene name (`lecture-2d`) or a path ending in .json".into());
+            }
+            s.scene = at(line, value.to_owned());
+        }
+        "pixel" => {
+            let (x, y) = value.split_once(',').ok_or_else(|| format!("expected `X, Y`, got `{value}`"))?;
+            s.pixel = Some(at(line, (number(x)?, number(y)?)));
+        }
+        "sample" => s.sample = at(line, number(value)?),
+        "plane" => {
+            s.plane = match value {
+                "incidence" => PlaneChoice::Incidence,
+                "horizontal" => PlaneChoice::Horizontal,
+                "vertical" => PlaneChoice::Vertical,
+                _ => return Err(format!("`{value}`: expected incidence, horizontal or vertical")),
+            };
+        }
+        "max_depth" => s.max_depth = Some(at(line, crate::limits::max_depth(number(value)?)?)),
+        "spp" => s.spp = Some(at(line, crate::limits::samples(number(value)?)?)),
+        "width" => s.width = Some(at(line, crate::limits::image_side(number(value)?)?)),
+        "height" => s.height = Some(at(line, crate::limits::image_side(number(value)?)?)),
+        "sampler" => {
+            s.sampler = Some(match value {
+                "regular" => Sampler::Regular,
+                "random" => Sampler::Random,
+                "stratified" => Sampler::Stratified,
+                _ => return Err(format!("`{value}`: expected regular, random or stratified")),
+            });
+        }
+        "lights" => {
+            let (word, list) = value.split_once(' ').unwrap_or((value, ""));
+            let lights = match (word, list.trim()) {
+                ("on" | "all", "") => Lights::All,
+                ("off", l) if !l.is_empty() => Lights::Off(indices(l)?),
+                ("only" | "on", l) if !l.is_empty() => Lights::Only(indices(l)?),
+                _ => return Err(format!("`{value}`: expected `on`, `off N[, N…]` or `only N[, N…]`")),
+            };
+            s.lights = Some(at(line, lights));
+        }
+        "show" => s.show = at(line, value.parse::<Anchor>()?),
+        "highlight" => {
+            let n = value.strip_prefix("ray ").ok_or_else(|| format!("expected `ray N`, got `{value}`"))?;
+            s.highlight = Some(at(line, number(n)?));
+        }
+        _ => return Err("unknown setting".into()),
+    }
+    Ok(())
+}

@@ -1,0 +1,166 @@
+//! Live numbers: `{…}` placeholders in narration filled from the step's own trace.
+
+use crate::raytree::{PixelTrace, RayRecord, RayTree};
+use crate::{Color, Scene};
+
+/// What a placeholder is filled from: the step's scene, pixel trace and shown sample.
+pub struct Source<'a> {
+    /// The scene as traced (for object names).
+    pub scene: &'a Scene,
+    /// The pixel's trace.
+    pub trace: &'a PixelTrace,
+    /// The tree of the sample shown.
+    pub tree: &'a RayTree,
+}
+
+/// A number as lessons print it: 4 decimals (`0.0400`), never `-0.0000`.
+#[must_use]
+pub fn number(x: f64) -> String {
+    let s = format!("{x:.4}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        s.trim_start_matches('-').to_owned()
+    } else {
+        s
+    }
+}
+
+/// A vector as lessons print it: `(x, y, z)`, each with 4 decimals.
+#[must_use]
+pub fn vector(v: Color) -> String {
+    format!("({}, {}, {})", number(v.x), number(v.y), number(v.z))
+}
+
+/// An angle in degrees as lessons print it: `41.8°`.
+#[must_use]
+pub fn degrees(cos: f64) -> String {
+    let d = cos.clamp(-1.0, 1.0).acos().to_degrees();
+    format!("{d:.1}°")
+}
+
+/// Fills every placeholder of `text`; the error names every one that fails.
+/// `{{` and `}}` are literal braces.
+pub fn fill(text: &str, source: &Source<'_>) -> Result<String, Vec<String>> {
+    let mut errors = Vec::new();
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(['{', '}']) {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i..];
+        if let Some(t) = tail.strip_prefix("{{") {
+            out.push('{');
+            rest = t;
+        } else if let Some(t) = tail.strip_prefix("}}") {
+            out.push('}');
+            rest = t;
+        } else if let Some(t) = tail.strip_prefix('}') {
+            errors.push("a `}` with no `{` (write `}}` for a literal brace)".to_owned());
+            rest = t;
+        } else {
+            let Some(end) = tail.find('}') else {
+                errors.push("a `{` with no `}` (write `{{` for a literal brace)".to_owned());
+                rest = "";
+                break;
+            };
+            let name = &tail[1..end];
+            match value_of(name.trim(), source) {
+                Ok(value) => out.push_str(&value),
+                Err(why) => errors.push(format!("placeholder `{{{name}}}`: {why}")),
+            }
+            rest = &tail[end + 1..];
+        }
+    }
+    out.push_str(rest);
+    if errors.is_empty() { Ok(out) } else { Err(errors) }
+}
+
+/// How narration names an object: its name, or its type and index (`sphere #2`).
+fn object_name(scene: &Scene, index: usize) -> String {
+    match scene.objects.get(index) {
+        Some(crate::scene::Object { name: Some(n), .. }) => n.clone(),
+        Some(o) => format!("{} #{index}", o.shape.type_name()),
+        None => format!("object #{index}"),
+    }
+}
+
+fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
+    let words: Vec<&str> = name.split_whitespace().collect();
+    let tree = s.tree;
+    Ok(match words.as_slice() {
+        ["pixel", "color"] => vector(s.trace.color),
+        ["pixel"] => format!("({}, {})", s.trace.pixel[0], s.trace.pixel[1]),
+        ["rays"] => tree.rays.len().to_string(),
+        ["events"] => tree.events.len().to_string(),
+        ["samples"] => s.trace.samples.len().to_string(),
+        ["sample", "position"] => {
+            let [u, v] = tree.sample.camera.position;
+            format!("({}, {})", number(u), number(v))
+        }
+        ["ray", n, field @ ..] => {
+            let id = n.parse::<usize>().map_err(|_| format!("`{n}` is not a ray number"))?;
+            let ray = tree.rays.get(id).ok_or_else(|| {
+                format!("the tree has {} ray{}", tree.rays.len(), if tree.rays.len() == 1 { "" } else { "s" })
+            })?;
+            ray_value(ray, field, s.scene)?
+        }
+        _ => return Err("unknown placeholder".into()),
+    })
+}
+
+fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, String> {
+    let id = ray.id;
+    let hit = || ray.hit.as_ref().ok_or_else(|| format!("ray {id} hits nothing"));
+    let fresnel = || ray.fresnel.ok_or_else(|| format!("ray {id} has no Fresnel split"));
+    let cos_t =
+        || fresnel()?.cos_t.ok_or_else(|| format!("ray {id} is totally internally reflected: no cos_t"));
+    Ok(match field {
+        ["t"] => number(hit()?.t),
+        ["kind"] => ray.kind.name().to_owned(),
+        ["depth"] => ray.depth.to_string(),
+        ["weight"] => number(ray.weight),
+        ["object"] => object_name(scene, hit()?.object.index),
+        ["point"] => vector(hit()?.point),
+        ["normal"] => vector(hit()?.normal),
+        ["origin"] => vector(ray.origin),
+        ["direction"] => vector(ray.direction),
+        ["color"] => vector(ray.color),
+        ["local"] => vector(ray.local.ok_or_else(|| format!("ray {id} has no local colour"))?),
+        ["stop"] => {
+            ray.stop.ok_or_else(|| format!("ray {id} did not stop: it has children"))?.name().to_owned()
+        }
+        ["fresnel", "R"] => number(fresnel()?.reflectance),
+        ["fresnel", "T"] => number(fresnel()?.transmittance),
+        ["fresnel", "n1"] => number(fresnel()?.n1),
+        ["fresnel", "n2"] => number(fresnel()?.n2),
+        ["fresnel", "cos_i"] => number(fresnel()?.cos_i),
+        ["fresnel", "cos_t"] => number(cos_t()?),
+        ["theta_i"] => degrees(fresnel()?.cos_i),
+        ["theta_t"] => degrees(cos_t()?),
+        _ => return Err("unknown placeholder".into()),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_vectors_and_angles() {
+        assert_eq!(number(0.04), "0.0400");
+        assert_eq!(number(-0.00001), "0.0000");
+        assert_eq!(number(-1.5), "-1.5000");
+        assert_eq!(vector(Color::new(1.0, -0.25, 0.0)), "(1.0000, -0.2500, 0.0000)");
+        assert_eq!(degrees(0.5), "60.0°");
+        assert_eq!(degrees(1.0), "0.0°");
+    }
+
+    #[test]
+    fn braces() {
+        let scene = Scene::builtin_default();
+        let trace = crate::trace_pixel(&scene, 0, 0).unwrap();
+        let source = Source { scene: &scene, trace: &trace, tree: trace.tree() };
+        assert_eq!(fill("{{x}} {pixel}", &source).unwrap(), "{x} (0, 0)");
+        assert_eq!(fill("a } b", &source).unwrap_err().len(), 1);
+        assert!(fill("a {pixel", &source).unwrap_err()[0].contains("no `}`"));
+        assert_eq!(fill("{x} {y}", &source).unwrap_err().len(), 2);
+    }
+}

@@ -1,0 +1,359 @@
+//! Lessons: parsing, anchors and placeholders against trees read directly, errors that
+//! name file and line, every shipped lesson checking, and replay through the app's commands.
+
+use rayscope::lesson::{Lesson, LessonError, ResolvedStep, lessons_in};
+use rayscope::{Event, RayTree};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A one-step lesson: `settings` lines after the heading, then `narration`.
+fn lesson(scene: &str, settings: &str, narration: &str) -> String {
+    format!("---\ntitle: Test\nscene: {scene}\n---\n\n## Step\n{settings}\n\n{narration}\n")
+}
+
+fn resolve(scene: &str, settings: &str, narration: &str) -> Result<ResolvedStep, LessonError> {
+    Lesson::from_str(&lesson(scene, settings, narration), "lessons/test.md")?.resolve_step(0, &root())
+}
+
+/// The lecture scene's centre pixel: glass entry, blocked shadow rays, a refracted ray
+/// inside the glass (ray 3), a reflected miss (ray 2).
+fn centre(show: &str) -> ResolvedStep {
+    resolve("lecture-2d", &format!("pixel: 320, 200\nshow: {show}"), "").unwrap()
+}
+
+fn event(step: &ResolvedStep) -> &Event {
+    step.event().unwrap_or_else(|| panic!("step {} shows no event", step.step))
+}
+
+#[test]
+fn front_matter_steps_inheritance_questions_and_lines() {
+    let src = "---\ntitle: A title\nlecture: Ray casting\nscene: lecture-2d\n---\n\nIntro {pixel}.\n\n\
+               ## One\npixel: 320, 200\nmax_depth: 1\nplane: vertical\nshow: ray 0 hit\nhighlight: ray 0\n\n\
+               Text {ray 0 t}.\n\n? Question {rays}?\n! Answer {events}.\n\n\
+               ## Two\nsample: 0\n\nMore.\n";
+    let l = Lesson::from_str(src, "x.md").unwrap();
+    assert_eq!(l.title, "A title");
+    assert_eq!(l.lecture.as_deref(), Some("Ray casting"));
+    assert_eq!(l.intro, vec![(7, "Intro {pixel}.".to_owned())]);
+    assert_eq!(l.steps.len(), 2);
+    let (one, two) = (&l.steps[0], &l.steps[1]);
+    assert_eq!((one.title.as_str(), one.line), ("One", 9));
+    assert_eq!(one.settings.pixel.as_ref().map(|p| (p.value, p.line)), Some(((320, 200), 10)));
+    assert_eq!(one.settings.show.line, 13);
+    assert_eq!(one.narration, vec![(16, "Text {ray 0 t}.".to_owned())]);
+    assert_eq!(one.question, Some(vec![(18, "Question {rays}?".to_owned())]));
+    assert_eq!(one.answer, Some(vec![(19, "Answer {events}.".to_owned())]));
+    // Inherited: scene, pixel, plane, overrides. Not inherited: show, highlight.
+    assert_eq!(two.settings.pixel, one.settings.pixel);
+    assert_eq!(two.settings.max_depth, one.settings.max_depth);
+    assert_eq!(two.settings.plane, rayscope::diagram::PlaneChoice::Vertical);
+    assert_eq!(two.settings.show.value, rayscope::lesson::Anchor::Last);
+    assert_eq!(two.settings.highlight, None);
+    assert_eq!(two.question, None);
+
+    let r = l.resolve_step(0, &root()).unwrap();
+    let tree = r.tree();
+    let t = tree.rays[0].hit.as_ref().unwrap().t;
+    assert_eq!(r.narration, format!("Text {t:.4}."));
+    assert_eq!(r.intro.as_deref(), Some("Intro (320, 200)."));
+    assert_eq!(r.question.as_deref(), Some(format!("Question {}?", tree.rays.len()).as_str()));
+    assert_eq!(r.answer.as_deref(), Some(format!("Answer {}.", tree.events.len()).as_str()));
+    assert_eq!(r.max_depth, 1);
+    // Shadow rays of the depth-1 rays are at depth 2; nothing recurses deeper.
+    assert!(tree.rays.iter().any(|ray| ray.depth == 1));
+    assert!(tree.rays.iter().filter(|r| r.kind != rayscope::geometry::RayKind::Shadow).all(|r| r.depth <= 1));
+    assert_eq!(l.resolve_step(1, &root()).unwrap().intro, None);
+}
+
+#[test]
+fn parse_errors_name_the_line() {
+    let cases: &[(&str, usize, &str)] = &[
+        ("---\ntitle: T\n---\n## S\npixel: 1, 1\n", 1, "no `scene`"),
+        ("---\ntitle: T\nscene: x\ncolour: red\n---\n## S\npixel: 1, 1\n", 4, "unknown front matter key"),
+        ("---\ntitle: T\nscene: x\n---\n## S\nshow: last\n", 5, "first step needs a `pixel"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nshow: ray nine hit\n", 7, "not a ray number"),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nshow: second hit\n",
+            7,
+            "unknown anchor `second hit`",
+        ),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_deep: 2\n", 7, "unknown setting `max_deep`"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_depth: 99\n", 7, "max_depth"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n? Why?\n", 8, "no answer"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n! Because.\n", 8, "needs a question"),
+        ("---\ntitle: T\nscene: x\n---\nno steps\n", 5, "no steps"),
+    ];
+    for (src, line, what) in cases {
+        let e = Lesson::from_str(src, "lessons/bad.md").unwrap_err();
+        assert_eq!(e.line, *line, "{src:?}: {e}");
+        assert!(e.to_string().starts_with(&format!("lessons/bad.md:{line}: ")), "{e}");
+        assert!(e.what.contains(what), "{src:?}: {e}");
+    }
+}
+
+#[test]
+fn anchors_land_on_the_event_they_name() {
+    let last = centre("last");
+    let tree: &RayTree = last.tree();
+    assert_eq!(last.step, tree.events.len());
+    assert_eq!(centre("start").step, 0);
+    assert!(centre("start").event().is_none());
+
+    assert!(matches!(event(&centre("ray 3 spawn")), Event::Spawn { ray: 3, .. }));
+    assert!(matches!(event(&centre("ray 3 hit")), Event::Hit { ray: 3, .. }));
+    assert!(matches!(event(&centre("ray 2 miss")), Event::Miss { ray: 2 }));
+    // Shadow ray 1 is blocked by the glass: its hit is the blocker found.
+    assert!(matches!(event(&centre("ray 1 hit")), Event::Hit { ray: 1, object: 0, .. }));
+    assert!(matches!(event(&centre("ray 3 return")), Event::Return { ray: 3, .. }));
+    assert_eq!(centre("ray 0 return").step, tree.events.len());
+
+    assert!(matches!(event(&centre("first primary")), Event::Spawn { ray: 0, parent: None, .. }));
+    for (anchor, kind) in [
+        ("first shadow", rayscope::geometry::RayKind::Shadow),
+        ("first reflected", rayscope::geometry::RayKind::Reflected),
+        ("first refracted", rayscope::geometry::RayKind::Refracted),
+    ] {
+        let s = centre(anchor);
+        let first = tree.events.iter().position(|e| matches!(e, Event::Spawn { kind: k, .. } if *k == kind));
+        assert_eq!(Some(s.step - 1), first, "{anchor}");
+    }
+    let hit = centre("first hit");
+    assert!(matches!(event(&hit), Event::Hit { ray: 0, .. }));
+    let miss = centre("first miss");
+    assert!(matches!(event(&miss), Event::Miss { .. }));
+    assert!(!tree.events[..miss.step - 1].iter().any(|e| matches!(e, Event::Miss { .. })));
+    assert!(matches!(event(&centre("first blocked")), Event::ShadowTest { blocked_by: Some(_), .. }));
+    match event(&centre("first refraction")) {
+        Event::FresnelSplit { transmittance, total_internal_reflection, .. } => {
+            assert!(*transmittance > 0.0 && !total_internal_reflection);
+        }
+        e => panic!("first refraction shows {e:?}"),
+    }
+
+    // After the shadow rays of ray 3: the last shadow test of one of ray 3's children.
+    let after = centre("after the shadow rays of ray 3");
+    let child_of_3 =
+        |e: &Event| matches!(e, Event::ShadowTest { ray, .. } if tree.rays[*ray].parent == Some(3));
+    assert!(child_of_3(event(&after)));
+    assert!(!tree.events[after.step..].iter().any(child_of_3));
+
+    let tir = resolve("mirror-glass", "pixel: 540, 290\nshow: first total internal reflection", "").unwrap();
+    assert!(matches!(event(&tir), Event::FresnelSplit { total_internal_reflection: true, .. }));
+}
+
+#[test]
+fn anchors_that_match_nothing_are_errors_with_file_and_line() {
+    let settings = |show: &str| format!("pixel: 320, 200\nshow: {show}");
+    for (show, what) in [
+        ("ray 99 hit", "the tree has 14 rays"),
+        ("ray 2 hit", "ray 2 misses; write `ray 2 miss`"),
+        ("ray 3 miss", "ray 3 hits; write `ray 3 hit`"),
+        ("first total internal reflection", "no event matches (the log has 58 events)"),
+        ("after the shadow rays of ray 2", "ray 2 has no shadow rays"),
+    ] {
+        let e = resolve("lecture-2d", &settings(show), "").unwrap_err();
+        assert_eq!(e.to_string(), format!("lessons/test.md:8: anchor `{show}`: {what}"));
+    }
+}
+
+#[test]
+fn placeholders_match_the_tree() {
+    let narration = "{ray 0 t}|{ray 3 fresnel R}|{ray 3 fresnel T}|{pixel color}|{rays}|{ray 0 theta_i}|\
+                     {ray 0 object}|{ray 3 kind}|{ray 3 depth}|{ray 3 weight}|{ray 0 point}|{ray 2 stop}|\
+                     {samples}|{{literal}}";
+    let s = resolve("lecture-2d", "pixel: 320, 200", narration).unwrap();
+    let tree = s.tree();
+    let (r0, r3) = (&tree.rays[0], &tree.rays[3]);
+    let h0 = r0.hit.as_ref().unwrap();
+    let f3 = r3.fresnel.unwrap();
+    let f0 = r0.fresnel.unwrap();
+    let c = s.trace.color;
+    let p = h0.point;
+    let expected = [
+        format!("{:.4}", h0.t),
+        format!("{:.4}", f3.reflectance),
+        format!("{:.4}", f3.transmittance),
+        format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z),
+        tree.rays.len().to_string(),
+        format!("{:.1}°", f0.cos_i.acos().to_degrees()),
+        "glass".to_owned(),
+        "refracted".to_owned(),
+        "1".to_owned(),
+        format!("{:.4}", r3.weight),
+        format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z),
+        "miss".to_owned(),
+        "1".to_owned(),
+        "{literal}".to_owned(),
+    ];
+    assert_eq!(s.narration, expected.join("|"));
+    // The numbers the shipped lesson states are these: 4 decimals.
+    assert_eq!(expected[1], "0.0400");
+}
+
+#[test]
+fn placeholder_errors_name_file_line_and_placeholder() {
+    let src = lesson(
+        "lecture-2d",
+        "pixel: 320, 100",
+        "Fine.\n{ray 0 t} and {ray 0 fresnel R}\n{ray 7 kind} {bogus}",
+    );
+    let l = Lesson::from_str(&src, "lessons/test.md").unwrap();
+    let errors: Vec<String> = l.check(&root()).iter().map(ToString::to_string).collect();
+    assert_eq!(
+        errors,
+        [
+            "lessons/test.md:10: placeholder `{ray 0 t}`: ray 0 hits nothing",
+            "lessons/test.md:10: placeholder `{ray 0 fresnel R}`: ray 0 has no Fresnel split",
+            "lessons/test.md:11: placeholder `{ray 7 kind}`: the tree has 1 ray",
+            "lessons/test.md:11: placeholder `{bogus}`: unknown placeholder",
+        ]
+    );
+}
+
+#[test]
+fn scene_pixel_sample_lights_and_highlight_errors() {
+    let e = resolve("no-such-scene", "pixel: 1, 1", "").unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+    assert!(e.what.contains("scene `no-such-scene`: no such file"), "{e}");
+
+    let e = resolve("lecture-2d", "scene: nope\npixel: 1, 1", "").unwrap_err();
+    assert_eq!(e.line, 7, "{e}");
+
+    let e = resolve("lecture-2d", "pixel: 320, 200\nwidth: 64", "").unwrap_err();
+    assert_eq!(e.line, 7, "{e}");
+    assert!(e.to_string().starts_with("lessons/test.md:7: pixel 320, 200:"), "{e}");
+
+    let e = resolve("lecture-2d", "pixel: 1, 1\nsample: 3", "").unwrap_err();
+    assert_eq!((e.line, e.what.contains("sample 3")), (8, true), "{e}");
+
+    let e = resolve("lecture-2d", "pixel: 1, 1\nlights: off 4", "").unwrap_err();
+    assert_eq!((e.line, e.what.contains("no light 4")), (8, true), "{e}");
+
+    let e = resolve("lecture-2d", "pixel: 320, 200\nhighlight: ray 40", "").unwrap_err();
+    assert_eq!(e.to_string(), "lessons/test.md:8: highlight `ray 40`: the tree has 14 rays");
+}
+
+#[test]
+fn overrides_change_the_trace() {
+    let s = resolve("default", "pixel: 142, 200\nlights: off 1\nwidth: 320\nspp: 4\nsampler: regular", "")
+        .unwrap();
+    assert_eq!(s.size, (320, 240));
+    assert_eq!(s.lights_on, [true, false]);
+    assert_eq!(s.scene.lights.len(), 1);
+    assert_eq!(s.trace.samples.len(), 4);
+    assert_eq!(s.trace.sampler, rayscope::sampling::Sampler::Regular);
+    let only = resolve("default", "pixel: 142, 200\nlights: only 1", "").unwrap();
+    assert_eq!(only.lights_on, [false, true]);
+}
+
+fn shipped_lessons() -> Vec<PathBuf> {
+    lessons_in(&root().join("lessons"))
+}
+
+#[test]
+fn every_lesson_in_lessons_checks() {
+    let files = shipped_lessons();
+    assert!(files.len() >= 2, "lessons/ holds the example lessons");
+    let mut problems = Vec::new();
+    for file in &files {
+        match Lesson::from_file(file) {
+            Ok(l) => problems.extend(l.check(&root()).iter().map(ToString::to_string)),
+            Err(e) => problems.push(e.to_string()),
+        }
+    }
+    assert!(problems.is_empty(), "lessons that do not check:\n{}", problems.join("\n"));
+}
+
+#[test]
+fn lessons_in_takes_numbered_markdown_only() {
+    let files = shipped_lessons();
+    assert!(files.windows(2).all(|w| w[0] < w[1]));
+    assert!(files.iter().all(|f| {
+        let name = f.file_name().unwrap().to_string_lossy();
+        name.ends_with(".md") && name.starts_with(|c: char| c.is_ascii_digit())
+    }));
+    assert!(lessons_in(Path::new("/no/such/folder")).is_empty());
+}
+
+#[cfg(feature = "app")]
+mod replay {
+    use super::*;
+    use rayscope::app::{AppState, SceneSource};
+
+    /// Replaying a step's commands on a fresh debugger state shows exactly that step.
+    fn assert_replays(s: &ResolvedStep) {
+        let mut state = AppState::new(SceneSource::Builtin);
+        for c in rayscope::lesson::commands(s) {
+            state.apply(c);
+        }
+        assert_eq!(state.error, None);
+        let pick = state.pick.as_ref().expect("a pixel is picked");
+        assert_eq!(pick.pixel, s.pixel, "{}", s.title);
+        assert_eq!(pick.sample, s.sample, "{}", s.title);
+        assert_eq!(pick.trace, s.trace, "{}", s.title);
+        assert_eq!(state.step, s.step, "{}", s.title);
+        assert_eq!(state.plane, s.plane, "{}", s.title);
+        let expected = s.highlight.or_else(|| s.event().map(Event::ray));
+        assert_eq!(state.selected, expected, "{}", s.title);
+    }
+
+    #[test]
+    fn example_lessons_replay_through_app_commands() {
+        for name in ["01-ray-casting.md", "02-ray-sphere.md"] {
+            let l = Lesson::from_file(root().join("lessons").join(name)).unwrap();
+            for i in 0..l.len() {
+                assert_replays(&l.resolve_step(i, &root()).unwrap());
+            }
+        }
+    }
+
+    #[test]
+    fn overrides_replay_through_app_commands() {
+        let settings = "pixel: 100, 80\nlights: off 0\nwidth: 200\nspp: 4\nsampler: stratified\nsample: 2\n\
+                        plane: horizontal\nmax_depth: 2\nshow: first hit\nhighlight: ray 0";
+        let s = resolve("default", settings, "").unwrap();
+        assert_eq!(s.step, 2);
+        assert_replays(&s);
+    }
+}
+
+#[cfg(feature = "cli")]
+mod cli {
+    use super::root;
+    use std::process::Command;
+
+    #[test]
+    fn list_and_check() {
+        let run = |args: &[&str]| {
+            Command::new(env!("CARGO_BIN_EXE_rayscope")).args(args).current_dir(root()).output().unwrap()
+        };
+        let o = run(&["lesson", "--list"]);
+        assert!(o.status.success());
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            out.contains("lessons/01-ray-casting.md  Ray casting — one ray through each pixel  (5 steps)"),
+            "{out}"
+        );
+
+        let o = run(&["lesson", "--check", "lessons/02-ray-sphere.md"]);
+        assert_eq!(String::from_utf8_lossy(&o.stdout), "ok: 1 lesson, 4 steps\n");
+
+        let dir = std::env::temp_dir().join(format!("rayscope-lesson-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bad = dir.join("01-bad.md");
+        std::fs::write(
+            &bad,
+            "---\ntitle: Bad\nscene: lecture-2d\n---\n## S\npixel: 320, 200\nshow: ray 99 hit\n",
+        )
+        .unwrap();
+        let o = run(&["lesson", "--check", dir.to_str().unwrap(), "--root", root().to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("01-bad.md:7: anchor `ray 99 hit`: the tree has 14 rays"), "{err}");
+        assert!(err.contains("1 problem in 1 lesson"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
