@@ -75,6 +75,9 @@ fn pool(threads: usize) -> Result<rayon::ThreadPool> {
 }
 
 pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option<u32>) -> Result<ExitCode> {
+    // The timed renders allocate their image like any Vec; one that cannot be had here is
+    // a clean error up front, not an abort half way through the table.
+    drop(rayscope::Image::try_new(width, height)?);
     let all = rayon::current_num_threads();
     let (one, many) = (pool(1)?, pool(all)?);
     let mut loaded: Vec<Scene> = Vec::new();

@@ -179,7 +179,8 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let target = inputs.target(output)?;
     let trace = trace_arg(scene, req.pixel)?;
     let tree = sample_of(&trace, req.sample)?;
-    let image = if req.side_by_side { Some(rayscope::render(scene)) } else { None };
+    let image =
+        if req.side_by_side { Some(try_render_with(scene, || NoObserver, &|| {})?.image) } else { None };
     let mut options = DiagramOptions {
         plane: req.plane.into(),
         step: req.step.unwrap_or(usize::MAX),

@@ -83,6 +83,18 @@ fn paint(color: Rgba) -> Paint<'static> {
     p
 }
 
+/// Adds glyph `c` to a line of text `w` pixels wide whose last glyph is `prev`: the kerning
+/// between them, then `c`'s advance. `measure` and `fit` both sum widths this way, in this
+/// order, so their widths agree to the bit.
+fn advance<F: Font, S: ScaleFont<F>>(f: &S, w: &mut f32, prev: &mut Option<ab_glyph::GlyphId>, c: char) {
+    let id = f.glyph_id(c);
+    if let Some(p) = *prev {
+        *w += f.kern(p, id);
+    }
+    *w += f.h_advance(id);
+    *prev = Some(id);
+}
+
 impl Canvas {
     /// A canvas filled with `background`.
     pub fn new(width: u32, height: u32, background: Rgba) -> Option<Canvas> {
@@ -201,12 +213,7 @@ impl Canvas {
             if w > limit {
                 break;
             }
-            let id = f.glyph_id(c);
-            if let Some(p) = prev {
-                w += f.kern(p, id);
-            }
-            w += f.h_advance(id);
-            prev = Some(id);
+            advance(&f, &mut w, &mut prev, c);
         }
         (w, f.ascent() - f.descent())
     }
@@ -235,12 +242,7 @@ impl Canvas {
             if w > hopeless {
                 break;
             }
-            let id = f.glyph_id(c);
-            if let Some(p) = prev {
-                w += f.kern(p, id);
-            }
-            w += f.h_advance(id);
-            prev = Some(id);
+            advance(&f, &mut w, &mut prev, c);
         }
         if w <= max {
             return text.to_owned();

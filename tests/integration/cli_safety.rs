@@ -292,3 +292,41 @@ fn a_missing_scene_names_its_cause_once() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(t.matches("No such file or directory").count(), 1, "{t}");
 }
+
+#[test]
+fn an_image_too_large_for_memory_is_a_clean_error_in_every_command() {
+    let shadows = shadows();
+    let cases: [&[&str]; 3] = [
+        &["bench", &shadows, "--width", "16384", "--height", "16384", "--runs", "1"],
+        &["render", &shadows, "--width", "16384", "--height", "16384", "-o", "/dev/null"],
+        &[
+            "diagram",
+            &shadows,
+            "--pixel",
+            "1,1",
+            "--side-by-side",
+            "--width",
+            "16384",
+            "--height",
+            "16384",
+            "-o",
+            "/dev/null",
+        ],
+    ];
+    for args in cases {
+        let Ok(o) = Command::new("prlimit")
+            .args(["--as=2000000000", "--", env!("CARGO_BIN_EXE_rayscope")])
+            .args(args)
+            .output()
+        else {
+            return; // no prlimit on this machine
+        };
+        assert_clean(&o, &args.join(" "));
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
+        assert!(
+            text(&o).contains("cannot allocate 3.2 GB for a 16384x16384 image"),
+            "{args:?}: {}",
+            text(&o)
+        );
+    }
+}
