@@ -11,7 +11,7 @@ mod watch;
 mod worker;
 
 pub use scenes::{SceneSource, shipped_scenes};
-pub use state::{AppState, Command, LiveSettings, Pick};
+pub use state::{AppState, Command, LessonSession, LiveSettings, Pick, Prediction};
 pub use ui::{RayscopeUi, ray_title};
 pub use worker::{PASSES, Pass, RenderWorker};
 
@@ -51,14 +51,28 @@ impl eframe::App for DesktopApp {
     }
 }
 
-/// Opens the debugger on `source`, listing the scenes in `scenes_dir`.
-pub fn run(source: SceneSource, scenes_dir: &std::path::Path) -> Result<(), AppError> {
+/// What the window opens on.
+#[derive(Debug, Clone)]
+pub struct Start {
+    /// The scene.
+    pub source: SceneSource,
+    /// A lesson to open at its first step.
+    pub lesson: Option<std::path::PathBuf>,
+    /// Open the lesson in presenter mode.
+    pub present: bool,
+}
+
+/// Opens the debugger on `start`, listing the scenes in `scenes_dir`.
+pub fn run(start: Start, scenes_dir: &std::path::Path) -> Result<(), AppError> {
     let has = |var: &str| std::env::var_os(var).is_some_and(|v| !v.is_empty());
     if !has("DISPLAY") && !has("WAYLAND_DISPLAY") {
         return Err(AppError::NoDisplay);
     }
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_title("rayscope").with_inner_size([1400.0, 860.0]),
+        viewport: egui::ViewportBuilder::default()
+            .with_title("rayscope")
+            .with_inner_size([1400.0, 860.0])
+            .with_fullscreen(start.present),
         ..Default::default()
     };
     let scenes_dir = scenes_dir.to_owned();
@@ -66,7 +80,11 @@ pub fn run(source: SceneSource, scenes_dir: &std::path::Path) -> Result<(), AppE
         "rayscope",
         options,
         Box::new(move |cc| {
-            let mut ui = RayscopeUi::new(source, &scenes_dir, Some(cc.egui_ctx.clone()));
+            let mut ui = RayscopeUi::new(start.source, &scenes_dir, Some(cc.egui_ctx.clone()));
+            if let Some(lesson) = start.lesson {
+                ui.dispatch(Command::OpenLesson(lesson));
+                ui.dispatch(Command::SetPresenting(start.present));
+            }
             if let Some(zoom) =
                 cc.storage.and_then(|s| s.get_string(UI_ZOOM_KEY)).and_then(|z| z.parse().ok())
             {

@@ -2,11 +2,13 @@
 //! the app can be driven and tested by sending commands.
 
 use super::scenes::SceneSource;
-use crate::diagram::PlaneChoice;
+use crate::diagram::{Framing, LegendMode, PlaneChoice};
+use crate::lesson::{Lesson, ResolvedStep};
 use crate::raytree::PixelTrace;
 use crate::raytree::RayId;
 use crate::render::trace_pixel;
 use crate::{RayTree, Scene};
+use std::path::PathBuf;
 
 /// Settings the user changes live, applied on top of the scene file.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,6 +102,71 @@ pub enum Command {
     SetSampler(crate::sampling::Sampler),
     /// Select a ray without moving the timeline (a lesson's `highlight`).
     HighlightRay(RayId),
+    /// What the diagram frames.
+    SetFraming(Framing),
+    /// How much legend the diagram draws.
+    SetLegend(LegendMode),
+    /// Open a lesson file at its first step (scenes resolve from the lesson's root).
+    OpenLesson(PathBuf),
+    /// Go to step N (0-based) of the open lesson.
+    LessonGoTo(usize),
+    /// The lesson's next step.
+    LessonNext,
+    /// The lesson's previous step.
+    LessonPrevious,
+    /// Close the lesson (the scene and pixel stay).
+    CloseLesson,
+    /// Show or hide the answer to the step's question.
+    ToggleAnswer,
+    /// Enter or leave presenter mode.
+    SetPresenting(bool),
+    /// Blank the screen (presenter mode), or bring it back.
+    ToggleBlank,
+    /// The class's guess of where the predicted ray goes: a point of the cross-section
+    /// plane (world units in the plane's axes). The true ray is then drawn.
+    Guess([f64; 2]),
+}
+
+/// An open lesson.
+#[derive(Debug, Clone)]
+pub struct LessonSession {
+    /// The lesson.
+    pub lesson: Lesson,
+    /// Where its scene names resolve from.
+    pub root: PathBuf,
+    /// The current step (0-based).
+    pub index: usize,
+    /// The current step, resolved (narration with its numbers filled), if it resolves.
+    pub resolved: Option<ResolvedStep>,
+    /// Why the current step does not resolve.
+    pub error: Option<String>,
+    /// Whether the answer to the question is shown.
+    pub answer_shown: bool,
+}
+
+impl LessonSession {
+    /// Steps in the lesson.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.lesson.len()
+    }
+
+    /// Whether the lesson has no steps (never, for a parsed lesson).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lesson.is_empty()
+    }
+}
+
+/// A predict step: the ray the class guesses and, once guessed, how far off it was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// The ray to predict.
+    pub ray: RayId,
+    /// The step at which it is drawn (after its hit or miss).
+    pub reveal: usize,
+    /// The guess, once made: the plane point and its score.
+    pub guess: Option<([f64; 2], crate::lesson::predict::Score)>,
 }
 
 /// The debugger's state.
@@ -129,6 +196,18 @@ pub struct AppState {
     play_clock: f32,
     /// Bumped whenever the traced scene changes, so the render restarts.
     pub scene_version: u64,
+    /// What the diagram frames (the current step, by default).
+    pub framing: Framing,
+    /// How much legend the diagram draws (compact, by default).
+    pub legend: LegendMode,
+    /// The open lesson, if any.
+    pub lesson: Option<LessonSession>,
+    /// The current step's prediction, on a predict step.
+    pub prediction: Option<Prediction>,
+    /// Presenter mode: full screen, large type, details hidden.
+    pub presenting: bool,
+    /// The screen is blanked (presenter mode's B key).
+    pub blank: bool,
 }
 
 impl AppState {
@@ -153,6 +232,12 @@ impl AppState {
             play_speed: 4.0,
             play_clock: 0.0,
             scene_version: 0,
+            framing: Framing::Step,
+            legend: LegendMode::Compact,
+            lesson: None,
+            prediction: None,
+            presenting: false,
+            blank: false,
         }
     }
 
@@ -235,7 +320,113 @@ impl AppState {
                     self.rebuild();
                 }
             }
+            Command::SetFraming(f) => self.framing = f,
+            Command::SetLegend(l) => self.legend = l,
+            Command::OpenLesson(path) => self.open_lesson(&path),
+            Command::LessonGoTo(i) => self.lesson_go_to(i),
+            Command::LessonNext => {
+                if let Some(i) = self.lesson.as_ref().map(|l| l.index + 1).filter(|i| *i < self.lesson_len())
+                {
+                    self.lesson_go_to(i);
+                }
+            }
+            Command::LessonPrevious => {
+                if let Some(i) = self.lesson.as_ref().and_then(|l| l.index.checked_sub(1)) {
+                    self.lesson_go_to(i);
+                }
+            }
+            Command::CloseLesson => {
+                self.lesson = None;
+                self.prediction = None;
+                self.presenting = false;
+                self.blank = false;
+            }
+            Command::ToggleAnswer => {
+                if let Some(l) = &mut self.lesson {
+                    l.answer_shown = !l.answer_shown;
+                }
+            }
+            Command::SetPresenting(on) => {
+                self.presenting = on;
+                self.blank &= on;
+            }
+            Command::ToggleBlank => self.blank = !self.blank && self.presenting,
+            Command::Guess(at) => self.guess(at),
         }
+    }
+
+    fn lesson_len(&self) -> usize {
+        self.lesson.as_ref().map_or(0, LessonSession::len)
+    }
+
+    fn open_lesson(&mut self, path: &std::path::Path) {
+        match Lesson::from_file(path) {
+            Ok(lesson) => {
+                let root = lesson.default_root();
+                self.lesson = Some(LessonSession {
+                    lesson,
+                    root,
+                    index: 0,
+                    resolved: None,
+                    error: None,
+                    answer_shown: false,
+                });
+                self.error = None;
+                self.lesson_go_to(0);
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Shows step `i` of the lesson by replaying its commands (the same list
+    /// [`crate::lesson::commands`] gives tests), then sets up its prediction.
+    fn lesson_go_to(&mut self, i: usize) {
+        let Some(session) = &mut self.lesson else { return };
+        if i >= session.len() {
+            return;
+        }
+        session.index = i;
+        session.answer_shown = false;
+        let resolved = session.lesson.resolve_step(i, &session.root);
+        self.prediction = None;
+        match resolved {
+            Ok(step) => {
+                session.error = None;
+                let commands = crate::lesson::commands(&step);
+                let predict = step.predict;
+                session.resolved = Some(step);
+                // The commands pass through intermediate scenes; the render restarts only
+                // if the scene they end on differs from the one on screen.
+                let (before, version) = (self.scene.clone(), self.scene_version);
+                for c in commands {
+                    self.apply(c);
+                }
+                self.scene_version = if self.scene == before { version } else { version + 1 };
+                if let Some((ray, reveal)) = predict {
+                    self.prediction = Some(Prediction { ray, reveal, guess: None });
+                }
+            }
+            Err(e) => {
+                session.resolved = None;
+                session.error = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Scores a guess at the predicted ray and reveals it.
+    fn guess(&mut self, at: [f64; 2]) {
+        let (Some(pick), Some(p)) = (&self.pick, &mut self.prediction) else { return };
+        if p.guess.is_some() {
+            return;
+        }
+        let tree = pick.tree();
+        let Some(ray) = tree.rays.get(p.ray) else { return };
+        let plane = crate::diagram::CrossSection::choose(&self.scene, tree, self.plane);
+        let score = crate::lesson::predict::score(&plane, ray, glam::DVec2::from_array(at));
+        p.guess = Some((at, score));
+        let (reveal, id) = (p.reveal, p.ray);
+        self.step_to(reveal);
+        self.selected = Some(id);
     }
 
     fn pick_pixel(&mut self, x: u32, y: u32) {

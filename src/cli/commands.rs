@@ -15,13 +15,13 @@ use std::time::Instant;
 
 /// `rayscope` with no command, or `rayscope app [SCENE]`: the debugger window.
 #[cfg(feature = "app")]
-pub fn app(scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
-    use rayscope::app::{self, SceneSource};
+pub fn app(scene: Option<PathBuf>, lesson: Option<PathBuf>, present: bool) -> Result<ExitCode> {
+    use rayscope::app::{self, SceneSource, Start};
     let source = scene.map_or(SceneSource::Builtin, SceneSource::File);
     let local = Path::new("scenes");
     let scenes_dir =
         if local.is_dir() { local.to_owned() } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes") };
-    match app::run(source, &scenes_dir) {
+    match app::run(Start { source, lesson, present }, &scenes_dir) {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(e) => {
             note!("rayscope: {e}");
@@ -32,7 +32,7 @@ pub fn app(scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
 
 /// Without the `app` feature there is no window: say where to go instead.
 #[cfg(not(feature = "app"))]
-pub fn app(_scene: Option<std::path::PathBuf>) -> Result<ExitCode> {
+pub fn app(_scene: Option<PathBuf>, _lesson: Option<PathBuf>, _present: bool) -> Result<ExitCode> {
     outln!(
         "rayscope: a step-through ray debugger.\n\n\
          This build has no debugger window (it was built without the `app` feature). Use:\n  \

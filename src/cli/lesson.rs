@@ -68,6 +68,56 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The lesson file `name` stands for: the path itself, or in `lessons/` the file
+/// `NAME.md`, `NAME` with `.md` added, or the one file whose topic is `NAME`
+/// (`refraction` finds `05-refraction.md`).
+pub fn find(name: &Path) -> Result<PathBuf> {
+    if name.is_file() {
+        return Ok(name.to_owned());
+    }
+    let dir = Path::new("lessons");
+    let text = name.to_string_lossy();
+    let wanted = text.trim_end_matches(".md");
+    let matches: Vec<PathBuf> = lessons_in(dir)
+        .into_iter()
+        .filter(|p| {
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            let topic = stem.split_once('-').map_or(stem.as_str(), |(_, t)| t);
+            stem == wanted || topic == wanted || stem.split('-').next() == Some(wanted)
+        })
+        .collect();
+    match matches.as_slice() {
+        [one] => Ok(one.clone()),
+        [] => anyhow::bail!(
+            "{}: no such lesson (not a file, and no lesson of {} is named so; see `rayscope lesson --list`)",
+            name.display(),
+            dir.display()
+        ),
+        many => anyhow::bail!(
+            "{}: several lessons match: {}",
+            name.display(),
+            many.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+/// `rayscope lesson LESSON --export DIR`: the slides and the deck.
+pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> {
+    let lesson = Lesson::from_file(file)?;
+    let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
+    let started = std::time::Instant::now();
+    let mut progress = |done: usize, total: usize| note!("slide {done} of {total}");
+    let exported = rayscope::lesson::export::export(&lesson, &root, dir, &mut progress)?;
+    note!(
+        "wrote {} slides ({}) and {} in {:.1} s",
+        exported.slides.len(),
+        dir.join("step-NN.png").display(),
+        exported.index.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `rayscope lesson FILE`: every step resolved, as text (narration with its numbers filled).
 pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
     let lesson = Lesson::from_file(file)?;

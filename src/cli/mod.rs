@@ -27,6 +27,14 @@ enum Command {
     App {
         /// Scene file (JSON); the built-in default scene if omitted.
         scene: Option<PathBuf>,
+        /// Open this lesson (a file, or a name such as `05-refraction` or `refraction`).
+        #[arg(long, value_name = "LESSON", conflicts_with = "present")]
+        lesson: Option<PathBuf>,
+        /// Open this lesson in presenter mode: full screen, large type, details hidden.
+        /// Keys: PageDown/PageUp, arrows and Space move; A shows the answer; B blanks the
+        /// screen; F toggles full screen; Esc leaves presenter mode.
+        #[arg(long, value_name = "LESSON")]
+        present: Option<PathBuf>,
     },
     /// Render a scene to a PNG (sRGB).
     Render {
@@ -97,10 +105,15 @@ enum Command {
     },
     /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
     Lesson {
-        /// A lesson file: print every step resolved (its event, narration with the numbers
-        /// filled, question and answer).
+        /// A lesson (a file, or a name such as `05-refraction` or `refraction` found in
+        /// lessons/): print every step resolved (its event, narration with the numbers
+        /// filled, question and answer), or with --export write it as slides.
         #[arg(conflicts_with_all = ["list", "check"])]
         lesson: Option<PathBuf>,
+        /// Write the lesson as slides to this folder: step-NN.png (1920x1080: render,
+        /// diagram, narration) and a self-contained index.html deck.
+        #[arg(long, value_name = "DIR", requires = "lesson")]
+        export: Option<PathBuf>,
         /// List the lessons of a folder: file, title, number of steps.
         #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "lessons")]
         list: Option<PathBuf>,
@@ -292,8 +305,16 @@ pub fn run() -> Result<ExitCode> {
         }
     };
     match cli.command {
-        None => commands::app(None),
-        Some(Command::App { scene }) => commands::app(scene),
+        None => commands::app(None, None, false),
+        Some(Command::App { scene, lesson, present }) => {
+            let presenting = present.is_some();
+            let lesson = lesson.or(present).map(|name| lesson::find(&name)).transpose()?;
+            // A lesson that does not parse is refused here, with its file and line.
+            if let Some(file) = &lesson {
+                rayscope::lesson::Lesson::from_file(file)?;
+            }
+            commands::app(scene, lesson, presenting)
+        }
         Some(Command::Render { scene, output, overrides, threads }) => {
             let pool = thread_pool(threads)?;
             let path = scene;
@@ -329,10 +350,16 @@ pub fn run() -> Result<ExitCode> {
             }
             bench::run(&scenes, width, height, runs, spp)
         }
-        Some(Command::Lesson { lesson, list, check, root }) => match (lesson, list, check) {
+        Some(Command::Lesson { lesson, export, list, check, root }) => match (lesson, list, check) {
             (_, Some(dir), _) => lesson::list(&dir),
             (_, None, Some(target)) => lesson::check(&target, root.as_deref()),
-            (Some(file), None, None) => lesson::show(&file, root.as_deref()),
+            (Some(name), None, None) => {
+                let file = lesson::find(&name)?;
+                match export {
+                    Some(dir) => lesson::export(&file, &dir, root.as_deref()),
+                    None => lesson::show(&file, root.as_deref()),
+                }
+            }
             (None, None, None) => anyhow::bail!("rayscope lesson: give a LESSON file, --list or --check"),
         },
     }

@@ -9,9 +9,22 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, 
 /// An RGBA colour for drawing.
 pub type Rgba = [u8; 4];
 
-/// The embedded label font (Ubuntu Light, as shipped with egui).
-fn font() -> Option<FontRef<'static>> {
-    FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT).ok()
+/// One of the embedded typefaces (as shipped with egui).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Face {
+    /// Ubuntu Light: labels and prose.
+    #[default]
+    Sans,
+    /// Hack: code and numbers set apart.
+    Mono,
+}
+
+fn font(face: Face) -> Option<FontRef<'static>> {
+    FontRef::try_from_slice(match face {
+        Face::Sans => epaint_default_fonts::UBUNTU_LIGHT,
+        Face::Mono => epaint_default_fonts::HACK_REGULAR,
+    })
+    .ok()
 }
 
 /// Where text goes relative to its anchor.
@@ -47,11 +60,17 @@ pub struct Canvas {
     /// The pixels.
     pub pixmap: Pixmap,
     font: Option<FontRef<'static>>,
+    mono: Option<FontRef<'static>>,
     placed: Vec<TextBox>,
     queue: Vec<Queued>,
     /// What paths are clipped to: the canvas and a margin.
     clip: ClipRect,
 }
+
+/// Labels of this priority or less important are thinned where they crowd.
+pub const CROWD_PRIORITY: u8 = 3;
+/// How many such labels may sit about one point.
+pub const CROWD_LIMIT: usize = 3;
 
 /// How far past the canvas edges paths are kept, in pixels. Ordinary drawings (a sphere
 /// partly out of view, a shadow ray from a hit several canvas widths off the edge) lie
@@ -101,7 +120,14 @@ impl Canvas {
         let mut pixmap = Pixmap::new(width, height)?;
         pixmap.fill(tiny_skia::Color::from_rgba8(background[0], background[1], background[2], background[3]));
         let clip = ClipRect::around(f64::from(width), f64::from(height), CLIP_MARGIN);
-        Some(Canvas { pixmap, font: font(), placed: Vec::new(), queue: Vec::new(), clip })
+        Some(Canvas {
+            pixmap,
+            font: font(Face::Sans),
+            mono: font(Face::Mono),
+            placed: Vec::new(),
+            queue: Vec::new(),
+            clip,
+        })
     }
 
     /// A polyline; `dash` is an on/off pattern in pixels. Clipped to the view first, the
@@ -204,7 +230,19 @@ impl Canvas {
     /// Width and height of `text` at `size` pixels. Text wider than the canvas is measured
     /// only until it is: the width is then more than the canvas's, not necessarily the text's.
     pub fn measure(&self, text: &str, size: f32) -> (f32, f32) {
-        let Some(font) = &self.font else { return (0.0, 0.0) };
+        self.measure_in(Face::Sans, text, size)
+    }
+
+    fn face(&self, face: Face) -> Option<&FontRef<'static>> {
+        match face {
+            Face::Sans => self.font.as_ref(),
+            Face::Mono => self.mono.as_ref(),
+        }
+    }
+
+    /// [`Canvas::measure`] in typeface `face`.
+    pub fn measure_in(&self, face: Face, text: &str, size: f32) -> (f32, f32) {
+        let Some(font) = self.face(face) else { return (0.0, 0.0) };
         let f = font.as_scaled(PxScale::from(size));
         let limit = self.pixmap.width() as f32;
         let mut w = 0.0;
@@ -222,7 +260,12 @@ impl Canvas {
     /// prefix that fits with the ellipsis, found in one pass over the prefix widths (which
     /// stops once they are well past `max`).
     pub fn fit(&self, text: &str, size: f32, max: f32) -> String {
-        let Some(font) = &self.font else { return text.to_owned() };
+        self.fit_in(Face::Sans, text, size, max)
+    }
+
+    /// [`Canvas::fit`] in typeface `face`.
+    pub fn fit_in(&self, face: Face, text: &str, size: f32, max: f32) -> String {
+        let Some(font) = self.face(face) else { return text.to_owned() };
         let f = font.as_scaled(PxScale::from(size));
         let ellipsis = f.glyph_id('…');
         // Kerning never takes back this much, so no longer prefix can fit.
@@ -258,13 +301,18 @@ impl Canvas {
     /// Draws `text` with its top-left corner at `(x, y)`; glyphs past the right edge of the
     /// canvas are not even laid out.
     pub fn text(&mut self, x: f32, y: f32, text: &str, size: f32, color: Rgba) {
-        let Some(font) = self.font.clone() else { return };
+        self.text_in(Face::Sans, x, y, text, size, color);
+    }
+
+    /// [`Canvas::text`] in typeface `face`; returns the caret after the text.
+    pub fn text_in(&mut self, face: Face, x: f32, y: f32, text: &str, size: f32, color: Rgba) -> f32 {
+        let Some(font) = self.face(face).cloned() else { return x };
         let (width, height) = (self.pixmap.width() as i32, self.pixmap.height() as i32);
         // A glyph reaches at most an em or so beyond its box; allow two.
         let reach = 2.0 * size;
         let visible = x.is_finite() && y + reach > 0.0 && y - reach < height as f32 && size > 0.0;
         if !visible || !size.is_finite() {
-            return;
+            return x;
         }
         let f = font.as_scaled(PxScale::from(size));
         let mut caret = x;
@@ -287,6 +335,7 @@ impl Canvas {
             let Some(outline) = font.outline_glyph(glyph) else { continue };
             self.blend_glyph(&outline, color);
         }
+        caret
     }
 
     /// Blends a glyph's coverage into the pixels, in `color`.
@@ -322,12 +371,31 @@ impl Canvas {
     }
 
     /// Places the queued labels, most important first; a label with no free spot is left out
-    /// rather than drawn over another.
+    /// rather than drawn over another. Where labels crowd about one point (many rays meeting
+    /// at a near-normal hit), at most [`CROWD_LIMIT`] of the less important ones
+    /// (priority [`CROWD_PRIORITY`] or more) are placed there, and a faint `+N` says how
+    /// many were left out.
     pub fn place_labels(&mut self) {
         let mut queue = std::mem::take(&mut self.queue);
         queue.sort_by_key(|q| q.priority); // stable: equal priorities keep their order
+        let mut anchors: Vec<DVec2> = Vec::new();
+        // Clusters of left-out labels: where, how many, at what size.
+        let mut hidden: Vec<(DVec2, usize, f32)> = Vec::new();
         for q in queue {
-            self.label(q.anchor, &q.text, q.size, q.color);
+            let radius = f64::from(q.size) * 4.0;
+            let crowded = q.priority >= CROWD_PRIORITY
+                && anchors.iter().filter(|a| (**a - q.anchor).length() < radius).count() >= CROWD_LIMIT;
+            if !crowded && self.label(q.anchor, &q.text, q.size, q.color) {
+                anchors.push(q.anchor);
+            } else if q.priority >= CROWD_PRIORITY && q.anchor.is_finite() {
+                match hidden.iter_mut().find(|(at, _, _)| (*at - q.anchor).length() < radius) {
+                    Some(cluster) => cluster.1 += 1,
+                    None => hidden.push((q.anchor, 1, q.size)),
+                }
+            }
+        }
+        for (at, n, size) in hidden {
+            self.label(at, &format!("+{n}"), size * 0.85, [130, 130, 140, 255]);
         }
     }
 

@@ -6,7 +6,7 @@ use super::frame::Frame;
 use super::legend::{Legend, scale_bar};
 use super::plane::CrossSection;
 use super::section::{Section, section};
-use super::{DiagramOptions, Drawing, DrawnRay};
+use super::{DiagramOptions, Drawing, DrawnRay, Framing};
 use crate::geometry::RayKind;
 use crate::image::linear_to_srgb8;
 use crate::light::LightArea;
@@ -43,7 +43,7 @@ fn srgb(c: Color) -> Rgba {
 }
 
 /// What the first `step` events have revealed about each ray.
-struct Progress {
+pub(super) struct Progress {
     spawned: Vec<bool>,
     resolved: Vec<bool>,
     tested: Vec<bool>,
@@ -54,7 +54,7 @@ struct Progress {
 }
 
 impl Progress {
-    fn after(tree: &RayTree, step: usize) -> Progress {
+    pub(super) fn after(tree: &RayTree, step: usize) -> Progress {
         let n = tree.rays.len();
         let mut p = Progress {
             spawned: vec![false; n],
@@ -81,6 +81,83 @@ impl Progress {
     }
 }
 
+/// The bounding rectangle of the finite `pts`, `[min x, min y, max x, max y]`.
+pub(super) fn bounds(pts: &[DVec2]) -> [f64; 4] {
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for p in pts.iter().filter(|p| p.is_finite()) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    if lo.is_finite() { [lo.x, lo.y, hi.x, hi.y] } else { [-1.0, -1.0, 1.0, 1.0] }
+}
+
+/// The points a step is about, in plane coordinates: the current ray from its start to
+/// its end (or a stub before its hit is known), where its parent started, the rays it has
+/// spawned so far and the cut of the object it meets. Kept at least a fifth of the tree's
+/// extent across, so that a tiny ray does not fill the view. `None` at step 0.
+fn step_focus(
+    scene: &Scene,
+    tree: &RayTree,
+    plane: &CrossSection,
+    progress: &Progress,
+    sections: &[Section],
+    tree_pts: &[DVec2],
+) -> Option<Vec<DVec2>> {
+    let r = &tree.rays[progress.current?];
+    let [x0, y0, x1, y1] = bounds(tree_pts);
+    let extent = (x1 - x0).max(y1 - y0).max(1e-9);
+    let p = |q: DVec3| plane.project(q);
+    // A ray's end as the step knows it, at most `reach` from its start (a miss or an
+    // unresolved ray: a stub of that length).
+    let end_of = |ray: &RayRecord, reach: f64| {
+        let start = p(ray.origin);
+        let dir = DVec2::new(ray.direction.dot(plane.u), ray.direction.dot(plane.v));
+        match ray_end(scene, ray).filter(|_| progress.resolved[ray.id]) {
+            Some(e) => {
+                let e = p(e);
+                start + (e - start).clamp_length_max(reach)
+            }
+            None => start + dir.normalize_or_zero() * reach,
+        }
+    };
+    let own = end_of(r, 0.3 * extent);
+    let length = (own - p(r.origin)).length();
+    // Context around the current ray: a little of where it came from and of what it spawned,
+    // in proportion to its own length.
+    let context = (2.0 * length).max(0.1 * extent);
+    let mut pts = vec![p(r.origin), own];
+    if let Some(parent) = r.parent.and_then(|i| tree.rays.get(i)) {
+        let back = p(parent.origin) - p(r.origin);
+        pts.push(p(r.origin) + back.clamp_length_max(context));
+    }
+    for k in tree.children(r.id).filter(|k| progress.spawned[k.id]) {
+        // Shadow rays run to their lights, which may be far: their starts are enough.
+        if k.kind != RayKind::Shadow {
+            pts.push(end_of(k, context));
+        }
+    }
+    // The cut of the object the ray meets, when it is no larger than the tree.
+    if let Some(hit) = r.hit.as_ref().filter(|_| progress.resolved[r.id]) {
+        match sections.get(hit.object.index) {
+            Some(Section::Circle { center, radius }) if *radius < 0.5 * extent => {
+                pts.push(*center - DVec2::splat(*radius));
+                pts.push(*center + DVec2::splat(*radius));
+            }
+            Some(Section::Polygon(q)) if bounds(q)[2] - bounds(q)[0] < 0.5 * extent => {
+                pts.extend(q.iter().copied())
+            }
+            _ => {}
+        }
+    }
+    // At least a fifth of the tree across, about the focus's centre.
+    let [a, b, c, d] = bounds(&pts);
+    let centre = DVec2::new(a + c, b + d) * 0.5;
+    let half = (0.1 * extent).max((c - a).max(d - b) * 0.5);
+    pts.push(centre - DVec2::splat(half));
+    pts.push(centre + DVec2::splat(half));
+    Some(pts)
+}
+
 /// The 3D end of a ray as drawn: its hit, its light, or `None` for a miss (drawn to the edge).
 fn ray_end(scene: &Scene, r: &RayRecord) -> Option<DVec3> {
     match (&r.hit, r.kind, r.light) {
@@ -105,31 +182,23 @@ fn scene_size(scene: &Scene, tree: &RayTree) -> f64 {
     (hi - lo).length().max(1e-12)
 }
 
-/// Draws `options.step` (already checked) in `plane`.
-pub(super) fn draw(
+/// Each object's cut by the plane, at the sample's time.
+pub(super) fn sections_of(scene: &Scene, tree: &RayTree, plane: &CrossSection) -> Vec<Section> {
+    let time = tree.sample.camera.time.unwrap_or(scene.camera.shutter[0]);
+    scene.objects.iter().map(|o| section(&o.shape, plane, time)).collect()
+}
+
+/// The plane points the automatic framing fits for `options` (before the view override).
+pub(super) fn framing_points(
     scene: &Scene,
     tree: &RayTree,
-    pixel: Option<&PixelTrace>,
     plane: &CrossSection,
     options: &DiagramOptions,
-) -> Option<Drawing> {
-    let (step, width, height, whole_scene) =
-        (options.step, options.width, options.height, options.whole_scene);
-    let mut c = Canvas::new(width, height, BACKGROUND)?;
-    let (w, h) = (f64::from(width), f64::from(height));
-    let font = (h / 50.0).clamp(11.0, 18.0) as f32;
-    let caption_h = f64::from(font) * 2.6;
-    let area = (0.0, 0.0, w, h - caption_h);
-    let sections: Vec<Section> = scene
-        .objects
-        .iter()
-        .map(|o| section(&o.shape, plane, tree.sample.camera.time.unwrap_or(scene.camera.shutter[0])))
-        .collect();
+    progress: &Progress,
+    sections: &[Section],
+) -> Vec<DVec2> {
     let hit_objects: Vec<usize> =
         tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| h.object.index)).collect();
-    let size = scene_size(scene, tree);
-    let tolerance = 1e-5 * size;
-
     // Framing: the eye, every hit and light, and the cuts of the objects the rays meet.
     let mut pts = vec![plane.project(plane.origin)];
     for r in &tree.rays {
@@ -148,7 +217,7 @@ pub(super) fn draw(
         }
     }
     for (i, s) in sections.iter().enumerate() {
-        if !whole_scene && !hit_objects.contains(&i) {
+        if !options.whole_scene && !hit_objects.contains(&i) {
             continue;
         }
         match s {
@@ -166,6 +235,40 @@ pub(super) fn draw(
     let eye2 = plane.project(plane.origin);
     let reach = tree.rays.first().and_then(|r| r.hit.as_ref()).map_or(f64::INFINITY, |h| 2.5 * h.t);
     pts.retain(|p| (*p - eye2).length() <= reach);
+    if options.framing == Framing::Step
+        && !options.whole_scene
+        && let Some(focus) = step_focus(scene, tree, plane, progress, sections, &pts)
+    {
+        pts = focus;
+        pts.retain(|p| (*p - eye2).length() <= reach);
+    }
+    pts
+}
+
+/// Draws `options.step` (already checked) in `plane`.
+pub(super) fn draw(
+    scene: &Scene,
+    tree: &RayTree,
+    pixel: Option<&PixelTrace>,
+    plane: &CrossSection,
+    options: &DiagramOptions,
+) -> Option<Drawing> {
+    let (step, width, height) = (options.step, options.width, options.height);
+    let mut c = Canvas::new(width, height, BACKGROUND)?;
+    let (w, h) = (f64::from(width), f64::from(height));
+    let font = (h / 50.0).clamp(11.0, 18.0) as f32;
+    let caption_h = f64::from(font) * 2.6;
+    let area = (0.0, 0.0, w, h - caption_h);
+    let sections = sections_of(scene, tree, plane);
+    let size = scene_size(scene, tree);
+    let tolerance = 1e-5 * size;
+
+    let progress = Progress::after(tree, step);
+    let mut pts = framing_points(scene, tree, plane, options, &progress, &sections);
+    if let Some([x0, y0, x1, y1]) = options.view.filter(|v| v.iter().all(|x| x.is_finite())) {
+        pts = vec![DVec2::new(x0, y0), DVec2::new(x1, y1)];
+    }
+    let content = bounds(&pts);
     let missed: Vec<(String, f64)> = sections
         .iter()
         .enumerate()
@@ -174,7 +277,7 @@ pub(super) fn draw(
             _ => None,
         })
         .collect();
-    let legend = Legend::new(&c, w, tree, plane, step, font, &missed);
+    let legend = Legend::new(&c, w, tree, plane, step, font, &missed, options.legend, &progress.spawned);
     // A legend too wide to sit in a corner gets a band of its own above the drawing.
     let banner = legend.width > 0.45 * w;
     let view = if banner { (0.0, legend.height + 16.0, w, area.3 - legend.height - 16.0) } else { area };
@@ -281,8 +384,10 @@ pub(super) fn draw(
     }
 
     // Rays, in spawn order, as far as the step has revealed them.
-    let progress = Progress::after(tree, step);
     let mut drawn = Vec::new();
+    // Shadow rays to one light all leave the plane by about as much: the note is given
+    // once per light (and for the ray being worked on).
+    let mut noted_lights = Vec::new();
     for r in &tree.rays {
         if progress.spawned[r.id] {
             let (start, end) = draw_ray(
@@ -296,6 +401,7 @@ pub(super) fn draw(
                 options.selected == Some(r.id),
                 tolerance,
                 font,
+                &mut noted_lights,
             );
             drawn.push(DrawnRay { id: r.id, start, end });
         }
@@ -317,7 +423,7 @@ pub(super) fn draw(
     let words = caption(scene, tree, step);
     let words = c.fit(&format!("Step {step}/{}: {words}", tree.events.len()), font * 1.1, w as f32 - 24.0);
     c.text(12.0, (h - caption_h * 0.72) as f32, &words, font * 1.1, INK);
-    Some(Drawing { pixmap: c.pixmap, rays: drawn })
+    Some(Drawing { pixmap: c.pixmap, rays: drawn, content, scale: frame.scale, frame })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -332,6 +438,7 @@ fn draw_ray(
     selected: bool,
     tolerance: f64,
     font: f32,
+    noted_lights: &mut Vec<usize>,
 ) -> (DVec2, DVec2) {
     let start = frame.pixel_of(plane.project(r.origin));
     let dir2 = DVec2::new(r.direction.dot(plane.u), r.direction.dot(plane.v));
@@ -381,7 +488,14 @@ fn draw_ray(
     // then notes on projections.
     let current = progress.current == Some(r.id);
     let rank = |base: u8| if current { 2 } else { base };
-    if leaves {
+    let repeated = r.kind == RayKind::Shadow
+        && !current
+        && r.light.is_some_and(|l| {
+            let seen = noted_lights.contains(&l);
+            noted_lights.push(l);
+            seen
+        });
+    if leaves && !repeated {
         c.queue_label(
             mid,
             &format!("#{} (projected, {:.2} off plane)", r.id, off_plane),

@@ -1,6 +1,7 @@
 //! The legend (ray colours, plane, pixel, step) and the scale bar, placed in the corner
 //! where they hide least of the drawing.
 
+use super::LegendMode;
 use super::canvas::{Canvas, Rgba, TextBox};
 use super::draw::{BLOCKED, FAINT, INK, kind_color};
 use super::frame::Frame;
@@ -47,9 +48,12 @@ pub(super) fn corner(
         .unwrap_or((x0 + m, y0 + m, w, h))
 }
 
-/// The legend's lines, measured (and cut short to fit a narrow view).
+/// One entry of the legend: a line swatch (if any) and its words.
+type Item = (Option<Rgba>, String);
+
+/// The legend's rows, measured (and cut short to fit a narrow view).
 pub(super) struct Legend {
-    lines: Vec<(Option<Rgba>, String)>,
+    rows: Vec<Vec<Item>>,
     font: f32,
     /// Width in pixels.
     pub width: f64,
@@ -57,9 +61,16 @@ pub(super) struct Legend {
     pub height: f64,
 }
 
+/// Room a swatch takes before its words.
+const SWATCH: f32 = 30.0;
+/// Room between the items of a compact row.
+const ITEM_GAP: f32 = 14.0;
+
 impl Legend {
-    /// The legend of `step`; `missed` lists the objects the plane does not cut, with their
-    /// distance from it.
+    /// The legend of `step` in `mode`; `missed` lists the objects the plane does not cut,
+    /// with their distance from it; `spawned` says which rays are drawn (a compact legend
+    /// names only their kinds).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         c: &Canvas,
         view_width: f64,
@@ -68,60 +79,118 @@ impl Legend {
         step: usize,
         font: f32,
         missed: &[(String, f64)],
+        mode: LegendMode,
+        spawned: &[bool],
     ) -> Legend {
-        let mut lines: Vec<(Option<Rgba>, String)> = vec![
-            (
-                None,
-                format!(
-                    "pixel ({}, {})   step {step} of {}",
-                    tree.pixel[0],
-                    tree.pixel[1],
-                    tree.events.len()
-                ),
-            ),
-            (Some(kind_color(RayKind::Primary)), "primary ray".into()),
-            (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
-            (Some(BLOCKED), "shadow ray, blocked".into()),
-            (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
-            (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
-            (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
-            (None, format!("plane: {}", plane.reason)),
-        ];
-        if !missed.is_empty() {
-            let mut names: Vec<String> =
-                missed.iter().take(4).map(|(n, d)| format!("{n} ({d:.2} away)")).collect();
-            if missed.len() > 4 {
-                names.push(format!("{} more", missed.len() - 4));
-            }
-            lines.push((None, format!("not cut by the plane: {}", names.join(", "))));
-        }
-        // Lines too long for a narrow view are cut short rather than run off the image.
+        let head =
+            format!("pixel ({}, {})   step {step} of {}", tree.pixel[0], tree.pixel[1], tree.events.len());
         let max_text = (view_width as f32 - 60.0).max(40.0);
-        for (_, text) in &mut lines {
-            *text = c.fit(text, font, max_text);
+        let rows: Vec<Vec<Item>> = match mode {
+            LegendMode::Hidden => Vec::new(),
+            LegendMode::Full => {
+                let mut lines: Vec<Item> = vec![
+                    (None, head),
+                    (Some(kind_color(RayKind::Primary)), "primary ray".into()),
+                    (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
+                    (Some(BLOCKED), "shadow ray, blocked".into()),
+                    (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
+                    (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
+                    (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
+                    (None, format!("plane: {}", plane.reason)),
+                ];
+                if !missed.is_empty() {
+                    let mut names: Vec<String> =
+                        missed.iter().take(4).map(|(n, d)| format!("{n} ({d:.2} away)")).collect();
+                    if missed.len() > 4 {
+                        names.push(format!("{} more", missed.len() - 4));
+                    }
+                    lines.push((None, format!("not cut by the plane: {}", names.join(", "))));
+                }
+                // Lines too long for a narrow view are cut short rather than run off the image.
+                lines.into_iter().map(|(col, text)| vec![(col, c.fit(&text, font, max_text))]).collect()
+            }
+            LegendMode::Compact => {
+                let drawn = |kind: RayKind| {
+                    tree.rays.iter().any(|r| r.kind == kind && spawned.get(r.id) == Some(&true))
+                };
+                let blocked = tree.rays.iter().any(|r| {
+                    r.kind == RayKind::Shadow && r.hit.is_some() && spawned.get(r.id) == Some(&true)
+                });
+                let mut items: Vec<Item> = vec![(None, format!("step {step}/{}", tree.events.len()))];
+                for (kind, word) in [
+                    (RayKind::Primary, "primary"),
+                    (RayKind::Shadow, "shadow"),
+                    (RayKind::Reflected, "reflected"),
+                    (RayKind::Refracted, "refracted"),
+                ] {
+                    if drawn(kind) {
+                        items.push((Some(kind_color(kind)), word.into()));
+                    }
+                    if kind == RayKind::Shadow && blocked {
+                        items.push((Some(BLOCKED), "blocked".into()));
+                    }
+                }
+                // Packed into rows no wider than the view.
+                let mut rows: Vec<Vec<Item>> = vec![Vec::new()];
+                let mut x = 0.0;
+                for (col, text) in items {
+                    let w = c.measure(&text, font).0 + if col.is_some() { SWATCH } else { 0.0 } + ITEM_GAP;
+                    if x + w > max_text && rows.last().is_some_and(|r| !r.is_empty()) {
+                        rows.push(Vec::new());
+                        x = 0.0;
+                    }
+                    x += w;
+                    if let Some(row) = rows.last_mut() {
+                        row.push((col, text));
+                    }
+                }
+                rows
+            }
+        };
+        let row_width = |row: &Vec<Item>| -> f32 {
+            let n = row.len() as f32;
+            row.iter()
+                .map(|(col, t)| c.measure(t, font).0 + if col.is_some() { SWATCH } else { 0.0 })
+                .sum::<f32>()
+                + ITEM_GAP * (n - 1.0).max(0.0)
+        };
+        if rows.is_empty() {
+            return Legend { rows, font, width: 0.0, height: 0.0 };
         }
-        let width = lines.iter().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0;
-        let height = font * 1.35 * lines.len() as f32 + 12.0;
-        Legend { lines, font, width: f64::from(width), height: f64::from(height) }
+        let width = rows.iter().map(row_width).fold(0.0, f32::max) + 16.0;
+        let height = font * 1.35 * rows.len() as f32 + 12.0;
+        Legend { rows, font, width: f64::from(width), height: f64::from(height) }
     }
 
     /// Draws the legend in the corner of `area` that hides the fewest of `keep`; returns
-    /// the rectangle it took.
+    /// the rectangle it took (an empty one for a hidden legend).
     pub(super) fn draw(&self, c: &mut Canvas, area: Area, keep: &[DVec2]) -> Area {
+        if self.rows.is_empty() {
+            return (area.0, area.1, 0.0, 0.0);
+        }
         let rect = corner(area, self.width, self.height, keep, None, LEGEND_CORNERS);
         let (x0, y0, width, height) = (rect.0 as f32, rect.1 as f32, self.width as f32, self.height as f32);
         c.rect(x0, y0, width, height, [255, 255, 255, 235]);
         c.reserve(TextBox { x: x0, y: y0, w: width, h: height });
         let line_h = self.font * 1.35;
-        for (i, (color, text)) in self.lines.iter().enumerate() {
+        for (i, row) in self.rows.iter().enumerate() {
             let y = y0 + 6.0 + line_h * i as f32;
             let mut x = x0 + 8.0;
-            if let Some(col) = color {
-                let mid = f64::from(y + line_h / 2.0);
-                c.line(DVec2::new(f64::from(x), mid), DVec2::new(f64::from(x + 22.0), mid), *col, 3.0, None);
-                x += 30.0;
+            for (color, text) in row {
+                if let Some(col) = color {
+                    let mid = f64::from(y + line_h / 2.0);
+                    c.line(
+                        DVec2::new(f64::from(x), mid),
+                        DVec2::new(f64::from(x + 22.0), mid),
+                        *col,
+                        3.0,
+                        None,
+                    );
+                    x += SWATCH;
+                }
+                c.text(x, y, text, self.font, INK);
+                x += c.measure(text, self.font).0 + ITEM_GAP;
             }
-            c.text(x, y, text, self.font, INK);
         }
         rect
     }

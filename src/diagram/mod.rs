@@ -6,7 +6,7 @@
 //! of the tree's log (step 0: the scene and the eye only; the last step, `events.len()`:
 //! the whole tree with returned colours), with the `k`-th event highlighted and described.
 
-mod canvas;
+pub(crate) mod canvas;
 mod caption;
 mod clip;
 mod draw;
@@ -15,7 +15,7 @@ mod insets;
 mod legend;
 pub mod plane;
 pub mod section;
-mod slide;
+pub(crate) mod slide;
 
 pub use caption::caption;
 pub use draw::kind_color;
@@ -45,6 +45,37 @@ pub struct DiagramOptions {
     pub zoom: f64,
     /// Shift of the view, in output pixels.
     pub pan: [f64; 2],
+    /// What the automatic framing fits: the whole tree, or what the current step is about.
+    pub framing: Framing,
+    /// The plane rectangle to fit instead (`[min x, min y, max x, max y]`, as
+    /// [`Drawing::content`] gives it): the app passes a blend of two steps' rectangles to
+    /// move smoothly from one to the next.
+    pub view: Option<[f64; 4]>,
+    /// How much legend to draw.
+    pub legend: LegendMode,
+}
+
+/// What the diagram's automatic framing fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Framing {
+    /// Every ray of the tree (and the eye), the same at every step.
+    #[default]
+    Tree,
+    /// What the current step is about: the ray of its event, where it came from, what it
+    /// met and the rays it has spawned so far. Step 0 frames the tree.
+    Step,
+}
+
+/// How much of the legend is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendMode {
+    /// Every ray colour, the plane and the objects it misses.
+    #[default]
+    Full,
+    /// One row: the ray kinds drawn so far and the step.
+    Compact,
+    /// None.
+    Hidden,
 }
 
 impl Default for DiagramOptions {
@@ -58,6 +89,9 @@ impl Default for DiagramOptions {
             selected: None,
             zoom: 1.0,
             pan: [0.0, 0.0],
+            framing: Framing::Tree,
+            view: None,
+            legend: LegendMode::Full,
         }
     }
 }
@@ -127,9 +161,28 @@ pub struct Drawing {
     pub pixmap: Pixmap,
     /// The rays drawn, in drawing order.
     pub rays: Vec<DrawnRay>,
+    /// The plane rectangle the framing fitted (`[min x, min y, max x, max y]`, before the
+    /// margin, zoom and pan): what [`DiagramOptions::view`] takes back.
+    pub content: [f64; 4],
+    /// Pixels per world unit as drawn.
+    pub scale: f64,
+    frame: frame::Frame,
 }
 
 impl Drawing {
+    /// The plane point (world units, in the cross-section's own axes) under output pixel `p`.
+    #[must_use]
+    pub fn to_plane(&self, p: DVec2) -> DVec2 {
+        let f = &self.frame;
+        DVec2::new(f.min.x + (p.x - f.area.0) / f.scale, f.max.y - (p.y - f.area.1) / f.scale)
+    }
+
+    /// The output pixel of plane point `p`.
+    #[must_use]
+    pub fn to_pixel(&self, p: DVec2) -> DVec2 {
+        self.frame.pixel_of(p)
+    }
+
     /// The drawn ray nearest to `p` within `tolerance` pixels.
     #[must_use]
     pub fn ray_at(&self, p: DVec2, tolerance: f64) -> Option<RayId> {
@@ -195,6 +248,24 @@ pub fn draw_pixel(
     let plane = CrossSection::choose(scene, tree, options.plane);
     draw::draw(scene, tree, Some(trace), &plane, &options)
         .ok_or(DiagramError::BadSize(options.width, options.height))
+}
+
+/// The plane rectangle the automatic framing of `options` fits for sample `sample`
+/// (`[min x, min y, max x, max y]`), without drawing: what [`DiagramOptions::view`] blends
+/// between when the app moves smoothly from one step to the next.
+pub fn content(
+    scene: &Scene,
+    trace: &PixelTrace,
+    sample: usize,
+    options: &DiagramOptions,
+) -> Result<[f64; 4], DiagramError> {
+    let count = trace.samples.len();
+    let tree = trace.sample(sample).ok_or(DiagramError::NoSuchSample { sample, count })?;
+    let options = checked(tree, options)?;
+    let plane = CrossSection::choose(scene, tree, options.plane);
+    let sections = draw::sections_of(scene, tree, &plane);
+    let progress = draw::Progress::after(tree, options.step);
+    Ok(draw::bounds(&draw::framing_points(scene, tree, &plane, &options, &progress, &sections)))
 }
 
 /// The lecture's slide layout: the render with the pixel marked, beside the diagram.

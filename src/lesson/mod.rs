@@ -11,8 +11,12 @@
 pub mod anchor;
 #[cfg(feature = "app")]
 mod commands;
+pub mod export;
+pub mod markdown;
 mod parse;
 pub mod placeholder;
+pub mod predict;
+pub mod slide;
 
 pub use anchor::Anchor;
 #[cfg(feature = "app")]
@@ -75,6 +79,17 @@ pub struct StepSettings {
     pub show: Spanned<Anchor>,
     /// The ray highlighted (not inherited).
     pub highlight: Option<Spanned<RayId>>,
+    /// The ray the class predicts (not inherited).
+    pub predict: Option<Spanned<Predict>>,
+}
+
+/// `predict: …`: which ray the class guesses before it is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Predict {
+    /// The next ray spawned after the step shown.
+    Next,
+    /// Ray N (spawned after the step shown).
+    Ray(RayId),
 }
 
 impl StepSettings {
@@ -93,12 +108,13 @@ impl StepSettings {
             lights: None,
             show: Spanned { value: Anchor::Last, line },
             highlight: None,
+            predict: None,
         }
     }
 
     /// What the next step starts from: everything but `show` and `highlight`.
     fn inherited(&self) -> StepSettings {
-        StepSettings { highlight: None, ..self.clone() }
+        StepSettings { highlight: None, predict: None, ..self.clone() }
     }
 }
 
@@ -183,6 +199,9 @@ pub struct ResolvedStep {
     pub step: usize,
     /// The ray highlighted, if the lesson names one.
     pub highlight: Option<RayId>,
+    /// The ray the class is asked to predict, and the step at which it is known (the one
+    /// after its hit or miss), for a predict step.
+    pub predict: Option<(RayId, usize)>,
     /// The cross-section plane.
     pub plane: PlaneChoice,
     /// The lesson's intro, filled (first step only).
@@ -393,6 +412,35 @@ impl Lesson {
                 None
             }
         });
+        let predict = s.predict.as_ref().and_then(|p| {
+            let spawn_of = |id: RayId| {
+                tree.events.iter().position(|e| matches!(e, Event::Spawn { .. }) && e.ray() == id)
+            };
+            let id = match p.value {
+                Predict::Ray(id) => Some(id),
+                Predict::Next => tree.events[shown.min(tree.events.len())..]
+                    .iter()
+                    .find(|e| matches!(e, Event::Spawn { .. }))
+                    .map(Event::ray),
+            };
+            let why = match id {
+                None => Err("there is no ray spawned after the step shown".to_owned()),
+                Some(id) if id >= tree.rays.len() => Err(format!("the tree has {} rays", tree.rays.len())),
+                Some(id) if spawn_of(id).is_none_or(|k| k < shown) => Err(format!(
+                    "ray {id} is already drawn at the step shown (step {shown}): show an earlier step"
+                )),
+                Some(id) => {
+                    let known = tree
+                        .events
+                        .iter()
+                        .position(|e| e.ray() == id && matches!(e, Event::Hit { .. } | Event::Miss { .. }))
+                        .map_or(tree.events.len(), |k| k + 1);
+                    Ok((id, known))
+                }
+            };
+            why.map_err(|why| errors.push(LessonError::new(&self.file, p.line, format!("predict: {why}"))))
+                .ok()
+        });
         let source = placeholder::Source { scene: &scene, trace: &trace, tree };
         let mut fill = |text: &Text| -> String {
             let lines: Vec<String> = text
@@ -427,6 +475,7 @@ impl Lesson {
             sample,
             step: shown,
             highlight,
+            predict,
             plane: s.plane,
             intro,
             narration,

@@ -21,6 +21,7 @@ const KEYS: &[&str] = &[
     "lights",
     "show",
     "highlight",
+    "predict",
 ];
 
 /// Parses a whole lesson; the first problem found is the error.
@@ -221,6 +222,17 @@ fn apply_setting(s: &mut StepSettings, key: &str, value: &str, line: usize) -> R
         "highlight" => {
             let n = value.strip_prefix("ray ").ok_or_else(|| format!("expected `ray N`, got `{value}`"))?;
             s.highlight = Some(at(line, number(n)?));
+        }
+        "predict" => {
+            let target = match value {
+                "next" => super::Predict::Next,
+                _ => super::Predict::Ray(number(
+                    value
+                        .strip_prefix("ray ")
+                        .ok_or_else(|| format!("expected `next` or `ray N`, got `{value}`"))?,
+                )?),
+            };
+            s.predict = Some(at(line, target));
         }
         _ => return Err("unknown setting".into()),
     }

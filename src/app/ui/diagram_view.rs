@@ -1,11 +1,16 @@
 //! The cross-section view: the diagram module's pixmap for the current step, with the
-//! selected ray highlighted; click a ray to select it, scroll to zoom, drag to pan.
+//! selected ray highlighted; click a ray to select it, scroll to zoom, drag to pan. The
+//! view moves smoothly from what one step is about to what the next is about. On a
+//! lesson's predict step a click is the class's guess instead.
 
 use crate::app::state::{AppState, Command};
-use crate::diagram::{DiagramOptions, DrawnRay, PlaneChoice, draw_pixel, ray_at};
-use egui::{Color32, Sense, Vec2};
+use crate::diagram::{DiagramOptions, DrawnRay, Framing, PlaneChoice, content, draw_pixel, ray_at};
+use egui::{Color32, Sense, Stroke, Vec2};
 use glam::DVec2;
 use std::time::Instant;
+
+/// How long the move from one step's framing to the next takes, in seconds.
+const MOVE_SECONDS: f32 = 0.35;
 
 /// What a drawn texture shows: redraw when any of it changes.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,12 +21,38 @@ struct Key {
     options: DiagramOptions,
 }
 
+/// A move of the view between two framings.
+#[derive(Debug, Clone, Copy)]
+struct Move {
+    from: [f64; 4],
+    to: [f64; 4],
+    started: Instant,
+}
+
+impl Move {
+    /// The rectangle shown now, and whether the move is over.
+    fn at(&self, now: Instant) -> ([f64; 4], bool) {
+        let t = ((now - self.started).as_secs_f32() / MOVE_SECONDS).clamp(0.0, 1.0);
+        // Ease in and out.
+        let s = f64::from(t * t * (3.0 - 2.0 * t));
+        let r = std::array::from_fn(|i| self.from[i] + (self.to[i] - self.from[i]) * s);
+        (r, t >= 1.0)
+    }
+}
+
 pub(super) struct DiagramView {
     texture: Option<egui::TextureHandle>,
     key: Option<Key>,
     rays: Vec<DrawnRay>,
+    /// Plane point of a pixel and back, for the last drawing.
+    drawing: Option<crate::diagram::Drawing>,
     zoom: f64,
     pan: [f64; 2],
+    /// The framing shown last, and the move in progress.
+    shown: Option<[f64; 4]>,
+    moving: Option<Move>,
+    /// Where the framing was computed for (pixel, sample, plane): a new pick jumps.
+    framed_for: Option<((u32, u32), usize, PlaneChoice, u64)>,
     /// How long the last redraw took (for the status line).
     pub(super) last_draw_ms: f64,
     /// How many times the diagram was drawn (tests use it to see a redraw).
@@ -34,8 +65,12 @@ impl Default for DiagramView {
             texture: None,
             key: None,
             rays: Vec::new(),
+            drawing: None,
             zoom: 1.0,
             pan: [0.0; 2],
+            shown: None,
+            moving: None,
+            framed_for: None,
             last_draw_ms: 0.0,
             draws: 0,
         }
@@ -43,31 +78,95 @@ impl Default for DiagramView {
 }
 
 impl DiagramView {
-    pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
-        let mut command = None;
-        ui.horizontal(|ui| {
-            ui.label("Cross-section plane:");
-            for (choice, label) in [
-                (PlaneChoice::Incidence, "incidence"),
-                (PlaneChoice::Horizontal, "horizontal"),
-                (PlaneChoice::Vertical, "vertical"),
-            ] {
-                if ui.selectable_label(state.plane == choice, label).clicked() {
-                    command = Some(Command::SetPlane(choice));
+    /// The plane rectangle to draw now: the step's framing, reached by a smooth move from
+    /// the last one when only the step changed.
+    fn view(&mut self, state: &AppState, options: &DiagramOptions, animate: bool) -> Option<[f64; 4]> {
+        let pick = state.pick.as_ref()?;
+        let target = content(&state.scene, &pick.trace, pick.sample, options).ok()?;
+        let place = (pick.pixel, pick.sample, state.plane, state.scene_version);
+        let same_place = self.framed_for == Some(place);
+        self.framed_for = Some(place);
+        let now = Instant::now();
+        match (self.shown, same_place && animate) {
+            (Some(shown), true) => {
+                let heading = self.moving.map_or(shown, |m| m.to);
+                if heading != target {
+                    self.moving = Some(Move { from: shown, to: target, started: now });
                 }
             }
-            if self.draws > 0 {
-                ui.label(egui::RichText::new(format!("drawn in {:.1} ms", self.last_draw_ms)).weak());
+            _ => {
+                self.moving = None;
+                self.shown = Some(target);
             }
-        });
+        }
+        if let Some(m) = self.moving {
+            let (r, done) = m.at(now);
+            self.shown = Some(r);
+            if done {
+                self.moving = None;
+            }
+        }
+        self.shown
+    }
+
+    /// Whether the view is still moving (the UI keeps repainting until it stops).
+    pub(super) fn is_moving(&self) -> bool {
+        self.moving.is_some()
+    }
+
+    pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui, presenting: bool) -> Option<Command> {
+        let mut command = None;
+        // The width given, before a row of buttons can widen the Ui.
+        let given = ui.available_width();
+        if !presenting {
+            ui.horizontal_wrapped(|ui| {
+                ui.label("Cross-section plane:");
+                for (choice, label) in [
+                    (PlaneChoice::Incidence, "incidence"),
+                    (PlaneChoice::Horizontal, "horizontal"),
+                    (PlaneChoice::Vertical, "vertical"),
+                ] {
+                    if ui.selectable_label(state.plane == choice, label).clicked() {
+                        command = Some(Command::SetPlane(choice));
+                    }
+                }
+                ui.separator();
+                let follow = state.framing == Framing::Step;
+                if ui
+                    .selectable_label(follow, "follow step")
+                    .on_hover_text("Frame what the current step is about (off: the whole tree)")
+                    .clicked()
+                {
+                    command = Some(Command::SetFraming(if follow { Framing::Tree } else { Framing::Step }));
+                }
+                let legend = state.legend;
+                let (next, label) = match legend {
+                    crate::diagram::LegendMode::Compact => {
+                        (crate::diagram::LegendMode::Full, "legend: compact")
+                    }
+                    crate::diagram::LegendMode::Full => (crate::diagram::LegendMode::Hidden, "legend: full"),
+                    crate::diagram::LegendMode::Hidden => {
+                        (crate::diagram::LegendMode::Compact, "legend: off")
+                    }
+                };
+                if ui.button(label).on_hover_text("Compact, full or no legend").clicked() {
+                    command = Some(Command::SetLegend(next));
+                }
+                if self.draws > 0 {
+                    ui.label(egui::RichText::new(format!("drawn in {:.1} ms", self.last_draw_ms)).weak());
+                }
+            });
+        }
         let Some(pick) = &state.pick else {
             ui.label("Pick a pixel of the render to draw its rays here.");
             return command;
         };
-        let size = ui.available_size().max(Vec2::splat(64.0));
-        let ppp = ui.ctx().pixels_per_point();
+        let size = Vec2::new(ui.available_width().min(given), ui.available_height()).max(Vec2::splat(64.0));
+        // In presenter mode the diagram is drawn at two thirds of the screen's pixels and
+        // magnified, so lines and labels come out half as large again: legible from the back.
+        let ppp = ui.ctx().pixels_per_point() * if presenting { 2.0 / 3.0 } else { 1.0 };
         let (pw, ph) = (((size.x * ppp) as u32).clamp(64, 8192), ((size.y * ppp) as u32).clamp(64, 8192));
-        let options = DiagramOptions {
+        let mut options = DiagramOptions {
             plane: state.plane,
             step: state.step,
             width: pw,
@@ -76,7 +175,11 @@ impl DiagramView {
             selected: state.selected,
             zoom: self.zoom,
             pan: self.pan,
+            framing: state.framing,
+            view: None,
+            legend: if presenting { crate::diagram::LegendMode::Compact } else { state.legend },
         };
+        options.view = self.view(state, &options, true);
         let key = Key {
             version: state.scene_version,
             pixel: pick.pixel,
@@ -97,7 +200,8 @@ impl DiagramView {
                             Some(ui.ctx().load_texture("diagram", image, egui::TextureOptions::LINEAR))
                     }
                 }
-                self.rays = drawing.rays;
+                self.rays = drawing.rays.clone();
+                self.drawing = Some(drawing);
                 self.draws += 1;
             }
             self.last_draw_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -105,17 +209,49 @@ impl DiagramView {
         }
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Cross-section diagram"));
+        let painter = ui.painter_at(rect);
         if let Some(t) = &self.texture {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            ui.painter_at(rect).image(t.id(), rect, uv, Color32::WHITE);
+            painter.image(t.id(), rect, uv, Color32::WHITE);
         }
-        if response.hovered() {
+        // Output pixels of the drawing to screen points and back.
+        let to_screen = |p: DVec2| rect.min + egui::vec2(p.x as f32, p.y as f32) / ppp;
+        let predicting = state.prediction.as_ref().is_some_and(|p| p.guess.is_none());
+        if let (Some(p), Some(d)) = (&state.prediction, &self.drawing) {
+            if let Some(((at, score), ray)) = p.guess.as_ref().zip(pick.tree().rays.get(p.ray)) {
+                let plane = crate::diagram::CrossSection::choose(&state.scene, pick.tree(), state.plane);
+                let guess = to_screen(d.to_pixel(DVec2::from_array(*at)));
+                let start = to_screen(d.to_pixel(plane.project(ray.origin)));
+                let magenta = Color32::from_rgb(220, 40, 140);
+                painter.line_segment([start, guess], Stroke::new(2.0, magenta));
+                painter.circle_stroke(guess, 8.0, Stroke::new(3.0, magenta));
+                painter.text(
+                    guess + egui::vec2(12.0, -12.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    format!("guess: {:.1}° off", score.angle_degrees),
+                    egui::FontId::proportional(if presenting { 22.0 } else { 15.0 }),
+                    magenta,
+                );
+            } else if predicting {
+                painter.text(
+                    rect.center_top() + egui::vec2(0.0, 40.0),
+                    egui::Align2::CENTER_TOP,
+                    format!("Where will ray {} go? Click where you think it goes.", p.ray),
+                    egui::FontId::proportional(if presenting { 30.0 } else { 18.0 }),
+                    Color32::from_rgb(200, 30, 120),
+                );
+            }
+        }
+        if self.is_moving() {
+            ui.ctx().request_repaint();
+        }
+        if response.hovered() && !predicting {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
                 self.zoom = (self.zoom * f64::from(scroll * 0.004).exp()).clamp(0.2, 50.0);
             }
         }
-        if response.dragged() {
+        if response.dragged() && !predicting {
             let d = response.drag_delta() * ppp;
             self.pan = [self.pan[0] + f64::from(d.x), self.pan[1] + f64::from(d.y)];
         }
@@ -128,7 +264,11 @@ impl DiagramView {
         {
             let at = (p - rect.min) * ppp;
             let at = DVec2::new(f64::from(at.x), f64::from(at.y));
-            if let Some(id) = ray_at(&self.rays, at, 8.0 * f64::from(ppp)) {
+            if predicting {
+                if let Some(d) = &self.drawing {
+                    command = Some(Command::Guess(d.to_plane(at).to_array()));
+                }
+            } else if let Some(id) = ray_at(&self.rays, at, 8.0 * f64::from(ppp)) {
                 command = Some(Command::SelectRay(id));
             }
         }

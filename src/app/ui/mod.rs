@@ -1,10 +1,12 @@
 //! The egui front end: panels that draw [`AppState`] and send [`Command`]s.
 //!
-//! Layout: a toolbar on top (scene, settings, export), the timeline at the bottom, the ray
-//! tree on the left, the render and the cross-section in the middle. A lessons panel can
-//! take the right side later without moving the others.
+//! Layout: a toolbar on top (scene, lessons, settings, export), the timeline at the bottom,
+//! the ray tree on the left, the render and the cross-section in the middle, and an open
+//! lesson's panel on the right. Presenter mode hides all but the render, the diagram and
+//! the narration, in large type, full screen.
 
 mod diagram_view;
+mod lesson_panel;
 mod render_view;
 mod timeline;
 mod toolbar;
@@ -21,6 +23,21 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 pub use tree_view::ray_title;
 
+/// The lessons of `dir` with their titles (files that do not parse are listed by name, so
+/// that opening one shows its error).
+pub fn lessons_of(dir: &Path) -> Vec<(PathBuf, String)> {
+    crate::lesson::lessons_in(dir)
+        .into_iter()
+        .map(|p| {
+            let title = crate::lesson::Lesson::from_file(&p).map_or_else(
+                |_| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+                |l| l.title,
+            );
+            (p, title)
+        })
+        .collect()
+}
+
 /// The whole debugger UI: one struct, so tests drive exactly what the window runs.
 pub struct RayscopeUi {
     /// The state; change it only through [`RayscopeUi::dispatch`].
@@ -35,6 +52,14 @@ pub struct RayscopeUi {
     pub open_path: String,
     /// Folder exports are written to.
     pub export_dir: String,
+    /// The lessons offered in the lesson picker: file and title.
+    pub lessons: Vec<(PathBuf, String)>,
+    /// Whether the window was last asked to be full screen.
+    fullscreen: bool,
+    /// Presenter mode as last drawn (entering or leaving it changes full screen).
+    was_presenting: bool,
+    /// The theme to go back to when presenter mode ends.
+    desk_visuals: Option<egui::Visuals>,
     render: RenderView,
     diagram: DiagramView,
     worker: RenderWorker,
@@ -64,6 +89,10 @@ impl RayscopeUi {
             status: None,
             open_path: String::new(),
             export_dir: ".".into(),
+            lessons: scenes_dir.parent().map(|root| lessons_of(&root.join("lessons"))).unwrap_or_default(),
+            fullscreen: false,
+            was_presenting: false,
+            desk_visuals: None,
             render: RenderView::default(),
             diagram: DiagramView::default(),
             worker: RenderWorker::start(wake),
@@ -125,22 +154,22 @@ impl RayscopeUi {
         self.background_work(&ctx);
         self.keyboard(&ctx);
 
-        egui::Panel::top("toolbar").show(ui, |ui| toolbar::show(self, ui));
-        egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(self, ui));
-        egui::Panel::left("ray-tree").resizable(true).default_size(330.0).show(ui, |ui| {
-            if let Some(command) = tree_view::show(&self.state, ui) {
-                self.dispatch(command);
+        if self.state.presenting != self.was_presenting {
+            self.was_presenting = self.state.presenting;
+            self.set_fullscreen(&ctx, self.state.presenting);
+            // A projector wants dark ink on a light ground; the desk keeps its own theme.
+            if self.state.presenting {
+                self.desk_visuals = Some(ctx.global_style().visuals.clone());
+                ctx.set_visuals(egui::Visuals::light());
+            } else if let Some(v) = self.desk_visuals.take() {
+                ctx.set_visuals(v);
             }
-        });
-        let mut commands = Vec::new();
-        egui::CentralPanel::default().show(ui, |ui| {
-            ui.columns(2, |cols| {
-                commands.extend(self.render.show(&self.state, &mut cols[0]));
-                commands.extend(self.diagram.show(&self.state, &mut cols[1]));
-            });
-        });
-        for command in commands {
-            self.dispatch(command);
+            ctx.request_repaint();
+        }
+        if self.state.presenting {
+            self.presenter(ui);
+        } else {
+            self.workbench(ui);
         }
         if self.state.playing {
             ctx.request_repaint();
@@ -148,6 +177,126 @@ impl RayscopeUi {
             // The render thread wakes the UI after each pass; this is only a safety net.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
+    }
+
+    fn set_fullscreen(&mut self, ctx: &egui::Context, on: bool) {
+        if self.fullscreen != on {
+            self.fullscreen = on;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(on));
+        }
+    }
+
+    /// The everyday layout: toolbar, tree, render and diagram, timeline, lesson panel.
+    fn workbench(&mut self, ui: &mut egui::Ui) {
+        egui::Panel::top("toolbar").show(ui, |ui| toolbar::show(self, ui));
+        egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(self, ui));
+        egui::Panel::left("ray-tree").resizable(true).default_size(330.0).show(ui, |ui| {
+            if let Some(command) = tree_view::show(&self.state, ui) {
+                self.dispatch(command);
+            }
+        });
+        if self.state.lesson.is_some() {
+            egui::Panel::right("lesson").resizable(true).default_size(340.0).show(ui, |ui| {
+                lesson_panel::show(self, ui, 16.0);
+            });
+        }
+        let mut commands = Vec::new();
+        egui::CentralPanel::default().show(ui, |ui| {
+            // The render takes the width its aspect ratio needs at the full height (at most
+            // half), the diagram the rest: no empty band under a wide render.
+            let avail = ui.available_size();
+            let cam = &self.state.scene.camera;
+            let aspect = cam.width as f32 / cam.height.max(1) as f32;
+            let render_w = (avail.x * 0.5).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
+            let top_down = egui::Layout::top_down(egui::Align::Min);
+            ui.horizontal_top(|ui| {
+                ui.allocate_ui_with_layout(egui::vec2(render_w, avail.y), top_down, |ui| {
+                    commands.extend(self.render.show(&self.state, ui, false));
+                });
+                ui.allocate_ui_with_layout(ui.available_size(), top_down, |ui| {
+                    commands.extend(self.diagram.show(&self.state, ui, false));
+                });
+            });
+        });
+        for command in commands {
+            self.dispatch(command);
+        }
+    }
+
+    /// Presenter mode: the render and the narration on the left, the diagram as large as
+    /// the window allows on the right, nothing else; B blanks the screen.
+    fn presenter(&mut self, ui: &mut egui::Ui) {
+        if self.state.blank {
+            egui::CentralPanel::default().frame(egui::Frame::new().fill(egui::Color32::BLACK)).show(
+                ui,
+                |ui| {
+                    ui.allocate_space(ui.available_size());
+                },
+            );
+            return;
+        }
+        let width = ui.available_width();
+        let height = ui.available_height();
+        let mut commands = Vec::new();
+        egui::Panel::left("presenter-left").exact_size(width * 0.4).resizable(false).show(ui, |ui| {
+            ui.allocate_ui(egui::vec2(ui.available_width(), height * 0.46), |ui| {
+                commands.extend(self.render.show(&self.state, ui, true));
+            });
+            if let Some(path) = self.selected_path() {
+                ui.label(path);
+            }
+            ui.separator();
+            lesson_panel::show(self, ui, 24.0);
+            if self.state.lesson.is_none() {
+                ui.label(egui::RichText::new(self.state.caption()).size(24.0));
+            }
+        });
+        egui::CentralPanel::default().show(ui, |ui| {
+            commands.extend(self.diagram.show(&self.state, ui, true));
+        });
+        for command in commands {
+            self.dispatch(command);
+        }
+    }
+
+    /// The selected ray's path from the primary ray, coloured by kind, in large type: the
+    /// tree's emphasis of the highlighted ray when the tree itself is hidden.
+    fn selected_path(&self) -> Option<egui::text::LayoutJob> {
+        let pick = self.state.pick.as_ref()?;
+        let tree = pick.tree();
+        let mut id = self.state.selected?;
+        let mut chain = Vec::new();
+        while let Some(r) = tree.rays.get(id) {
+            chain.push(r);
+            match r.parent {
+                Some(p) if chain.len() < 64 => id = p,
+                _ => break,
+            }
+        }
+        let mut job = egui::text::LayoutJob::default();
+        for (i, r) in chain.iter().rev().enumerate() {
+            let [cr, cg, cb, _] = crate::diagram::kind_color(r.kind);
+            let last = i + 1 == chain.len();
+            let format = egui::TextFormat {
+                font_id: egui::FontId::proportional(if last { 22.0 } else { 18.0 }),
+                color: egui::Color32::from_rgb(cr, cg, cb),
+                background: if last {
+                    egui::Color32::from_rgb(255, 240, 170)
+                } else {
+                    egui::Color32::TRANSPARENT
+                },
+                ..Default::default()
+            };
+            if i > 0 {
+                job.append(
+                    "  >  ",
+                    0.0,
+                    egui::TextFormat { font_id: egui::FontId::proportional(18.0), ..Default::default() },
+                );
+            }
+            job.append(&format!("ray {} {}", r.id, r.kind.name()), 0.0, format);
+        }
+        Some(job)
     }
 
     /// Render passes, file changes and the play clock.
@@ -180,21 +329,57 @@ impl RayscopeUi {
             return;
         }
         use egui::Key;
-        let pressed: Vec<Key> = ctx.input(|i| {
-            [Key::ArrowRight, Key::ArrowLeft, Key::Home, Key::End, Key::Space]
-                .into_iter()
-                .filter(|k| i.key_pressed(*k))
-                .collect()
-        });
+        let keys = [
+            Key::ArrowRight,
+            Key::ArrowLeft,
+            Key::ArrowDown,
+            Key::ArrowUp,
+            Key::PageDown,
+            Key::PageUp,
+            Key::Home,
+            Key::End,
+            Key::Space,
+            Key::A,
+            Key::B,
+            Key::Period,
+            Key::F,
+            Key::F5,
+            Key::Escape,
+        ];
+        let pressed: Vec<Key> = ctx.input(|i| keys.into_iter().filter(|k| i.key_pressed(*k)).collect());
         for key in pressed {
-            self.dispatch(match key {
-                Key::ArrowRight => Command::StepForward,
-                Key::ArrowLeft => Command::StepBack,
-                Key::Home => Command::StepFirst,
-                Key::End => Command::StepLast,
-                _ => Command::TogglePlay,
-            });
+            if let Some(command) = self.key_command(key) {
+                self.dispatch(command);
+            } else if key == Key::F {
+                let on = !self.fullscreen;
+                self.set_fullscreen(ctx, on);
+            }
         }
+    }
+
+    /// What a key does. With a lesson open, the keys presenter clickers send (PageDown,
+    /// PageUp, the arrows, Space) move through the lesson's steps; without one, the arrows
+    /// move through the event log. `None` for F, which toggles full screen outside the state.
+    pub fn key_command(&self, key: egui::Key) -> Option<Command> {
+        use egui::Key;
+        let lesson = self.state.lesson.is_some();
+        let presenting = self.state.presenting;
+        Some(match key {
+            Key::PageDown | Key::ArrowRight | Key::ArrowDown | Key::Space if lesson => Command::LessonNext,
+            Key::PageUp | Key::ArrowLeft | Key::ArrowUp if lesson => Command::LessonPrevious,
+            Key::Home if lesson => Command::LessonGoTo(0),
+            Key::End if lesson => Command::LessonGoTo(self.state.lesson.as_ref().map_or(0, |l| l.len() - 1)),
+            Key::A if lesson => Command::ToggleAnswer,
+            Key::B | Key::Period if presenting => Command::ToggleBlank,
+            Key::F5 if !presenting => Command::SetPresenting(true),
+            Key::Escape if presenting => Command::SetPresenting(false),
+            Key::ArrowRight if !lesson => Command::StepForward,
+            Key::ArrowLeft if !lesson => Command::StepBack,
+            Key::Home => Command::StepFirst,
+            Key::End => Command::StepLast,
+            Key::Space => Command::TogglePlay,
+            _ => return None,
+        })
     }
 
     /// Saves the full-resolution render as a PNG in the export folder.

@@ -70,7 +70,7 @@ impl RenderView {
         Rect::from_min_max((self.center - half).to_pos2(), (self.center + half).to_pos2())
     }
 
-    pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
+    pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui, presenting: bool) -> Option<Command> {
         let (w, h) = (state.scene.camera.width, state.scene.camera.height);
         let status = match (self.version == Some(state.scene_version), self.divisor) {
             (true, 1) => format!("Render {w}×{h}: done in {:.0} ms", self.pass_ms.iter().sum::<f64>()),
@@ -78,8 +78,10 @@ impl RenderView {
             (false, _) => format!("Render {w}×{h}: rendering…"),
         };
         // One line, always: the image must not move when the status text changes.
-        ui.add(egui::Label::new(status).truncate());
-        let avail = ui.available_size() - Vec2::new(0.0, 24.0);
+        if !presenting {
+            ui.add(egui::Label::new(status).truncate());
+        }
+        let avail = ui.available_size() - Vec2::new(0.0, if presenting { 0.0 } else { 24.0 });
         let aspect = w as f32 / h as f32;
         let size = if avail.x / avail.y.max(1.0) > aspect {
             Vec2::new(avail.y * aspect, avail.y)
@@ -187,7 +189,9 @@ impl RenderView {
                 self.zoom
             ),
         };
-        ui.add(egui::Label::new(egui::RichText::new(readout).monospace()).truncate());
+        if !presenting {
+            ui.add(egui::Label::new(egui::RichText::new(readout).monospace()).truncate());
+        }
         command
     }
 }

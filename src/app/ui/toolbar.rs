@@ -35,6 +35,7 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
         if ui.button("Reload").clicked() {
             app.dispatch(Command::ReloadScene);
         }
+        super::lesson_panel::picker(app, ui);
         ui.separator();
 
         let mut depth = app.state.settings.max_depth;

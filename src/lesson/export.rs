@@ -1,0 +1,272 @@
+//! `rayscope lesson LESSON --export DIR`: one 1920x1080 PNG per step and a self-contained
+//! `index.html` deck (the slides embedded, the narration as text, keys to move), written
+//! as one set so that a failed export leaves an earlier one whole.
+
+use super::markdown::{escape_html, to_html};
+use super::slide::{self, SlideError, SlideHeader};
+use super::{Lesson, LessonError, ResolvedStep};
+use crate::Image;
+use crate::image::ImageError;
+use crate::output::{OutputError, StagedFiles};
+use crate::render::try_render_with;
+use crate::tracer::NoObserver;
+use base64::Engine;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Why an export failed; each names the step or file concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// A step does not resolve.
+    #[error(transparent)]
+    Lesson(#[from] LessonError),
+    /// Rendering a step's scene failed.
+    #[error("{}:{line}: step {step} `{title}`: {cause}", file.display())]
+    Render {
+        /// The lesson file.
+        file: PathBuf,
+        /// The step's heading line.
+        line: usize,
+        /// 1-based step number.
+        step: usize,
+        /// Its title.
+        title: String,
+        /// What failed.
+        cause: ImageError,
+    },
+    /// Drawing a step's slide failed.
+    #[error("{}:{line}: step {step} `{title}`: {cause}", file.display())]
+    Slide {
+        /// The lesson file.
+        file: PathBuf,
+        /// The step's heading line.
+        line: usize,
+        /// 1-based step number.
+        step: usize,
+        /// Its title.
+        title: String,
+        /// What failed.
+        cause: SlideError,
+    },
+    /// The output folder cannot be made or is a file.
+    #[error("cannot export to {}: {cause}", path.display())]
+    Folder {
+        /// The folder asked for.
+        path: PathBuf,
+        /// What the system said.
+        cause: std::io::Error,
+    },
+    /// Writing the files failed (nothing of the new export is left).
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// What an export wrote.
+#[derive(Debug, Clone)]
+pub struct Exported {
+    /// The slide images, in step order.
+    pub slides: Vec<PathBuf>,
+    /// The deck.
+    pub index: PathBuf,
+}
+
+/// Renders shared between steps that show the same scene with the same settings.
+#[derive(Default)]
+struct Renders {
+    done: HashMap<String, Arc<Image>>,
+}
+
+impl Renders {
+    fn get(&mut self, step: &ResolvedStep) -> Result<Arc<Image>, ImageError> {
+        let key = format!(
+            "{}|{}|{:?}|{}|{:?}|{:?}",
+            step.scene_path.display(),
+            step.max_depth,
+            step.size,
+            step.samples_per_pixel,
+            step.sampler,
+            step.lights_on
+        );
+        if let Some(image) = self.done.get(&key) {
+            return Ok(Arc::clone(image));
+        }
+        let image = Arc::new(try_render_with(&step.scene, || NoObserver, &|| {})?.image);
+        self.done.insert(key, Arc::clone(&image));
+        Ok(image)
+    }
+}
+
+/// The file name of step `i` (0-based).
+#[must_use]
+pub fn slide_name(i: usize) -> String {
+    format!("step-{:02}.png", i + 1)
+}
+
+/// The slides of `lesson` (scenes found under `root`), as PNG bytes, with their steps.
+/// `progress(done, total)` is called after each slide.
+pub fn slides(
+    lesson: &Lesson,
+    root: &Path,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
+    let mut renders = Renders::default();
+    let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
+    let mut out = Vec::with_capacity(lesson.len());
+    for i in 0..lesson.len() {
+        let step = lesson.resolve_step(i, root)?;
+        let at = |step: &ResolvedStep| {
+            (lesson.file.clone(), lesson.steps[i].line, step.index + 1, step.title.clone())
+        };
+        let image = renders.get(&step).map_err(|cause| {
+            let (file, line, step, title) = at(&step);
+            ExportError::Render { file, line, step, title, cause }
+        })?;
+        let pixmap = slide::draw(&step, header, &image).map_err(|cause| {
+            let (file, line, step, title) = at(&step);
+            ExportError::Slide { file, line, step, title, cause }
+        })?;
+        let png = pixmap.encode_png().map_err(|e| {
+            let (file, line, step, title) = at(&step);
+            let cause = SlideError::Encode(e.to_string());
+            ExportError::Slide { file, line, step, title, cause }
+        })?;
+        out.push((step, png));
+        progress(i + 1, lesson.len());
+    }
+    Ok(out)
+}
+
+/// Exports `lesson` to `dir` (made if missing): `step-NN.png` for each step and
+/// `index.html`. Slides left from an earlier, longer export of the same folder are removed.
+pub fn export(
+    lesson: &Lesson,
+    root: &Path,
+    dir: &Path,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Exported, ExportError> {
+    if dir.exists() && !dir.is_dir() {
+        let cause = std::io::Error::other("it is a file, not a folder");
+        return Err(ExportError::Folder { path: dir.to_owned(), cause });
+    }
+    // Everything is traced and drawn before the first byte is written.
+    let slides = slides(lesson, root, progress)?;
+    std::fs::create_dir_all(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
+    let mut staged = StagedFiles::new();
+    let mut paths = Vec::with_capacity(slides.len());
+    for (i, (_, png)) in slides.iter().enumerate() {
+        let path = dir.join(slide_name(i));
+        staged.stage(&path, |w| w.write_all(png))?;
+        paths.push(path);
+    }
+    let index = dir.join("index.html");
+    let html = deck(lesson, &slides);
+    staged.stage(&index, |w| w.write_all(html.as_bytes()))?;
+    staged.commit()?;
+    let mut stale = slides.len();
+    while std::fs::remove_file(dir.join(slide_name(stale))).is_ok() {
+        stale += 1;
+    }
+    Ok(Exported { slides: paths, index })
+}
+
+/// The deck: every slide embedded as a data URI, the narration, question and answer as
+/// text, and a few lines of script for the keys. It refers to no other file.
+#[must_use]
+pub fn deck(lesson: &Lesson, slides: &[(ResolvedStep, Vec<u8>)]) -> String {
+    let b64 = base64::engine::general_purpose::STANDARD;
+    let title = escape_html(&lesson.title);
+    let mut html = String::new();
+    let _ = write!(
+        html,
+        "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{title}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n\
+         <header><span class=\"lesson\">{title}</span><span id=\"counter\"></span></header>\n<main>\n"
+    );
+    for (i, (step, png)) in slides.iter().enumerate() {
+        let n = i + 1;
+        let step_title = escape_html(&step.title);
+        let _ = write!(
+            html,
+            "<section class=\"slide\" id=\"step-{n}\" data-step=\"{n}\">\n\
+             <img alt=\"Step {n}: {step_title}\" src=\"data:image/png;base64,{}\">\n\
+             <div class=\"notes\">\n<h2>{n}. {step_title}</h2>\n",
+            b64.encode(png)
+        );
+        if let Some(intro) = &step.intro {
+            html.push_str(&to_html(intro));
+        }
+        html.push_str(&to_html(&step.narration));
+        if let Some(q) = &step.question {
+            let _ = writeln!(html, "<div class=\"question\"><strong>Question:</strong> {}</div>", to_html(q));
+        }
+        if let Some(a) = &step.answer {
+            let _ = writeln!(
+                html,
+                "<details class=\"answer\"><summary>Answer (press A)</summary>{}</details>",
+                to_html(a)
+            );
+        }
+        html.push_str("</div>\n</section>\n");
+    }
+    let _ = write!(
+        html,
+        "</main>\n<footer>&larr; &rarr; PageUp PageDown Space: move &middot; A: answer &middot; \
+         N: notes &middot; B: blank &middot; F: full screen</footer>\n<script>\n{SCRIPT}</script>\n</body>\n</html>\n"
+    );
+    html
+}
+
+const STYLE: &str = r"html, body { margin: 0; height: 100%; background: #1d1f24; color: #f2f2f0;
+  font: 20px/1.45 system-ui, sans-serif; }
+header { display: flex; justify-content: space-between; padding: 6px 16px; font-size: 15px; color: #b8bcc6; }
+main { height: calc(100% - 64px); }
+.slide { display: none; height: 100%; }
+.slide.current { display: flex; flex-direction: column; align-items: center; }
+.slide img { flex: 1 1 auto; min-height: 0; max-width: 100%; object-fit: contain; background: #fcfcfa; }
+.notes { display: none; max-width: 1100px; padding: 8px 24px; overflow: auto; max-height: 40%; }
+body.notes .notes { display: block; }
+body.notes .slide img { max-height: 58%; }
+.question { color: #ffc980; }
+.answer summary { cursor: pointer; color: #9ad0ff; }
+footer { text-align: center; font-size: 13px; color: #8a8e98; padding: 4px; }
+body.blank main, body.blank header, body.blank footer { visibility: hidden; }
+body.blank { background: #000; }
+code { font-family: ui-monospace, monospace; color: #ffb4c0; }
+";
+
+const SCRIPT: &str = r"(function () {
+  var slides = Array.prototype.slice.call(document.querySelectorAll('.slide'));
+  var counter = document.getElementById('counter');
+  var at = 0;
+  function show(i) {
+    at = Math.max(0, Math.min(slides.length - 1, i));
+    slides.forEach(function (s, k) { s.classList.toggle('current', k === at); });
+    counter.textContent = 'step ' + (at + 1) + ' of ' + slides.length;
+    if (location.hash !== '#' + (at + 1)) { history.replaceState(null, '', '#' + (at + 1)); }
+  }
+  document.addEventListener('keydown', function (e) {
+    var k = e.key;
+    if (k === 'ArrowRight' || k === 'ArrowDown' || k === 'PageDown' || k === ' ') { show(at + 1); }
+    else if (k === 'ArrowLeft' || k === 'ArrowUp' || k === 'PageUp') { show(at - 1); }
+    else if (k === 'Home') { show(0); }
+    else if (k === 'End') { show(slides.length - 1); }
+    else if (k === 'a' || k === 'A') {
+      var d = slides[at].querySelector('details');
+      if (d) { d.open = !d.open; document.body.classList.add('notes'); }
+    }
+    else if (k === 'n' || k === 'N') { document.body.classList.toggle('notes'); }
+    else if (k === 'b' || k === 'B' || k === '.') { document.body.classList.toggle('blank'); }
+    else if (k === 'f' || k === 'F' || k === 'F5') {
+      if (document.fullscreenElement) { document.exitFullscreen(); }
+      else if (document.documentElement.requestFullscreen) { document.documentElement.requestFullscreen(); }
+    }
+    else { return; }
+    e.preventDefault();
+  });
+  var start = parseInt(location.hash.slice(1), 10);
+  show(isNaN(start) ? 0 : start - 1);
+})();
+";
