@@ -187,6 +187,8 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         width: req.size.0,
         height: req.size.1,
         whole_scene: req.whole_scene,
+        framing: req.frame.into(),
+        legend: req.legend.into(),
         ..DiagramOptions::default()
     };
     let draw_one = |options: &DiagramOptions| -> Result<tiny_skia::Pixmap> {

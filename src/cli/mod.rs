@@ -157,6 +157,52 @@ pub struct DiagramArgs {
     /// Frame the whole scene, not just what the rays meet.
     #[arg(long)]
     pub whole_scene: bool,
+    /// What the view frames: the whole tree, or what the step is about (its ray, where it
+    /// came from and what it met).
+    #[arg(long, value_enum, default_value_t = FrameArg::Tree)]
+    pub frame: FrameArg,
+    /// How much legend to draw.
+    #[arg(long, value_enum, default_value_t = LegendArg::Full)]
+    pub legend: LegendArg,
+}
+
+/// `--frame`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrameArg {
+    /// Every ray of the tree, the same at every step.
+    Tree,
+    /// What the current step is about.
+    Step,
+}
+
+impl From<FrameArg> for rayscope::diagram::Framing {
+    fn from(f: FrameArg) -> Self {
+        match f {
+            FrameArg::Tree => rayscope::diagram::Framing::Tree,
+            FrameArg::Step => rayscope::diagram::Framing::Step,
+        }
+    }
+}
+
+/// `--legend`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LegendArg {
+    /// Every ray colour, the plane, the objects it misses.
+    Full,
+    /// One row: the ray kinds drawn and the step.
+    Compact,
+    /// No legend.
+    None,
+}
+
+impl From<LegendArg> for rayscope::diagram::LegendMode {
+    fn from(l: LegendArg) -> Self {
+        match l {
+            LegendArg::Full => rayscope::diagram::LegendMode::Full,
+            LegendArg::Compact => rayscope::diagram::LegendMode::Compact,
+            LegendArg::None => rayscope::diagram::LegendMode::Hidden,
+        }
+    }
 }
 
 /// Settings that override the scene file.

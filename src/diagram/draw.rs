@@ -104,6 +104,10 @@ fn step_focus(
     tree_pts: &[DVec2],
 ) -> Option<Vec<DVec2>> {
     let r = &tree.rays[progress.current?];
+    // The primary ray before its hit is known: what it is about is the whole scene ahead.
+    if r.parent.is_none() && !progress.resolved[r.id] {
+        return None;
+    }
     let [x0, y0, x1, y1] = bounds(tree_pts);
     let extent = (x1 - x0).max(y1 - y0).max(1e-9);
     let p = |q: DVec3| plane.project(q);
@@ -120,7 +124,7 @@ fn step_focus(
             None => start + dir.normalize_or_zero() * reach,
         }
     };
-    let own = end_of(r, 0.3 * extent);
+    let own = end_of(r, 0.12 * extent);
     let length = (own - p(r.origin)).length();
     // Context around the current ray: a little of where it came from and of what it spawned,
     // in proportion to its own length.
@@ -256,7 +260,8 @@ pub(super) fn draw(
     let (step, width, height) = (options.step, options.width, options.height);
     let mut c = Canvas::new(width, height, BACKGROUND)?;
     let (w, h) = (f64::from(width), f64::from(height));
-    let font = (h / 50.0).clamp(11.0, 18.0) as f32;
+    let text_scale = if options.text_scale.is_finite() { options.text_scale.clamp(0.5, 4.0) } else { 1.0 };
+    let font = ((h / 50.0).clamp(11.0, 18.0) * text_scale) as f32;
     let caption_h = f64::from(font) * 2.6;
     let area = (0.0, 0.0, w, h - caption_h);
     let sections = sections_of(scene, tree, plane);

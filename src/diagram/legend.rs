@@ -157,7 +157,13 @@ impl Legend {
         if rows.is_empty() {
             return Legend { rows, font, width: 0.0, height: 0.0 };
         }
-        let width = rows.iter().map(row_width).fold(0.0, f32::max) + 16.0;
+        let width = match mode {
+            // Text after the swatch column, whether or not the line has a swatch.
+            LegendMode::Full => {
+                rows.iter().flatten().map(|(_, t)| c.measure(t, font).0).fold(0.0, f32::max) + 44.0
+            }
+            _ => rows.iter().map(row_width).fold(0.0, f32::max) + 16.0,
+        };
         let height = font * 1.35 * rows.len() as f32 + 12.0;
         Legend { rows, font, width: f64::from(width), height: f64::from(height) }
     }

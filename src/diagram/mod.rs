@@ -53,6 +53,8 @@ pub struct DiagramOptions {
     pub view: Option<[f64; 4]>,
     /// How much legend to draw.
     pub legend: LegendMode,
+    /// Magnification of the text (1: sized for a screen; slides and projectors want more).
+    pub text_scale: f64,
 }
 
 /// What the diagram's automatic framing fits.
@@ -92,6 +94,7 @@ impl Default for DiagramOptions {
             framing: Framing::Tree,
             view: None,
             legend: LegendMode::Full,
+            text_scale: 1.0,
         }
     }
 }

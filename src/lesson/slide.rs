@@ -98,6 +98,38 @@ fn layout(c: &Canvas, blocks: &[Block], size: f32, width: f32) -> (Vec<Line>, f3
             *x = indent;
         };
         let code_block = block.kind == BlockKind::Code;
+        let mut word: Vec<(String, Style)> = Vec::new();
+        // Puts a word on the line, or on a new line if it does not fit (a word wider than
+        // the whole width is cut short).
+        let place =
+            |lines: &mut Vec<Line>, line: &mut Line, y: &mut f32, x: &mut f32, word: Vec<(String, Style)>| {
+                if word.is_empty() {
+                    return;
+                }
+                let width_of = |w: &[(String, Style)]| -> f32 {
+                    let n = w.len();
+                    w.iter()
+                        .enumerate()
+                        .map(|(i, (t, st))| {
+                            let t = if i + 1 == n { t.trim_end() } else { t.as_str() };
+                            c.measure_in(face(*st), t, size).0
+                        })
+                        .sum()
+                };
+                let w = width_of(&word);
+                if *x > indent && *x + w > width {
+                    new_line(lines, line, y, x);
+                }
+                for (i, (text, style)) in word.into_iter().enumerate() {
+                    let f = face(style);
+                    let text = if i == 0 && *x <= indent { text.trim_start().to_owned() } else { text };
+                    let text =
+                        if w > width - indent { c.fit_in(f, &text, size, width - indent) } else { text };
+                    let (advance, _) = c.measure_in(f, &text, size);
+                    line.pieces.push(Piece { x: *x, text, style });
+                    *x += advance;
+                }
+            };
         for (r, run) in block.runs.iter().enumerate() {
             if code_block {
                 if r > 0 {
@@ -107,25 +139,16 @@ fn layout(c: &Canvas, blocks: &[Block], size: f32, width: f32) -> (Vec<Line>, f3
                 line.pieces.push(Piece { x, text, style: run.style });
                 continue;
             }
-            // Words with the spaces before them, so that a line break drops the space.
-            for word in run.text.split_inclusive(' ') {
-                let f = face(run.style);
-                let (w, _) = c.measure_in(f, word.trim_end(), size);
-                let lead = x > indent;
-                if lead && x + w > width {
-                    new_line(&mut lines, &mut line, &mut y, &mut x);
+            // Pieces split after each space; a word is the pieces up to a space, so that
+            // `(` and the code that follows it stay together.
+            for piece in run.text.split_inclusive(' ') {
+                word.push((piece.to_owned(), run.style));
+                if piece.ends_with(' ') {
+                    place(&mut lines, &mut line, &mut y, &mut x, std::mem::take(&mut word));
                 }
-                let text = if x > indent || !word.starts_with(' ') { word } else { word.trim_start() };
-                let text = if w > width - indent {
-                    c.fit_in(f, text, size, width - indent)
-                } else {
-                    text.to_owned()
-                };
-                let (advance, _) = c.measure_in(f, &text, size);
-                line.pieces.push(Piece { x, text, style: run.style });
-                x += advance;
             }
         }
+        place(&mut lines, &mut line, &mut y, &mut x, std::mem::take(&mut word));
         y += line_height;
         lines.push(line);
     }
@@ -194,6 +217,10 @@ pub fn draw(step: &ResolvedStep, header: SlideHeader<'_>, image: &Image) -> Resu
         width: dw,
         height: dh,
         selected: step.highlight,
+        // As the app shows a step: framed on what it is about, with the compact legend.
+        framing: diagram::Framing::Step,
+        legend: diagram::LegendMode::Compact,
+        text_scale: 1.3,
         ..DiagramOptions::default()
     };
     let drawn = diagram::draw_pixel(&step.scene, &step.trace, step.sample, &options)?;

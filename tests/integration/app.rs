@@ -148,6 +148,7 @@ fn harness() -> Harness<'static, RayscopeUi> {
     let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
     Harness::builder()
+        .with_max_steps(16)
         .with_size(egui::vec2(1400.0, 860.0))
         .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui)
 }
@@ -271,6 +272,7 @@ fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let ui = RayscopeUi::new(SceneSource::File(path.clone()), &scenes, None);
     let mut h = Harness::builder()
+        .with_max_steps(16)
         .with_size(egui::vec2(1200.0, 800.0))
         .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
     h.run();
@@ -311,6 +313,7 @@ fn the_sample_slider_in_the_ui_moves_to_another_sample() {
     ui.dispatch(Command::SetImageSize(96, 72));
     ui.dispatch(Command::PickPixel(30, 50));
     let mut h = Harness::builder()
+        .with_max_steps(16)
         .with_size(egui::vec2(1400.0, 860.0))
         .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
     h.run();
@@ -320,4 +323,196 @@ fn the_sample_slider_in_the_ui_moves_to_another_sample() {
     h.key_press(egui::Key::ArrowRight);
     h.run();
     assert_eq!(h.state().state.pick.as_ref().unwrap().sample, 1);
+}
+
+// ---- Lessons in the debugger ----
+
+fn lesson_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lessons").join(name)
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The state shows step `i` of `lesson` as the lesson module resolves it on its own.
+fn assert_shows(s: &AppState, lesson: &rayscope::lesson::Lesson, i: usize) {
+    let expected = lesson.resolve_step(i, &root()).unwrap();
+    let session = s.lesson.as_ref().expect("a lesson is open");
+    assert_eq!(session.index, i);
+    assert_eq!(session.resolved.as_ref().unwrap().narration, expected.narration);
+    let pick = s.pick.as_ref().unwrap();
+    assert_eq!(pick.pixel, expected.pixel);
+    assert_eq!(pick.trace, expected.trace);
+    assert_eq!(s.step, expected.step, "step {i}");
+    assert_eq!(s.plane, expected.plane);
+    if let Some(h) = expected.highlight {
+        assert_eq!(s.selected, Some(h), "step {i}: the highlighted ray is selected");
+    }
+}
+
+#[test]
+fn a_lesson_opens_moves_and_closes_through_commands() {
+    let path = lesson_path("05-refraction.md");
+    let lesson = rayscope::lesson::Lesson::from_file(&path).unwrap();
+    let mut s = AppState::new(SceneSource::Builtin);
+    s.apply(Command::OpenLesson(path));
+    assert_shows(&s, &lesson, 0);
+    s.apply(Command::LessonPrevious);
+    assert_shows(&s, &lesson, 0);
+    for i in 1..lesson.len() {
+        s.apply(Command::LessonNext);
+        assert_shows(&s, &lesson, i);
+    }
+    s.apply(Command::LessonNext);
+    assert_shows(&s, &lesson, lesson.len() - 1);
+    s.apply(Command::LessonGoTo(1));
+    assert_shows(&s, &lesson, 1);
+    // The answer is hidden on each new step.
+    s.apply(Command::ToggleAnswer);
+    assert!(s.lesson.as_ref().unwrap().answer_shown);
+    s.apply(Command::LessonNext);
+    assert!(!s.lesson.as_ref().unwrap().answer_shown);
+    s.apply(Command::CloseLesson);
+    assert!(s.lesson.is_none());
+    assert!(s.pick.is_some(), "closing a lesson keeps the pixel on screen");
+}
+
+#[test]
+fn steps_on_the_same_scene_do_not_restart_the_render() {
+    let mut s = AppState::new(SceneSource::Builtin);
+    s.apply(Command::OpenLesson(lesson_path("05-refraction.md")));
+    let version = s.scene_version;
+    s.apply(Command::LessonNext);
+    assert_eq!(s.scene_version, version, "same scene, same settings: the render is kept");
+    // The recursion-depth lesson changes max_depth between steps: a new render.
+    s.apply(Command::OpenLesson(lesson_path("07-recursion-depth.md")));
+    let depth = s.settings.max_depth;
+    let version = s.scene_version;
+    s.apply(Command::LessonNext);
+    assert_ne!(s.settings.max_depth, depth);
+    assert_ne!(s.scene_version, version);
+}
+
+#[test]
+fn a_broken_lesson_says_where_and_changes_nothing() {
+    let path = temp_scene("broken-lesson", "---\ntitle: T\n---\n");
+    let mut s = mirror_glass();
+    s.apply(Command::OpenLesson(path));
+    assert!(s.lesson.is_none());
+    assert!(
+        s.error.as_deref().unwrap().contains("scene.json:1: the front matter has no `scene`"),
+        "{:?}",
+        s.error
+    );
+}
+
+#[test]
+fn presenter_mode_blanks_only_while_presenting_and_esc_leaves_it() {
+    let scenes = root().join("scenes");
+    let mut ui = RayscopeUi::new(SceneSource::Builtin, &scenes, None);
+    use egui::Key;
+    // Without a lesson the arrows step through the log.
+    assert_eq!(ui.key_command(Key::ArrowRight), Some(Command::StepForward));
+    ui.dispatch(Command::OpenLesson(lesson_path("05-refraction.md")));
+    for key in [Key::PageDown, Key::ArrowRight, Key::ArrowDown, Key::Space] {
+        assert_eq!(ui.key_command(key), Some(Command::LessonNext), "{key:?}");
+    }
+    for key in [Key::PageUp, Key::ArrowLeft, Key::ArrowUp] {
+        assert_eq!(ui.key_command(key), Some(Command::LessonPrevious), "{key:?}");
+    }
+    assert_eq!(ui.key_command(Key::B), None, "B blanks only in presenter mode");
+    assert_eq!(ui.key_command(Key::F5), Some(Command::SetPresenting(true)));
+    ui.dispatch(Command::SetPresenting(true));
+    assert_eq!(ui.key_command(Key::B), Some(Command::ToggleBlank));
+    ui.dispatch(Command::ToggleBlank);
+    assert!(ui.state.blank);
+    assert_eq!(ui.key_command(Key::Escape), Some(Command::SetPresenting(false)));
+    ui.dispatch(Command::SetPresenting(false));
+    assert!(!ui.state.presenting && !ui.state.blank, "leaving presenter mode unblanks");
+    ui.dispatch(Command::ToggleBlank);
+    assert!(!ui.state.blank);
+}
+
+#[test]
+fn a_guess_is_scored_against_the_true_ray_and_the_ray_is_revealed() {
+    let src = "---\ntitle: P\nscene: lecture-2d\n---\n\n## Guess\npixel: 320, 200\nshow: ray 2 spawn\npredict: ray 3\n\nWhere?\n";
+    // A lesson folder of its own, beside a copy of the scene it names.
+    let dir = std::env::temp_dir().join(format!("rayscope-predict-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("lessons")).unwrap();
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::copy(scene_path("lecture-2d"), dir.join("scenes/lecture-2d.json")).unwrap();
+    let path = dir.join("lessons/01-predict.md");
+    std::fs::write(&path, src).unwrap();
+    let mut s = AppState::new(SceneSource::Builtin);
+    s.apply(Command::OpenLesson(path));
+    assert_eq!(s.lesson.as_ref().unwrap().error, None);
+    let p = s.prediction.clone().expect("a predict step");
+    assert_eq!(p.ray, 3);
+    assert!(s.step < p.reveal);
+    let pick = s.pick.as_ref().unwrap();
+    let ray = pick.tree().rays[3].clone();
+    let plane = rayscope::diagram::CrossSection::choose(&s.scene, pick.tree(), s.plane);
+    let start = plane.project(ray.origin);
+    let along = glam::DVec2::new(ray.direction.dot(plane.u), ray.direction.dot(plane.v)).normalize();
+    // A guess one unit to the side of a point two units along: atan(1/2) off, one unit away.
+    let guess = start + along * 2.0 + along.perp();
+    s.apply(Command::Guess(guess.to_array()));
+    let (_, score) = s.prediction.as_ref().unwrap().guess.unwrap();
+    assert!((score.angle_degrees - 0.5f64.atan().to_degrees()).abs() < 1e-6, "{score:?}");
+    assert!((score.distance - 1.0).abs() < 1e-9, "{score:?}");
+    assert_eq!(s.step, p.reveal, "the true ray is drawn");
+    assert_eq!(s.selected, Some(3));
+    // A second guess changes nothing.
+    s.apply(Command::Guess([0.0, 0.0]));
+    assert_eq!(s.prediction.as_ref().unwrap().guess.unwrap().1, score);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Lessons").click();
+    h.run();
+    h.get_by_label("Refraction — Snell's law and total internal reflection").click();
+    h.run();
+    let path = lesson_path("05-refraction.md");
+    let lesson = rayscope::lesson::Lesson::from_file(&path).unwrap();
+    assert_shows(&h.state().state, &lesson, 0);
+    h.get_by_label_contains("step 1 of 4");
+    let mut narrations =
+        vec![h.state().state.lesson.as_ref().unwrap().resolved.as_ref().unwrap().narration.clone()];
+    let mut draws = h.state().diagram_draws();
+    for i in 1..=3 {
+        if i == 2 {
+            // What a presenter's clicker sends.
+            h.key_press(egui::Key::PageDown);
+        } else {
+            h.get_by_label("Next >").click();
+        }
+        h.run();
+        assert_shows(&h.state().state, &lesson, i);
+        h.get_by_label_contains(&format!("step {} of 4", i + 1));
+        let step = lesson.resolve_step(i, &root()).unwrap();
+        // The narration on screen is the step's, its first words found as a label.
+        let words: String = step.narration.chars().take(30).collect();
+        assert!(h.query_all_by_label_contains(&words).count() > 0, "step {i}: `{words}` is not shown");
+        let narration = h.state().state.lesson.as_ref().unwrap().resolved.as_ref().unwrap().narration.clone();
+        assert!(!narrations.contains(&narration), "step {i} shows an earlier narration");
+        narrations.push(narration);
+        let now = h.state().diagram_draws();
+        assert!(now > draws, "step {i}: the diagram was not redrawn");
+        draws = now;
+        if let Some(id) = step.highlight {
+            assert_eq!(h.state().state.selected, Some(id));
+        }
+    }
+    // Presenter mode from the panel, and back with Esc.
+    h.get_by_label("Present").click();
+    h.run();
+    assert!(h.state().state.presenting);
+    h.key_press(egui::Key::Escape);
+    h.run();
+    assert!(!h.state().state.presenting);
 }

@@ -29,3 +29,22 @@ pub fn shipped_names() -> Vec<String> {
 pub fn scene(json: &str) -> Scene {
     Scene::from_json_str(json, "test.json").unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// Exact comparison with `tests/integration/goldens/NAME.png` (`UPDATE_GOLDENS=1` rewrites
+/// it); a mismatch leaves the new drawing beside the golden as NAME.new.png.
+pub fn compare_with_golden(name: &str, pixmap: &tiny_skia::Pixmap) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/integration/goldens")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_GOLDENS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        pixmap.save_png(&path).unwrap();
+    }
+    let expected = tiny_skia::Pixmap::load_png(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
+    if expected.data() != pixmap.data() {
+        let new = path.with_extension("new.png");
+        pixmap.save_png(&new).unwrap();
+        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
+    }
+}

@@ -1,11 +1,10 @@
 //! The 2D cross-section view: geometry of the cut, the default plane, steps and goldens.
 
-use super::common::shipped;
+use super::common::{compare_with_golden, shipped};
 use rayscope::diagram::section::{Section, section};
 use rayscope::diagram::{CrossSection, DiagramOptions, PlaneChoice, draw, step_count};
 use rayscope::geometry::{RayKind, Shape, Sphere};
 use rayscope::trace_pixel;
-use std::path::PathBuf;
 
 fn plane_of(
     scene: &str,
@@ -198,25 +197,6 @@ fn the_sample_positions_of_different_samplers_draw_differently() {
     let trace = trace_pixel(&s, 10, 10).unwrap();
     let e = rayscope::diagram::draw_pixel(&s, &trace, 16, &DiagramOptions::default()).err().unwrap();
     assert_eq!(e.to_string(), "sample 16 does not exist: this pixel has samples 0 to 15");
-}
-
-/// Exact comparison with `tests/integration/goldens/NAME.png` (`UPDATE_GOLDENS=1` rewrites
-/// it); a mismatch leaves the new drawing beside the golden as NAME.new.png.
-fn compare_with_golden(name: &str, pixmap: &tiny_skia::Pixmap) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/integration/goldens")
-        .join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDENS").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        pixmap.save_png(&path).unwrap();
-    }
-    let expected = tiny_skia::Pixmap::load_png(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDENS=1 writes it)", path.display()));
-    if expected.data() != pixmap.data() {
-        let new = path.with_extension("new.png");
-        pixmap.save_png(&new).unwrap();
-        panic!("{name} differs from its golden; the new drawing is at {}", new.display());
-    }
 }
 
 #[test]

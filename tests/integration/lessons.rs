@@ -357,3 +357,43 @@ mod cli {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+#[cfg(feature = "cli")]
+mod cli_export {
+    use super::root;
+    use std::process::Command;
+
+    fn run(args: &[&str]) -> std::process::Output {
+        Command::new(env!("CARGO_BIN_EXE_rayscope")).args(args).current_dir(root()).output().unwrap()
+    }
+
+    #[test]
+    fn export_by_name_writes_slides_and_deck() {
+        let dir = std::env::temp_dir().join(format!("rayscope-cli-export-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let o = run(&["lesson", "ray-sphere", "--export", dir.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("wrote 4 slides"), "{err}");
+        for i in 1..=4 {
+            let png = std::fs::read(dir.join(format!("step-{i:02}.png"))).unwrap();
+            assert_eq!(&png[16..24], &[0, 0, 7, 128, 0, 0, 4, 56], "1920x1080");
+        }
+        assert!(dir.join("index.html").is_file());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn unknown_and_ambiguous_lesson_names_are_errors() {
+        let o = run(&["lesson", "no-such-topic", "--export", "/tmp/x"]);
+        assert_eq!(o.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("no-such-topic: no such lesson"), "{err}");
+        let o = run(&["app", "--present", "no-such-topic"]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("no such lesson"));
+        let o = run(&["app", "--help"]);
+        let help = String::from_utf8_lossy(&o.stdout);
+        assert!(help.contains("--present <LESSON>") && help.contains("--lesson <LESSON>"), "{help}");
+    }
+}

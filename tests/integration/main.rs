@@ -12,6 +12,7 @@ mod diagram;
 mod diagram_limits;
 mod distributed;
 mod fuzz;
+mod lesson_export;
 mod lessons;
 mod numbers;
 mod pixels;

@@ -26,13 +26,14 @@ struct Key {
 struct Move {
     from: [f64; 4],
     to: [f64; 4],
-    started: Instant,
+    /// egui's clock (seconds) when the move began: a test harness advances it per frame.
+    started: f64,
 }
 
 impl Move {
     /// The rectangle shown now, and whether the move is over.
-    fn at(&self, now: Instant) -> ([f64; 4], bool) {
-        let t = ((now - self.started).as_secs_f32() / MOVE_SECONDS).clamp(0.0, 1.0);
+    fn at(&self, now: f64) -> ([f64; 4], bool) {
+        let t = (((now - self.started) as f32) / MOVE_SECONDS).clamp(0.0, 1.0);
         // Ease in and out.
         let s = f64::from(t * t * (3.0 - 2.0 * t));
         let r = std::array::from_fn(|i| self.from[i] + (self.to[i] - self.from[i]) * s);
@@ -80,14 +81,13 @@ impl Default for DiagramView {
 impl DiagramView {
     /// The plane rectangle to draw now: the step's framing, reached by a smooth move from
     /// the last one when only the step changed.
-    fn view(&mut self, state: &AppState, options: &DiagramOptions, animate: bool) -> Option<[f64; 4]> {
+    fn view(&mut self, state: &AppState, options: &DiagramOptions, now: f64) -> Option<[f64; 4]> {
         let pick = state.pick.as_ref()?;
         let target = content(&state.scene, &pick.trace, pick.sample, options).ok()?;
         let place = (pick.pixel, pick.sample, state.plane, state.scene_version);
         let same_place = self.framed_for == Some(place);
         self.framed_for = Some(place);
-        let now = Instant::now();
-        match (self.shown, same_place && animate) {
+        match (self.shown, same_place) {
             (Some(shown), true) => {
                 let heading = self.moving.map_or(shown, |m| m.to);
                 if heading != target {
@@ -178,8 +178,10 @@ impl DiagramView {
             framing: state.framing,
             view: None,
             legend: if presenting { crate::diagram::LegendMode::Compact } else { state.legend },
+            text_scale: 1.0,
         };
-        options.view = self.view(state, &options, true);
+        let now = ui.input(|i| i.time);
+        options.view = self.view(state, &options, now);
         let key = Key {
             version: state.scene_version,
             pixel: pick.pixel,

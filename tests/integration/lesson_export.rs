@@ -1,0 +1,174 @@
+//! Lesson slides and decks: every shipped lesson exports, the deck refers to nothing
+//! outside itself, one slide against its golden, exports that fail leave the old deck,
+//! and predict steps resolve and score.
+
+use super::common::compare_with_golden;
+use rayscope::lesson::export::{export, slide_name, slides};
+use rayscope::lesson::slide::{SLIDE_HEIGHT, SLIDE_WIDTH};
+use rayscope::lesson::{Lesson, lessons_in};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rayscope-export-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// How many distinct colours a slide has: a blank or single-colour image has one or two.
+fn distinct_colors(png: &[u8]) -> usize {
+    let p = tiny_skia::Pixmap::decode_png(png).unwrap();
+    assert_eq!((p.width(), p.height()), (SLIDE_WIDTH, SLIDE_HEIGHT));
+    let mut seen: Vec<u32> = p
+        .pixels()
+        .iter()
+        .step_by(97)
+        .map(|c| u32::from_le_bytes([c.red(), c.green(), c.blue(), 0]))
+        .collect();
+    seen.sort_unstable();
+    seen.dedup();
+    seen.len()
+}
+
+#[test]
+fn every_shipped_lesson_exports_one_full_slide_per_step() {
+    let files = lessons_in(&root().join("lessons"));
+    assert!(files.len() >= 12);
+    for file in files {
+        let lesson = Lesson::from_file(&file).unwrap();
+        let mut calls = 0;
+        let out = slides(&lesson, &root(), &mut |done, total| {
+            calls += 1;
+            assert_eq!((done, total), (calls, lesson.len()));
+        })
+        .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        assert_eq!(out.len(), lesson.len());
+        for (step, png) in &out {
+            // A slide holds a render, a diagram and text: hundreds of colours, not a blank page.
+            let n = distinct_colors(png);
+            assert!(n > 200, "{} step {}: only {n} colours", file.display(), step.title);
+        }
+    }
+}
+
+#[test]
+fn the_deck_is_self_contained_and_holds_every_step_with_its_numbers() {
+    let dir = temp_dir("deck");
+    let lesson = Lesson::from_file(root().join("lessons/05-refraction.md")).unwrap();
+    let done = export(&lesson, &root(), &dir, &mut |_, _| {}).unwrap();
+    assert_eq!(done.slides.len(), lesson.len());
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    // Every image is embedded; nothing else is referred to.
+    assert_eq!(html.matches("<img ").count(), lesson.len());
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), lesson.len());
+    for attr in ["src=\"http", "href=", "src=\"//", "@import", "url("] {
+        assert!(!html.contains(attr), "index.html has {attr}");
+    }
+    assert!(!html.contains("<link"), "index.html links a file");
+    // The numbers are the tracer's, filled in, in the text as on the slides.
+    for i in 0..lesson.len() {
+        let step = lesson.resolve_step(i, &root()).unwrap();
+        let first_line = step.narration.lines().next().unwrap();
+        let words: String = first_line.chars().take(40).collect();
+        let escaped = words.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        assert!(html.contains(&escaped), "step {i}: `{words}` is not in the deck");
+        assert!(dir.join(slide_name(i)).is_file());
+    }
+    assert!(!html.contains("{ray"), "an unfilled placeholder is left");
+    let theta = lesson.resolve_step(0, &root()).unwrap();
+    let t = theta.tree().rays[0].fresnel.unwrap().cos_i.acos().to_degrees();
+    assert!(html.contains(&format!("θi = {t:.1}°")), "θi of ray 0 ({t:.1}°) is not in the deck");
+    // The keys a presenter clicker sends move the deck.
+    for key in ["PageDown", "PageUp", "ArrowRight", "ArrowLeft", "' '"] {
+        assert!(html.contains(key), "the deck script does not handle {key}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_deck() {
+    let dir = temp_dir("stale");
+    let long = Lesson::from_file(root().join("lessons/05-refraction.md")).unwrap();
+    export(&long, &root(), &dir, &mut |_, _| {}).unwrap();
+    assert!(dir.join(slide_name(long.len() - 1)).is_file());
+    let short = Lesson::from_str(
+        "---\ntitle: Short\nscene: lecture-2d\n---\n\n## Only\npixel: 320, 200\n\nOne step.\n",
+        root().join("lessons/short.md"),
+    )
+    .unwrap();
+    export(&short, &root(), &dir, &mut |_, _| {}).unwrap();
+    assert!(dir.join(slide_name(0)).is_file());
+    assert!(!dir.join(slide_name(1)).exists(), "a slide of the longer export is left");
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(index.contains("<title>Short</title>"));
+
+    // A lesson whose second step does not resolve: nothing is written, the deck stays.
+    let broken = Lesson::from_str(
+        "---\ntitle: Broken\nscene: lecture-2d\n---\n\n## One\npixel: 320, 200\n\nFine.\n\n\
+         ## Two\n\nThe {ray 99 t}.\n",
+        root().join("lessons/broken.md"),
+    )
+    .unwrap();
+    let e = export(&broken, &root(), &dir, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("broken.md:13"), "{e}");
+    assert_eq!(std::fs::read_to_string(dir.join("index.html")).unwrap(), index);
+
+    // A file where the folder should be is named.
+    let file = dir.join("index.html");
+    let e = export(&short, &root(), &file, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("index.html") && e.contains("not a folder"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_first_slide_of_the_ray_casting_lesson_matches_its_golden() {
+    let lesson = Lesson::from_file(root().join("lessons/01-ray-casting.md")).unwrap();
+    let step = lesson.resolve_step(0, &root()).unwrap();
+    let image = rayscope::render::render(&step.scene);
+    let header = rayscope::lesson::slide::SlideHeader { lesson: &lesson.title, steps: lesson.len() };
+    let slide = rayscope::lesson::slide::draw(&step, header, &image).unwrap();
+    compare_with_golden("slide-01-ray-casting-1", &slide);
+}
+
+fn predict_step(settings: &str) -> Result<rayscope::lesson::ResolvedStep, rayscope::lesson::LessonError> {
+    let src =
+        format!("---\ntitle: P\nscene: lecture-2d\n---\n\n## Guess\npixel: 320, 200\n{settings}\n\nWhere?\n");
+    Lesson::from_str(&src, Path::new("lessons/p.md"))?.resolve_step(0, &root())
+}
+
+#[test]
+fn predict_steps_name_a_ray_not_yet_drawn() {
+    // Before ray 3 is spawned: ray 3 is predicted and known after its hit.
+    let s = predict_step("show: ray 2 spawn\npredict: ray 3").unwrap();
+    let tree = s.tree();
+    let (ray, known) = s.predict.unwrap();
+    assert_eq!(ray, 3);
+    let hit = tree.events.iter().position(|e| {
+        e.ray() == 3 && matches!(e, rayscope::Event::Hit { .. } | rayscope::Event::Miss { .. })
+    });
+    assert_eq!(Some(known - 1), hit);
+    assert!(
+        s.step
+            <= tree
+                .events
+                .iter()
+                .position(|e| matches!(e, rayscope::Event::Spawn { .. }) && e.ray() == 3)
+                .unwrap()
+    );
+    // `next`: the first ray spawned after the step shown.
+    let next = predict_step("show: ray 0 hit\npredict: next").unwrap();
+    let after = &next.tree().events[next.step..];
+    let first = after.iter().find(|e| matches!(e, rayscope::Event::Spawn { .. })).unwrap().ray();
+    assert_eq!(next.predict.map(|p| p.0), Some(first));
+    // A ray already drawn, or none left, is an error on the predict line.
+    let e = predict_step("show: last\npredict: ray 1").unwrap_err();
+    assert_eq!(e.line, 9, "{e}");
+    assert!(e.what.contains("already drawn"), "{e}");
+    let e = predict_step("show: last\npredict: next").unwrap_err();
+    assert!(e.what.contains("no ray spawned after"), "{e}");
+    let e = predict_step("predict: ray three").unwrap_err();
+    assert!(e.what.contains("not a whole number"), "{e}");
+}
