@@ -144,6 +144,9 @@ pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
         if let Some(h) = step.highlight {
             outln!("[highlight: ray {h}]")?;
         }
+        if let Some((ray, reveal)) = step.predict {
+            outln!("[predict: ray {ray}, drawn at step {reveal}]")?;
+        }
         outln!("{}", step.narration)?;
         if let (Some(q), Some(a)) = (&step.question, &step.answer) {
             outln!("? {q}\n! {a}")?;

@@ -111,20 +111,20 @@ fn step_focus(
     let [x0, y0, x1, y1] = bounds(tree_pts);
     let extent = (x1 - x0).max(y1 - y0).max(1e-9);
     let p = |q: DVec3| plane.project(q);
-    // A ray's end as the step knows it, at most `reach` from its start (a miss or an
-    // unresolved ray: a stub of that length).
-    let end_of = |ray: &RayRecord, reach: f64| {
+    // A ray's end as the step knows it: its hit, at most `cap` from its start, or for a
+    // miss or a ray not yet resolved a stub `reach` long.
+    let end_of = |ray: &RayRecord, reach: f64, cap: f64| {
         let start = p(ray.origin);
         let dir = DVec2::new(ray.direction.dot(plane.u), ray.direction.dot(plane.v));
         match ray_end(scene, ray).filter(|_| progress.resolved[ray.id]) {
             Some(e) => {
                 let e = p(e);
-                start + (e - start).clamp_length_max(reach)
+                start + (e - start).clamp_length_max(cap)
             }
             None => start + dir.normalize_or_zero() * reach,
         }
     };
-    let own = end_of(r, 0.12 * extent);
+    let own = end_of(r, 0.12 * extent, 0.5 * extent);
     let length = (own - p(r.origin)).length();
     // Context around the current ray: a little of where it came from and of what it spawned,
     // in proportion to its own length.
@@ -137,7 +137,7 @@ fn step_focus(
     for k in tree.children(r.id).filter(|k| progress.spawned[k.id]) {
         // Shadow rays run to their lights, which may be far: their starts are enough.
         if k.kind != RayKind::Shadow {
-            pts.push(end_of(k, context));
+            pts.push(end_of(k, context, context));
         }
     }
     // The cut of the object the ray meets, when it is no larger than the tree.

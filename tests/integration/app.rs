@@ -480,7 +480,27 @@ fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
     let path = lesson_path("05-refraction.md");
     let lesson = rayscope::lesson::Lesson::from_file(&path).unwrap();
     assert_shows(&h.state().state, &lesson, 0);
-    h.get_by_label_contains("step 1 of 4");
+    let n = lesson.len();
+    h.get_by_label_contains(&format!("step 1 of {n}"));
+    // The first step is a predict step: a click in the diagram is the guess, and the true
+    // ray is drawn.
+    let p = h.state().state.prediction.clone().expect("step 1 predicts a ray");
+    let at = h.get_by_label("Cross-section diagram").rect().center();
+    h.event(egui::Event::PointerMoved(at));
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        });
+        h.step();
+    }
+    h.run();
+    let state = &h.state().state;
+    assert!(state.prediction.as_ref().unwrap().guess.is_some(), "the click was not taken as a guess");
+    assert_eq!(state.step, p.reveal);
+    assert!(h.query_all_by_label_contains(&format!("Ray {}: ", p.ray)).count() > 0, "the score is not shown");
     let mut narrations =
         vec![h.state().state.lesson.as_ref().unwrap().resolved.as_ref().unwrap().narration.clone()];
     let mut draws = h.state().diagram_draws();
@@ -493,7 +513,7 @@ fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
         }
         h.run();
         assert_shows(&h.state().state, &lesson, i);
-        h.get_by_label_contains(&format!("step {} of 4", i + 1));
+        h.get_by_label_contains(&format!("step {} of {n}", i + 1));
         let step = lesson.resolve_step(i, &root()).unwrap();
         // The narration on screen is the step's, its first words found as a label.
         let words: String = step.narration.chars().take(30).collect();

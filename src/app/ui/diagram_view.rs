@@ -175,7 +175,12 @@ impl DiagramView {
             selected: state.selected,
             zoom: self.zoom,
             pan: self.pan,
-            framing: state.framing,
+            // While the class guesses, the whole tree: framing the step would hint at the answer.
+            framing: if state.prediction.as_ref().is_some_and(|p| p.guess.is_none()) {
+                Framing::Tree
+            } else {
+                state.framing
+            },
             view: None,
             legend: if presenting { crate::diagram::LegendMode::Compact } else { state.legend },
             text_scale: 1.0,

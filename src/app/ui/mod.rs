@@ -207,7 +207,7 @@ impl RayscopeUi {
             let avail = ui.available_size();
             let cam = &self.state.scene.camera;
             let aspect = cam.width as f32 / cam.height.max(1) as f32;
-            let render_w = (avail.x * 0.5).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
+            let render_w = (avail.x * 0.58).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
             let top_down = egui::Layout::top_down(egui::Align::Min);
             ui.horizontal_top(|ui| {
                 ui.allocate_ui_with_layout(egui::vec2(render_w, avail.y), top_down, |ui| {
@@ -239,16 +239,16 @@ impl RayscopeUi {
         let height = ui.available_height();
         let mut commands = Vec::new();
         egui::Panel::left("presenter-left").exact_size(width * 0.4).resizable(false).show(ui, |ui| {
-            ui.allocate_ui(egui::vec2(ui.available_width(), height * 0.46), |ui| {
+            ui.allocate_ui(egui::vec2(ui.available_width(), height * 0.42), |ui| {
                 commands.extend(self.render.show(&self.state, ui, true));
             });
             if let Some(path) = self.selected_path() {
                 ui.label(path);
             }
             ui.separator();
-            lesson_panel::show(self, ui, 24.0);
+            lesson_panel::show(self, ui, 22.0);
             if self.state.lesson.is_none() {
-                ui.label(egui::RichText::new(self.state.caption()).size(24.0));
+                ui.label(egui::RichText::new(self.state.caption()).size(22.0));
             }
         });
         egui::CentralPanel::default().show(ui, |ui| {

@@ -52,9 +52,15 @@ impl RenderView {
         }
         self.pass_ms.push(pass.elapsed.as_secs_f64() * 1e3);
         let image = to_color_image(&pass.image);
+        // Crisp pixels when magnified; smoothed, not dropped, when the view is smaller.
+        let filter = egui::TextureOptions {
+            magnification: egui::TextureFilter::Nearest,
+            minification: egui::TextureFilter::Linear,
+            ..egui::TextureOptions::NEAREST
+        };
         match &mut self.texture {
-            Some(t) => t.set(image, egui::TextureOptions::NEAREST),
-            None => self.texture = Some(ctx.load_texture("render", image, egui::TextureOptions::NEAREST)),
+            Some(t) => t.set(image, filter),
+            None => self.texture = Some(ctx.load_texture("render", image, filter)),
         }
         self.version = Some(pass.version);
         self.divisor = pass.divisor;
