@@ -26,6 +26,8 @@ pub const MAX_NAME_CHARS: usize = 200;
 pub const MAX_DIAGNOSTICS: usize = 100;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
+/// Largest lesson file read, in bytes.
+pub const MAX_LESSON_BYTES: u64 = 4 * 1024 * 1024;
 /// Largest environment image file read, in bytes.
 pub const MAX_ENVIRONMENT_BYTES: u64 = 256 * 1024 * 1024;
 /// Most texels in an environment image (width × height), checked against the file's

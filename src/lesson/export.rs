@@ -150,6 +150,21 @@ pub fn export(
         let cause = std::io::Error::other("it is a file, not a folder");
         return Err(ExportError::Folder { path: dir.to_owned(), cause });
     }
+    // An index.html that this program did not write is the user's: never replace it.
+    let index = dir.join("index.html");
+    if index.exists() {
+        // The mark is in the head: the first few kilobytes tell.
+        let mut head = Vec::new();
+        let read = std::fs::File::open(&index)
+            .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, 4096), &mut head));
+        let ours = read.is_ok() && head.windows(GENERATOR.len()).any(|w| w == GENERATOR.as_bytes());
+        if !ours {
+            let cause = std::io::Error::other(
+                "it holds an index.html that rayscope did not write; export to an empty or new folder",
+            );
+            return Err(ExportError::Folder { path: dir.to_owned(), cause });
+        }
+    }
     // Everything is traced and drawn before the first byte is written.
     let slides = slides(lesson, root, progress)?;
     std::fs::create_dir_all(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
@@ -160,7 +175,6 @@ pub fn export(
         staged.stage(&path, |w| w.write_all(png))?;
         paths.push(path);
     }
-    let index = dir.join("index.html");
     let html = deck(lesson, &slides);
     staged.stage(&index, |w| w.write_all(html.as_bytes()))?;
     staged.commit()?;
@@ -181,7 +195,7 @@ pub fn deck(lesson: &Lesson, slides: &[(ResolvedStep, Vec<u8>)]) -> String {
     let _ = write!(
         html,
         "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n{GENERATOR}\n\
          <title>{title}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n\
          <header><span class=\"lesson\">{title}</span><span id=\"counter\"></span></header>\n<main>\n"
     );
@@ -218,6 +232,9 @@ pub fn deck(lesson: &Lesson, slides: &[(ResolvedStep, Vec<u8>)]) -> String {
     );
     html
 }
+
+/// The mark of a deck this program wrote (an export replaces only such an index.html).
+const GENERATOR: &str = "<meta name=\"generator\" content=\"rayscope lesson --export\">";
 
 const STYLE: &str = r"html, body { margin: 0; height: 100%; background: #1d1f24; color: #f2f2f0;
   font: 20px/1.45 system-ui, sans-serif; }

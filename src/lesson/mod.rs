@@ -258,9 +258,16 @@ impl Lesson {
     /// Reads and parses a lesson file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Lesson, LessonError> {
         let path = path.as_ref();
-        let src = std::fs::read_to_string(path)
+        // A regular file of bounded size, so that a FIFO or a device cannot hang the run.
+        let bytes = crate::scene::read_regular_file(path, crate::limits::MAX_LESSON_BYTES)
             .map_err(|e| LessonError::new(path, 1, format!("cannot read the lesson: {e}")))?;
-        Lesson::from_str(&src, path)
+        let src = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let line = e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count() + 1;
+            LessonError::new(path, line, format!("the lesson is not UTF-8 text (byte {at})"))
+        })?;
+        let src = src.strip_prefix('\u{feff}').unwrap_or(&src);
+        Lesson::from_str(src, path)
     }
 
     /// The folder scenes resolve from when none is given: the parent of the lesson's folder

@@ -116,6 +116,16 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     assert!(e.contains("broken.md:13"), "{e}");
     assert_eq!(std::fs::read_to_string(dir.join("index.html")).unwrap(), index);
 
+    // A folder holding someone else's index.html is refused, the file untouched.
+    let theirs = temp_dir("theirs");
+    std::fs::create_dir_all(&theirs).unwrap();
+    std::fs::write(theirs.join("index.html"), "<html>my course page</html>").unwrap();
+    let e = export(&short, &root(), &theirs, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("index.html that rayscope did not write"), "{e}");
+    assert_eq!(std::fs::read_to_string(theirs.join("index.html")).unwrap(), "<html>my course page</html>");
+    assert!(!theirs.join(slide_name(0)).exists());
+    std::fs::remove_dir_all(&theirs).unwrap();
+
     // A file where the folder should be is named.
     let file = dir.join("index.html");
     let e = export(&short, &root(), &file, &mut |_, _| {}).unwrap_err().to_string();
@@ -131,6 +141,19 @@ fn the_first_slide_of_the_ray_casting_lesson_matches_its_golden() {
     let header = rayscope::lesson::slide::SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let slide = rayscope::lesson::slide::draw(&step, header, &image).unwrap();
     compare_with_golden("slide-01-ray-casting-1", &slide);
+}
+
+#[test]
+fn a_lesson_path_that_is_not_a_text_file_is_an_error_not_a_hang() {
+    let e = Lesson::from_file("/dev/zero").unwrap_err();
+    assert!(e.to_string().starts_with("/dev/zero:1: cannot read the lesson: not a regular file"), "{e}");
+    let dir = temp_dir("binary");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("01-binary.md");
+    std::fs::write(&path, b"---\ntitle: T\n\xff\xfe\n").unwrap();
+    let e = Lesson::from_file(&path).unwrap_err();
+    assert_eq!((e.line, e.what.as_str()), (3, "the lesson is not UTF-8 text (byte 13)"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn predict_step(settings: &str) -> Result<rayscope::lesson::ResolvedStep, rayscope::lesson::LessonError> {
