@@ -26,6 +26,9 @@ pub const MAX_NAME_CHARS: usize = 200;
 pub const MAX_DIAGNOSTICS: usize = 100;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
+/// Most cells of a uniform grid along one axis.
+pub const MAX_GRID_RESOLUTION: u32 = crate::accel::grid::MAX_RESOLUTION;
+
 /// Largest lesson file read, in bytes.
 pub const MAX_LESSON_BYTES: u64 = 4 * 1024 * 1024;
 /// Largest environment image file read, in bytes.
@@ -77,6 +80,11 @@ pub fn max_depth(value: u32) -> Result<u32, String> {
 /// Samples per pixel.
 pub fn samples(value: u32) -> Result<u32, String> {
     between(value, 1, MAX_SAMPLES, "")
+}
+
+/// Cells of a uniform grid along one axis.
+pub fn grid_resolution(value: u32) -> Result<u32, String> {
+    between(value, 1, MAX_GRID_RESOLUTION, "")
 }
 
 /// Worker threads.

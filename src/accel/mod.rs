@@ -1,232 +1,263 @@
-//! Bounding volumes: a bounding volume hierarchy over the objects that have bounds.
+//! Acceleration structures: which primitives a ray is tested against.
 //!
-//! The lecture's remedy for "every ray is tested against every object": bounding boxes,
-//! nested. A scene with few objects keeps the plain loop (it is faster there, and models no
-//! more than the scene needs); from [`BVH_THRESHOLD`] bounded objects on, the scene builds a
-//! [`Bvh`]. Infinite planes have no bounds and are always tested. The hierarchy returns
-//! exactly the hit the plain loop returns (nearest `t`, the lower object index on a tie), so
-//! images and trees do not depend on it.
+//! The lecture's remedies for "every ray is tested against every object", each a variant
+//! of [`Accel`]: test everything ([`AccelKind::None`]), test each object's bounding box
+//! first ([`AccelKind::Boxes`]), a hierarchy of boxes ([`AccelKind::Bvh`]) and uniform
+//! spatial subdivision walked cell by cell ([`AccelKind::Grid`]). [`AccelKind::Auto`], the
+//! default, takes what the scene needs: the plain loop for a few objects, the hierarchy
+//! for many.
+//!
+//! The seam: a structure is built from the primitives' bounds only
+//! ([`Shape::bounds`](crate::geometry::Shape::bounds); `None` for an infinite plane, which
+//! every structure tests on every ray) and queried with the primitive test as a closure,
+//! so this module knows nothing of scenes. Every structure returns exactly the hit the
+//! plain loop returns (the nearest `t`, the lower index on a tie), so images and ray
+//! trees do not depend on the choice. Each query reports its work to a [`Cost`]: the
+//! no-op `()` when rendering, a [`RayCost`] when the debugger records a tree.
 
-mod aabb;
+mod bvh;
+pub mod grid;
+mod list;
 
-pub use aabb::Aabb;
+pub use bvh::Bvh;
+pub use grid::Grid;
+pub use list::BoxList;
 
-use crate::geometry::Ray;
-use crate::scene::Object;
+use crate::geometry::{Aabb, Ray};
+use serde::{Deserialize, Serialize};
 
-/// The number of bounded objects from which a scene builds a hierarchy.
+/// From this many bounded primitives on, [`AccelKind::Auto`] builds a hierarchy; below it
+/// the plain loop is faster (and models no more than the scene needs).
 pub const BVH_THRESHOLD: usize = 12;
-/// Objects per leaf at most.
-const LEAF_SIZE: usize = 4;
-/// The deepest a node may be: past `MAX_DEPTH - 32` the build splits at the median, which
-/// halves the objects at every level, so no tree gets deeper than this.
-const MAX_DEPTH: usize = 96;
-/// Bins per axis for the surface area heuristic.
-const BINS: usize = 12;
 
-/// The bin of centroid coordinate `c` in `[lo, hi]`.
-fn bin_of(c: f64, lo: f64, hi: f64) -> usize {
-    (((c - lo) / (hi - lo)) * BINS as f64).clamp(0.0, BINS as f64 - 1.0) as usize
+/// Which structure a scene uses (`settings.accel`, `--accel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AccelKind {
+    /// Every primitive is tested: the lecture's baseline.
+    None,
+    /// Each primitive's bounding box is tested first, the primitive only if its box is hit.
+    Boxes,
+    /// A bounding volume hierarchy (binary, surface area heuristic).
+    Bvh,
+    /// A uniform grid walked with a 3D DDA (Amanatides and Woo).
+    Grid,
+    /// What the scene needs: `none` below [`BVH_THRESHOLD`] bounded primitives, else `bvh`.
+    #[default]
+    Auto,
 }
 
-/// Partitions `items` by the best binned surface-area-heuristic split over the three axes
-/// and returns the split point, or `None` if every centroid falls into one place or a leaf
-/// is cheaper.
-fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
-    let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
-    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins on the left)
-    for axis in 0..3 {
-        let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
-        if hi - lo <= 0.0 {
-            continue;
-        }
-        let mut counts = [0usize; BINS];
-        let mut boxes = [Aabb::EMPTY; BINS];
-        for (_, b) in items.iter() {
-            let k = bin_of(b.centre()[axis], lo, hi);
-            counts[k] += 1;
-            boxes[k] = boxes[k].union(b);
-        }
-        for left_bins in 1..BINS {
-            let nl: usize = counts[..left_bins].iter().sum();
-            let nr: usize = counts[left_bins..].iter().sum();
-            if nl == 0 || nr == 0 {
-                continue;
-            }
-            let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-            let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-            let cost = bl.area() * nl as f64 + br.area() * nr as f64;
-            if best.is_none_or(|(c, _, _)| cost < c) {
-                best = Some((cost, axis, left_bins));
-            }
+impl AccelKind {
+    /// Every choice, in the order benchmarks list them.
+    pub const ALL: [AccelKind; 5] =
+        [AccelKind::None, AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid, AccelKind::Auto];
+
+    /// The name as written in scene files and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            AccelKind::None => "none",
+            AccelKind::Boxes => "boxes",
+            AccelKind::Bvh => "bvh",
+            AccelKind::Grid => "grid",
+            AccelKind::Auto => "auto",
         }
     }
-    let (cost, axis, left_bins) = best?;
-    if cost >= bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE {
-        return None;
-    }
-    let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
-    // A stable partition keeps the build deterministic.
-    let (mut left, right): (Vec<_>, Vec<_>) =
-        items.iter().partition(|(_, b)| bin_of(b.centre()[axis], lo, hi) < left_bins);
-    let mid = left.len();
-    left.extend(right);
-    items.copy_from_slice(&left);
-    Some(mid)
 }
 
-/// A node: a box and either two children or a run of objects.
+/// What one ray's queries cost.
+pub trait Cost {
+    /// `n` bounding boxes were tested.
+    #[inline(always)]
+    fn boxes(&mut self, n: u32) {
+        let _ = n;
+    }
+    /// A primitive was tested.
+    #[inline(always)]
+    fn primitive(&mut self) {}
+    /// A node of a hierarchy was visited.
+    #[inline(always)]
+    fn node(&mut self) {}
+    /// A cell of a grid was visited.
+    #[inline(always)]
+    fn cell(&mut self) {}
+}
+
+/// Counting nothing: what rendering passes, so counting costs nothing there.
+impl Cost for () {}
+
+/// The counts of one ray's queries, as ray trees record them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct RayCost {
+    /// Bounding boxes tested (for a hierarchy, every slab test: the node's own box and the
+    /// two children's entry points used to order them).
+    pub boxes_tested: u32,
+    /// Primitive intersection tests.
+    pub primitives_tested: u32,
+    /// Hierarchy nodes visited.
+    pub nodes_visited: u32,
+    /// Grid cells visited.
+    pub cells_visited: u32,
+}
+
+impl RayCost {
+    /// Box and primitive tests together: the ray's total intersection tests.
+    #[must_use]
+    pub fn tests(&self) -> u32 {
+        self.boxes_tested.saturating_add(self.primitives_tested)
+    }
+
+    /// In words, zero counts left out: `12 boxes, 3 primitives, 6 nodes`.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        let parts: Vec<String> = [
+            (self.boxes_tested, "box", "boxes"),
+            (self.primitives_tested, "primitive", "primitives"),
+            (self.nodes_visited, "node", "nodes"),
+            (self.cells_visited, "cell", "cells"),
+        ]
+        .iter()
+        .filter(|(n, _, _)| *n > 0)
+        .map(|(n, one, many)| format!("{n} {}", if *n == 1 { one } else { many }))
+        .collect();
+        if parts.is_empty() { "no tests".into() } else { parts.join(", ") }
+    }
+
+    /// The sum of two costs.
+    #[must_use]
+    pub fn plus(self, o: RayCost) -> RayCost {
+        RayCost {
+            boxes_tested: self.boxes_tested.saturating_add(o.boxes_tested),
+            primitives_tested: self.primitives_tested.saturating_add(o.primitives_tested),
+            nodes_visited: self.nodes_visited.saturating_add(o.nodes_visited),
+            cells_visited: self.cells_visited.saturating_add(o.cells_visited),
+        }
+    }
+}
+
+impl Cost for RayCost {
+    #[inline(always)]
+    fn boxes(&mut self, n: u32) {
+        self.boxes_tested = self.boxes_tested.saturating_add(n);
+    }
+    #[inline(always)]
+    fn primitive(&mut self) {
+        self.primitives_tested = self.primitives_tested.saturating_add(1);
+    }
+    #[inline(always)]
+    fn node(&mut self) {
+        self.nodes_visited = self.nodes_visited.saturating_add(1);
+    }
+    #[inline(always)]
+    fn cell(&mut self) {
+        self.cells_visited = self.cells_visited.saturating_add(1);
+    }
+}
+
+/// A built structure: the closed set of the lecture's methods.
 #[derive(Debug, Clone, PartialEq)]
-struct Node {
-    bounds: Aabb,
-    /// Leaf: `first..first + count` in `order`; inner: `count == 0`, children at `first`
-    /// and `first + 1`.
-    first: u32,
-    count: u32,
+pub enum Accel {
+    /// Every primitive, in order.
+    List {
+        /// How many.
+        count: usize,
+    },
+    /// Each bounded primitive's box first.
+    Boxes(BoxList),
+    /// A bounding volume hierarchy.
+    Bvh(Bvh),
+    /// A uniform grid.
+    Grid(Grid),
 }
 
-/// A bounding volume hierarchy (median split on the widest axis of the centroids).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Bvh {
-    nodes: Vec<Node>,
-    /// Object indices, in leaf order.
-    order: Vec<u32>,
-    /// Objects without bounds (planes), tested on every ray.
-    unbounded: Vec<u32>,
-}
-
-impl Bvh {
-    /// Builds the hierarchy; `time` is the shutter interval moving objects are bounded over.
-    /// Objects are referred to by their index in `objects`.
+impl Accel {
+    /// Builds the structure `kind` asks for over primitives with these bounds (`None`:
+    /// unbounded); `grid_resolution` overrides the grid's cells per axis.
     #[must_use]
-    pub fn build(objects: &[Object], time: [f64; 2]) -> Bvh {
-        let mut items: Vec<(u32, Aabb)> = Vec::new();
-        let mut unbounded = Vec::new();
-        for (i, o) in objects.iter().enumerate() {
-            match Aabb::of(&o.shape, time) {
-                Some(b) => items.push((i as u32, b)),
-                None => unbounded.push(i as u32),
+    pub fn build(kind: AccelKind, bounds: &[Option<Aabb>], grid_resolution: Option<[u32; 3]>) -> Accel {
+        match kind {
+            AccelKind::None => Accel::List { count: bounds.len() },
+            AccelKind::Boxes => Accel::Boxes(BoxList::build(bounds)),
+            AccelKind::Bvh => Accel::Bvh(Bvh::build(bounds)),
+            AccelKind::Grid => Accel::Grid(Grid::build(bounds, grid_resolution)),
+            AccelKind::Auto => {
+                let bounded = bounds.iter().filter(|b| b.is_some()).count();
+                if bounded >= BVH_THRESHOLD {
+                    Accel::Bvh(Bvh::build(bounds))
+                } else {
+                    Accel::List { count: bounds.len() }
+                }
             }
         }
-        let mut bvh = Bvh { nodes: Vec::new(), order: Vec::with_capacity(items.len()), unbounded };
-        if !items.is_empty() {
-            bvh.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
-            bvh.split(0, &mut items, 0);
-        }
-        bvh
     }
 
-    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)], depth: usize) {
-        let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
-        if items.len() <= LEAF_SIZE {
-            self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
-            self.order.extend(items.iter().map(|(i, _)| *i));
-            return;
-        }
-        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds) } else { None };
-        let mid = match sah {
-            Some(mid) => mid,
-            None => {
-                // All centroids in one place, or no split pays: split at the median.
-                let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
-                let axis = centroids.widest_axis();
-                let mid = items.len() / 2;
-                items.select_nth_unstable_by(mid, |a, b| {
-                    a.1.centre()[axis].total_cmp(&b.1.centre()[axis]).then(a.0.cmp(&b.0))
-                });
-                mid
-            }
-        };
-        let first = self.nodes.len() as u32;
-        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
-        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
-        self.nodes[node] = Node { bounds, first, count: 0 };
-        let (left, right) = items.split_at_mut(mid);
-        self.split(first as usize, left, depth + 1);
-        self.split(first as usize + 1, right, depth + 1);
-    }
-
-    /// The nearest hit `(object, t)` among `objects`, exactly as a plain loop finds it.
+    /// Which structure this is (never `Auto`).
     #[must_use]
-    pub fn intersect(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
-        let consider = |i: u32| {
-            let i = i as usize;
-            let mut probe = *ray;
-            if let Some((_, t)) = best {
-                probe.t_max = t.next_up(); // ties are kept: the lower index wins below
-            }
-            if let Some(t) = objects[i].shape.intersect(&probe)
-                && best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
-            {
-                best = Some((i, t));
-            }
-            Some(best.map_or(ray.t_max, |(_, t)| t))
-        };
-        self.traverse(ray, true, consider);
-        best
+    pub fn kind(&self) -> AccelKind {
+        match self {
+            Accel::List { .. } => AccelKind::None,
+            Accel::Boxes(_) => AccelKind::Boxes,
+            Accel::Bvh(_) => AccelKind::Bvh,
+            Accel::Grid(_) => AccelKind::Grid,
+        }
     }
 
-    /// Any hit before `ray.t_max` (the first found).
+    /// Bytes the structure holds beyond the primitives.
     #[must_use]
-    pub fn occluded(&self, objects: &[Object], ray: &Ray) -> Option<(usize, f64)> {
-        let mut found = None;
-        self.traverse(ray, false, |i| {
-            let i = i as usize;
-            found = objects[i].shape.intersect(ray).map(|t| (i, t));
-            if found.is_some() { None } else { Some(ray.t_max) }
-        });
-        found
+    pub fn memory(&self) -> usize {
+        match self {
+            Accel::List { .. } => 0,
+            Accel::Boxes(b) => b.memory(),
+            Accel::Bvh(b) => b.memory(),
+            Accel::Grid(g) => g.memory(),
+        }
     }
 
-    /// Offers every object whose boxes the ray meets to `visit`, the unbounded ones first;
-    /// `visit` returns the current limit on `t` (boxes entered beyond it are skipped) or
-    /// `None` to stop. With `nearest_first` the nearer child of a node is visited first.
+    /// The nearest hit `(primitive, t)` in `(0, ray.t_max)`: the smallest `t`, the lower
+    /// index on a tie. `test(i, ray)` is primitive `i`'s intersection test.
     #[inline]
-    fn traverse(&self, ray: &Ray, nearest_first: bool, mut visit: impl FnMut(u32) -> Option<f64>) {
-        let mut limit = ray.t_max;
-        for &i in &self.unbounded {
-            match visit(i) {
-                Some(l) => limit = l,
-                None => return,
-            }
-        }
-        if self.nodes.is_empty() {
-            return;
-        }
-        let inv = ray.direction.recip();
-        // The build keeps the depth below MAX_DEPTH, so two pushes per level always fit.
-        let mut stack = [0u32; 2 * MAX_DEPTH + 2];
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let node = &self.nodes[stack[top] as usize];
-            if !node.bounds.hit(ray, inv, limit) {
-                continue;
-            }
-            if node.count > 0 {
-                for k in node.first..node.first + node.count {
-                    match visit(self.order[k as usize]) {
-                        Some(l) => limit = l,
-                        None => return,
+    pub fn intersect<C: Cost>(
+        &self,
+        ray: &Ray,
+        cost: &mut C,
+        mut test: impl FnMut(usize, &Ray) -> Option<f64>,
+    ) -> Option<(usize, f64)> {
+        match self {
+            Accel::List { count } => {
+                let mut best: Option<(usize, f64)> = None;
+                let mut probe = *ray;
+                for i in 0..*count {
+                    cost.primitive();
+                    if let Some(t) = test(i, &probe) {
+                        probe.t_max = t;
+                        best = Some((i, t));
                     }
                 }
-                continue;
+                best
             }
-            let (a, b) = (node.first, node.first + 1);
-            let far_first = nearest_first
-                && self.nodes[b as usize].bounds.entry(ray, inv)
-                    < self.nodes[a as usize].bounds.entry(ray, inv);
-            let (near, far) = if far_first { (b, a) } else { (a, b) };
-            stack[top] = far;
-            stack[top + 1] = near;
-            top += 2;
+            Accel::Boxes(b) => b.intersect(ray, cost, test),
+            Accel::Bvh(b) => b.intersect(ray, cost, test),
+            Accel::Grid(g) => g.intersect(ray, cost, test),
         }
     }
 
-    /// Nodes in the hierarchy.
-    #[must_use]
-    pub fn node_count(&self) -> usize {
-        self.nodes.len()
+    /// Some hit in `(0, ray.t_max)`, if there is one (which one depends on the structure;
+    /// only whether there is one is the same for all).
+    #[inline]
+    pub fn occluded<C: Cost>(
+        &self,
+        ray: &Ray,
+        cost: &mut C,
+        mut test: impl FnMut(usize, &Ray) -> Option<f64>,
+    ) -> Option<(usize, f64)> {
+        match self {
+            Accel::List { count } => (0..*count).find_map(|i| {
+                cost.primitive();
+                test(i, ray).map(|t| (i, t))
+            }),
+            Accel::Boxes(b) => b.occluded(ray, cost, test),
+            Accel::Bvh(b) => b.occluded(ray, cost, test),
+            Accel::Grid(g) => g.occluded(ray, cost, test),
+        }
     }
 }

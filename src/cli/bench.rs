@@ -239,7 +239,8 @@ fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<
 /// For the scenes that build a bounding volume hierarchy: rays per second with it and with
 /// every object tested, all threads, in the same run.
 fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
-    let accelerated: Vec<&Scene> = scenes.iter().filter(|s| s.acceleration.is_some()).collect();
+    let accelerated: Vec<&Scene> =
+        scenes.iter().filter(|s| s.acceleration.kind() != rayscope::accel::AccelKind::None).collect();
     if accelerated.is_empty() {
         return Ok(());
     }

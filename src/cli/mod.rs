@@ -223,6 +223,37 @@ struct Overrides {
     /// Where the samples go in the pixel.
     #[arg(long, value_enum)]
     sampler: Option<SamplerArg>,
+    /// The acceleration structure (the image is the same with every one).
+    #[arg(long, value_enum)]
+    accel: Option<AccelArg>,
+}
+
+/// `--accel`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccelArg {
+    /// Test every object (the lecture's baseline).
+    None,
+    /// Test each object's bounding box first.
+    Boxes,
+    /// A bounding volume hierarchy (binary, surface area heuristic).
+    Bvh,
+    /// A uniform grid walked cell by cell (3D DDA).
+    Grid,
+    /// What the scene needs: no structure for a few objects, a hierarchy for many.
+    Auto,
+}
+
+impl From<AccelArg> for rayscope::accel::AccelKind {
+    fn from(a: AccelArg) -> Self {
+        use rayscope::accel::AccelKind;
+        match a {
+            AccelArg::None => AccelKind::None,
+            AccelArg::Boxes => AccelKind::Boxes,
+            AccelArg::Bvh => AccelKind::Bvh,
+            AccelArg::Grid => AccelKind::Grid,
+            AccelArg::Auto => AccelKind::Auto,
+        }
+    }
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -336,6 +367,9 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
             SamplerArg::Random => rayscope::sampling::Sampler::Random,
             SamplerArg::Stratified => rayscope::sampling::Sampler::Stratified,
         });
+    }
+    if let Some(a) = overrides.accel {
+        scene = scene.with_accel(a.into());
     }
     Ok(scene)
 }

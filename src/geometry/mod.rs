@@ -1,5 +1,6 @@
 //! Rays, shapes and their intersections.
 
+mod aabb;
 mod aabox;
 mod plane;
 mod ray;
@@ -7,6 +8,7 @@ mod shape;
 mod sphere;
 mod triangle;
 
+pub use aabb::Aabb;
 pub use aabox::AaBox;
 pub use plane::Plane;
 pub use ray::{Ray, RayKind, SurfacePoint, gamma, offset_origin, spawn_ray, spawn_ray_to};

@@ -43,6 +43,14 @@ impl Shape {
         }
     }
 
+    /// The shape's bounding box over the time interval `time` (a moving sphere's whole
+    /// sweep), padded so that the slab test never culls a ray the shape test would hit;
+    /// `None` for an infinite plane.
+    #[must_use]
+    pub fn bounds(&self, time: [f64; 2]) -> Option<super::Aabb> {
+        super::Aabb::of(self, time)
+    }
+
     /// The shape's type name as written in scene files.
     #[must_use]
     pub fn type_name(&self) -> &'static str {

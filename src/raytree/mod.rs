@@ -86,6 +86,9 @@ pub struct RayRecord {
     pub color: Color,
     /// Why it has no further children (`None` if it spawned reflected/refracted rays).
     pub stop: Option<Stop>,
+    /// What finding its hit cost: boxes and primitives tested, nodes or cells visited, in
+    /// the scene's acceleration structure.
+    pub cost: crate::accel::RayCost,
 }
 
 /// One step of the recursion, in the order the tracer ran it.

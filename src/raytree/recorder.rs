@@ -133,6 +133,16 @@ impl Observer for Recorder<'_> {
         true
     }
 
+    fn wants_cost(&self) -> bool {
+        true
+    }
+
+    fn ray_cost(&mut self, cost: &crate::accel::RayCost) {
+        if let Some(r) = self.current() {
+            r.cost = *cost;
+        }
+    }
+
     fn sample_started(&mut self, sample: &CameraSample) {
         self.sample = Some(*sample);
     }
@@ -170,6 +180,7 @@ impl Observer for Recorder<'_> {
             local: None,
             color: Color::ZERO,
             stop: None,
+            cost: crate::accel::RayCost::default(),
         });
         self.stack.push(Some(id));
         self.events.push(Event::Spawn { ray: id, kind, parent });

@@ -60,7 +60,7 @@ impl RayTree {
                     let _ = write!(out, " -> light {light}: reached, returns {}", rgb(r.color));
                 }
             }
-            out.push('\n');
+            let _ = writeln!(out, "  cost: {}", r.cost.describe());
             return;
         }
         match &r.hit {
@@ -78,7 +78,7 @@ impl RayTree {
         if let Some(stop) = r.stop {
             let _ = write!(out, "  [{}]", stop.name());
         }
-        out.push('\n');
+        let _ = writeln!(out, "  cost: {}", r.cost.describe());
         if let Some(f) = &r.fresnel {
             let cos_t = f.cos_t.map_or("-".into(), |c| format!("{c:.4}"));
             let tir = if f.total_internal_reflection { "  total internal reflection" } else { "" };

@@ -150,7 +150,7 @@ pub(crate) fn build(
         materials,
         objects,
         warnings: Vec::new(),
-        acceleration: None,
+        acceleration: crate::accel::Accel::List { count: 0 },
     };
     Ok((scene, ck.warnings))
 }
@@ -269,6 +269,11 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
             .unwrap_or(1),
         sampler: s.sampler,
         ray_budget: s.ray_budget.and_then(|b| ck.check(&p.key("ray_budget"), limits::ray_budget(b))),
+        accel: s.accel,
+        grid_resolution: s.grid_resolution.and_then(|r| {
+            let checked = r.iter().try_for_each(|&n| limits::grid_resolution(n).map(drop)).map(|()| r);
+            ck.check(&p.key("grid_resolution"), checked)
+        }),
     }
 }
 

@@ -24,7 +24,7 @@ pub use error::{Diagnostic, SceneError};
 pub use file::read_regular_file;
 pub use spec::SceneSpec;
 
-use crate::accel::{BVH_THRESHOLD, Bvh};
+use crate::accel::{Accel, AccelKind, Cost};
 use crate::geometry::{Ray, Shape};
 use crate::limits::{self, shorten};
 use crate::sampling::Sampler;
@@ -74,6 +74,10 @@ pub struct Settings {
     /// The most rays one pixel may trace, over all its samples, if the scene sets it (see
     /// [`Settings::ray_budget`] for the one used).
     pub ray_budget: Option<u64>,
+    /// The acceleration structure asked for (`auto`: what the scene needs).
+    pub accel: crate::accel::AccelKind,
+    /// Cells per axis of a uniform grid, if the scene sets them.
+    pub grid_resolution: Option<[u32; 3]>,
 }
 
 impl Settings {
@@ -118,10 +122,10 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Problems that do not stop rendering (a degenerate triangle, say).
     pub warnings: Vec<Diagnostic>,
-    /// The bounding volume hierarchy over `objects`, built when there are enough of them
-    /// (see [`crate::accel`]). After changing `objects` or the shutter, call
+    /// The acceleration structure over `objects` that `settings.accel` asks for (see
+    /// [`crate::accel`]). After changing `objects`, the shutter or `settings.accel`, call
     /// [`Scene::rebuild_acceleration`].
-    pub acceleration: Option<Bvh>,
+    pub acceleration: Accel,
 }
 
 impl Scene {
@@ -228,20 +232,27 @@ impl Scene {
         }
     }
 
-    /// Builds (or drops) the bounding volume hierarchy for the objects as they are now: one
-    /// is built from [`BVH_THRESHOLD`] bounded objects on.
+    /// Builds the acceleration structure `settings.accel` asks for over the objects as they
+    /// are now.
     pub fn rebuild_acceleration(&mut self) {
-        let bounded = self.objects.iter().filter(|o| !matches!(o.shape, Shape::Plane(_))).count();
-        self.acceleration =
-            (bounded >= BVH_THRESHOLD).then(|| Bvh::build(&self.objects, self.camera.shutter));
+        let shutter = self.camera.shutter;
+        let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(shutter)).collect();
+        self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution);
     }
 
-    /// This scene traced by testing every object (the baseline the hierarchy is measured
+    /// This scene with another acceleration structure (the image is the same).
+    #[must_use]
+    pub fn with_accel(mut self, kind: AccelKind) -> Scene {
+        self.settings.accel = kind;
+        self.rebuild_acceleration();
+        self
+    }
+
+    /// This scene traced by testing every object (the baseline structures are measured
     /// against).
     #[must_use]
-    pub fn without_acceleration(mut self) -> Scene {
-        self.acceleration = None;
-        self
+    pub fn without_acceleration(self) -> Scene {
+        self.with_accel(AccelKind::None)
     }
 
     /// The nearest hit: object index and `t` (on equal `t`, the lower index).
@@ -252,31 +263,31 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<(usize, f64)> {
-        let ray = &within_reach(ray);
-        if let Some(bvh) = &self.acceleration {
-            return bvh.intersect(&self.objects, ray);
-        }
-        let mut best: Option<(usize, f64)> = None;
-        let mut probe = *ray;
-        for (i, object) in self.objects.iter().enumerate() {
-            if let Some(t) = object.shape.intersect(&probe) {
-                probe.t_max = t;
-                best = Some((i, t));
-            }
-        }
-        best
+        self.intersect_counted(ray, &mut ())
     }
 
-    /// Any hit before `ray.t_max` (the first object found, in object order); like
+    /// [`Scene::intersect`], reporting the work to `cost`.
+    #[inline]
+    pub fn intersect_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
+        let ray = &within_reach(ray);
+        let objects = &self.objects;
+        self.acceleration.intersect(ray, cost, |i, r| objects[i].shape.intersect(r))
+    }
+
+    /// Any hit before `ray.t_max` (which one depends on the structure); like
     /// [`Scene::intersect`], nothing beyond [`MAX_RAY_DISTANCE`](limits::MAX_RAY_DISTANCE).
     #[inline]
     #[must_use]
     pub fn occluded(&self, ray: &Ray) -> Option<(usize, f64)> {
+        self.occluded_counted(ray, &mut ())
+    }
+
+    /// [`Scene::occluded`], reporting the work to `cost`.
+    #[inline]
+    pub fn occluded_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         let ray = &within_reach(ray);
-        if let Some(bvh) = &self.acceleration {
-            return bvh.occluded(&self.objects, ray);
-        }
-        self.objects.iter().enumerate().find_map(|(i, o)| o.shape.intersect(ray).map(|t| (i, t)))
+        let objects = &self.objects;
+        self.acceleration.occluded(ray, cost, |i, r| objects[i].shape.intersect(r))
     }
 
     /// How the debugger names an object: its name, or its type and index.

@@ -114,11 +114,31 @@ pub struct SettingsSpec {
     /// A pixel that reaches it stops tracing; its tree says so and `render` counts it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ray_budget: Option<u64>,
+    /// The acceleration structure: `none`, `boxes`, `bvh`, `grid` or `auto` (the default:
+    /// the plain loop for a few objects, a hierarchy for many). The image is the same
+    /// whatever is chosen; only the speed and the recorded cost differ.
+    #[serde(skip_serializing_if = "is_auto")]
+    pub accel: crate::accel::AccelKind,
+    /// Cells per axis of the `grid` (default: from the object count).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grid_resolution: Option<[u32; 3]>,
+}
+
+fn is_auto(a: &crate::accel::AccelKind) -> bool {
+    *a == crate::accel::AccelKind::Auto
 }
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        SettingsSpec { max_depth: 5, cutoff: 1e-3, samples_per_pixel: 1, sampler: None, ray_budget: None }
+        SettingsSpec {
+            max_depth: 5,
+            cutoff: 1e-3,
+            samples_per_pixel: 1,
+            sampler: None,
+            ray_budget: None,
+            accel: crate::accel::AccelKind::Auto,
+            grid_resolution: None,
+        }
     }
 }
 

@@ -155,7 +155,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             _ => self.stats.secondary += 1,
         }
         self.observer.ray_started(kind, depth, ray, weight, None);
-        let Some((object, t)) = self.scene.intersect(ray) else {
+        let Some((object, t)) = self.nearest(ray) else {
             self.observer.ray_missed();
             let color = self.scene.miss_color(ray.direction);
             self.observer.ray_finished(color, Some(Stop::Miss));
@@ -312,6 +312,20 @@ impl<'a, O: Observer> Tracer<'a, O> {
         (color, None)
     }
 
+    /// The nearest hit of `ray`, its cost reported if the observer wants it (a rendering
+    /// observer does not, and then nothing is counted).
+    #[inline]
+    fn nearest(&mut self, ray: &Ray) -> Option<(usize, f64)> {
+        if self.observer.wants_cost() {
+            let mut cost = crate::accel::RayCost::default();
+            let hit = self.scene.intersect_counted(ray, &mut cost);
+            self.observer.ray_cost(&cost);
+            hit
+        } else {
+            self.scene.intersect(ray)
+        }
+    }
+
     /// Traces the shadow ray towards light `index`; true if nothing blocks it. With the
     /// pixel's ray budget spent it casts nothing and returns false (the light is unseen).
     fn light_visible(&mut self, ray: &Ray, index: usize, depth: u32, weight: f64, radiance: Color) -> bool {
@@ -323,7 +337,12 @@ impl<'a, O: Observer> Tracer<'a, O> {
         self.stats.shadow += 1;
         self.observer.ray_started(RayKind::Shadow, depth, ray, weight, Some(index));
         let blocker = if self.observer.wants_nearest_blocker() {
-            self.scene.intersect(ray)
+            self.nearest(ray)
+        } else if self.observer.wants_cost() {
+            let mut cost = crate::accel::RayCost::default();
+            let blocker = self.scene.occluded_counted(ray, &mut cost);
+            self.observer.ray_cost(&cost);
+            blocker
         } else {
             self.scene.occluded(ray)
         };

@@ -76,6 +76,19 @@ pub trait Observer {
         false
     }
 
+    /// Whether the observer wants each ray's query cost ([`Observer::ray_cost`]). When
+    /// false (rendering), nothing is counted at all.
+    #[inline(always)]
+    fn wants_cost(&self) -> bool {
+        false
+    }
+
+    /// What finding the current ray's hit cost in the acceleration structure.
+    #[inline(always)]
+    fn ray_cost(&mut self, cost: &crate::accel::RayCost) {
+        let _ = cost;
+    }
+
     /// A camera sample of the pixel starts; its primary ray follows.
     #[inline(always)]
     fn sample_started(&mut self, sample: &CameraSample) {
@@ -132,6 +145,12 @@ impl Observer for NoObserver {}
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn wants_nearest_blocker(&self) -> bool {
         (**self).wants_nearest_blocker()
+    }
+    fn wants_cost(&self) -> bool {
+        (**self).wants_cost()
+    }
+    fn ray_cost(&mut self, cost: &crate::accel::RayCost) {
+        (**self).ray_cost(cost);
     }
     fn sample_started(&mut self, sample: &CameraSample) {
         (**self).sample_started(sample);

@@ -1,7 +1,9 @@
-//! The bounding volume hierarchy returns exactly what testing every object returns.
+//! Every acceleration structure returns exactly what testing every object returns: the
+//! same hits, the same images, the same ray trees (but for what they cost).
 
-use super::common::shipped;
+use super::common::{shipped, shipped_names};
 use glam::DVec3;
+use rayscope::accel::{AccelKind, RayCost};
 use rayscope::geometry::Ray;
 use rayscope::sampling::SampleRng;
 use rayscope::{Scene, render};
@@ -25,34 +27,131 @@ fn rays(scene: &Scene, n: u32) -> Vec<Ray> {
     out
 }
 
+const STRUCTURES: [AccelKind; 4] = [AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid, AccelKind::Auto];
+
 #[test]
-fn the_hierarchy_finds_exactly_the_hits_of_the_plain_loop() {
-    for name in ["rtiow-final", "aa-edges"] {
-        let scene = shipped(name, 64, 36);
-        assert!(scene.acceleration.is_some(), "{name} has enough objects for a hierarchy");
-        let plain = scene.clone().without_acceleration();
-        for ray in rays(&scene, 4000) {
-            let (a, b) = (scene.intersect(&ray), plain.intersect(&ray));
-            assert_eq!(a.map(|(i, t)| (i, t.to_bits())), b.map(|(i, t)| (i, t.to_bits())), "{name}: {ray:?}");
-            assert_eq!(scene.occluded(&ray).is_some(), plain.occluded(&ray).is_some(), "{name}: {ray:?}");
+fn every_structure_finds_exactly_the_hits_of_the_plain_loop() {
+    for name in ["rtiow-final", "aa-edges", "default", "mirror-glass"] {
+        let plain = shipped(name, 64, 36).without_acceleration();
+        assert_eq!(plain.acceleration.kind(), AccelKind::None);
+        for kind in STRUCTURES {
+            let scene = plain.clone().with_accel(kind);
+            for ray in rays(&scene, 3000) {
+                let (a, b) = (scene.intersect(&ray), plain.intersect(&ray));
+                assert_eq!(
+                    a.map(|(i, t)| (i, t.to_bits())),
+                    b.map(|(i, t)| (i, t.to_bits())),
+                    "{name}, {kind:?}: {ray:?}"
+                );
+                assert_eq!(
+                    scene.occluded(&ray).is_some(),
+                    plain.occluded(&ray).is_some(),
+                    "{name}, {kind:?}: {ray:?}"
+                );
+            }
         }
     }
 }
 
 #[test]
-fn renders_are_the_same_with_and_without_the_hierarchy() {
-    for name in ["rtiow-final", "aa-edges"] {
-        let mut scene = shipped(name, 48, 27);
-        scene.settings.samples_per_pixel = 2;
-        assert_eq!(render(&scene), render(&scene.clone().without_acceleration()), "{name}");
+fn every_shipped_scene_renders_the_same_with_every_structure() {
+    for name in shipped_names() {
+        let mut scene = shipped(&name, 40, 24);
+        scene.settings.samples_per_pixel = scene.settings.samples_per_pixel.min(2);
+        let expected = render(&scene.clone().without_acceleration());
+        for kind in STRUCTURES {
+            assert_eq!(render(&scene.clone().with_accel(kind)), expected, "{name} with {kind:?}");
+        }
+    }
+}
+
+/// A tree with the query costs set aside: what must not depend on the structure.
+fn without_costs(mut t: rayscope::raytree::PixelTrace) -> rayscope::raytree::PixelTrace {
+    for tree in &mut t.samples {
+        for r in &mut tree.rays {
+            r.cost = RayCost::default();
+        }
+    }
+    t
+}
+
+#[test]
+fn ray_trees_are_the_same_with_every_structure_but_for_their_cost() {
+    let plain = shipped("rtiow-final", 160, 90).without_acceleration();
+    let bvh = plain.clone().with_accel(AccelKind::Bvh);
+    let grid = plain.clone().with_accel(AccelKind::Grid);
+    for (x, y) in [(80, 45), (20, 70), (140, 10)] {
+        let expected = rayscope::trace_pixel(&plain, x, y).unwrap();
+        for scene in [&bvh, &grid, &plain.clone().with_accel(AccelKind::Boxes)] {
+            let t = rayscope::trace_pixel(scene, x, y).unwrap();
+            assert_eq!(without_costs(t.clone()), without_costs(expected.clone()));
+        }
+        // The cost is each structure's own: every object for the plain loop, a few boxes
+        // and primitives for the hierarchy, cells for the grid.
+        let n = plain.objects.len() as u32;
+        let p0 = &expected.samples[0].rays[0].cost;
+        assert_eq!(*p0, RayCost { primitives_tested: n, ..RayCost::default() });
+        let b0 = rayscope::trace_pixel(&bvh, x, y).unwrap().samples[0].rays[0].cost;
+        assert!(b0.nodes_visited > 0 && b0.boxes_tested > 0 && b0.primitives_tested < n / 10, "{b0:?}");
+        assert_eq!(b0.cells_visited, 0);
+        let g0 = rayscope::trace_pixel(&grid, x, y).unwrap().samples[0].rays[0].cost;
+        assert!(g0.cells_visited > 0 && g0.nodes_visited == 0, "{g0:?}");
     }
 }
 
 #[test]
-fn small_scenes_keep_the_plain_loop() {
+fn the_cost_of_a_ray_is_counted_as_the_structure_works() {
+    // Three spheres in a row along the view, and one far off to the side.
+    let json = r#"{ "camera": { "position": [0, 0, 10], "look_at": [0, 0, 0], "width": 9, "height": 9 },
+        "settings": { "max_depth": 0 },
+        "objects": [
+          { "type": "sphere", "center": [0, 0, 0], "radius": 1 },
+          { "type": "sphere", "center": [0, 0, -4], "radius": 1 },
+          { "type": "sphere", "center": [0, 0, -8], "radius": 1 },
+          { "type": "sphere", "center": [30, 0, 0], "radius": 1 } ] }"#;
+    let scene = Scene::from_json_str(json, "row.json").unwrap();
+    let centre =
+        |kind| rayscope::trace_pixel(&scene.clone().with_accel(kind), 4, 4).unwrap().samples[0].rays[0].cost;
+    // The plain loop tests all four. With boxes, all four boxes are tested but only the
+    // first sphere: the boxes of the two behind it start beyond its hit, and the fourth is
+    // off to the side.
+    assert_eq!(centre(AccelKind::None), RayCost { primitives_tested: 4, ..RayCost::default() });
+    assert_eq!(
+        centre(AccelKind::Boxes),
+        RayCost { boxes_tested: 4, primitives_tested: 1, ..RayCost::default() }
+    );
+    // A ray past the row's edge, parallel to it, meets no box: four box tests, no primitive.
+    let edge = rayscope::trace_pixel(&scene.clone().with_accel(AccelKind::Boxes), 0, 0).unwrap();
+    assert_eq!(edge.samples[0].rays[0].hit, None);
+    assert_eq!(edge.samples[0].rays[0].cost, RayCost { boxes_tested: 4, ..RayCost::default() });
+}
+
+#[test]
+fn auto_keeps_the_plain_loop_for_small_scenes_and_a_hierarchy_for_large() {
     for name in ["shadows", "mirror-glass", "lecture-2d", "default"] {
-        assert!(shipped(name, 8, 8).acceleration.is_none(), "{name}");
+        assert_eq!(shipped(name, 8, 8).acceleration.kind(), AccelKind::None, "{name}");
     }
+    assert_eq!(shipped("rtiow-final", 8, 8).acceleration.kind(), AccelKind::Bvh);
+}
+
+#[test]
+fn the_scene_file_and_its_limits_choose_the_grid() {
+    let scene = Scene::from_json_str(
+        r#"{ "settings": { "accel": "grid", "grid_resolution": [4, 2, 1] }, "objects": [ { "type": "sphere", "center": [0,0,0], "radius": 1 } ] }"#,
+        "g.json",
+    )
+    .unwrap();
+    match &scene.acceleration {
+        rayscope::accel::Accel::Grid(g) => assert_eq!(g.resolution(), [4, 2, 1]),
+        other => panic!("{other:?}"),
+    }
+    let e = Scene::from_json_str(r#"{ "settings": { "grid_resolution": [4, 0, 1] } }"#, "g.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("settings.grid_resolution"), "{e}");
+    let e =
+        Scene::from_json_str(r#"{ "settings": { "accel": "octree" } }"#, "g.json").unwrap_err().to_string();
+    assert!(e.contains("octree") && e.contains("grid"), "{e}");
 }
 
 #[test]
@@ -72,12 +171,15 @@ fn moving_spheres_are_bounded_over_the_whole_shutter() {
         "m.json",
     )
     .unwrap();
-    assert!(scene.acceleration.is_some());
+    assert_eq!(scene.acceleration.kind(), AccelKind::Bvh);
     let ray = Ray::new(DVec3::new(4.5, 0.0, 5.0), -DVec3::Z).at_time(0.9);
-    assert_eq!(
-        scene.intersect(&ray).map(|(i, _)| i),
-        scene.clone().without_acceleration().intersect(&ray).map(|(i, _)| i)
-    );
+    for kind in STRUCTURES {
+        assert_eq!(
+            scene.clone().with_accel(kind).intersect(&ray).map(|(i, _)| i),
+            scene.clone().without_acceleration().intersect(&ray).map(|(i, _)| i),
+            "{kind:?}"
+        );
+    }
     assert!(
         scene.intersect(&ray).is_some(),
         "the sphere that moved from x = 0 to x = 5 is at 4.5 at t = 0.9"
@@ -94,11 +196,47 @@ fn a_lopsided_scene_that_makes_a_deep_tree_still_finds_every_hit() {
     let scene =
         Scene::from_json_str(&format!(r#"{{ "objects": [{}] }}"#, objects.join(",")), "deep.json").unwrap();
     let plain = scene.clone().without_acceleration();
+    let grid = scene.clone().with_accel(AccelKind::Grid);
     for i in 0..400 {
         let x = 1.03f64.powi(i);
         let ray = Ray::new(DVec3::new(x, 5.0, 0.0), -DVec3::Y);
         assert_eq!(scene.intersect(&ray).map(|(k, _)| k), Some(i as usize), "sphere {i}");
         assert_eq!(scene.intersect(&ray), plain.intersect(&ray));
+        assert_eq!(grid.intersect(&ray), plain.intersect(&ray), "grid, sphere {i}");
         assert!(scene.occluded(&ray).is_some());
+        assert!(grid.occluded(&ray).is_some());
+    }
+}
+
+#[test]
+fn the_grid_walks_flat_scenes_and_rays_along_cell_edges() {
+    // Triangles all in the plane y = 0 (a grid one cell thick), on a 10 x 10 lattice whose
+    // edges fall on cell boundaries; rays along the axes, through corners and grazing.
+    let mut objects = Vec::new();
+    for i in 0..10 {
+        for k in 0..10 {
+            let (x, z) = (f64::from(i), f64::from(k));
+            objects.push(format!(
+                r#"{{ "type": "triangle", "vertices": [[{x}, 0, {z}], [{}, 0, {z}], [{x}, 0, {}]] }}"#,
+                x + 1.0,
+                z + 1.0
+            ));
+        }
+    }
+    let scene =
+        Scene::from_json_str(&format!(r#"{{ "objects": [{}] }}"#, objects.join(",")), "flat.json").unwrap();
+    let plain = scene.clone().without_acceleration();
+    let grid = scene.clone().with_accel(AccelKind::Grid);
+    let mut rays = Vec::new();
+    for i in 0..=20 {
+        let a = f64::from(i) * 0.5;
+        rays.push(Ray::new(DVec3::new(a, 1.0, a), -DVec3::Y)); // straight down onto corners
+        rays.push(Ray::new(DVec3::new(-1.0, 0.0, a), DVec3::X)); // along the plane itself
+        rays.push(Ray::new(DVec3::new(a, 2.0, -1.0), DVec3::new(0.0, -0.2, 1.0).normalize()));
+        rays.push(Ray::new(DVec3::new(5.0, 0.5, 5.0), DVec3::new(a - 5.0, -0.5, 1.0).normalize()));
+    }
+    for ray in rays {
+        assert_eq!(grid.intersect(&ray), plain.intersect(&ray), "{ray:?}");
+        assert_eq!(grid.occluded(&ray).is_some(), plain.occluded(&ray).is_some(), "{ray:?}");
     }
 }

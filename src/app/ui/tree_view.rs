@@ -155,5 +155,6 @@ fn details(scene: &Scene, r: &RayRecord, ui: &mut egui::Ui) {
         }
         row("returned colour", rgb(r.color));
         row("stopped", r.stop.map_or("spawned children".into(), |s| s.name().into()));
+        row("cost", r.cost.describe());
     });
 }

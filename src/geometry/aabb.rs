@@ -1,6 +1,6 @@
 //! Axis-aligned bounding boxes and the slab test.
 
-use crate::geometry::{Ray, Shape};
+use super::{Ray, Shape};
 use glam::DVec3;
 
 /// A box `min ≤ p ≤ max`.
@@ -18,6 +18,7 @@ impl Aabb {
 
     /// The bounds of a shape over the time interval `time`, padded so that rounding in the
     /// slab test can never cull a ray the exact shape test would hit; `None` for planes.
+    /// (What [`Shape::bounds`] gives.)
     #[must_use]
     pub fn of(shape: &Shape, time: [f64; 2]) -> Option<Aabb> {
         let b = match shape {
@@ -93,6 +94,20 @@ impl Aabb {
     pub fn hit(&self, ray: &Ray, inv: DVec3, limit: f64) -> bool {
         let (near, far) = self.interval(ray, inv);
         near <= far && far >= 0.0 && near <= limit
+    }
+
+    /// The parameter interval `(near, far)` over which the ray is inside the box (empty
+    /// when `near > far`).
+    #[inline]
+    #[must_use]
+    pub fn span(&self, ray: &Ray, inv: DVec3) -> (f64, f64) {
+        self.interval(ray, inv)
+    }
+
+    /// Whether the box holds nothing.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.min.cmpgt(self.max).any()
     }
 
     /// Where the ray enters the box (for ordering children; may be negative or infinite).

@@ -1,0 +1,275 @@
+//! A binary bounding volume hierarchy built with the surface area heuristic: the lecture's
+//! hierarchical bounding boxes.
+
+use super::Cost;
+use crate::geometry::{Aabb, Ray};
+
+/// Objects per leaf at most.
+const LEAF_SIZE: usize = 4;
+/// The deepest a node may be: past `MAX_DEPTH - 32` the build splits at the median, which
+/// halves the objects at every level, so no tree gets deeper than this.
+const MAX_DEPTH: usize = 96;
+/// Bins per axis for the surface area heuristic.
+const BINS: usize = 12;
+
+/// The bin of centroid coordinate `c` in `[lo, hi]`.
+fn bin_of(c: f64, lo: f64, hi: f64) -> usize {
+    (((c - lo) / (hi - lo)) * BINS as f64).clamp(0.0, BINS as f64 - 1.0) as usize
+}
+
+/// Partitions `items` by the best binned surface-area-heuristic split over the three axes
+/// and returns the split point, or `None` if every centroid falls into one place or a leaf
+/// is cheaper.
+fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
+    let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
+    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins on the left)
+    for axis in 0..3 {
+        let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+        if hi - lo <= 0.0 {
+            continue;
+        }
+        let mut counts = [0usize; BINS];
+        let mut boxes = [Aabb::EMPTY; BINS];
+        for (_, b) in items.iter() {
+            let k = bin_of(b.centre()[axis], lo, hi);
+            counts[k] += 1;
+            boxes[k] = boxes[k].union(b);
+        }
+        for left_bins in 1..BINS {
+            let nl: usize = counts[..left_bins].iter().sum();
+            let nr: usize = counts[left_bins..].iter().sum();
+            if nl == 0 || nr == 0 {
+                continue;
+            }
+            let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+            let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+            let cost = bl.area() * nl as f64 + br.area() * nr as f64;
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, left_bins));
+            }
+        }
+    }
+    let (cost, axis, left_bins) = best?;
+    if cost >= bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE {
+        return None;
+    }
+    let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+    // A stable partition keeps the build deterministic.
+    let (mut left, right): (Vec<_>, Vec<_>) =
+        items.iter().partition(|(_, b)| bin_of(b.centre()[axis], lo, hi) < left_bins);
+    let mid = left.len();
+    left.extend(right);
+    items.copy_from_slice(&left);
+    Some(mid)
+}
+
+/// A node: a box and either two children or a run of objects.
+#[derive(Debug, Clone, PartialEq)]
+struct Node {
+    bounds: Aabb,
+    /// Leaf: `first..first + count` in `order`; inner: `count == 0`, children at `first`
+    /// and `first + 1`.
+    first: u32,
+    count: u32,
+}
+
+/// A bounding volume hierarchy (median split on the widest axis of the centroids).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    /// Object indices, in leaf order.
+    order: Vec<u32>,
+    /// Objects without bounds (planes), tested on every ray.
+    unbounded: Vec<u32>,
+}
+
+impl Bvh {
+    /// Builds the hierarchy over primitives with these bounds (`None`: unbounded, tested
+    /// on every ray); primitives are referred to by their index in `bounds`.
+    #[must_use]
+    pub fn build(bounds: &[Option<Aabb>]) -> Bvh {
+        let mut items: Vec<(u32, Aabb)> = Vec::new();
+        let mut unbounded = Vec::new();
+        for (i, b) in bounds.iter().enumerate() {
+            match b {
+                Some(b) => items.push((i as u32, *b)),
+                None => unbounded.push(i as u32),
+            }
+        }
+        let mut bvh = Bvh { nodes: Vec::new(), order: Vec::with_capacity(items.len()), unbounded };
+        if !items.is_empty() {
+            bvh.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+            bvh.split(0, &mut items, 0);
+        }
+        bvh
+    }
+
+    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)], depth: usize) {
+        let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
+        if items.len() <= LEAF_SIZE {
+            self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
+            self.order.extend(items.iter().map(|(i, _)| *i));
+            return;
+        }
+        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds) } else { None };
+        let mid = match sah {
+            Some(mid) => mid,
+            None => {
+                // All centroids in one place, or no split pays: split at the median.
+                let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
+                let axis = centroids.widest_axis();
+                let mid = items.len() / 2;
+                items.select_nth_unstable_by(mid, |a, b| {
+                    a.1.centre()[axis].total_cmp(&b.1.centre()[axis]).then(a.0.cmp(&b.0))
+                });
+                mid
+            }
+        };
+        let first = self.nodes.len() as u32;
+        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+        self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+        self.nodes[node] = Node { bounds, first, count: 0 };
+        let (left, right) = items.split_at_mut(mid);
+        self.split(first as usize, left, depth + 1);
+        self.split(first as usize + 1, right, depth + 1);
+    }
+
+    /// The nearest hit `(primitive, t)`, exactly as a plain loop finds it; `test` is the
+    /// primitive test.
+    pub fn intersect<C: Cost>(
+        &self,
+        ray: &Ray,
+        cost: &mut C,
+        mut test: impl FnMut(usize, &Ray) -> Option<f64>,
+    ) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        let consider = |i: u32, cost: &mut C| {
+            let i = i as usize;
+            let mut probe = *ray;
+            if let Some((_, t)) = best {
+                probe.t_max = t.next_up(); // ties are kept: the lower index wins below
+            }
+            cost.primitive();
+            if let Some(t) = test(i, &probe)
+                && best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
+            {
+                best = Some((i, t));
+            }
+            Some(best.map_or(ray.t_max, |(_, t)| t))
+        };
+        self.traverse(ray, true, cost, consider);
+        best
+    }
+
+    /// Any hit before `ray.t_max` (the first found).
+    pub fn occluded<C: Cost>(
+        &self,
+        ray: &Ray,
+        cost: &mut C,
+        mut test: impl FnMut(usize, &Ray) -> Option<f64>,
+    ) -> Option<(usize, f64)> {
+        let mut found = None;
+        self.traverse(ray, false, cost, |i, cost| {
+            let i = i as usize;
+            cost.primitive();
+            found = test(i, ray).map(|t| (i, t));
+            if found.is_some() { None } else { Some(ray.t_max) }
+        });
+        found
+    }
+
+    /// Offers every object whose boxes the ray meets to `visit`, the unbounded ones first;
+    /// `visit` returns the current limit on `t` (boxes entered beyond it are skipped) or
+    /// `None` to stop. With `nearest_first` the nearer child of a node is visited first.
+    #[inline]
+    fn traverse<C: Cost>(
+        &self,
+        ray: &Ray,
+        nearest_first: bool,
+        cost: &mut C,
+        mut visit: impl FnMut(u32, &mut C) -> Option<f64>,
+    ) {
+        let mut limit = ray.t_max;
+        for &i in &self.unbounded {
+            match visit(i, cost) {
+                Some(l) => limit = l,
+                None => return,
+            }
+        }
+        if self.nodes.is_empty() {
+            return;
+        }
+        let inv = ray.direction.recip();
+        // The build keeps the depth below MAX_DEPTH, so two pushes per level always fit.
+        let mut stack = [0u32; 2 * MAX_DEPTH + 2];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            cost.node();
+            cost.boxes(1);
+            if !node.bounds.hit(ray, inv, limit) {
+                continue;
+            }
+            if node.count > 0 {
+                for k in node.first..node.first + node.count {
+                    match visit(self.order[k as usize], cost) {
+                        Some(l) => limit = l,
+                        None => return,
+                    }
+                }
+                continue;
+            }
+            let (a, b) = (node.first, node.first + 1);
+            if nearest_first {
+                cost.boxes(2);
+            }
+            let far_first = nearest_first
+                && self.nodes[b as usize].bounds.entry(ray, inv)
+                    < self.nodes[a as usize].bounds.entry(ray, inv);
+            let (near, far) = if far_first { (b, a) } else { (a, b) };
+            stack[top] = far;
+            stack[top + 1] = near;
+            top += 2;
+        }
+    }
+
+    /// Nodes in the hierarchy.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Bytes the hierarchy holds.
+    #[must_use]
+    pub fn memory(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node>() + (self.order.len() + self.unbounded.len()) * 4
+    }
+
+    /// The boxes of the nodes whose box test `ray` reaches during a nearest-hit query, in
+    /// the order they are tested, with their depth in the tree (what the cross-section can
+    /// draw).
+    #[must_use]
+    pub fn boxes_tested(&self, ray: &Ray) -> Vec<(Aabb, u32)> {
+        let mut out = Vec::new();
+        if self.nodes.is_empty() {
+            return out;
+        }
+        let inv = ray.direction.recip();
+        let mut stack = vec![(0u32, 0u32)];
+        while let Some((n, depth)) = stack.pop() {
+            let node = &self.nodes[n as usize];
+            out.push((node.bounds, depth));
+            if !node.bounds.hit(ray, inv, ray.t_max) || node.count > 0 {
+                continue;
+            }
+            let (a, b) = (node.first, node.first + 1);
+            let far_first =
+                self.nodes[b as usize].bounds.entry(ray, inv) < self.nodes[a as usize].bounds.entry(ray, inv);
+            let (near, far) = if far_first { (b, a) } else { (a, b) };
+            stack.push((far, depth + 1));
+            stack.push((near, depth + 1));
+        }
+        out
+    }
+}
