@@ -39,6 +39,7 @@ pub mod camera;
 pub mod diagram;
 pub mod environment;
 pub mod geometry;
+pub mod heatmap;
 pub mod image;
 pub mod lesson;
 pub mod light;

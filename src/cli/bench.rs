@@ -236,6 +236,80 @@ fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<
     Ok(())
 }
 
+/// `rayscope bench --accel LIST`: each structure on each scene, in one run: build time,
+/// memory, tests per ray, Mrays/s on one and on all threads, and the speed relative to
+/// `bvh` (today's default for large scenes) measured in the same run. Every structure's
+/// image is checked against the plain loop's.
+pub fn accel(
+    scenes: &[PathBuf],
+    width: u32,
+    height: u32,
+    runs: usize,
+    kinds: &[rayscope::accel::AccelKind],
+) -> Result<ExitCode> {
+    use rayscope::accel::AccelKind;
+    drop(rayscope::Image::try_new(width, height)?);
+    let all = rayon::current_num_threads();
+    let (one, many) = (pool(1)?, pool(all)?);
+    let files =
+        if scenes.is_empty() { vec![PathBuf::from("scenes/rtiow-final.json")] } else { scenes.to_vec() };
+    outln!("rayscope bench --accel: {width}x{height}, median of {runs} runs, 1 thread and {all} threads")?;
+    outln!("")?;
+    outln!(
+        "| scene | objects | accel | build | memory | tests/ray | Mrays/s, 1 thread | Mrays/s, {all} threads | vs bvh, 1 thread | vs bvh, {all} threads |"
+    )?;
+    outln!("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")?;
+    for file in files {
+        let loaded = Scene::from_json_file(&file)?.with_image_size(width, height);
+        // The baseline of the ratios, measured in this run whether or not it is listed.
+        let bvh = loaded.clone().with_accel(AccelKind::Bvh);
+        let (b1, reference) = one.install(|| time(runs, || render_with(&bvh, || NoObserver, &|| {})));
+        let (bn, _) = many.install(|| time(runs, || render_with(&bvh, || NoObserver, &|| {})));
+        for &kind in kinds {
+            let started = Instant::now();
+            let scene = loaded.clone().with_accel(kind);
+            let build = started.elapsed().as_secs_f64();
+            // The plain loop on a large scene is slow: fewer runs are enough to show it.
+            let k_runs = if scene.acceleration.kind() == AccelKind::None && scene.objects.len() > 100 {
+                1
+            } else {
+                runs
+            };
+            let (t1, r) = one.install(|| time(k_runs, || render_with(&scene, || NoObserver, &|| {})));
+            let (tn, _) = many.install(|| time(k_runs, || render_with(&scene, || NoObserver, &|| {})));
+            anyhow::ensure!(
+                r.image == reference.image,
+                "{}: --accel {} gives another image than bvh (a bug: please report it)",
+                scene.name,
+                kind.name()
+            );
+            let map = many.install(|| rayscope::heatmap::CostMap::of(&scene));
+            let tests: f64 = map.costs.iter().map(|c| f64::from(c.tests())).sum();
+            let rays = r.stats.total() as f64;
+            let name = match kind {
+                AccelKind::Auto => format!("auto ({})", scene.acceleration.kind().name()),
+                k => k.name().to_owned(),
+            };
+            outln!(
+                "| {} | {} | {name} | {:.1} ms | {:.0} KiB | {:.1} | {:.2} | {:.2} | {:.2}x | {:.2}x |",
+                scene.name,
+                scene.objects.len(),
+                build * 1e3,
+                scene.acceleration.memory() as f64 / 1024.0,
+                tests / rays.max(1.0),
+                rays / t1 / 1e6,
+                rays / tn / 1e6,
+                b1 / t1,
+                bn / tn
+            )?;
+        }
+    }
+    outln!("")?;
+    outln!("tests/ray: box and primitive tests over all rays (shadow rays stop at their first blocker).")?;
+    outln!("vs bvh: the bvh's time over this structure's, both measured in this run (above 1: faster).")?;
+    Ok(ExitCode::SUCCESS)
+}
+
 /// For the scenes that build a bounding volume hierarchy: rays per second with it and with
 /// every object tested, all threads, in the same run.
 fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {

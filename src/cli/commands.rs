@@ -104,6 +104,35 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
     Ok(ExitCode::SUCCESS)
 }
 
+/// `rayscope render --heatmap METRIC`: what each pixel's rays cost, in false colour.
+pub fn heatmap(
+    scene: &Scene,
+    inputs: &Inputs,
+    output: &Path,
+    metric: rayscope::heatmap::Metric,
+) -> Result<ExitCode> {
+    let target = inputs.target(output)?;
+    // The map is drawn at the image size plus a colour bar; refuse what cannot be allocated.
+    drop(rayscope::Image::try_new(scene.camera.width + 150, scene.camera.height.max(120))?);
+    let start = Instant::now();
+    let map = rayscope::heatmap::CostMap::of(scene);
+    let pixmap = map.draw(metric).context("cannot allocate the heatmap image")?;
+    let png = pixmap.encode_png().context("cannot encode the heatmap")?;
+    emit(&target, |w| w.write_all(&png))?;
+    note!(
+        "heatmap of '{}' (accel {}, asked for {}): {} — mean {:.1}, max {} per pixel; written to {} in {:.2} s",
+        scene.name,
+        scene.acceleration.kind().name(),
+        scene.settings.accel.name(),
+        metric.label(),
+        map.mean(metric),
+        map.max(metric),
+        target.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 /// The tree of sample `k`, or an error naming how many samples there are.
 fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscope::RayTree> {
     trace.sample(k).with_context(|| {

@@ -48,6 +48,10 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Instead of the image, what each pixel's rays cost in the acceleration structure,
+        /// in false colour with a colour bar.
+        #[arg(long, value_enum)]
+        heatmap: Option<HeatmapArg>,
     },
     /// Trace one pixel and print its ray tree.
     Trace {
@@ -102,6 +106,11 @@ enum Command {
         /// Samples per pixel for every scene; also reports how time grows with it.
         #[arg(long)]
         spp: Option<u32>,
+        /// Compare acceleration structures instead (`all`, or a list such as `none,bvh,grid`):
+        /// Mrays/s on 1 and all threads, build time, memory and tests per ray for each, with
+        /// the speed relative to `bvh` measured in the same run (default scene: rtiow-final).
+        #[arg(long, value_delimiter = ',', value_name = "LIST")]
+        accel: Option<Vec<AccelListArg>>,
     },
     /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
     Lesson {
@@ -226,6 +235,44 @@ struct Overrides {
     /// The acceleration structure (the image is the same with every one).
     #[arg(long, value_enum)]
     accel: Option<AccelArg>,
+}
+
+/// An entry of `bench --accel`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccelListArg {
+    /// Every structure.
+    All,
+    /// Test every object.
+    None,
+    /// Each object's box first.
+    Boxes,
+    /// The bounding volume hierarchy.
+    Bvh,
+    /// The uniform grid.
+    Grid,
+    /// What the scene needs.
+    Auto,
+}
+
+/// `--heatmap`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeatmapArg {
+    /// Box and primitive tests together.
+    Tests,
+    /// Bounding-box tests.
+    Boxes,
+    /// Primitive tests.
+    Primitives,
+}
+
+impl From<HeatmapArg> for rayscope::heatmap::Metric {
+    fn from(h: HeatmapArg) -> Self {
+        match h {
+            HeatmapArg::Tests => rayscope::heatmap::Metric::Tests,
+            HeatmapArg::Boxes => rayscope::heatmap::Metric::Boxes,
+            HeatmapArg::Primitives => rayscope::heatmap::Metric::Primitives,
+        }
+    }
 }
 
 /// `--accel`.
@@ -395,12 +442,15 @@ pub fn run() -> Result<ExitCode> {
             }
             commands::app(scene, lesson, presenting)
         }
-        Some(Command::Render { scene, output, overrides, threads }) => {
+        Some(Command::Render { scene, output, overrides, threads, heatmap }) => {
             let pool = thread_pool(threads)?;
             let path = scene;
             let scene = load_scene(path.as_deref(), overrides)?;
             let inputs = commands::Inputs::of(path.as_deref(), &scene);
-            let render = || commands::render(&scene, &inputs, &output);
+            let render = || match heatmap {
+                Some(metric) => commands::heatmap(&scene, &inputs, &output, metric.into()),
+                None => commands::render(&scene, &inputs, &output),
+            };
             match pool {
                 Some(pool) => pool.install(render),
                 None => render(),
@@ -421,12 +471,32 @@ pub fn run() -> Result<ExitCode> {
             commands::diagram(&scene, &inputs, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
-        Some(Command::Bench { scenes, width, height, runs, spp }) => {
+        Some(Command::Bench { scenes, width, height, runs, spp, accel }) => {
             checked("--width", width, limits::image_side)?;
             checked("--height", height, limits::image_side)?;
             checked("--runs", runs, limits::bench_runs)?;
             if let Some(n) = spp {
                 checked("--spp", n, limits::samples)?;
+            }
+            if let Some(list) = accel {
+                use rayscope::accel::AccelKind;
+                let mut kinds: Vec<AccelKind> = Vec::new();
+                for a in list {
+                    let add: &[AccelKind] = match a {
+                        AccelListArg::All => &AccelKind::ALL,
+                        AccelListArg::None => &[AccelKind::None],
+                        AccelListArg::Boxes => &[AccelKind::Boxes],
+                        AccelListArg::Bvh => &[AccelKind::Bvh],
+                        AccelListArg::Grid => &[AccelKind::Grid],
+                        AccelListArg::Auto => &[AccelKind::Auto],
+                    };
+                    for k in add {
+                        if !kinds.contains(k) {
+                            kinds.push(*k);
+                        }
+                    }
+                }
+                return bench::accel(&scenes, width, height, runs, &kinds);
             }
             bench::run(&scenes, width, height, runs, spp)
         }

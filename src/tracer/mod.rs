@@ -132,7 +132,13 @@ impl<'a, O: Observer> Tracer<'a, O> {
         self.stats
     }
 
-    /// Gives back the observer.
+    /// The observer, to read or reset between pixels.
+    pub fn observer_mut(&mut self) -> &mut O {
+        &mut self.observer
+    }
+
+    /// The observer, given back.
+    #[must_use]
     pub fn into_observer(self) -> O {
         self.observer
     }
