@@ -25,6 +25,8 @@ pub struct LiveSettings {
     pub samples_per_pixel: u32,
     /// The sampler (`None`: the scene's default).
     pub sampler: Option<crate::sampling::Sampler>,
+    /// The acceleration structure.
+    pub accel: crate::accel::AccelKind,
 }
 
 impl LiveSettings {
@@ -36,6 +38,7 @@ impl LiveSettings {
             lights_on: vec![true; scene.lights.len()],
             samples_per_pixel: scene.settings.samples_per_pixel,
             sampler: scene.settings.sampler,
+            accel: scene.settings.accel,
         }
     }
 }
@@ -102,6 +105,8 @@ pub enum Command {
     SetSampler(crate::sampling::Sampler),
     /// Select a ray without moving the timeline (a lesson's `highlight`).
     HighlightRay(RayId),
+    /// The acceleration structure (the image stays the same; each ray's cost changes).
+    SetAccel(crate::accel::AccelKind),
     /// What the diagram frames.
     SetFraming(Framing),
     /// How much legend the diagram draws.
@@ -320,6 +325,10 @@ impl AppState {
                     self.rebuild();
                 }
             }
+            Command::SetAccel(kind) => {
+                self.settings.accel = kind;
+                self.rebuild();
+            }
             Command::SetFraming(f) => self.framing = f,
             Command::SetLegend(l) => self.legend = l,
             Command::OpenLesson(path) => self.open_lesson(&path),
@@ -501,6 +510,9 @@ impl AppState {
         scene.settings.max_depth = self.settings.max_depth;
         scene.settings.samples_per_pixel = self.settings.samples_per_pixel;
         scene.settings.sampler = self.settings.sampler;
+        if scene.settings.accel != self.settings.accel {
+            scene = scene.with_accel(self.settings.accel);
+        }
         scene.lights = self
             .loaded
             .lights

@@ -17,6 +17,9 @@ pub fn commands(step: &ResolvedStep) -> Vec<Command> {
     if let Some(s) = step.sampler {
         out.push(Command::SetSampler(s));
     }
+    if let Some(a) = step.accel {
+        out.push(Command::SetAccel(a));
+    }
     out.extend(
         step.lights_on.iter().enumerate().filter(|(_, on)| !**on).map(|(i, _)| Command::SetLight(i, false)),
     );

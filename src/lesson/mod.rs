@@ -69,6 +69,8 @@ pub struct StepSettings {
     pub spp: Option<Spanned<u32>>,
     /// Override of the sampler.
     pub sampler: Option<Sampler>,
+    /// Override of the acceleration structure.
+    pub accel: Option<crate::accel::AccelKind>,
     /// Override of the image width.
     pub width: Option<Spanned<u32>>,
     /// Override of the image height.
@@ -103,6 +105,7 @@ impl StepSettings {
             max_depth: None,
             spp: None,
             sampler: None,
+            accel: None,
             width: None,
             height: None,
             lights: None,
@@ -187,6 +190,8 @@ pub struct ResolvedStep {
     pub samples_per_pixel: u32,
     /// The sampler override, if any.
     pub sampler: Option<Sampler>,
+    /// The acceleration structure override, if any.
+    pub accel: Option<crate::accel::AccelKind>,
     /// Which of the scene file's lights are on.
     pub lights_on: Vec<bool>,
     /// The pixel.
@@ -380,6 +385,9 @@ impl Lesson {
         if let Some(sampler) = s.sampler {
             scene.settings.sampler = Some(sampler);
         }
+        if let Some(kind) = s.accel {
+            scene = scene.with_accel(kind);
+        }
         scene.lights =
             loaded.lights.iter().zip(&lights_on).filter(|(_, on)| **on).map(|(l, _)| l.clone()).collect();
         let Some(pixel) = &s.pixel else {
@@ -477,6 +485,7 @@ impl Lesson {
             size,
             samples_per_pixel,
             sampler: s.sampler,
+            accel: s.accel,
             lights_on,
             pixel: (x, y),
             sample,

@@ -22,6 +22,7 @@ const KEYS: &[&str] = &[
     "show",
     "highlight",
     "predict",
+    "accel",
 ];
 
 /// Parses a whole lesson; the first problem found is the error.
@@ -222,6 +223,16 @@ fn apply_setting(s: &mut StepSettings, key: &str, value: &str, line: usize) -> R
         "highlight" => {
             let n = value.strip_prefix("ray ").ok_or_else(|| format!("expected `ray N`, got `{value}`"))?;
             s.highlight = Some(at(line, number(n)?));
+        }
+        "accel" => {
+            s.accel = Some(match value {
+                "none" => crate::accel::AccelKind::None,
+                "boxes" => crate::accel::AccelKind::Boxes,
+                "bvh" => crate::accel::AccelKind::Bvh,
+                "grid" => crate::accel::AccelKind::Grid,
+                "auto" => crate::accel::AccelKind::Auto,
+                _ => return Err(format!("`{value}`: expected none, boxes, bvh, grid or auto")),
+            });
         }
         "predict" => {
             let target = match value {

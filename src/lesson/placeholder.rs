@@ -91,6 +91,9 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
         ["rays"] => tree.rays.len().to_string(),
         ["events"] => tree.events.len().to_string(),
         ["samples"] => s.trace.samples.len().to_string(),
+        ["objects"] => s.scene.objects.len().to_string(),
+        ["accel"] => s.scene.acceleration.kind().name().to_owned(),
+        ["tests"] => tree.rays.iter().map(|r| u64::from(r.cost.tests())).sum::<u64>().to_string(),
         ["sample", "position"] => {
             let [u, v] = tree.sample.camera.position;
             format!("({}, {})", number(u), number(v))
@@ -135,6 +138,12 @@ fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, S
         ["fresnel", "cos_t"] => number(cos_t()?),
         ["theta_i"] => degrees(fresnel()?.cos_i),
         ["theta_t"] => degrees(cos_t()?),
+        ["cost"] => ray.cost.describe(),
+        ["cost", "tests"] => ray.cost.tests().to_string(),
+        ["cost", "boxes"] => ray.cost.boxes_tested.to_string(),
+        ["cost", "primitives"] => ray.cost.primitives_tested.to_string(),
+        ["cost", "nodes"] => ray.cost.nodes_visited.to_string(),
+        ["cost", "cells"] => ray.cost.cells_visited.to_string(),
         _ => return Err("unknown placeholder".into()),
     })
 }

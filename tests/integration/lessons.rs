@@ -397,3 +397,24 @@ mod cli_export {
         assert!(help.contains("--present <LESSON>") && help.contains("--lesson <LESSON>"), "{help}");
     }
 }
+
+#[test]
+fn the_acceleration_lesson_shows_each_structure_cost_on_one_hit() {
+    let l = Lesson::from_file(root().join("lessons/15-acceleration.md")).unwrap();
+    let steps: Vec<ResolvedStep> = (0..4).map(|i| l.resolve_step(i, &root()).unwrap()).collect();
+    let primary = |s: &ResolvedStep| s.tree().rays[0].clone();
+    // One hit, whatever the structure.
+    for s in &steps[1..] {
+        assert_eq!(primary(s).hit, primary(&steps[0]).hit, "{}", s.title);
+    }
+    let n = steps[0].scene.objects.len() as u32;
+    assert_eq!(primary(&steps[0]).cost.primitives_tested, n);
+    assert_eq!(primary(&steps[1]).cost.boxes_tested, n);
+    assert!(primary(&steps[2]).cost.tests() < n / 4, "{:?}", primary(&steps[2]).cost);
+    assert!(primary(&steps[3]).cost.cells_visited > 0);
+    assert!(
+        steps[0].narration.contains(&format!("all {n} objects: its cost is {n} primitives")),
+        "{}",
+        steps[0].narration
+    );
+}

@@ -42,6 +42,20 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
         if ui.add(egui::Slider::new(&mut depth, 0..=12).text("max depth")).changed() {
             app.dispatch(Command::SetMaxDepth(depth));
         }
+        let current = app.state.settings.accel;
+        let mut accel = current;
+        egui::ComboBox::from_label("accel")
+            .selected_text(accel.name())
+            .show_ui(ui, |ui| {
+                for kind in crate::accel::AccelKind::ALL {
+                    ui.selectable_value(&mut accel, kind, kind.name());
+                }
+            })
+            .response
+            .on_hover_text("Acceleration structure: the image stays the same, each ray's cost changes");
+        if accel != current {
+            app.dispatch(Command::SetAccel(accel));
+        }
         let (mut w, mut h) = (app.state.settings.width, app.state.settings.height);
         ui.label("size");
         let dw = ui.add(egui::DragValue::new(&mut w).range(1..=4096).suffix(" w"));
