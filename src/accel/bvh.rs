@@ -207,6 +207,7 @@ impl Bvh {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
             cost.node();
+            cost.visit_box(&node.bounds);
             cost.boxes(1);
             if !node.bounds.hit(ray, inv, limit) {
                 continue;
@@ -244,32 +245,5 @@ impl Bvh {
     #[must_use]
     pub fn memory(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<Node>() + (self.order.len() + self.unbounded.len()) * 4
-    }
-
-    /// The boxes of the nodes whose box test `ray` reaches during a nearest-hit query, in
-    /// the order they are tested, with their depth in the tree (what the cross-section can
-    /// draw).
-    #[must_use]
-    pub fn boxes_tested(&self, ray: &Ray) -> Vec<(Aabb, u32)> {
-        let mut out = Vec::new();
-        if self.nodes.is_empty() {
-            return out;
-        }
-        let inv = ray.direction.recip();
-        let mut stack = vec![(0u32, 0u32)];
-        while let Some((n, depth)) = stack.pop() {
-            let node = &self.nodes[n as usize];
-            out.push((node.bounds, depth));
-            if !node.bounds.hit(ray, inv, ray.t_max) || node.count > 0 {
-                continue;
-            }
-            let (a, b) = (node.first, node.first + 1);
-            let far_first =
-                self.nodes[b as usize].bounds.entry(ray, inv) < self.nodes[a as usize].bounds.entry(ray, inv);
-            let (near, far) = if far_first { (b, a) } else { (a, b) };
-            stack.push((far, depth + 1));
-            stack.push((near, depth + 1));
-        }
-        out
     }
 }

@@ -169,6 +169,7 @@ impl Grid {
         }
         loop {
             cost.cell();
+            cost.visit_box(&self.cell_box(c));
             let idx = self.cell_index(c);
             let items = &self.items[self.starts[idx] as usize..self.starts[idx + 1] as usize];
             let exit = next[0].min(next[1]).min(next[2]);
@@ -253,19 +254,6 @@ impl Grid {
             true
         });
         found
-    }
-
-    /// The boxes of the cells a nearest-hit query for `ray` visits when its hit is at
-    /// `t_hit`, in order (what the cross-section can draw).
-    #[must_use]
-    pub fn cells_visited(&self, ray: &Ray, t_hit: Option<f64>) -> Vec<Aabb> {
-        let mut out = Vec::new();
-        let limit = || t_hit.unwrap_or(ray.t_max);
-        self.walk(ray, &mut (), &limit, |c, _, _, _| {
-            out.push(self.cell_box(c));
-            out.len() < 100_000
-        });
-        out
     }
 }
 

@@ -81,6 +81,28 @@ pub trait Cost {
     /// A cell of a grid was visited.
     #[inline(always)]
     fn cell(&mut self) {}
+    /// The box of the node or cell just visited, for drawing what a query walked through.
+    #[inline(always)]
+    fn visit_box(&mut self, bounds: &Aabb) {
+        let _ = bounds;
+    }
+}
+
+/// Records the boxes a query visits, in order: a hierarchy's nodes or a grid's cells.
+/// What the cross-section draws for the selected ray.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BoxLog {
+    /// The boxes, in visiting order.
+    pub boxes: Vec<Aabb>,
+}
+
+impl Cost for BoxLog {
+    fn visit_box(&mut self, bounds: &Aabb) {
+        // A pathological walk stops being recorded, not the query.
+        if self.boxes.len() < 100_000 {
+            self.boxes.push(*bounds);
+        }
+    }
 }
 
 /// Counting nothing: what rendering passes, so counting costs nothing there.

@@ -107,6 +107,8 @@ pub enum Command {
     HighlightRay(RayId),
     /// The acceleration structure (the image stays the same; each ray's cost changes).
     SetAccel(crate::accel::AccelKind),
+    /// Draw the acceleration structure the selected ray walked through in the diagram.
+    ShowStructure(bool),
     /// What the diagram frames.
     SetFraming(Framing),
     /// How much legend the diagram draws.
@@ -205,6 +207,8 @@ pub struct AppState {
     pub framing: Framing,
     /// How much legend the diagram draws (compact, by default).
     pub legend: LegendMode,
+    /// Whether the diagram draws the boxes or cells the selected ray visited.
+    pub show_structure: bool,
     /// The open lesson, if any.
     pub lesson: Option<LessonSession>,
     /// The current step's prediction, on a predict step.
@@ -239,6 +243,7 @@ impl AppState {
             scene_version: 0,
             framing: Framing::Step,
             legend: LegendMode::Compact,
+            show_structure: false,
             lesson: None,
             prediction: None,
             presenting: false,
@@ -329,6 +334,7 @@ impl AppState {
                 self.settings.accel = kind;
                 self.rebuild();
             }
+            Command::ShowStructure(on) => self.show_structure = on,
             Command::SetFraming(f) => self.framing = f,
             Command::SetLegend(l) => self.legend = l,
             Command::OpenLesson(path) => self.open_lesson(&path),

@@ -218,6 +218,8 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         whole_scene: req.whole_scene,
         framing: req.frame.into(),
         legend: req.legend.into(),
+        structure: req.structure.is_some(),
+        selected: req.structure,
         ..DiagramOptions::default()
     };
     let draw_one = |options: &DiagramOptions| -> Result<tiny_skia::Pixmap> {

@@ -173,6 +173,10 @@ pub struct DiagramArgs {
     /// How much legend to draw.
     #[arg(long, value_enum, default_value_t = LegendArg::Full)]
     pub legend: LegendArg,
+    /// Draw the boxes (or grid cells) the query of this ray visited, in order, cut by the
+    /// plane: the acceleration structure as the ray met it.
+    #[arg(long, value_name = "RAY")]
+    pub structure: Option<usize>,
 }
 
 /// `--frame`.

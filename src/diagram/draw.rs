@@ -330,6 +330,13 @@ pub(super) fn draw(
         }
     }
 
+    // Overlays of their own (see `layer.rs`).
+    if options.structure {
+        use super::layer::{Context, Layer};
+        let mut ctx = Context { canvas: &mut c, frame: &frame, plane, scene, tree, options, font };
+        super::structure::Structure.draw(&mut ctx);
+    }
+
     // Eye, image plane and the pixel.
     let eye = frame.pixel_of(plane.project(plane.origin));
     let cam = &scene.camera;

@@ -12,10 +12,12 @@ mod clip;
 mod draw;
 mod frame;
 mod insets;
+mod layer;
 mod legend;
 pub mod plane;
 pub mod section;
 pub(crate) mod slide;
+mod structure;
 
 pub use caption::caption;
 pub use draw::kind_color;
@@ -55,6 +57,9 @@ pub struct DiagramOptions {
     pub legend: LegendMode,
     /// Magnification of the text (1: sized for a screen; slides and projectors want more).
     pub text_scale: f64,
+    /// Draw the acceleration structure as the selected ray met it: the boxes or grid cells
+    /// its query visited, cut by the plane, in visiting order.
+    pub structure: bool,
 }
 
 /// What the diagram's automatic framing fits.
@@ -95,6 +100,7 @@ impl Default for DiagramOptions {
             view: None,
             legend: LegendMode::Full,
             text_scale: 1.0,
+            structure: false,
         }
     }
 }

@@ -139,6 +139,14 @@ impl DiagramView {
                 {
                     command = Some(Command::SetFraming(if follow { Framing::Tree } else { Framing::Step }));
                 }
+                let boxes = state.show_structure;
+                if ui
+                    .selectable_label(boxes, "boxes")
+                    .on_hover_text("The boxes or grid cells the selected ray's query visited, in order")
+                    .clicked()
+                {
+                    command = Some(Command::ShowStructure(!boxes));
+                }
                 let legend = state.legend;
                 let (next, label) = match legend {
                     crate::diagram::LegendMode::Compact => {
@@ -184,6 +192,7 @@ impl DiagramView {
             view: None,
             legend: if presenting { crate::diagram::LegendMode::Compact } else { state.legend },
             text_scale: 1.0,
+            structure: state.show_structure,
         };
         let now = ui.input(|i| i.time);
         options.view = self.view(state, &options, now);

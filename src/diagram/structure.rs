@@ -1,0 +1,124 @@
+//! The acceleration structure as the selected ray met it: the hierarchy's boxes or the
+//! grid's cells that its query visited, cut by the cross-section plane, shaded from light
+//! (visited first) to dark (visited last) and numbered in visiting order.
+
+use super::layer::{Context, Layer};
+use super::plane::CrossSection;
+use crate::accel::BoxLog;
+use crate::geometry::{Aabb, Ray, RayKind};
+use glam::{DVec2, DVec3};
+
+/// Draws the boxes or cells the selected ray (or, without a selection, the ray of the
+/// current step) visited.
+pub(super) struct Structure;
+
+/// At most this many boxes are drawn (the first ones visited).
+const MAX_DRAWN: usize = 400;
+/// The first boxes get their visit number written beside them.
+const NUMBERED: usize = 24;
+
+impl Layer for Structure {
+    fn draw(&self, ctx: &mut Context<'_>) {
+        let Some(id) = ctx.options.selected else { return };
+        let Some(r) = ctx.tree.rays.get(id) else { return };
+        // The ray as it was queried: a shadow ray ends at its light.
+        let mut ray = Ray::new(r.origin, r.direction);
+        if r.kind == RayKind::Shadow {
+            let target =
+                r.light_point.or_else(|| r.light.and_then(|l| ctx.scene.lights.get(l)).map(|l| l.position));
+            if let Some(p) = target {
+                ray.t_max = (p - r.origin).length();
+            }
+        }
+        if let Some(t) = ctx.tree.sample.camera.time {
+            ray = ray.at_time(t);
+        }
+        let mut log = BoxLog::default();
+        let _ = ctx.scene.intersect_counted(&ray, &mut log);
+        let n = log.boxes.len().min(MAX_DRAWN);
+        for (k, b) in log.boxes.iter().take(n).enumerate() {
+            let Some(poly) = cut(b, ctx.plane) else { continue };
+            let pts: Vec<DVec2> = poly.iter().map(|p| ctx.frame.pixel_of(*p)).collect();
+            // Visit order as shade: 0 light teal, last dark teal.
+            let f = if n > 1 { k as f64 / (n - 1) as f64 } else { 1.0 };
+            let shade = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
+            let line = [shade(120.0, 0.0), shade(200.0, 90.0), shade(200.0, 110.0), 255];
+            ctx.canvas.polygon(&pts, [line[0], line[1], line[2], 18], (line, 1.4));
+            if k < NUMBERED {
+                let corner = pts.iter().copied().fold(DVec2::splat(f64::INFINITY), DVec2::min);
+                ctx.canvas.queue_label(
+                    corner + DVec2::splat(4.0),
+                    &format!("{}", k + 1),
+                    ctx.font * 0.75,
+                    line,
+                    6,
+                );
+            }
+        }
+    }
+}
+
+/// The polygon where the plane cuts box `b`, in plane coordinates (counter-clockwise), or
+/// `None` if it misses the box or only touches it.
+fn cut(b: &Aabb, plane: &CrossSection) -> Option<Vec<DVec2>> {
+    if !(b.min.is_finite() && b.max.is_finite()) {
+        return None;
+    }
+    let corner = |i: usize| {
+        DVec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        )
+    };
+    let d: Vec<f64> = (0..8).map(|i| plane.distance(corner(i))).collect();
+    let mut pts = Vec::new();
+    for i in 0..8 {
+        for bit in [1, 2, 4] {
+            let j = i | bit;
+            if j == i {
+                continue;
+            }
+            let (da, db) = (d[i], d[j]);
+            if da == 0.0 {
+                pts.push(plane.project(corner(i)));
+            }
+            if (da < 0.0) != (db < 0.0) && da != 0.0 && db != 0.0 {
+                let t = da / (da - db);
+                pts.push(plane.project(corner(i) + (corner(j) - corner(i)) * t));
+            }
+        }
+    }
+    if pts.len() < 3 {
+        return None;
+    }
+    let centre = pts.iter().copied().sum::<DVec2>() / pts.len() as f64;
+    pts.sort_by(|a, b| (*a - centre).to_angle().total_cmp(&(*b - centre).to_angle()));
+    pts.dedup_by(|a, b| (*a - *b).length() < 1e-12);
+    (pts.len() >= 3).then_some(pts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagram::PlaneChoice;
+
+    #[test]
+    fn a_box_cut_through_its_middle_gives_its_cross_section() {
+        let scene = crate::Scene::builtin_default();
+        let trace = crate::trace_pixel(&scene, 320, 240).unwrap();
+        let plane = CrossSection::choose(&scene, trace.tree(), PlaneChoice::Horizontal);
+        // A cube of side 2 centred on a point of the plane: the cut is a convex polygon
+        // whose area is at least the cube's smallest cross-section (4) and at most its
+        // largest diagonal section (4·√2·√(3)/√2 ≈ 6.93 for a plane through the centre).
+        let c = plane.origin + plane.u * 3.0;
+        let b = Aabb { min: c - DVec3::ONE, max: c + DVec3::ONE };
+        let poly = cut(&b, &plane).unwrap();
+        let area =
+            poly.iter().zip(poly.iter().cycle().skip(1)).map(|(a, b)| a.perp_dot(*b)).sum::<f64>() / 2.0;
+        assert!((4.0 - 1e-9..=7.0).contains(&area), "{area}");
+        // A box far from the plane is not cut.
+        let far = plane.origin + plane.normal * 10.0;
+        assert!(cut(&Aabb { min: far - DVec3::ONE, max: far + DVec3::ONE }, &plane).is_none());
+    }
+}
