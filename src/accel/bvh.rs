@@ -8,7 +8,7 @@ use crate::geometry::{Aabb, Ray};
 const LEAF_SIZE: usize = 4;
 /// The deepest a node may be: past `MAX_DEPTH - 32` the build splits at the median, which
 /// halves the objects at every level, so no tree gets deeper than this.
-const MAX_DEPTH: usize = 96;
+pub(super) const MAX_DEPTH: usize = 96;
 /// Bins per axis for the surface area heuristic.
 const BINS: usize = 12;
 
@@ -65,22 +65,22 @@ fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
 
 /// A node: a box and either two children or a run of objects.
 #[derive(Debug, Clone, PartialEq)]
-struct Node {
-    bounds: Aabb,
+pub(super) struct Node {
+    pub(super) bounds: Aabb,
     /// Leaf: `first..first + count` in `order`; inner: `count == 0`, children at `first`
     /// and `first + 1`.
-    first: u32,
-    count: u32,
+    pub(super) first: u32,
+    pub(super) count: u32,
 }
 
 /// A bounding volume hierarchy (median split on the widest axis of the centroids).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bvh {
-    nodes: Vec<Node>,
+    pub(super) nodes: Vec<Node>,
     /// Object indices, in leaf order.
-    order: Vec<u32>,
+    pub(super) order: Vec<u32>,
     /// Objects without bounds (planes), tested on every ray.
-    unbounded: Vec<u32>,
+    pub(super) unbounded: Vec<u32>,
 }
 
 impl Bvh {

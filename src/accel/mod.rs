@@ -18,10 +18,12 @@
 mod bvh;
 pub mod grid;
 mod list;
+mod wide;
 
 pub use bvh::Bvh;
 pub use grid::Grid;
 pub use list::BoxList;
+pub use wide::WideBvh;
 
 use crate::geometry::{Aabb, Ray};
 use serde::{Deserialize, Serialize};
@@ -42,15 +44,24 @@ pub enum AccelKind {
     Bvh,
     /// A uniform grid walked with a 3D DDA (Amanatides and Woo).
     Grid,
-    /// What the scene needs: `none` below [`BVH_THRESHOLD`] bounded primitives, else `bvh`.
+    /// The hierarchy collapsed to four children per node, with `f32` boxes rounded
+    /// outward: the fast one.
+    Wide,
+    /// What the scene needs: `none` below [`BVH_THRESHOLD`] bounded primitives, else `wide`.
     #[default]
     Auto,
 }
 
 impl AccelKind {
     /// Every choice, in the order benchmarks list them.
-    pub const ALL: [AccelKind; 5] =
-        [AccelKind::None, AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid, AccelKind::Auto];
+    pub const ALL: [AccelKind; 6] = [
+        AccelKind::None,
+        AccelKind::Boxes,
+        AccelKind::Bvh,
+        AccelKind::Grid,
+        AccelKind::Wide,
+        AccelKind::Auto,
+    ];
 
     /// The name as written in scene files and on the command line.
     #[must_use]
@@ -60,6 +71,7 @@ impl AccelKind {
             AccelKind::Boxes => "boxes",
             AccelKind::Bvh => "bvh",
             AccelKind::Grid => "grid",
+            AccelKind::Wide => "wide",
             AccelKind::Auto => "auto",
         }
     }
@@ -190,6 +202,8 @@ pub enum Accel {
     Bvh(Bvh),
     /// A uniform grid.
     Grid(Grid),
+    /// A 4-wide hierarchy.
+    Wide(WideBvh),
 }
 
 impl Accel {
@@ -202,10 +216,11 @@ impl Accel {
             AccelKind::Boxes => Accel::Boxes(BoxList::build(bounds)),
             AccelKind::Bvh => Accel::Bvh(Bvh::build(bounds)),
             AccelKind::Grid => Accel::Grid(Grid::build(bounds, grid_resolution)),
+            AccelKind::Wide => Accel::Wide(WideBvh::build(bounds)),
             AccelKind::Auto => {
                 let bounded = bounds.iter().filter(|b| b.is_some()).count();
                 if bounded >= BVH_THRESHOLD {
-                    Accel::Bvh(Bvh::build(bounds))
+                    Accel::Wide(WideBvh::build(bounds))
                 } else {
                     Accel::List { count: bounds.len() }
                 }
@@ -221,6 +236,7 @@ impl Accel {
             Accel::Boxes(_) => AccelKind::Boxes,
             Accel::Bvh(_) => AccelKind::Bvh,
             Accel::Grid(_) => AccelKind::Grid,
+            Accel::Wide(_) => AccelKind::Wide,
         }
     }
 
@@ -232,6 +248,7 @@ impl Accel {
             Accel::Boxes(b) => b.memory(),
             Accel::Bvh(b) => b.memory(),
             Accel::Grid(g) => g.memory(),
+            Accel::Wide(w) => w.memory(),
         }
     }
 
@@ -260,6 +277,7 @@ impl Accel {
             Accel::Boxes(b) => b.intersect(ray, cost, test),
             Accel::Bvh(b) => b.intersect(ray, cost, test),
             Accel::Grid(g) => g.intersect(ray, cost, test),
+            Accel::Wide(w) => w.intersect(ray, cost, test),
         }
     }
 
@@ -280,6 +298,7 @@ impl Accel {
             Accel::Boxes(b) => b.occluded(ray, cost, test),
             Accel::Bvh(b) => b.occluded(ray, cost, test),
             Accel::Grid(g) => g.occluded(ray, cost, test),
+            Accel::Wide(w) => w.occluded(ray, cost, test),
         }
     }
 }

@@ -254,6 +254,8 @@ pub enum AccelListArg {
     Bvh,
     /// The uniform grid.
     Grid,
+    /// The 4-wide hierarchy.
+    Wide,
     /// What the scene needs.
     Auto,
 }
@@ -290,7 +292,9 @@ pub enum AccelArg {
     Bvh,
     /// A uniform grid walked cell by cell (3D DDA).
     Grid,
-    /// What the scene needs: no structure for a few objects, a hierarchy for many.
+    /// The hierarchy with four children per node and f32 boxes (the fast one).
+    Wide,
+    /// What the scene needs: no structure for a few objects, the wide hierarchy for many.
     Auto,
 }
 
@@ -302,6 +306,7 @@ impl From<AccelArg> for rayscope::accel::AccelKind {
             AccelArg::Boxes => AccelKind::Boxes,
             AccelArg::Bvh => AccelKind::Bvh,
             AccelArg::Grid => AccelKind::Grid,
+            AccelArg::Wide => AccelKind::Wide,
             AccelArg::Auto => AccelKind::Auto,
         }
     }
@@ -492,6 +497,7 @@ pub fn run() -> Result<ExitCode> {
                         AccelListArg::Boxes => &[AccelKind::Boxes],
                         AccelListArg::Bvh => &[AccelKind::Bvh],
                         AccelListArg::Grid => &[AccelKind::Grid],
+                        AccelListArg::Wide => &[AccelKind::Wide],
                         AccelListArg::Auto => &[AccelKind::Auto],
                     };
                     for k in add {

@@ -230,8 +230,9 @@ fn apply_setting(s: &mut StepSettings, key: &str, value: &str, line: usize) -> R
                 "boxes" => crate::accel::AccelKind::Boxes,
                 "bvh" => crate::accel::AccelKind::Bvh,
                 "grid" => crate::accel::AccelKind::Grid,
+                "wide" => crate::accel::AccelKind::Wide,
                 "auto" => crate::accel::AccelKind::Auto,
-                _ => return Err(format!("`{value}`: expected none, boxes, bvh, grid or auto")),
+                _ => return Err(format!("`{value}`: expected none, boxes, bvh, grid, wide or auto")),
             });
         }
         "predict" => {

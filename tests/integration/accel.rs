@@ -27,7 +27,8 @@ fn rays(scene: &Scene, n: u32) -> Vec<Ray> {
     out
 }
 
-const STRUCTURES: [AccelKind; 4] = [AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid, AccelKind::Auto];
+const STRUCTURES: [AccelKind; 5] =
+    [AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid, AccelKind::Wide, AccelKind::Auto];
 
 #[test]
 fn every_structure_finds_exactly_the_hits_of_the_plain_loop() {
@@ -131,7 +132,7 @@ fn auto_keeps_the_plain_loop_for_small_scenes_and_a_hierarchy_for_large() {
     for name in ["shadows", "mirror-glass", "lecture-2d", "default"] {
         assert_eq!(shipped(name, 8, 8).acceleration.kind(), AccelKind::None, "{name}");
     }
-    assert_eq!(shipped("rtiow-final", 8, 8).acceleration.kind(), AccelKind::Bvh);
+    assert_eq!(shipped("rtiow-final", 8, 8).acceleration.kind(), AccelKind::Wide);
 }
 
 #[test]
@@ -171,7 +172,7 @@ fn moving_spheres_are_bounded_over_the_whole_shutter() {
         "m.json",
     )
     .unwrap();
-    assert_eq!(scene.acceleration.kind(), AccelKind::Bvh);
+    assert_eq!(scene.acceleration.kind(), AccelKind::Wide);
     let ray = Ray::new(DVec3::new(4.5, 0.0, 5.0), -DVec3::Z).at_time(0.9);
     for kind in STRUCTURES {
         assert_eq!(
