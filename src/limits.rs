@@ -30,6 +30,15 @@ pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
 pub const MAX_LESSON_BYTES: u64 = 4 * 1024 * 1024;
 /// Largest environment image file read, in bytes.
 pub const MAX_ENVIRONMENT_BYTES: u64 = 256 * 1024 * 1024;
+/// Largest OBJ file of a mesh read, in bytes.
+pub const MAX_MESH_BYTES: u64 = 256 * 1024 * 1024;
+/// Most triangles in one mesh (after its polygons are split into triangles).
+pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
+/// Most mesh triangles in one scene, over all its meshes (each triangle is an object of
+/// about 200 bytes, with its share of the bounding volume hierarchy).
+pub const MAX_SCENE_MESH_TRIANGLES: usize = 4_000_000;
+/// Largest magnitude of a mesh's `scale` factors (each must also be non-zero).
+pub const MAX_MESH_SCALE: f64 = 1e9;
 /// Most texels in an environment image (width × height), checked against the file's
 /// header before anything is decoded: 8192 × 4096.
 pub const MAX_ENVIRONMENT_TEXELS: u64 = 8192 * 4096;
@@ -282,6 +291,31 @@ pub fn file_size(bytes: u64, max: u64) -> Result<u64, String> {
     }
 }
 
+/// One factor of a mesh's `scale`: non-zero, magnitude at most [`MAX_MESH_SCALE`].
+pub fn mesh_scale(x: f64) -> Result<f64, String> {
+    if finite(x)? == 0.0 {
+        Err("must be non-zero, got 0".into())
+    } else if x.abs() > MAX_MESH_SCALE {
+        Err(format!(
+            "must be between {} and {}, got {}",
+            fmt_number(-MAX_MESH_SCALE),
+            fmt_number(MAX_MESH_SCALE),
+            fmt_number(x)
+        ))
+    } else {
+        Ok(x)
+    }
+}
+
+/// The triangles of one mesh: at most [`MAX_MESH_TRIANGLES`].
+pub fn mesh_triangles(count: usize) -> Result<usize, String> {
+    if count > MAX_MESH_TRIANGLES {
+        Err(format!("it has {count} triangles, more than the limit of {MAX_MESH_TRIANGLES} for one mesh"))
+    } else {
+        Ok(count)
+    }
+}
+
 /// An environment image's size, from its header: at most [`MAX_ENVIRONMENT_TEXELS`].
 pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     let texels = u64::from(width) * u64::from(height);
@@ -365,5 +399,10 @@ mod tests {
         assert!(environment_texels(65535, 65535).unwrap_err().contains("4294836225 texels"));
         assert!(environment_texels(8192, 4096).is_ok() && environment_texels(0, 4).is_err());
         assert!(file_size(MAX_SCENE_BYTES + 1, MAX_SCENE_BYTES).unwrap_err().contains("64 MiB"));
+        assert_eq!(mesh_scale(0.0).unwrap_err(), "must be non-zero, got 0");
+        assert_eq!(mesh_scale(-2e9).unwrap_err(), "must be between -1e9 and 1e9, got -2e9");
+        assert!(mesh_scale(-0.5).is_ok() && mesh_scale(f64::NAN).is_err());
+        assert!(mesh_triangles(MAX_MESH_TRIANGLES).is_ok());
+        assert!(mesh_triangles(MAX_MESH_TRIANGLES + 1).unwrap_err().contains("2000000"));
     }
 }

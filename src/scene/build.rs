@@ -7,8 +7,9 @@
 //! second error).
 
 use super::locate::JsonPath;
+use super::mesh::{ObjSource, Transform};
 use super::spec::{
-    LightKind, LightSpec, MaterialRef, MaterialSpec, ObjectSpec, SceneSpec, ShapeKind, Vec3Spec,
+    LightKind, LightSpec, MaterialRef, MaterialSpec, ObjectSpec, ScaleSpec, SceneSpec, ShapeKind, Vec3Spec,
 };
 use super::{Object, Scene, Settings};
 use crate::geometry::{AaBox, MovingSphere, Plane, Shape, Sphere, Triangle};
@@ -18,7 +19,7 @@ use crate::{Camera, Color, Environment, Material};
 use glam::DVec3;
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A problem before it is located in the source.
 #[derive(Debug, Clone)]
@@ -135,7 +136,7 @@ pub(crate) fn build(
     let lights =
         spec.lights.iter().enumerate().map(|(i, l)| light(&mut ck, l, &lights_path.index(i))).collect();
     ck.unique(&lights_path, spec.lights.iter().map(|l| l.name.as_deref()));
-    let (materials, objects) = objects(&mut ck, spec, &root);
+    let (materials, objects, mesh_files) = objects(&mut ck, spec, base, &root);
     let camera = match camera {
         Some(camera) if ck.problems.is_empty() => camera,
         _ => return Err(ck.problems),
@@ -151,13 +152,19 @@ pub(crate) fn build(
         objects,
         warnings: Vec::new(),
         acceleration: None,
+        mesh_files,
     };
     Ok((scene, ck.warnings))
 }
 
 /// The materials (named ones first, in name order; inline ones appended as objects use
-/// them) and the objects.
-fn objects(ck: &mut Checker, spec: &SceneSpec, root: &JsonPath) -> (Vec<Material>, Vec<Object>) {
+/// them), the objects (a mesh's triangles in its place) and the OBJ files read.
+fn objects(
+    ck: &mut Checker,
+    spec: &SceneSpec,
+    base: &Path,
+    root: &JsonPath,
+) -> (Vec<Material>, Vec<Object>, Vec<PathBuf>) {
     let mut materials = Vec::new();
     let mut by_name = HashMap::new();
     for (name, m) in &spec.materials {
@@ -172,6 +179,7 @@ fn objects(ck: &mut Checker, spec: &SceneSpec, root: &JsonPath) -> (Vec<Material
     }
     let mut default_material = None;
     let mut objects = Vec::with_capacity(spec.objects.len());
+    let mut meshes = Meshes::default();
     for (i, o) in spec.objects.iter().enumerate() {
         let p = root.key("objects").index(i);
         ck.name(&p.key("name"), o.name.as_deref());
@@ -194,12 +202,100 @@ fn objects(ck: &mut Checker, spec: &SceneSpec, root: &JsonPath) -> (Vec<Material
                 materials.len() - 1
             }),
         };
-        if let Some(shape) = shape(ck, o, &p) {
+        if o.kind == ShapeKind::Mesh {
+            meshes.add(ck, o, &p, base, material, &mut objects);
+        } else if let Some(shape) = shape(ck, o, &p) {
             objects.push(Object { name: o.name.clone(), shape, material });
         }
     }
     ck.unique(&root.key("objects"), spec.objects.iter().map(|o| o.name.as_deref()));
-    (materials, objects)
+    (materials, objects, meshes.files)
+}
+
+/// The meshes of a scene so far: their files and how many triangles they hold together.
+#[derive(Default)]
+struct Meshes {
+    files: Vec<PathBuf>,
+    triangles: usize,
+}
+
+impl Meshes {
+    /// Reads the mesh `o` (at `p`) and appends its triangles to `objects`, named `NAME[i]`
+    /// (`mesh[i]` without a name). Its zero-area triangles are left out with one warning.
+    fn add(
+        &mut self,
+        ck: &mut Checker,
+        o: &ObjectSpec,
+        p: &JsonPath,
+        base: &Path,
+        material: usize,
+        objects: &mut Vec<Object>,
+    ) {
+        if !fields(ck, o, p) {
+            return;
+        }
+        let Some(file) = &o.file else { return };
+        let transform = transform(ck, o, p);
+        let path = base.join(file);
+        if !self.files.contains(&path) {
+            self.files.push(path.clone());
+        }
+        let file_path = p.key("file");
+        let source = match ObjSource::read(&path) {
+            Ok(source) => source,
+            Err(message) => return ck.error(&file_path, message),
+        };
+        if self.triangles + source.triangles > limits::MAX_SCENE_MESH_TRIANGLES {
+            return ck.error(
+                &file_path,
+                format!(
+                    "its {} triangles would bring the scene's meshes to {}, more than the limit of {}                      for one scene",
+                    source.triangles,
+                    self.triangles + source.triangles,
+                    limits::MAX_SCENE_MESH_TRIANGLES
+                ),
+            );
+        }
+        self.triangles += source.triangles;
+        // A transform out of range has its own error; nothing is placed with it.
+        let Some(transform) = transform else { return };
+        let mesh = match source.load(&transform) {
+            Ok(mesh) => mesh,
+            Err(message) => return ck.error(&file_path, message),
+        };
+        if mesh.degenerate > 0 {
+            let total = mesh.degenerate + mesh.triangles.len();
+            ck.warnings.push(Problem {
+                path: p.clone(),
+                message: format!(
+                    "{} of the {total} triangles of {} are degenerate (zero area) and were left out",
+                    mesh.degenerate,
+                    shorten(file)
+                ),
+                first: None,
+            });
+        }
+        let name = o.name.as_deref().unwrap_or("mesh");
+        objects.reserve(mesh.triangles.len());
+        objects.extend(mesh.triangles.into_iter().map(|(i, triangle)| Object {
+            name: Some(format!("{name}[{i}]")),
+            shape: Shape::Triangle(triangle),
+            material,
+        }));
+    }
+}
+
+/// A mesh's `scale`, `rotate` and `translate`, if all are in range.
+fn transform(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Transform> {
+    let d = Transform::default();
+    let translate = o.translate.map_or(Some(d.translate), |t| ck.point(&p.key("translate"), t));
+    let rotate = o.rotate.map_or(Some(d.rotate), |r| ck.components(&p.key("rotate"), r, limits::rotation));
+    let scale = match o.scale {
+        None => Some(d.scale),
+        Some(ScaleSpec::Uniform(s)) => ck.check(&p.key("scale"), limits::mesh_scale(s)).map(DVec3::splat),
+        Some(ScaleSpec::Axes(v)) => ck.components(&p.key("scale"), v, limits::mesh_scale),
+    };
+    Some(Transform { scale: scale?, rotate: rotate?, translate: translate? })
 }
 
 fn camera(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<Camera> {
@@ -366,6 +462,7 @@ fn fields_of(kind: ShapeKind) -> &'static [&'static str] {
         ShapeKind::Plane => &["point", "normal"],
         ShapeKind::Triangle => &["vertices"],
         ShapeKind::Box => &["min", "max"],
+        ShapeKind::Mesh => &["file", "translate", "rotate", "scale"],
     }
 }
 
@@ -375,12 +472,12 @@ fn kind_name(kind: ShapeKind) -> &'static str {
         ShapeKind::Plane => "plane",
         ShapeKind::Triangle => "triangle",
         ShapeKind::Box => "box",
+        ShapeKind::Mesh => "mesh",
     }
 }
 
-/// The shape of an object, if its fields are all there (wrong values are reported, and
-/// then the shape is built anyway: the scene is not, as there are problems).
-fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
+/// Whether the object has the fields its type needs; a field of another type is reported.
+fn fields(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> bool {
     let kind = kind_name(o.kind);
     let present = [
         ("center", o.center.is_some()),
@@ -391,6 +488,10 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
         ("vertices", o.vertices.is_some()),
         ("min", o.min.is_some()),
         ("max", o.max.is_some()),
+        ("file", o.file.is_some()),
+        ("translate", o.translate.is_some()),
+        ("rotate", o.rotate.is_some()),
+        ("scale", o.scale.is_some()),
     ];
     let allowed = fields_of(o.kind);
     for (field, _) in present.iter().filter(|(f, set)| *set && !allowed.contains(f)) {
@@ -401,13 +502,20 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
         ShapeKind::Plane => &["normal"],
         ShapeKind::Triangle => &["vertices"],
         ShapeKind::Box => &["min", "max"],
+        ShapeKind::Mesh => &["file"],
     };
     let mut complete = true;
     for field in required.iter().filter(|f| !present.iter().any(|(g, set)| g == *f && *set)) {
         ck.error(p, format!("a {kind} needs `{field}`"));
         complete = false;
     }
-    if !complete {
+    complete
+}
+
+/// The shape of an object other than a mesh, if its fields are all there (wrong values are
+/// reported, and then the shape is built anyway: the scene is not, as there are problems).
+fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
+    if !fields(ck, o, p) {
         return None;
     }
     Some(match o.kind {
@@ -419,6 +527,7 @@ fn shape(ck: &mut Checker, o: &ObjectSpec, p: &JsonPath) -> Option<Shape> {
         }
         ShapeKind::Triangle => triangle(ck, o.vertices?, &p.key("vertices")),
         ShapeKind::Box => aabox(ck, o.min?, o.max?, p),
+        ShapeKind::Mesh => return None,
     })
 }
 

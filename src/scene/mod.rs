@@ -18,6 +18,7 @@ mod build;
 mod error;
 mod file;
 pub mod locate;
+mod mesh;
 pub mod spec;
 
 pub use error::{Diagnostic, SceneError};
@@ -122,6 +123,8 @@ pub struct Scene {
     /// (see [`crate::accel`]). After changing `objects` or the shutter, call
     /// [`Scene::rebuild_acceleration`].
     pub acceleration: Option<Bvh>,
+    /// The OBJ files its meshes were read from.
+    pub mesh_files: Vec<std::path::PathBuf>,
 }
 
 impl Scene {
@@ -212,10 +215,11 @@ impl Scene {
     }
 
     /// The files the scene was made from besides the scene file itself (its environment
-    /// image), which no output of a run may replace.
+    /// image, its meshes' OBJ files), which no output of a run may replace.
     #[must_use]
     pub fn input_files(&self) -> Vec<std::path::PathBuf> {
-        self.environment.iter().filter_map(|e| e.source.clone()).collect()
+        let environment = self.environment.iter().filter_map(|e| e.source.clone());
+        environment.chain(self.mesh_files.iter().cloned()).collect()
     }
 
     /// The colour of a ray that hits nothing: the environment map, or the background.

@@ -265,6 +265,67 @@ pub enum ShapeKind {
     Triangle,
     /// Needs `min` and `max`.
     Box,
+    /// Needs `file`, a Wavefront OBJ file; `translate`, `rotate` and `scale` are optional.
+    /// Expands into one triangle object per face when the scene is built.
+    Mesh,
+}
+
+/// A mesh's `scale`: one factor for every axis, or one per axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ScaleSpec {
+    /// `"scale": 2`
+    Uniform(f64),
+    /// `"scale": [1, 2, 1]`
+    Axes(Vec3Spec),
+}
+
+impl ScaleSpec {
+    /// The factors along x, y and z.
+    #[must_use]
+    pub fn factors(self) -> Vec3Spec {
+        match self {
+            ScaleSpec::Uniform(s) => [s; 3],
+            ScaleSpec::Axes(v) => v,
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ScaleSpec {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ScaleVisitor;
+        impl<'de> Visitor<'de> for ScaleVisitor {
+            type Value = ScaleSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number or 3 numbers [sx, sy, sz]")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<ScaleSpec, E> {
+                Ok(ScaleSpec::Uniform(v))
+            }
+            #[allow(clippy::cast_precision_loss)]
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<ScaleSpec, E> {
+                Ok(ScaleSpec::Uniform(v as f64))
+            }
+            #[allow(clippy::cast_precision_loss)]
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<ScaleSpec, E> {
+                Ok(ScaleSpec::Uniform(v as f64))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<ScaleSpec, A::Error> {
+                Exactly::<f64, 3> { what: "numbers [sx, sy, sz]", element: std::marker::PhantomData }
+                    .visit_seq(seq)
+                    .map(ScaleSpec::Axes)
+            }
+        }
+        deserializer.deserialize_any(ScaleVisitor)
+    }
+}
+
+impl Serialize for ScaleSpec {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ScaleSpec::Uniform(s) => serializer.serialize_f64(*s),
+            ScaleSpec::Axes(v) => v.serialize(serializer),
+        }
+    }
 }
 
 /// One entry of `objects`. The fields a shape needs depend on its `type`; a field that
@@ -296,6 +357,19 @@ pub struct ObjectSpec {
     pub min: Option<Vec3Spec>,
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub max: Option<Vec3Spec>,
+    /// Meshes only: the Wavefront OBJ file, relative to the scene file's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Meshes only: moves every vertex by this, after the scale and the rotation.
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
+    pub translate: Option<Vec3Spec>,
+    /// Meshes only: turns every vertex about the x, then the y, then the z axis, in
+    /// degrees, after the scale.
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
+    pub rotate: Option<Vec3Spec>,
+    /// Meshes only: scales every vertex about the OBJ's origin, first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<ScaleSpec>,
 }
 
 impl ObjectSpec {
@@ -314,6 +388,10 @@ impl ObjectSpec {
             vertices: None,
             min: None,
             max: None,
+            file: None,
+            translate: None,
+            rotate: None,
+            scale: None,
         }
     }
 
@@ -339,6 +417,12 @@ impl ObjectSpec {
     #[must_use]
     pub fn aabox(min: Vec3Spec, max: Vec3Spec) -> Self {
         ObjectSpec { min: Some(min), max: Some(max), ..Self::new(ShapeKind::Box) }
+    }
+
+    /// A triangle mesh read from a Wavefront OBJ file (relative to the scene's folder).
+    #[must_use]
+    pub fn mesh(file: &str) -> Self {
+        ObjectSpec { file: Some(file.to_owned()), ..Self::new(ShapeKind::Mesh) }
     }
 
     /// This object with a name.

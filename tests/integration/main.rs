@@ -14,6 +14,7 @@ mod distributed;
 mod fuzz;
 mod lesson_export;
 mod lessons;
+mod mesh;
 mod numbers;
 mod pixels;
 mod robustness;

@@ -1,0 +1,352 @@
+//! Triangle meshes from Wavefront OBJ files: reading within limits, loading with `tobj`,
+//! placing the vertices in the scene, and errors that name the file and the line.
+//!
+//! Only positions and faces are used: texture coordinates, normals, parameter-space
+//! vertices, material libraries and `usemtl` lines are ignored (the mesh takes the
+//! scene's material), and so are points (`p`), polylines (`l`) and faces of fewer than
+//! three vertices. Faces of more than three vertices become triangle fans.
+//!
+//! `tobj` says what went wrong but not where, so when it refuses a file the lines are
+//! looked at again here to find the first one with that problem.
+
+use crate::geometry::Triangle;
+use crate::limits::{self, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, fmt_vector, shorten};
+use glam::DVec3;
+use std::path::Path;
+
+/// Where each vertex of a mesh goes: scaled about the OBJ's origin, then turned about the
+/// x axis, then the y axis, then the z axis, then translated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Transform {
+    /// Factors along x, y and z (each non-zero).
+    pub scale: DVec3,
+    /// Angles about x, y and z, in degrees.
+    pub rotate: DVec3,
+    /// Added last.
+    pub translate: DVec3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform { scale: DVec3::ONE, rotate: DVec3::ZERO, translate: DVec3::ZERO }
+    }
+}
+
+/// `(sin, cos)` of an angle in degrees, exact at multiples of 90° (so that a quarter turn
+/// maps whole-number coordinates to whole numbers).
+fn sin_cos_degrees(degrees: f64) -> (f64, f64) {
+    let d = degrees.rem_euclid(360.0);
+    match d {
+        0.0 => (0.0, 1.0),
+        90.0 => (1.0, 0.0),
+        180.0 => (0.0, -1.0),
+        270.0 => (-1.0, 0.0),
+        _ => d.to_radians().sin_cos(),
+    }
+}
+
+impl Transform {
+    /// The point `p` of the OBJ file in scene coordinates.
+    #[must_use]
+    pub fn apply(&self, p: DVec3) -> DVec3 {
+        let mut p = p * self.scale;
+        // A zero angle leaves the point exactly as it is (no 0 × ∞ = NaN from a bad vertex).
+        if self.rotate.x != 0.0 {
+            let (s, c) = sin_cos_degrees(self.rotate.x);
+            p = DVec3::new(p.x, c * p.y - s * p.z, s * p.y + c * p.z);
+        }
+        if self.rotate.y != 0.0 {
+            let (s, c) = sin_cos_degrees(self.rotate.y);
+            p = DVec3::new(c * p.x + s * p.z, p.y, -s * p.x + c * p.z);
+        }
+        if self.rotate.z != 0.0 {
+            let (s, c) = sin_cos_degrees(self.rotate.z);
+            p = DVec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
+        }
+        p + self.translate
+    }
+
+    /// Whether the transform mirrors (an odd number of negative scale factors), which
+    /// would turn every triangle's front face inwards unless its winding is reversed.
+    #[must_use]
+    pub fn mirrors(&self) -> bool {
+        self.scale.x * self.scale.y * self.scale.z < 0.0
+    }
+}
+
+/// An OBJ file read and counted, not yet loaded.
+pub(crate) struct ObjSource {
+    /// The file as messages name it.
+    name: String,
+    /// The text with every line that is not used blanked (line numbers stay the same).
+    text: String,
+    /// The triangles its faces make.
+    pub triangles: usize,
+}
+
+/// A mesh's triangles in scene coordinates.
+#[derive(Debug)]
+pub(crate) struct Mesh {
+    /// Each kept triangle with its number among all the triangles of the file, in file
+    /// order (the degenerate ones left out keep their numbers).
+    pub triangles: Vec<(usize, Triangle)>,
+    /// Triangles left out because they have no area once placed.
+    pub degenerate: usize,
+}
+
+/// The lines `tobj` is given; the others are blanked.
+fn used(first_word: Option<&str>) -> bool {
+    !matches!(first_word, Some("vt" | "vn" | "vp" | "l" | "p" | "mtllib" | "usemtl"))
+}
+
+/// Counts the words of a line after its first.
+fn arguments(line: &str) -> usize {
+    line.split_whitespace().count().saturating_sub(1)
+}
+
+impl ObjSource {
+    /// Reads the OBJ file at `path`: a regular file of at most [`MAX_MESH_BYTES`] whose
+    /// faces make at most [`MAX_MESH_TRIANGLES`] triangles (counted before anything is
+    /// parsed). Bytes that are not UTF-8 are replaced (they can only matter in names and
+    /// comments: a number with one does not parse, and its line is named).
+    pub fn read(path: &Path) -> Result<ObjSource, String> {
+        let name = shorten(&path.to_string_lossy()).into_owned();
+        let bytes = crate::scene::read_regular_file(path, MAX_MESH_BYTES)
+            .map_err(|e| format!("cannot read OBJ file {name}: {e}"))?;
+        let raw = String::from_utf8_lossy(&bytes);
+        let mut text = String::with_capacity(raw.len());
+        let mut triangles = 0usize;
+        for (i, line) in raw.split('\n').enumerate() {
+            let first = line.split_whitespace().next();
+            if used(first) {
+                text.push_str(line);
+                if first == Some("f") {
+                    triangles += arguments(line).saturating_sub(2);
+                    if triangles > MAX_MESH_TRIANGLES {
+                        return Err(format!(
+                            "cannot load OBJ file {name}: line {}: the faces so far make more than \
+                             {MAX_MESH_TRIANGLES} triangles, the limit for one mesh",
+                            i + 1
+                        ));
+                    }
+                }
+            }
+            text.push('\n');
+        }
+        Ok(ObjSource { name, text, triangles })
+    }
+
+    /// Loads the faces and places them with `transform`. Zero-area triangles are counted
+    /// and left out; a vertex that lands outside the coordinate limits is an error.
+    pub fn load(&self, transform: &Transform) -> Result<Mesh, String> {
+        let fail = |line: Option<usize>, problem: String| match line {
+            Some(n) => format!("cannot load OBJ file {}: line {n}: {problem}", self.name),
+            None => format!("cannot load OBJ file {}: {problem}", self.name),
+        };
+        if self.triangles == 0 {
+            return Err(fail(None, "it has no faces (no `f` line with three or more vertices)".into()));
+        }
+        let options = tobj::LoadOptions {
+            single_index: false,
+            triangulate: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        let mut reader = std::io::Cursor::new(self.text.as_bytes());
+        let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+            .map_err(|e| {
+                let (line, problem) = self.explain(&e);
+                fail(line, problem)
+            })?;
+        let mut triangles = Vec::with_capacity(self.triangles);
+        let mut degenerate = 0;
+        let mut number = 0;
+        for model in &models {
+            let positions = &model.mesh.positions;
+            let vertex = |i: u32| -> Option<DVec3> {
+                let i = usize::try_from(i).ok()?.checked_mul(3)?;
+                Some(DVec3::new(*positions.get(i)?, *positions.get(i + 1)?, *positions.get(i + 2)?))
+            };
+            for face in model.mesh.indices.chunks_exact(3) {
+                let mut corners = [DVec3::ZERO; 3];
+                for (corner, &index) in corners.iter_mut().zip(face) {
+                    let p = vertex(index)
+                        .ok_or_else(|| fail(None, "tobj returned a face index out of range".into()))?;
+                    let placed = transform.apply(p);
+                    if let Some(problem) = (0..3).find_map(|axis| limits::coordinate(placed[axis]).err()) {
+                        let at = if placed.to_array().map(f64::to_bits) == p.to_array().map(f64::to_bits) {
+                            format!("the vertex {}", fmt_vector(p.to_array()))
+                        } else {
+                            format!(
+                                "the vertex {}, placed at {} by the transform,",
+                                fmt_vector(p.to_array()),
+                                fmt_vector(placed.to_array())
+                            )
+                        };
+                        let problem = format!("{at} is out of range: a coordinate {problem}");
+                        return Err(fail(self.vertex_line(p), problem));
+                    }
+                    *corner = placed;
+                }
+                if transform.mirrors() {
+                    corners.swap(1, 2);
+                }
+                let triangle = Triangle { vertices: corners };
+                if triangle.normal().is_some() {
+                    triangles.push((number, triangle));
+                } else {
+                    degenerate += 1;
+                }
+                number += 1;
+            }
+        }
+        if triangles.is_empty() {
+            return Err(fail(None, format!("all {number} of its triangles have zero area once placed")));
+        }
+        Ok(Mesh { triangles, degenerate })
+    }
+
+    /// The lines of the text, numbered from 1, with their words after the first.
+    fn lines_starting(&self, keyword: &'static str) -> impl Iterator<Item = (usize, &str, Vec<&str>)> {
+        self.text.split('\n').enumerate().filter_map(move |(i, line)| {
+            let mut words = line.split_whitespace();
+            (words.next() == Some(keyword)).then(|| (i + 1, line, words.collect()))
+        })
+    }
+
+    /// The first `v` line whose position is `p` exactly (as `tobj` reads it).
+    fn vertex_line(&self, p: DVec3) -> Option<usize> {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        self.lines_starting("v").find_map(|(n, _, words)| {
+            let mut xyz = [0.0; 3];
+            for (x, w) in xyz.iter_mut().zip(&words) {
+                *x = w.parse().ok()?;
+            }
+            if let [_, _, _, w] = words[..] {
+                let w: f64 = w.parse().ok()?;
+                xyz = xyz.map(|x| x / w);
+            }
+            (0..3).all(|i| same(xyz[i], p[i])).then_some(n)
+        })
+    }
+
+    /// What a `tobj` error means, and the first line that has that problem if one is found.
+    fn explain(&self, e: &tobj::LoadError) -> (Option<usize>, String) {
+        use tobj::LoadError as E;
+        let echo = |line: &str| format!("`{}`", shorten(line.trim()));
+        let find = |keyword: &'static str, bad: &dyn Fn(&[&str]) -> bool| {
+            self.lines_starting(keyword).find(|(_, _, words)| bad(words)).map(|(n, line, _)| (n, echo(line)))
+        };
+        let number = |w: &&str| w.parse::<f64>().is_err();
+        let (found, what) = match e {
+            E::PositionParseError => (
+                find("v", &|w| w.len() < 3 || w[..3].iter().any(number) || (w.len() == 4 && number(&w[3]))),
+                "a vertex must be `v x y z` with three numbers (and an optional weight w)",
+            ),
+            E::ScalingByZeroError => (
+                find("v", &|w| w.len() == 4 && w[3].parse::<f64>() == Ok(0.0)),
+                "a vertex has the weight w = 0",
+            ),
+            E::ColorParseError => (
+                find("v", &|w| w.len() == 5 || w.len() > 6),
+                "a vertex must be `v x y z`, `v x y z w` or `v x y z r g b`",
+            ),
+            E::FaceParseError => (
+                find("f", &|w| w.iter().any(|token| !face_vertex(token))),
+                "a face must be `f a b c ...` with whole-number vertex indices (`v`, `v/vt`, `v/vt/vn` or `v//vn`)",
+            ),
+            E::InvalidPolygon => (find("f", &|w| w.is_empty()), "a face has no vertices"),
+            E::FaceVertexOutOfBounds => return self.out_of_bounds(),
+            E::FaceColorOutOfBounds => {
+                (None, "some vertices have colours (`v x y z r g b`) and others do not: give all or none")
+            }
+            other => return (None, format!("tobj cannot read it: {other}")),
+        };
+        match found {
+            Some((n, line)) => (Some(n), format!("{what}, got {line}")),
+            None => (None, what.to_owned()),
+        }
+    }
+
+    /// The first face that refers to a vertex the file does not have.
+    fn out_of_bounds(&self) -> (Option<usize>, String) {
+        let total = self.lines_starting("v").count();
+        let mut defined = 0usize;
+        for (i, line) in self.text.split('\n').enumerate() {
+            let mut words = line.split_whitespace();
+            match words.next() {
+                Some("v") => defined += 1,
+                Some("f") => {
+                    let words: Vec<&str> = words.collect();
+                    if words.len() < 3 {
+                        continue;
+                    }
+                    for token in words {
+                        let index = token.split('/').next().and_then(|v| v.parse::<i64>().ok());
+                        let bad = match index {
+                            Some(k) if k > 0 => usize::try_from(k).map_or(true, |k| k > total),
+                            Some(k) if k < 0 => {
+                                usize::try_from(k.unsigned_abs()).map_or(true, |k| k > defined)
+                            }
+                            _ => true,
+                        };
+                        if bad {
+                            let problem = match index {
+                                Some(k) if k < 0 => format!(
+                                    "a face refers to vertex {k}, counted back from the {defined} vertices \
+                                     defined before it"
+                                ),
+                                Some(0) => "a face refers to vertex 0 (vertices are numbered from 1)".into(),
+                                _ => format!(
+                                    "a face refers to vertex {}, but the file has {total} vertices",
+                                    shorten(token)
+                                ),
+                            };
+                            return (Some(i + 1), format!("{problem}: `{}`", shorten(line.trim())));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        (None, format!("a face refers to a vertex the file does not have (it has {total} vertices)"))
+    }
+}
+
+/// Whether `token` is a vertex of a face as `tobj` reads it: up to three `/`-separated
+/// parts, each empty or a whole number.
+fn face_vertex(token: &str) -> bool {
+    let parts: Vec<&str> = token.split('/').collect();
+    parts.len() <= 3 && parts.iter().all(|p| p.is_empty() || p.parse::<isize>().is_ok())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quarter_turns_are_exact_and_the_order_is_scale_rotate_translate() {
+        let t = Transform {
+            scale: DVec3::new(2.0, 1.0, 1.0),
+            rotate: DVec3::new(0.0, 0.0, 90.0),
+            translate: DVec3::new(0.0, 0.0, 5.0),
+        };
+        // (1, 0, 0) -> scale (2, 0, 0) -> about z by 90° (0, 2, 0) -> translate (0, 2, 5).
+        assert_eq!(t.apply(DVec3::X), DVec3::new(0.0, 2.0, 5.0));
+        let x_then_y = Transform { rotate: DVec3::new(90.0, 90.0, 0.0), ..Transform::default() };
+        // (0, 1, 0) -> about x: (0, 0, 1) -> about y: (1, 0, 0).
+        assert_eq!(x_then_y.apply(DVec3::Y), DVec3::X);
+        assert_eq!(sin_cos_degrees(-90.0), (-1.0, 0.0));
+        assert!(!t.mirrors() && Transform { scale: DVec3::new(1.0, -1.0, 1.0), ..t }.mirrors());
+    }
+
+    #[test]
+    fn face_vertices_are_read_as_tobj_reads_them() {
+        for ok in ["1", "-1", "1/2", "1//3", "1/2/3"] {
+            assert!(face_vertex(ok), "{ok}");
+        }
+        for bad in ["1.5", "a", "1/2/3/4", "1/x"] {
+            assert!(!face_vertex(bad), "{bad}");
+        }
+    }
+}
