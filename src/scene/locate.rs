@@ -44,6 +44,8 @@ impl fmt::Display for JsonPath {
         }
         for (i, seg) in self.0.iter().enumerate() {
             match seg {
+                // An empty key (`"": 1`) is shown quoted, so that the path is never blank.
+                Segment::Key(k) if k.is_empty() => write!(f, "{}\"\"", if i == 0 { "" } else { "." })?,
                 Segment::Key(k) if i == 0 => write!(f, "{}", shorten(k))?,
                 Segment::Key(k) => write!(f, ".{}", shorten(k))?,
                 Segment::Index(n) => write!(f, "[{n}]")?,
@@ -278,6 +280,13 @@ mod tests {
     fn long_keys_are_shortened_in_paths() {
         let p = path(&[Segment::Key("materials".into()), Segment::Key("x".repeat(1000))]);
         assert!(p.to_string().ends_with("… (1000 characters)"), "{p}");
+    }
+
+    #[test]
+    fn empty_keys_are_shown_quoted() {
+        assert_eq!(path(&[Segment::Key(String::new())]).to_string(), "\"\"");
+        let p = path(&[Segment::Key("materials".into()), Segment::Key(String::new())]);
+        assert_eq!(p.to_string(), "materials.\"\"");
     }
 
     #[test]
