@@ -18,6 +18,7 @@ mod build;
 mod error;
 mod file;
 pub mod locate;
+mod mesh;
 pub mod spec;
 
 pub use error::{Diagnostic, SceneError};
@@ -126,6 +127,8 @@ pub struct Scene {
     /// [`crate::accel`]). After changing `objects`, the shutter or `settings.accel`, call
     /// [`Scene::rebuild_acceleration`].
     pub acceleration: Accel,
+    /// The OBJ files its meshes were read from.
+    pub mesh_files: Vec<std::path::PathBuf>,
 }
 
 impl Scene {
@@ -216,10 +219,11 @@ impl Scene {
     }
 
     /// The files the scene was made from besides the scene file itself (its environment
-    /// image), which no output of a run may replace.
+    /// image, its meshes' OBJ files), which no output of a run may replace.
     #[must_use]
     pub fn input_files(&self) -> Vec<std::path::PathBuf> {
-        self.environment.iter().filter_map(|e| e.source.clone()).collect()
+        let environment = self.environment.iter().filter_map(|e| e.source.clone());
+        environment.chain(self.mesh_files.iter().cloned()).collect()
     }
 
     /// The colour of a ray that hits nothing: the environment map, or the background.
