@@ -71,23 +71,38 @@ pub struct CostMap {
 
 impl CostMap {
     /// Traces every pixel (in parallel; the result does not depend on the thread count).
+    /// Like [`crate::render::render`], it aborts if the map cannot be allocated;
+    /// [`CostMap::try_of`] does not.
     #[must_use]
     pub fn of(scene: &Scene) -> CostMap {
         let (w, h) = (scene.camera.width, scene.camera.height);
-        let rows: Vec<Vec<RayCost>> = (0..h)
-            .into_par_iter()
-            .map(|y| {
-                let mut tracer = Tracer::new(scene, CostSum::default());
-                (0..w)
-                    .map(|x| {
-                        tracer.observer_mut().0 = RayCost::default();
-                        let _ = pixel_color(&mut tracer, scene, x, y);
-                        tracer.observer_mut().0
-                    })
-                    .collect()
-            })
-            .collect();
-        CostMap { width: w, height: h, costs: rows.concat() }
+        Self::trace(scene, Vec::with_capacity(w as usize * h as usize))
+    }
+
+    /// [`CostMap::of`], but a map too large for memory is an error, not an abort.
+    pub fn try_of(scene: &Scene) -> Result<CostMap, crate::image::ImageError> {
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let bytes = u128::from(w) * u128::from(h) * std::mem::size_of::<RayCost>() as u128;
+        let error = || crate::image::ImageError::Allocation { width: w, height: h, bytes };
+        let count = (w as usize).checked_mul(h as usize).ok_or_else(error)?;
+        let mut costs = Vec::new();
+        costs.try_reserve_exact(count).map_err(|_| error())?;
+        Ok(Self::trace(scene, costs))
+    }
+
+    fn trace(scene: &Scene, mut costs: Vec<RayCost>) -> CostMap {
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        // Within the capacity reserved: no second allocation.
+        costs.resize(w as usize * h as usize, RayCost::default());
+        costs.par_chunks_mut((w as usize).max(1)).enumerate().for_each(|(y, row)| {
+            let mut tracer = Tracer::new(scene, CostSum::default());
+            for (x, cost) in row.iter_mut().enumerate() {
+                tracer.observer_mut().0 = RayCost::default();
+                let _ = pixel_color(&mut tracer, scene, x as u32, y as u32);
+                *cost = tracer.observer_mut().0;
+            }
+        });
+        CostMap { width: w, height: h, costs }
     }
 
     /// The cost of pixel `(x, y)`.

@@ -119,7 +119,7 @@ pub fn heatmap(
     // The map is drawn at the image size plus a colour bar; refuse what cannot be allocated.
     drop(rayscope::Image::try_new(scene.camera.width + 150, scene.camera.height.max(120))?);
     let start = Instant::now();
-    let map = rayscope::heatmap::CostMap::of(scene);
+    let map = rayscope::heatmap::CostMap::try_of(scene)?;
     let pixmap = map.draw(metric).context("cannot allocate the heatmap image")?;
     let png = pixmap.encode_png().context("cannot encode the heatmap")?;
     emit(&target, |w| w.write_all(&png))?;
