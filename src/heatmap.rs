@@ -137,6 +137,21 @@ impl CostMap {
         (*p).max(1)
     }
 
+    /// The map alone, the image's size, coloured as [`CostMap::draw`] colours it (what the
+    /// app lays over the render).
+    #[must_use]
+    pub fn draw_map(&self, metric: Metric) -> Option<Pixmap> {
+        let max = f64::from(self.scale(metric));
+        let mut p = Pixmap::new(self.width, self.height)?;
+        for (dst, c) in p.pixels_mut().iter_mut().zip(&self.costs) {
+            let [r, g, b] = colormap(f64::from(metric.of(c)) / max);
+            if let Some(px) = tiny_skia::PremultipliedColorU8::from_rgba(r, g, b, 255) {
+                *dst = px;
+            }
+        }
+        Some(p)
+    }
+
     /// The heatmap image: each pixel coloured by `metric` on a linear scale from 0 to the
     /// 99th percentile (pixels above it get the top colour), and a colour bar with its
     /// scale to the right. `None` if the image cannot be allocated.

@@ -109,6 +109,8 @@ pub enum Command {
     SetAccel(crate::accel::AccelKind),
     /// Draw the acceleration structure the selected ray walked through in the diagram.
     ShowStructure(bool),
+    /// Show what each pixel's rays cost (a heatmap) instead of the render.
+    ShowHeatmap(bool),
     /// What the diagram frames.
     SetFraming(Framing),
     /// How much legend the diagram draws.
@@ -209,6 +211,8 @@ pub struct AppState {
     pub legend: LegendMode,
     /// Whether the diagram draws the boxes or cells the selected ray visited.
     pub show_structure: bool,
+    /// Whether the render view shows the cost heatmap instead of the render.
+    pub show_heatmap: bool,
     /// The open lesson, if any.
     pub lesson: Option<LessonSession>,
     /// The current step's prediction, on a predict step.
@@ -244,6 +248,7 @@ impl AppState {
             framing: Framing::Step,
             legend: LegendMode::Compact,
             show_structure: false,
+            show_heatmap: false,
             lesson: None,
             prediction: None,
             presenting: false,
@@ -335,6 +340,7 @@ impl AppState {
                 self.rebuild();
             }
             Command::ShowStructure(on) => self.show_structure = on,
+            Command::ShowHeatmap(on) => self.show_heatmap = on,
             Command::SetFraming(f) => self.framing = f,
             Command::SetLegend(l) => self.legend = l,
             Command::OpenLesson(path) => self.open_lesson(&path),

@@ -536,3 +536,22 @@ fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
     h.run();
     assert!(!h.state().state.presenting);
 }
+
+#[test]
+fn the_heatmap_replaces_the_render_and_a_click_on_it_traces_the_pixel() {
+    let mut h = harness();
+    wait_for_render(&mut h);
+    h.get_by_label("heatmap").click();
+    h.run();
+    assert!(h.state().state.show_heatmap);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while !h.state().heatmap_ready() && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    assert!(h.state().heatmap_ready(), "the heatmap was not computed");
+    h.run();
+    assert!(h.query_all_by_label_contains("Heatmap: box + primitive tests per pixel").count() > 0);
+    click_render_centre(&mut h);
+    assert_eq!(h.state().state.pick.as_ref().map(|p| p.pixel), Some((320, 240)));
+}

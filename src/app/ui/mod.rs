@@ -137,6 +137,11 @@ impl RayscopeUi {
         self.diagram.draws
     }
 
+    /// Whether the heatmap of the current scene is ready to show.
+    pub fn heatmap_ready(&self) -> bool {
+        self.render.heatmap_ready(self.state.scene_version)
+    }
+
     /// Whether the render of the current scene has reached full resolution.
     pub fn render_complete(&self) -> bool {
         self.render.is_complete(self.state.scene_version)

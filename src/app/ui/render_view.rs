@@ -6,6 +6,9 @@ use crate::app::worker::Pass;
 use crate::{Color, Image};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 
+/// A drawn heatmap and the top of its scale.
+type HeatImage = (egui::ColorImage, u32);
+
 pub(super) struct RenderView {
     texture: Option<egui::TextureHandle>,
     version: Option<u64>,
@@ -17,6 +20,10 @@ pub(super) struct RenderView {
     center: Vec2,
     /// Milliseconds of each pass of the current version, coarse first.
     pass_ms: Vec<f64>,
+    /// The heatmap of a scene version, once computed, with its scale.
+    heat: Option<(u64, egui::TextureHandle, u32)>,
+    /// A heatmap being computed on a thread of its own.
+    heat_job: Option<(u64, std::sync::mpsc::Receiver<Option<HeatImage>>)>,
 }
 
 impl Default for RenderView {
@@ -29,6 +36,8 @@ impl Default for RenderView {
             zoom: 1.0,
             center: Vec2::splat(0.5),
             pass_ms: Vec::new(),
+            heat: None,
+            heat_job: None,
         }
     }
 }
@@ -67,6 +76,10 @@ impl RenderView {
         self.image = Some(pass.image);
     }
 
+    pub(super) fn heatmap_ready(&self, version: u64) -> bool {
+        self.heat.as_ref().is_some_and(|(v, _, _)| *v == version)
+    }
+
     pub(super) fn is_complete(&self, version: u64) -> bool {
         self.version == Some(version) && self.divisor == 1
     }
@@ -76,16 +89,77 @@ impl RenderView {
         Rect::from_min_max((self.center - half).to_pos2(), (self.center + half).to_pos2())
     }
 
+    /// The heatmap's scale if it is ready for the current scene; starts computing it (on a
+    /// thread of its own, so the UI never waits) when it is asked for and missing.
+    fn heatmap(&mut self, state: &AppState, ctx: &egui::Context) -> Option<u32> {
+        let version = state.scene_version;
+        if let Some((v, rx)) = &self.heat_job
+            && let Ok(done) = rx.try_recv()
+        {
+            let v = *v;
+            self.heat_job = None;
+            if let Some((image, scale)) = done {
+                let texture = ctx.load_texture("heatmap", image, egui::TextureOptions::NEAREST);
+                self.heat = Some((v, texture, scale));
+            }
+        }
+        let ready = self.heat.as_ref().filter(|(v, _, _)| *v == version).map(|(_, _, s)| *s);
+        let running = self.heat_job.as_ref().is_some_and(|(v, _)| *v == version);
+        if state.show_heatmap && ready.is_none() && !running {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let scene = state.scene.clone();
+            let ctx = ctx.clone();
+            std::thread::spawn(move || {
+                let metric = crate::heatmap::Metric::Tests;
+                let done = crate::heatmap::CostMap::try_of(&scene).ok().and_then(|map| {
+                    let p = map.draw_map(metric)?;
+                    let image = egui::ColorImage::from_rgba_premultiplied(
+                        [p.width() as usize, p.height() as usize],
+                        p.data(),
+                    );
+                    Some((image, map.scale(metric)))
+                });
+                let _ = tx.send(done);
+                ctx.request_repaint();
+            });
+            self.heat_job = Some((version, rx));
+        }
+        if state.show_heatmap && ready.is_none() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        }
+        ready
+    }
+
     pub(super) fn show(&mut self, state: &AppState, ui: &mut egui::Ui, presenting: bool) -> Option<Command> {
+        let mut command_out = None;
         let (w, h) = (state.scene.camera.width, state.scene.camera.height);
         let status = match (self.version == Some(state.scene_version), self.divisor) {
             (true, 1) => format!("Render {w}×{h}: done in {:.0} ms", self.pass_ms.iter().sum::<f64>()),
             (true, d) => format!("Render {w}×{h}: pass 1/{d}…"),
             (false, _) => format!("Render {w}×{h}: rendering…"),
         };
+        let version = state.scene_version;
+        let heat_ready = self.heatmap(state, ui.ctx());
+        let status = match (state.show_heatmap, heat_ready) {
+            (true, Some(scale)) => {
+                format!("Heatmap: box + primitive tests per pixel, 0 (dark) to {scale} (light)")
+            }
+            (true, None) => "Heatmap: counting every pixel's tests…".to_owned(),
+            (false, _) => status,
+        };
         // One line, always: the image must not move when the status text changes.
         if !presenting {
-            ui.add(egui::Label::new(status).truncate());
+            ui.horizontal(|ui| {
+                let mut on = state.show_heatmap;
+                if ui
+                    .checkbox(&mut on, "heatmap")
+                    .on_hover_text("What each pixel's rays cost in the acceleration structure")
+                    .changed()
+                {
+                    command_out = Some(Command::ShowHeatmap(on));
+                }
+                ui.add(egui::Label::new(status).truncate());
+            });
         }
         let avail = ui.available_size() - Vec2::new(0.0, if presenting { 0.0 } else { 24.0 });
         let aspect = w as f32 / h as f32;
@@ -98,7 +172,9 @@ impl RenderView {
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Render"));
         let uv = self.view_uv();
         let painter = ui.painter_at(rect);
-        match &self.texture {
+        let heat =
+            self.heat.as_ref().filter(|(v, _, _)| state.show_heatmap && *v == version).map(|(_, t, _)| t);
+        match heat.or(self.texture.as_ref()) {
             Some(t) => {
                 painter.image(t.id(), rect, uv, Color32::WHITE);
             }
@@ -146,7 +222,7 @@ impl RenderView {
         }
 
         // Zoom about the pointer, pan by dragging, pick by clicking.
-        let mut command = None;
+        let mut command = command_out;
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0
