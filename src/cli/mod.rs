@@ -2,6 +2,7 @@
 
 mod animation;
 mod bench;
+mod clouds;
 mod commands;
 pub mod io;
 mod lesson;
@@ -111,6 +112,13 @@ enum Command {
         /// the speed relative to `bvh` measured in the same run (default scene: rtiow-final).
         #[arg(long, value_delimiter = ',', value_name = "LIST")]
         accel: Option<Vec<AccelListArg>>,
+        /// With --accel: also sphere clouds of 10, 100, … up to MAX spheres at a fixed
+        /// density (the plain loop and boxes stop at 1000).
+        #[arg(long, value_name = "MAX", requires = "accel")]
+        clouds: Option<usize>,
+        /// With --clouds: draw time per ray against object count to this PNG or SVG.
+        #[arg(long, value_name = "FILE", requires = "clouds")]
+        chart: Option<PathBuf>,
     },
     /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
     Lesson {
@@ -480,7 +488,7 @@ pub fn run() -> Result<ExitCode> {
             commands::diagram(&scene, &inputs, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
-        Some(Command::Bench { scenes, width, height, runs, spp, accel }) => {
+        Some(Command::Bench { scenes, width, height, runs, spp, accel, clouds, chart }) => {
             checked("--width", width, limits::image_side)?;
             checked("--height", height, limits::image_side)?;
             checked("--runs", runs, limits::bench_runs)?;
@@ -506,7 +514,22 @@ pub fn run() -> Result<ExitCode> {
                         }
                     }
                 }
-                return bench::accel(&scenes, width, height, runs, &kinds);
+                if let Some(max) = clouds {
+                    anyhow::ensure!(
+                        (10..=1_000_000).contains(&max),
+                        "--clouds {max}: expected 10 to 1000000 spheres"
+                    );
+                }
+                let code = bench::accel(&scenes, width, height, runs, &kinds)?;
+                if let Some(max) = clouds {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+                    let points = clouds::measure(&kinds, max, runs, &pool)?;
+                    if let Some(path) = chart {
+                        clouds::chart(&points, &path)?;
+                        io::note!("wrote {}", path.display());
+                    }
+                }
+                return Ok(code);
             }
             bench::run(&scenes, width, height, runs, spp)
         }

@@ -239,3 +239,41 @@ fn diagram_refuses_a_step_past_the_end_and_a_bad_size() {
     let o = rayscope(&["diagram", scene.to_str().unwrap(), "--pixel", "320,200", "--gif"]);
     assert!(!o.status.success() && text(&o).contains("--all-steps"), "{}", text(&o));
 }
+
+#[test]
+fn bench_accel_with_clouds_draws_a_chart() {
+    let dir = std::env::temp_dir().join(format!("rayscope-chart-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let chart = dir.join("chart.svg");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args([
+            "bench",
+            "--accel",
+            "none,wide",
+            "--width",
+            "16",
+            "--height",
+            "9",
+            "--runs",
+            "1",
+            "--clouds",
+            "100",
+        ])
+        .arg("--chart")
+        .arg(&chart)
+        .arg(super::common::scene_path("shadows"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for row in ["| 10 | none |", "| 10 | wide |", "| 100 | none |", "| 100 | wide |"] {
+        assert!(out.contains(row), "no row {row}: {out}");
+    }
+    let svg = std::fs::read_to_string(&chart).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("ns per ray") && svg.contains("wide"),
+        "{}",
+        &svg[..200.min(svg.len())]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
