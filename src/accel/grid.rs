@@ -169,7 +169,9 @@ impl Grid {
         }
         loop {
             cost.cell();
-            cost.visit_box(&self.cell_box(c));
+            if C::RECORDS_BOXES {
+                cost.visit_box(&self.cell_box(c));
+            }
             let idx = self.cell_index(c);
             let items = &self.items[self.starts[idx] as usize..self.starts[idx + 1] as usize];
             let exit = next[0].min(next[1]).min(next[2]);

@@ -79,6 +79,10 @@ impl AccelKind {
 
 /// What one ray's queries cost.
 pub trait Cost {
+    /// Whether [`Cost::visit_box`] records anything: structures skip making the boxes
+    /// otherwise (known at compile time, so rendering pays nothing for it).
+    const RECORDS_BOXES: bool = false;
+
     /// `n` bounding boxes were tested.
     #[inline(always)]
     fn boxes(&mut self, n: u32) {
@@ -109,6 +113,8 @@ pub struct BoxLog {
 }
 
 impl Cost for BoxLog {
+    const RECORDS_BOXES: bool = true;
+
     fn visit_box(&mut self, bounds: &Aabb) {
         // A pathological walk stops being recorded, not the query.
         if self.boxes.len() < 100_000 {

@@ -272,7 +272,9 @@ impl WideBvh {
                 }
                 if count == 0 {
                     node = child;
-                    if let Some(b) = self.box_of(child) {
+                    if C::RECORDS_BOXES
+                        && let Some(b) = self.box_of(child)
+                    {
                         cost.visit_box(&b);
                     }
                     break;

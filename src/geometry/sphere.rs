@@ -23,6 +23,7 @@ impl Sphere {
     /// `R² − |f − (f·d)d|²` (Ray Tracing Gems, ch. 7), which does not cancel for small
     /// spheres far from the origin, and the two roots as `q/a` and `c/q` with
     /// `q = −(b + sign(b)·√Δ)`, which avoids subtracting nearly equal numbers.
+    #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<f64> {
         let f = ray.origin - self.center;
