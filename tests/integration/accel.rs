@@ -241,3 +241,40 @@ fn the_grid_walks_flat_scenes_and_rays_along_cell_edges() {
         assert_eq!(grid.occluded(&ray).is_some(), plain.occluded(&ray).is_some(), "{ray:?}");
     }
 }
+
+#[test]
+fn the_box_log_records_exactly_the_nodes_and_cells_a_query_visits() {
+    use rayscope::accel::BoxLog;
+    let scene = shipped("rtiow-final", 64, 36);
+    for kind in [AccelKind::Bvh, AccelKind::Grid, AccelKind::Wide] {
+        let s = scene.clone().with_accel(kind);
+        for (x, y) in [(32.0, 18.0), (5.5, 30.5), (60.0, 2.0)] {
+            let ray = s.camera.ray(x, y);
+            let mut cost = RayCost::default();
+            let hit = s.intersect_counted(&ray, &mut cost);
+            let mut log = BoxLog::default();
+            assert_eq!(s.intersect_counted(&ray, &mut log), hit, "recording changes nothing");
+            let visits = if kind == AccelKind::Grid { cost.cells_visited } else { cost.nodes_visited };
+            assert_eq!(log.boxes.len() as u32, visits, "{kind:?} at ({x}, {y})");
+            assert!(visits > 0, "{kind:?} at ({x}, {y})");
+        }
+    }
+    // The diagram draws them: with the overlay the picture differs, without it it does not.
+    let trace = rayscope::trace_pixel(&scene.clone().with_accel(AccelKind::Bvh), 32, 18).unwrap();
+    let options = rayscope::diagram::DiagramOptions {
+        width: 400,
+        height: 300,
+        selected: Some(0),
+        ..Default::default()
+    };
+    let plain = rayscope::diagram::draw_pixel(&scene, &trace, 0, &options).unwrap().pixmap;
+    let boxed = rayscope::diagram::draw_pixel(
+        &scene,
+        &trace,
+        0,
+        &rayscope::diagram::DiagramOptions { structure: true, ..options },
+    )
+    .unwrap()
+    .pixmap;
+    assert_ne!(plain.data(), boxed.data());
+}
