@@ -251,8 +251,11 @@ pub fn accel(
     drop(rayscope::Image::try_new(width, height)?);
     let all = rayon::current_num_threads();
     let (one, many) = (pool(1)?, pool(all)?);
-    let files =
-        if scenes.is_empty() { vec![PathBuf::from("scenes/rtiow-final.json")] } else { scenes.to_vec() };
+    let files = if scenes.is_empty() {
+        vec![PathBuf::from("scenes/rtiow-final.json"), PathBuf::from("scenes/bunny.json")]
+    } else {
+        scenes.to_vec()
+    };
     outln!("rayscope bench --accel: {width}x{height}, median of {runs} runs, 1 thread and {all} threads")?;
     outln!("")?;
     outln!(

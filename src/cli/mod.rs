@@ -109,7 +109,8 @@ enum Command {
         spp: Option<u32>,
         /// Compare acceleration structures instead (`all`, or a list such as `none,bvh,grid`):
         /// Mrays/s on 1 and all threads, build time, memory and tests per ray for each, with
-        /// the speed relative to `bvh` measured in the same run (default scene: rtiow-final).
+        /// the speed relative to `bvh` measured in the same run (default scenes: rtiow-final
+        /// and bunny).
         #[arg(long, value_delimiter = ',', value_name = "LIST")]
         accel: Option<Vec<AccelListArg>>,
         /// With --accel: also sphere clouds of 10, 100, … up to MAX spheres at a fixed
