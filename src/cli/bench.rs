@@ -322,17 +322,18 @@ fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Resu
         return Ok(());
     }
     outln!("")?;
-    outln!("| scene | objects | Mrays/s, BVH | Mrays/s, every object | speed-up |")?;
-    outln!("|---|---:|---:|---:|---:|")?;
+    outln!("| scene | objects | accel | Mrays/s, with it | Mrays/s, every object | speed-up |")?;
+    outln!("|---|---:|---|---:|---:|---:|")?;
     for scene in accelerated {
         let plain = scene.clone().without_acceleration();
         let (tb, r) = pool.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
         let (tp, _) = pool.install(|| time(runs.min(3), || render_with(&plain, || NoObserver, &|| {})));
         let rays = r.stats.total() as f64;
         outln!(
-            "| {} | {} | {:.2} | {:.2} | {:.1}x |",
+            "| {} | {} | {} | {:.2} | {:.2} | {:.1}x |",
             scene.name,
             scene.objects.len(),
+            scene.acceleration.kind().name(),
             rays / tb / 1e6,
             rays / tp / 1e6,
             tp / tb
