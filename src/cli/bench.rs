@@ -313,7 +313,7 @@ pub fn accel(
     Ok(ExitCode::SUCCESS)
 }
 
-/// For the scenes that build a bounding volume hierarchy: rays per second with it and with
+/// For the scenes that use an acceleration structure: rays per second with it and with
 /// every object tested, all threads, in the same run.
 fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
     let accelerated: Vec<&Scene> =
