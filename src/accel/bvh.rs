@@ -1,7 +1,7 @@
 //! A binary bounding volume hierarchy built with the surface area heuristic: the lecture's
 //! hierarchical bounding boxes.
 
-use super::Cost;
+use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
 
 /// Objects per leaf at most.
@@ -142,23 +142,9 @@ impl Bvh {
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
-        let consider = |i: u32, cost: &mut C| {
-            let i = i as usize;
-            let mut probe = *ray;
-            if let Some((_, t)) = best {
-                probe.t_max = t.next_up(); // ties are kept: the lower index wins below
-            }
-            cost.primitive();
-            if let Some(t) = test(i, &probe)
-                && best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
-            {
-                best = Some((i, t));
-            }
-            Some(best.map_or(ray.t_max, |(_, t)| t))
-        };
-        self.traverse(ray, true, cost, consider);
-        best
+        let mut nearest = Nearest::new(ray);
+        self.traverse(ray, true, cost, |i, cost| Some(nearest.consider(i, cost, &mut test)));
+        nearest.hit()
     }
 
     /// Any hit before `ray.t_max` (the first found).
@@ -170,9 +156,7 @@ impl Bvh {
     ) -> Option<(usize, f64)> {
         let mut found = None;
         self.traverse(ray, false, cost, |i, cost| {
-            let i = i as usize;
-            cost.primitive();
-            found = test(i, ray).map(|t| (i, t));
+            found = first_hit([i], ray, cost, &mut test);
             if found.is_some() { None } else { Some(ray.t_max) }
         });
         found

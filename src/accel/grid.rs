@@ -6,7 +6,7 @@
 //! hit is the one the plain loop finds. A primitive spanning several cells is tested in
 //! each (no mailboxing): the test counts show what that costs.
 
-use super::Cost;
+use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
 use glam::DVec3;
 
@@ -124,16 +124,15 @@ impl Grid {
         Aabb { min: lo, max: lo + self.cell }
     }
 
-    /// Walks the cells the ray crosses within `(0, limit())`, nearest first, offering each
+    /// Walks the cells the ray crosses within `(0, limit)`, nearest first, offering each
     /// cell (its coordinates, its primitives and where the ray leaves it) to `visit`, which
-    /// returns false to stop. `limit` is read before
-    /// each step, so a hit found shortens the walk.
+    /// returns the new limit (a hit found shortens the walk) or `None` to stop.
     fn walk<C: Cost>(
         &self,
         ray: &Ray,
         cost: &mut C,
-        limit: &dyn Fn() -> f64,
-        mut visit: impl FnMut([u32; 3], &[u32], f64, &mut C) -> bool,
+        mut limit: f64,
+        mut visit: impl FnMut([u32; 3], &[u32], f64, &mut C) -> Option<f64>,
     ) {
         if self.items.is_empty() {
             return;
@@ -142,7 +141,7 @@ impl Grid {
         let (near, far) = self.bounds.span(ray, inv);
         let t0 = near.max(0.0);
         // (NaN bounds compare false: nothing to walk.)
-        if t0.partial_cmp(&far.min(limit())).is_none_or(|o| o == std::cmp::Ordering::Greater) {
+        if t0.partial_cmp(&far.min(limit)).is_none_or(|o| o == std::cmp::Ordering::Greater) {
             return;
         }
         let p = ray.origin + ray.direction * t0;
@@ -175,7 +174,11 @@ impl Grid {
             let idx = self.cell_index(c);
             let items = &self.items[self.starts[idx] as usize..self.starts[idx + 1] as usize];
             let exit = next[0].min(next[1]).min(next[2]);
-            if !visit(c, items, exit, cost) || exit > limit() {
+            match visit(c, items, exit, cost) {
+                Some(l) => limit = l,
+                None => return,
+            }
+            if exit > limit {
                 return;
             }
             let a = if next[0] <= next[1] && next[0] <= next[2] {
@@ -201,33 +204,20 @@ impl Grid {
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
-        let best = std::cell::Cell::new(None::<(usize, f64)>);
-        let mut consider = |i: u32, cost: &mut C| {
-            let i = i as usize;
-            let mut probe = *ray;
-            if let Some((_, t)) = best.get() {
-                probe.t_max = t.next_up(); // ties are kept: the lower index wins below
-            }
-            cost.primitive();
-            if let Some(t) = test(i, &probe)
-                && best.get().is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
-            {
-                best.set(Some((i, t)));
-            }
-        };
+        let mut nearest = Nearest::new(ray);
         for &i in &self.unbounded {
-            consider(i, cost);
+            nearest.consider(i, cost, &mut test);
         }
-        let limit = || best.get().map_or(ray.t_max, |(_, t)| t);
-        self.walk(ray, cost, &limit, |_, items, exit, cost| {
+        let limit = nearest.limit();
+        self.walk(ray, cost, limit, |_, items, exit, cost| {
             for &i in items {
-                consider(i, cost);
+                nearest.consider(i, cost, &mut test);
             }
             // A hit before this cell's far side is final: every later cell lies beyond it.
             // (Strictly before, so that a tie on the boundary still meets the next cell.)
-            best.get().is_none_or(|(_, t)| t >= exit)
+            nearest.hit().is_none_or(|(_, t)| t >= exit).then(|| nearest.limit())
         });
-        best.get()
+        nearest.hit()
     }
 
     /// Some hit before `ray.t_max`.
@@ -237,23 +227,13 @@ impl Grid {
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
-        for &i in &self.unbounded {
-            cost.primitive();
-            if let Some(t) = test(i as usize, ray) {
-                return Some((i as usize, t));
-            }
+        if let Some(hit) = first_hit(self.unbounded.iter().copied(), ray, cost, &mut test) {
+            return Some(hit);
         }
         let mut found = None;
-        let limit = || ray.t_max;
-        self.walk(ray, cost, &limit, |_, items, _, cost| {
-            for &i in items {
-                cost.primitive();
-                if let Some(t) = test(i as usize, ray) {
-                    found = Some((i as usize, t));
-                    return false;
-                }
-            }
-            true
+        self.walk(ray, cost, ray.t_max, |_, items, _, cost| {
+            found = first_hit(items.iter().copied(), ray, cost, &mut test);
+            found.is_none().then_some(ray.t_max)
         });
         found
     }

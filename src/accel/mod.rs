@@ -194,6 +194,69 @@ impl Cost for RayCost {
     }
 }
 
+/// The nearest hit of one query so far, kept as the plain loop keeps it: the smallest `t`,
+/// the lower index on a tie. Every structure's nearest-hit query goes through it.
+pub(crate) struct Nearest {
+    probe: Ray,
+    t_max: f64,
+    best: Option<(usize, f64)>,
+}
+
+impl Nearest {
+    /// No hit yet along `ray`.
+    #[inline(always)]
+    pub(crate) fn new(ray: &Ray) -> Nearest {
+        Nearest { probe: *ray, t_max: ray.t_max, best: None }
+    }
+
+    /// Tests primitive `i` and keeps its hit if it is the nearest so far; returns the new
+    /// limit on `t`.
+    #[inline(always)]
+    pub(crate) fn consider<C: Cost>(
+        &mut self,
+        i: u32,
+        cost: &mut C,
+        test: &mut impl FnMut(usize, &Ray) -> Option<f64>,
+    ) -> f64 {
+        let i = i as usize;
+        cost.primitive();
+        if let Some(t) = test(i, &self.probe)
+            && self.best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
+        {
+            self.best = Some((i, t));
+            // Ties are still tested, so that the lower index wins above.
+            self.probe.t_max = t.next_up();
+        }
+        self.limit()
+    }
+
+    /// How far a nearer hit can still be.
+    #[inline(always)]
+    pub(crate) fn limit(&self) -> f64 {
+        self.best.map_or(self.t_max, |(_, t)| t)
+    }
+
+    /// The hit found, if any.
+    #[inline(always)]
+    pub(crate) fn hit(&self) -> Option<(usize, f64)> {
+        self.best
+    }
+}
+
+/// The first of `items` that `ray` hits, testing them in order: an any-hit query.
+#[inline(always)]
+pub(crate) fn first_hit<C: Cost>(
+    items: impl IntoIterator<Item = u32>,
+    ray: &Ray,
+    cost: &mut C,
+    test: &mut impl FnMut(usize, &Ray) -> Option<f64>,
+) -> Option<(usize, f64)> {
+    items.into_iter().find_map(|i| {
+        cost.primitive();
+        test(i as usize, ray).map(|t| (i as usize, t))
+    })
+}
+
 /// A built structure: the closed set of the lecture's methods.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Accel {
@@ -269,16 +332,11 @@ impl Accel {
     ) -> Option<(usize, f64)> {
         match self {
             Accel::List { count } => {
-                let mut best: Option<(usize, f64)> = None;
-                let mut probe = *ray;
-                for i in 0..*count {
-                    cost.primitive();
-                    if let Some(t) = test(i, &probe) {
-                        probe.t_max = t;
-                        best = Some((i, t));
-                    }
+                let mut nearest = Nearest::new(ray);
+                for i in 0..*count as u32 {
+                    nearest.consider(i, cost, &mut test);
                 }
-                best
+                nearest.hit()
             }
             Accel::Boxes(b) => b.intersect(ray, cost, test),
             Accel::Bvh(b) => b.intersect(ray, cost, test),
@@ -297,10 +355,7 @@ impl Accel {
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
         match self {
-            Accel::List { count } => (0..*count).find_map(|i| {
-                cost.primitive();
-                test(i, ray).map(|t| (i, t))
-            }),
+            Accel::List { count } => first_hit(0..*count as u32, ray, cost, &mut test),
             Accel::Boxes(b) => b.occluded(ray, cost, test),
             Accel::Bvh(b) => b.occluded(ray, cost, test),
             Accel::Grid(g) => g.occluded(ray, cost, test),

@@ -7,8 +7,8 @@
 //! exact box and no hit the binary hierarchy finds is lost; the primitive tests are the
 //! same `f64` tests, so the nearest hit is exactly the plain loop's.
 
-use super::Cost;
 use super::bvh::{Bvh, MAX_DEPTH};
+use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
 use glam::DVec3;
 use std::mem::MaybeUninit;
@@ -142,25 +142,13 @@ impl WideBvh {
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
-        let mut probe = *ray;
-        let mut consider = |i: u32, cost: &mut C| {
-            let i = i as usize;
-            cost.primitive();
-            if let Some(t) = test(i, &probe)
-                && best.is_none_or(|(bi, bt)| t < bt || (t == bt && i < bi))
-            {
-                best = Some((i, t));
-                probe.t_max = t.next_up(); // ties are kept: the lower index wins above
-            }
-            best.map_or(ray.t_max, |(_, t)| t)
-        };
-        let mut limit = ray.t_max;
+        let mut nearest = Nearest::new(ray);
         for &i in &self.unbounded {
-            limit = consider(i, cost);
+            nearest.consider(i, cost, &mut test);
         }
-        self.traverse(ray, true, cost, limit, |i, cost| Some(consider(i, cost)));
-        best
+        let limit = nearest.limit();
+        self.traverse(ray, true, cost, limit, |i, cost| Some(nearest.consider(i, cost, &mut test)));
+        nearest.hit()
     }
 
     /// Some hit before `ray.t_max`.
@@ -170,16 +158,12 @@ impl WideBvh {
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<(usize, f64)> {
-        for &i in &self.unbounded {
-            cost.primitive();
-            if let Some(t) = test(i as usize, ray) {
-                return Some((i as usize, t));
-            }
+        if let Some(hit) = first_hit(self.unbounded.iter().copied(), ray, cost, &mut test) {
+            return Some(hit);
         }
         let mut found = None;
         self.traverse(ray, false, cost, ray.t_max, |i, cost| {
-            cost.primitive();
-            found = test(i as usize, ray).map(|t| (i as usize, t));
+            found = first_hit([i], ray, cost, &mut test);
             if found.is_some() { None } else { Some(ray.t_max) }
         });
         found
