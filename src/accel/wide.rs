@@ -147,7 +147,14 @@ impl WideBvh {
             nearest.consider(i, cost, &mut test);
         }
         let limit = nearest.limit();
-        self.traverse(ray, true, cost, limit, |i, cost| Some(nearest.consider(i, cost, &mut test)));
+        let visit = |i, cost: &mut C| Some(nearest.consider(i, cost, &mut test));
+        #[cfg(target_arch = "x86_64")]
+        if avx2::available() {
+            // SAFETY: the processor supports AVX2.
+            unsafe { self.traverse_avx2(ray, true, cost, limit, visit) };
+            return nearest.hit();
+        }
+        self.traverse::<C, false>(ray, true, cost, limit, visit);
         nearest.hit()
     }
 
@@ -162,18 +169,25 @@ impl WideBvh {
             return Some(hit);
         }
         let mut found = None;
-        self.traverse(ray, false, cost, ray.t_max, |i, cost| {
+        let visit = |i, cost: &mut C| {
             found = first_hit([i], ray, cost, &mut test);
             if found.is_some() { None } else { Some(ray.t_max) }
-        });
+        };
+        #[cfg(target_arch = "x86_64")]
+        if avx2::available() {
+            // SAFETY: the processor supports AVX2.
+            unsafe { self.traverse_avx2(ray, false, cost, ray.t_max, visit) };
+            return found;
+        }
+        self.traverse::<C, false>(ray, false, cost, ray.t_max, visit);
         found
     }
 
     /// Offers the primitives of every leaf whose box the ray enters before `limit` to
     /// `visit`, which returns the new limit or `None` to stop; with `nearest_first`,
     /// children are taken nearest first.
-    #[inline]
-    fn traverse<C: Cost>(
+    #[inline(always)]
+    fn traverse<C: Cost, const AVX2: bool>(
         &self,
         ray: &Ray,
         nearest_first: bool,
@@ -205,32 +219,25 @@ impl WideBvh {
             leaf(0, self.order.len() as u32, &mut limit, cost, &mut visit);
             return;
         }
-        let o = ray.origin;
+        let rc = RayConsts::new(ray.origin, inv);
         let mut stack = Stack::new();
         let mut node = 0u32;
         loop {
             cost.node();
             let n = &self.nodes[node as usize];
-            // The four slab tests, in f64 on the widened f32 corners.
-            let mut near = [f64::INFINITY; 4];
-            let mut hits = [false; 4];
-            let mut tested = 0;
-            for i in 0..4 {
-                if n.child[i] == EMPTY {
-                    continue;
+            let (near, hits) = if AVX2 {
+                // SAFETY: `AVX2` is only true in `traverse_avx2`, which runs only where the
+                // processor has been seen to support AVX2.
+                #[cfg(target_arch = "x86_64")]
+                unsafe {
+                    avx2::slabs(n, &rc, limit)
                 }
-                tested += 1;
-                let lo = DVec3::new(f64::from(n.min[0][i]), f64::from(n.min[1][i]), f64::from(n.min[2][i]));
-                let hi = DVec3::new(f64::from(n.max[0][i]), f64::from(n.max[1][i]), f64::from(n.max[2][i]));
-                let t0 = (lo - o) * inv;
-                let t1 = (hi - o) * inv;
-                let a = t0.min(t1);
-                let b = t0.max(t1);
-                let (tn, tf) = (a.x.max(a.y).max(a.z), b.x.min(b.y).min(b.z));
-                near[i] = tn;
-                hits[i] = tn <= tf && tf >= 0.0 && tn <= limit;
-            }
-            cost.boxes(tested);
+                #[cfg(not(target_arch = "x86_64"))]
+                slabs(n, &rc, limit)
+            } else {
+                slabs(n, &rc, limit)
+            };
+            cost.boxes(n.child.iter().filter(|&&c| c != EMPTY).count() as u32);
             // Push the hit children far to near, so that the nearest is popped first.
             let mut order = [0usize, 1, 2, 3];
             if nearest_first {
@@ -244,7 +251,7 @@ impl WideBvh {
                 }
             }
             for &i in &order {
-                if hits[i] {
+                if hits & (1 << i) != 0 {
                     stack.push(n.child[i], n.count[i], near[i]);
                 }
             }
@@ -270,6 +277,23 @@ impl WideBvh {
         }
     }
 
+    /// [`WideBvh::traverse`] compiled for AVX2, the four slab tests of a node in one pass.
+    ///
+    /// # Safety
+    /// The processor must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn traverse_avx2<C: Cost>(
+        &self,
+        ray: &Ray,
+        nearest_first: bool,
+        cost: &mut C,
+        limit: f64,
+        visit: impl FnMut(u32, &mut C) -> Option<f64>,
+    ) {
+        self.traverse::<C, true>(ray, nearest_first, cost, limit, visit);
+    }
+
     /// The box of wide node `index` (the union of its children's), for drawing.
     fn box_of(&self, index: u32) -> Option<Aabb> {
         let n = self.nodes.get(index as usize)?;
@@ -283,6 +307,117 @@ impl WideBvh {
             }
         }
         Some(b)
+    }
+}
+
+/// A ray's origin and reciprocal direction, as the slab tests take them.
+#[derive(Clone, Copy)]
+struct RayConsts {
+    origin: [f64; 3],
+    inv: [f64; 3],
+}
+
+impl RayConsts {
+    #[inline(always)]
+    fn new(origin: DVec3, inv: DVec3) -> RayConsts {
+        RayConsts { origin: origin.to_array(), inv: inv.to_array() }
+    }
+}
+
+/// `a < b ? a : b`, which is what the processor's vector minimum computes (the second
+/// operand when either is NaN), so that the scalar and the vector tests agree bit for bit.
+#[inline(always)]
+fn min_sel(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
+/// `a > b ? a : b`, the vector maximum's rule.
+#[inline(always)]
+fn max_sel(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// The slab tests of a node's four children: where the ray enters each box, and a bit for
+/// each (non-empty) child it enters before `limit`. In `f64` on the widened `f32` corners.
+#[inline(always)]
+fn slabs(n: &Node, rc: &RayConsts, limit: f64) -> ([f64; 4], u32) {
+    let mut near = [0.0; 4];
+    let mut hits = 0;
+    for i in 0..4 {
+        let mut lo = [0.0; 3];
+        let mut hi = [0.0; 3];
+        for k in 0..3 {
+            let t0 = (f64::from(n.min[k][i]) - rc.origin[k]) * rc.inv[k];
+            let t1 = (f64::from(n.max[k][i]) - rc.origin[k]) * rc.inv[k];
+            lo[k] = min_sel(t0, t1);
+            hi[k] = max_sel(t0, t1);
+        }
+        let tn = max_sel(max_sel(lo[0], lo[1]), lo[2]);
+        let tf = min_sel(min_sel(hi[0], hi[1]), hi[2]);
+        near[i] = tn;
+        if n.child[i] != EMPTY && tn <= tf && tf >= 0.0 && tn <= limit {
+            hits |= 1 << i;
+        }
+    }
+    (near, hits)
+}
+
+/// The same slab tests, four children per instruction.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{EMPTY, Node, RayConsts};
+    use std::arch::x86_64::*;
+
+    /// Whether this processor has AVX2 (detected once, then a cached load).
+    #[inline(always)]
+    pub(super) fn available() -> bool {
+        std::is_x86_feature_detected!("avx2")
+    }
+
+    /// [`super::slabs`], bit for bit: the same operations in the same order, with the
+    /// vector minimum and maximum whose NaN rule `min_sel` and `max_sel` copy.
+    ///
+    /// # Safety
+    /// The processor must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) unsafe fn slabs(n: &Node, rc: &RayConsts, limit: f64) -> ([f64; 4], u32) {
+        let mut lo = [_mm256_setzero_pd(); 3];
+        let mut hi = [_mm256_setzero_pd(); 3];
+        for k in 0..3 {
+            // SAFETY: each row is four `f32`s.
+            let (bmin, bmax) = unsafe {
+                (
+                    _mm256_cvtps_pd(_mm_loadu_ps(n.min[k].as_ptr())),
+                    _mm256_cvtps_pd(_mm_loadu_ps(n.max[k].as_ptr())),
+                )
+            };
+            let o = _mm256_set1_pd(rc.origin[k]);
+            let inv = _mm256_set1_pd(rc.inv[k]);
+            let t0 = _mm256_mul_pd(_mm256_sub_pd(bmin, o), inv);
+            let t1 = _mm256_mul_pd(_mm256_sub_pd(bmax, o), inv);
+            lo[k] = _mm256_min_pd(t0, t1);
+            hi[k] = _mm256_max_pd(t0, t1);
+        }
+        let tn = _mm256_max_pd(_mm256_max_pd(lo[0], lo[1]), lo[2]);
+        let tf = _mm256_min_pd(_mm256_min_pd(hi[0], hi[1]), hi[2]);
+        let inside = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_LE_OQ>(tn, tf),
+            _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(tf, _mm256_setzero_pd()),
+                _mm256_cmp_pd::<_CMP_LE_OQ>(tn, _mm256_set1_pd(limit)),
+            ),
+        );
+        let mut near = [0.0; 4];
+        // SAFETY: `near` holds four `f64`s.
+        unsafe { _mm256_storeu_pd(near.as_mut_ptr(), tn) };
+        let mut valid = 0;
+        for i in 0..4 {
+            if n.child[i] != EMPTY {
+                valid |= 1 << i;
+            }
+        }
+        (near, _mm256_movemask_pd(inside) as u32 & valid)
     }
 }
 
@@ -315,5 +450,117 @@ impl Stack {
         // SAFETY: every slot below `len` was written by `push` (the value is `Copy`, so
         // reading it leaves the slot as it was).
         Some(unsafe { self.items[self.len].assume_init() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Sphere;
+    use crate::sampling::SampleRng;
+
+    /// `n` small spheres scattered in a cube, and some rays, all from the hash-based numbers.
+    fn cloud(n: u64) -> (Vec<Sphere>, Vec<Ray>) {
+        let u = |i: u64, d: u32| SampleRng::new(i, 7).get(d);
+        let spheres = (0..n)
+            .map(|i| Sphere {
+                center: DVec3::new(u(i, 0) * 20.0 - 10.0, u(i, 1) * 20.0 - 10.0, u(i, 2) * 20.0 - 10.0),
+                radius: 0.05 + u(i, 3) * 0.6,
+            })
+            .collect();
+        let mut rays: Vec<Ray> = (0..3000)
+            .map(|i| {
+                let o = DVec3::new(u(i, 10) * 30.0 - 15.0, u(i, 11) * 30.0 - 15.0, u(i, 12) * 30.0 - 15.0);
+                let d = DVec3::new(u(i, 13) - 0.5, u(i, 14) - 0.5, u(i, 15) - 0.5).normalize();
+                Ray::new(o, d)
+            })
+            .collect();
+        // Axis-parallel rays (zero direction components: infinite reciprocals) and rays
+        // starting exactly on box planes, where the slab arithmetic meets NaN.
+        for axis in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut d = DVec3::ZERO;
+                d[axis] = sign;
+                rays.push(Ray::new(DVec3::new(0.25, -0.5, 1.0), d));
+                rays.push(Ray::new(DVec3::ZERO, d));
+            }
+        }
+        (spheres, rays)
+    }
+
+    fn bounds(spheres: &[Sphere]) -> Vec<Option<Aabb>> {
+        spheres.iter().map(|s| crate::geometry::Shape::Sphere(*s).bounds([0.0, 0.0])).collect()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_slab_test_is_the_portable_one_bit_for_bit() {
+        if !avx2::available() {
+            return; // nothing to compare on this processor
+        }
+        let (spheres, mut rays) = cloud(300);
+        let wide = WideBvh::build(&bounds(&spheres));
+        // Rays whose origin sits exactly on a stored corner, with a zero component.
+        for n in wide.nodes.iter().take(20) {
+            let o = DVec3::new(f64::from(n.min[0][0]), f64::from(n.max[1][0]), f64::from(n.min[2][1]));
+            rays.push(Ray::new(o, DVec3::X));
+            rays.push(Ray::new(o, DVec3::new(0.0, 0.6, 0.8)));
+        }
+        let mut compared = 0;
+        for ray in &rays {
+            let rc = RayConsts::new(ray.origin, ray.direction.recip());
+            for n in &wide.nodes {
+                for limit in [f64::INFINITY, 3.0, 0.0] {
+                    let (near_p, hits_p) = slabs(n, &rc, limit);
+                    // SAFETY: checked above.
+                    let (near_v, hits_v) = unsafe { avx2::slabs(n, &rc, limit) };
+                    assert_eq!(hits_p, hits_v, "ray {ray:?}");
+                    for i in 0..4 {
+                        if n.child[i] != EMPTY {
+                            assert_eq!(near_p[i].to_bits(), near_v[i].to_bits(), "ray {ray:?}");
+                        }
+                    }
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 100_000);
+    }
+
+    #[test]
+    fn both_traversals_find_the_plain_loops_nearest_hit() {
+        let (spheres, rays) = cloud(500);
+        let wide = WideBvh::build(&bounds(&spheres));
+        assert!(wide.node_count() > 20);
+        let test = |i: usize, r: &Ray| spheres[i].intersect(r);
+        let mut hits = 0;
+        for ray in &rays {
+            let mut plain = Nearest::new(ray);
+            for i in 0..spheres.len() {
+                plain.consider(i as u32, &mut (), &mut |i, r| test(i, r));
+            }
+            let expected = plain.hit();
+            assert_eq!(wide.intersect(ray, &mut (), test), expected, "ray {ray:?}");
+            let mut portable = Nearest::new(ray);
+            wide.traverse::<(), false>(ray, true, &mut (), f64::INFINITY, |i, c| {
+                Some(portable.consider(i, c, &mut |i, r| test(i, r)))
+            });
+            assert_eq!(portable.hit(), expected, "ray {ray:?}");
+            // Shadow queries: blocked exactly when something lies before the limit.
+            let short = Ray { t_max: 4.0, ..*ray };
+            let blocked = expected.is_some_and(|(_, t)| t < 4.0);
+            assert_eq!(wide.occluded(&short, &mut (), test).is_some(), blocked, "ray {ray:?}");
+            let mut found = false;
+            wide.traverse::<(), false>(&short, false, &mut (), 4.0, |i, _| {
+                found |= test(i as usize, &short).is_some();
+                if found { None } else { Some(4.0) }
+            });
+            assert_eq!(found, blocked, "ray {ray:?}");
+            hits += usize::from(expected.is_some());
+        }
+        assert!(
+            hits > 300 && hits < rays.len(),
+            "{hits} hits: the cloud should be hit by some rays, not all"
+        );
     }
 }

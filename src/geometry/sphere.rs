@@ -31,6 +31,12 @@ impl Sphere {
         let a = d.length_squared();
         let b = f.dot(d); // half of the usual b
         let c = f.length_squared() - self.radius * self.radius;
+        if c > 0.0 && b > 0.0 {
+            // The origin is outside and the ray moves away: both roots are negative (their
+            // product c/a is positive and their sum −2b/a negative), as the formulas below
+            // would find, so this only skips their divisions.
+            return None;
+        }
         let l = f - (b / a) * d;
         let disc = a * (self.radius * self.radius - l.length_squared());
         if disc < 0.0 || disc.is_nan() {
