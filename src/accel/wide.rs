@@ -343,7 +343,7 @@ fn max_sel(a: f64, b: f64) -> f64 {
 fn slabs(n: &Node, rc: &RayConsts, limit: f64) -> ([f64; 4], u32) {
     let mut near = [0.0; 4];
     let mut hits = 0;
-    for i in 0..4 {
+    for (i, entry) in near.iter_mut().enumerate() {
         let mut lo = [0.0; 3];
         let mut hi = [0.0; 3];
         for k in 0..3 {
@@ -354,7 +354,7 @@ fn slabs(n: &Node, rc: &RayConsts, limit: f64) -> ([f64; 4], u32) {
         }
         let tn = max_sel(max_sel(lo[0], lo[1]), lo[2]);
         let tf = min_sel(min_sel(hi[0], hi[1]), hi[2]);
-        near[i] = tn;
+        *entry = tn;
         if n.child[i] != EMPTY && tn <= tf && tf >= 0.0 && tn <= limit {
             hits |= 1 << i;
         }
