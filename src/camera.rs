@@ -107,7 +107,21 @@ impl Camera {
     /// disk; scaled by the aperture radius) at `time`. Without a lens it is [`Camera::ray`].
     #[must_use]
     pub fn ray_through_lens(&self, px: f64, py: f64, lens: Option<[f64; 2]>, time: f64) -> Ray {
-        let pinhole = self.ray(px, py).at_time(time);
+        self.ray_through_lens_with(self.half_extent(), px, py, lens, time)
+    }
+
+    /// [`Camera::ray_through_lens`] with [`Camera::half_extent`] computed once by the
+    /// caller (a renderer asks for many rays; the result is the same bit for bit).
+    #[must_use]
+    pub fn ray_through_lens_with(
+        &self,
+        half: [f64; 2],
+        px: f64,
+        py: f64,
+        lens: Option<[f64; 2]>,
+        time: f64,
+    ) -> Ray {
+        let pinhole = self.ray_with(half, px, py).at_time(time);
         let Some([lx, ly]) = lens.filter(|_| self.has_lens()) else { return pinhole };
         // The pinhole ray meets the plane of focus here; every lens point aims at it.
         let focus = pinhole.at(self.focus_distance / pinhole.direction.dot(self.forward));
@@ -116,13 +130,25 @@ impl Camera {
         Ray::new(origin, (focus - origin).normalize_or(pinhole.direction)).at_time(time)
     }
 
+    /// Half the width and half the height of the image plane at distance 1 from the eye:
+    /// `tan(fov / 2)` scaled by the aspect ratio, and `tan(fov / 2)`.
+    #[must_use]
+    pub fn half_extent(&self) -> [f64; 2] {
+        let (w, h) = (f64::from(self.width), f64::from(self.height));
+        let half_height = (self.fov_degrees.to_radians() * 0.5).tan();
+        [half_height * w / h, half_height]
+    }
+
     /// The primary ray through the image point `(px, py)`, in pixel units from the top-left
     /// corner (`(x + 0.5, y + 0.5)` is the centre of pixel `(x, y)`).
     #[must_use]
     pub fn ray(&self, px: f64, py: f64) -> Ray {
+        self.ray_with(self.half_extent(), px, py)
+    }
+
+    /// [`Camera::ray`] with the [`Camera::half_extent`] given.
+    fn ray_with(&self, [half_width, half_height]: [f64; 2], px: f64, py: f64) -> Ray {
         let (w, h) = (f64::from(self.width), f64::from(self.height));
-        let half_height = (self.fov_degrees.to_radians() * 0.5).tan();
-        let half_width = half_height * w / h;
         // Map to [-1, 1]; for the centre of a 1×1 image both are exactly 0.
         let sx = (2.0 * px / w - 1.0) * half_width;
         let sy = (1.0 - 2.0 * py / h) * half_height;
@@ -144,8 +170,7 @@ impl Camera {
             return None;
         }
         let (w, h) = (f64::from(self.width), f64::from(self.height));
-        let half_height = (self.fov_degrees.to_radians() * 0.5).tan();
-        let half_width = half_height * w / h;
+        let [half_width, half_height] = self.half_extent();
         let sx = v.dot(self.right) / z / half_width;
         let sy = v.dot(self.up) / z / half_height;
         let (px, py) = ((sx + 1.0) * 0.5 * w, (1.0 - sy) * 0.5 * h);

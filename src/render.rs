@@ -31,6 +31,7 @@ pub fn pixel_color<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u3
     let sampler = scene.settings.sampler();
     let camera = &scene.camera;
     let pixel = u64::from(y) * u64::from(camera.width) + u64::from(x);
+    let half = camera.half_extent();
     let mut sum = Color::ZERO;
     let mut traced = 0;
     for index in 0..count {
@@ -42,7 +43,8 @@ pub fn pixel_color<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u3
         let position = sampler.position(index, count, &rng);
         let lens = camera.has_lens().then(|| concentric_disk([rng.get(2), rng.get(3)]));
         let time = camera.has_shutter().then(|| camera.time(rng.get(4)));
-        let ray = camera.ray_through_lens(
+        let ray = camera.ray_through_lens_with(
+            half,
             f64::from(x) + position[0],
             f64::from(y) + position[1],
             lens,
