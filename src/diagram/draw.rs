@@ -1,12 +1,15 @@
-//! Drawing one step of the diagram.
+//! Drawing one step of the diagram: the frame and the legend, then the layers (see
+//! `layer.rs`) over one shared context, then the legend, the insets, the scale bar, the
+//! labels and the caption around what they drew.
 
-use super::canvas::{Canvas, Rgba, TextBox};
+use super::canvas::{Canvas, Rgba};
 use super::caption::caption;
 use super::frame::Frame;
+use super::layer::{Context, LAYERS};
 use super::legend::{Legend, scale_bar};
 use super::plane::CrossSection;
 use super::section::{Section, section};
-use super::{DiagramOptions, Drawing, DrawnRay, Framing};
+use super::{DiagramOptions, Drawing, Framing};
 use crate::geometry::RayKind;
 use crate::image::linear_to_srgb8;
 use crate::light::LightArea;
@@ -17,9 +20,6 @@ use glam::{DVec2, DVec3};
 pub(super) const BACKGROUND: Rgba = [252, 252, 250, 255];
 pub(super) const INK: Rgba = [40, 40, 48, 255];
 pub(super) const FAINT: Rgba = [150, 150, 160, 255];
-const HIGHLIGHT: Rgba = [255, 214, 64, 170];
-/// The halo of the ray selected in the app.
-const SELECTED: Rgba = [80, 200, 255, 150];
 
 /// The colour of each ray kind, shared with the app.
 #[must_use]
@@ -32,25 +32,30 @@ pub fn kind_color(kind: RayKind) -> Rgba {
     }
 }
 
-/// Angles and Fresnel weights.
-const ANGLE: Rgba = [120, 40, 160, 255];
-
 /// Blocked shadow rays are drawn in red, dashed.
 pub(super) const BLOCKED: Rgba = [205, 40, 40, 255];
 
-fn srgb(c: Color) -> Rgba {
+/// A linear colour as opaque sRGB.
+pub(super) fn srgb(c: Color) -> Rgba {
     [linear_to_srgb8(c.x), linear_to_srgb8(c.y), linear_to_srgb8(c.z), 255]
 }
 
 /// What the first `step` events have revealed about each ray.
 pub(super) struct Progress {
-    spawned: Vec<bool>,
-    resolved: Vec<bool>,
-    tested: Vec<bool>,
-    split: Vec<bool>,
-    shaded: Vec<bool>,
-    returned: Vec<bool>,
-    current: Option<usize>,
+    /// Spawned: drawn at all.
+    pub spawned: Vec<bool>,
+    /// Its hit or miss is known: drawn to its end.
+    pub resolved: Vec<bool>,
+    /// A shadow ray whose test is done: blocked or not.
+    pub tested: Vec<bool>,
+    /// Its Fresnel split is done: angles and weights shown.
+    pub split: Vec<bool>,
+    /// Its local shading is done.
+    pub shaded: Vec<bool>,
+    /// Its colour has returned: the swatch shown.
+    pub returned: Vec<bool>,
+    /// The ray of the last event shown, highlighted.
+    pub current: Option<usize>,
 }
 
 impl Progress {
@@ -163,7 +168,7 @@ fn step_focus(
 }
 
 /// The 3D end of a ray as drawn: its hit, its light, or `None` for a miss (drawn to the edge).
-fn ray_end(scene: &Scene, r: &RayRecord) -> Option<DVec3> {
+pub(super) fn ray_end(scene: &Scene, r: &RayRecord) -> Option<DVec3> {
     match (&r.hit, r.kind, r.light) {
         (Some(h), _, _) => Some(h.point),
         (None, RayKind::Shadow, Some(l)) => scene.lights.get(l).map(|l| l.position),
@@ -289,138 +294,27 @@ pub(super) fn draw(
     let frame = Frame::fit(&pts, view).zoomed(options.zoom, DVec2::from_array(options.pan));
     let px = |p: DVec3| frame.pixel_of(plane.project(p));
 
-    // Objects.
-    for (i, (s, o)) in sections.iter().zip(&scene.objects).enumerate() {
-        let m = &scene.materials[o.material];
-        let tint = srgb(m.color * 0.5 + Color::splat(0.45));
-        let fill = [tint[0], tint[1], tint[2], if m.transparency > 0.0 { 90 } else { 200 }];
-        let outline =
-            if m.reflective > 0.0 && m.transparency == 0.0 { ([90, 90, 110, 255], 3.0) } else { (INK, 1.5) };
-        let label_at = match s {
-            Section::Circle { center, radius } => {
-                let c0 = frame.pixel_of(*center);
-                c.circle(c0, radius * frame.scale, Some(fill), Some(outline));
-                Some(c0 + DVec2::new(0.0, -radius * frame.scale * 0.75))
-            }
-            Section::Line { point, direction } => {
-                // Drawn from its point both ways to the edge (so not at all if the point is
-                // out of view), and only if it crosses the view: a line far away has no label.
-                let ends = (frame.exit(*point, *direction), frame.exit(*point, -*direction));
-                let crosses = frame.chord(*point, *direction).is_some();
-                if let (Some(a), Some(b), true) = (ends.0, ends.1, crosses) {
-                    c.line(frame.pixel_of(a), frame.pixel_of(b), outline.0, 2.0, None);
-                    Some(frame.pixel_of((a * 0.15 + b * 0.85).clamp(frame.min, frame.max)))
-                } else {
-                    None
-                }
-            }
-            Section::Segment(a, b) => {
-                c.line(frame.pixel_of(*a), frame.pixel_of(*b), outline.0, 3.0, None);
-                Some(frame.pixel_of((*a + *b) * 0.5))
-            }
-            Section::Polygon(p) => {
-                let q: Vec<DVec2> = p.iter().map(|x| frame.pixel_of(*x)).collect();
-                c.polygon(&q, fill, outline);
-                Some(q.iter().copied().sum::<DVec2>() / q.len() as f64)
-            }
-            Section::Missed { .. } => None,
-        };
-        if let Some(at) = label_at {
-            c.queue_label(at, &scene.object_label(i).replace('\'', ""), font, FAINT, 5);
-        }
+    let mut ctx = Context {
+        canvas: &mut c,
+        frame: &frame,
+        plane,
+        scene,
+        tree,
+        pixel,
+        options,
+        progress: &progress,
+        sections: &sections,
+        tolerance,
+        font,
+        drawn: Vec::new(),
+    };
+    for layer in LAYERS {
+        layer.draw(&mut ctx);
     }
-
-    // Overlays of their own (see `layer.rs`).
-    if options.structure {
-        use super::layer::{Context, Layer};
-        let mut ctx = Context { canvas: &mut c, frame: &frame, plane, scene, tree, options, font };
-        super::structure::Structure.draw(&mut ctx);
-    }
-
-    // Eye, image plane and the pixel.
-    let eye = frame.pixel_of(plane.project(plane.origin));
-    let cam = &scene.camera;
-    let screen_dist = 0.09 * (frame.max.x - frame.min.x);
-    let centre = plane.origin + cam.forward * screen_dist;
-    let across = plane.v - plane.v.dot(cam.forward) * cam.forward;
-    let half = screen_dist * (cam.fov_degrees.to_radians() * 0.5).tan();
-    if let Some(across) = across.try_normalize() {
-        c.line(px(centre - across * half), px(centre + across * half), [120, 120, 140, 255], 3.0, None);
-    }
-    if let Some(r0) = tree.rays.first() {
-        let along = r0.direction.dot(cam.forward);
-        if along > 0.0 {
-            let at = px(r0.origin + r0.direction * (screen_dist / along));
-            c.rect(at.x as f32 - 4.0, at.y as f32 - 4.0, 8.0, 8.0, [220, 40, 140, 255]);
-            c.queue_label(
-                at,
-                &format!("pixel ({}, {})", tree.pixel[0], tree.pixel[1]),
-                font,
-                [180, 30, 110, 255],
-                0,
-            );
-        }
-    }
-    c.circle(eye, 7.0, Some(INK), None);
-    c.queue_label(eye, "eye", font, INK, 0);
-
-    // Lights; an area light's outline is projected too.
-    for (i, l) in scene.lights.iter().enumerate() {
-        let at = px(l.position);
-        let d = plane.distance(l.position);
-        let col = srgb(l.color.clamp(Color::ZERO, Color::ONE) * 0.6 + Color::splat(0.4));
-        match l.area {
-            LightArea::Rect { u, v } => {
-                let corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
-                    .map(|(a, b)| px(l.position + u * a + v * b));
-                c.polygon(&corners, [255, 236, 140, 200], (col, 2.0));
-            }
-            LightArea::Sphere { radius } => {
-                c.circle(at, radius * frame.scale, Some([255, 236, 140, 200]), Some((col, 2.0)))
-            }
-            LightArea::Point => {}
-        }
-        c.circle(at, 9.0, Some([255, 220, 60, 255]), Some((col, 3.0)));
-        let off = if d.abs() > tolerance { format!(" ({:.2} off plane)", d.abs()) } else { String::new() };
-        let name = l.name.as_deref().map_or(format!("light {i}"), |n| format!("light {i} '{n}'"));
-        c.queue_label(at, &format!("{name}{off}"), font, INK, 1);
-    }
-
-    // What the pixel's other samples did, faintly: their primary rays and shadow-ray spread.
-    if let Some(trace) = pixel.filter(|t| t.samples.len() > 1) {
-        super::insets::other_samples(&mut c, trace, tree, &|p| px(p), &|o, d| {
-            frame
-                .exit(plane.project(o), DVec2::new(d.dot(plane.u), d.dot(plane.v)))
-                .map(|e| frame.pixel_of(e))
-        });
-    }
-
-    // Rays, in spawn order, as far as the step has revealed them.
-    let mut drawn = Vec::new();
-    // Shadow rays to one light all leave the plane by about as much: the note is given
-    // once per light (and for the ray being worked on).
-    let mut noted_lights = Vec::new();
-    for r in &tree.rays {
-        if progress.spawned[r.id] {
-            let (start, end) = draw_ray(
-                &mut c,
-                scene,
-                tree,
-                plane,
-                &frame,
-                &progress,
-                r,
-                options.selected == Some(r.id),
-                tolerance,
-                font,
-                &mut noted_lights,
-            );
-            drawn.push(DrawnRay { id: r.id, start, end });
-        }
-    }
+    let drawn = ctx.drawn;
 
     // What the legend and the scale bar should not hide: the eye, lights and hits.
-    let mut keep = vec![eye];
+    let mut keep = vec![px(plane.origin)];
     keep.extend(scene.lights.iter().map(|l| px(l.position)));
     keep.extend(tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| px(h.point))));
     let taken = legend.draw(&mut c, if banner { (0.0, 0.0, w, legend.height + 16.0) } else { area }, &keep);
@@ -436,141 +330,4 @@ pub(super) fn draw(
     let words = c.fit(&format!("Step {step}/{}: {words}", tree.events.len()), font * 1.1, w as f32 - 24.0);
     c.text(12.0, (h - caption_h * 0.72) as f32, &words, font * 1.1, INK);
     Some(Drawing { pixmap: c.pixmap, rays: drawn, content, scale: frame.scale, frame })
-}
-
-#[allow(clippy::too_many_arguments)]
-fn draw_ray(
-    c: &mut Canvas,
-    scene: &Scene,
-    tree: &RayTree,
-    plane: &CrossSection,
-    frame: &Frame,
-    progress: &Progress,
-    r: &RayRecord,
-    selected: bool,
-    tolerance: f64,
-    font: f32,
-    noted_lights: &mut Vec<usize>,
-) -> (DVec2, DVec2) {
-    let start = frame.pixel_of(plane.project(r.origin));
-    let dir2 = DVec2::new(r.direction.dot(plane.u), r.direction.dot(plane.v));
-    let end3 = ray_end(scene, r);
-    let full_end = match end3 {
-        Some(e) => frame.pixel_of(plane.project(e)),
-        None => frame.exit(plane.project(r.origin), dir2).map_or(start, |e| frame.pixel_of(e)),
-    };
-    let resolved = progress.resolved[r.id];
-    // Before its hit is known, a ray is drawn as a short arrow in its direction.
-    let end = if resolved { full_end } else { start + (full_end - start).clamp_length_max(60.0) };
-    let off_plane = [Some(r.origin), end3]
-        .iter()
-        .flatten()
-        .map(|p| plane.distance(*p).abs())
-        .fold(plane.normal.dot(r.direction).abs() * if end3.is_none() { 1.0 } else { 0.0 }, f64::max);
-    let leaves = off_plane > tolerance;
-    let blocked = r.kind == RayKind::Shadow && progress.tested[r.id] && r.hit.is_some();
-    let color = if blocked { BLOCKED } else { kind_color(r.kind) };
-    let width = if r.kind == RayKind::Shadow { 1.6 } else { 2.4 };
-    if selected {
-        c.line(start, end, SELECTED, width + 12.0, None);
-    }
-    if progress.current == Some(r.id) {
-        c.line(start, end, HIGHLIGHT, width + 8.0, None);
-    }
-    let dash: Option<&[f32]> = match (blocked, leaves, r.kind) {
-        (true, _, _) => Some(&[3.0, 4.0]),
-        (_, true, _) => Some(&[10.0, 5.0]),
-        (_, _, RayKind::Shadow) => Some(&[7.0, 4.0]),
-        _ => None,
-    };
-    if dash.is_some() || !resolved {
-        c.line(start, end, color, width, dash);
-        if !resolved {
-            c.arrow(start, end, color, width, 12.0);
-        }
-    } else {
-        c.arrow(start, end, color, width, 11.0);
-    }
-    if !resolved {
-        return (start, end);
-    }
-    let mid = start + (end - start) * 0.5;
-    // The labels of the ray being worked on come first; the rest as room allows.
-    // The ray being worked on comes first, then Fresnel weights and angles, then t values,
-    // then notes on projections.
-    let current = progress.current == Some(r.id);
-    let rank = |base: u8| if current { 2 } else { base };
-    let repeated = r.kind == RayKind::Shadow
-        && !current
-        && r.light.is_some_and(|l| {
-            let seen = noted_lights.contains(&l);
-            noted_lights.push(l);
-            seen
-        });
-    if leaves && !repeated {
-        c.queue_label(
-            mid,
-            &format!("#{} (projected, {:.2} off plane)", r.id, off_plane),
-            font * 0.9,
-            color,
-            rank(7),
-        );
-    }
-    if let Some(hit) = &r.hit {
-        c.circle(end, 4.0, Some(color), None);
-        if r.kind != RayKind::Shadow {
-            let n2 = DVec2::new(hit.normal.dot(plane.u), -hit.normal.dot(plane.v));
-            if n2.length() > 0.2 {
-                c.arrow(end, end + n2.normalize() * 34.0, [110, 110, 120, 255], 1.4, 8.0);
-            }
-            c.queue_label(mid, &format!("#{} t={:.2}", r.id, hit.t), font * 0.9, color, rank(5));
-        } else if blocked {
-            c.queue_label(end, &format!("blocked, t={:.2}", hit.t), font * 0.9, BLOCKED, rank(5));
-        }
-    }
-    // (Arcs of a degree or two are invisible: the label with the numbers says it all.)
-    let visible_angle = r.fresnel.is_some_and(|f| f.cos_i < 2f64.to_radians().cos());
-    if let (Some(_), Some(hit), false, true) =
-        (r.fresnel.filter(|_| progress.split[r.id]), &r.hit, leaves, visible_angle)
-    {
-        // The angles of Snell's law, seen true because the ray lies in the plane.
-        let flat = |v: DVec3| DVec2::new(v.dot(plane.u), -v.dot(plane.v));
-        let n = flat(hit.normal).normalize_or_zero();
-        if n != DVec2::ZERO {
-            c.line(end - n * 48.0, end + n * 48.0, FAINT, 1.2, Some(&[3.0, 3.0]));
-            let incoming = flat(-r.direction).normalize_or_zero();
-            c.arc(end, 30.0, n, incoming, ANGLE, 1.6);
-            c.queue_label(end + (n + incoming).normalize_or_zero() * 40.0, "θi", font * 0.9, ANGLE, rank(3));
-            let refracted =
-                tree.children(r.id).find(|k| k.kind == RayKind::Refracted && progress.spawned[k.id]);
-            if let Some(k) = refracted.filter(|k| plane.normal.dot(k.direction).abs() < 1e-6) {
-                let t = flat(k.direction).normalize_or_zero();
-                c.arc(end, 30.0, -n, t, ANGLE, 1.6);
-                c.queue_label(end + (t - n).normalize_or_zero() * 40.0, "θt", font * 0.9, ANGLE, rank(3));
-            }
-        }
-    }
-    if let Some(f) = r.fresnel.filter(|_| progress.split[r.id]) {
-        let theta = |cos: f64| cos.clamp(-1.0, 1.0).acos().to_degrees();
-        let text = if f.total_internal_reflection {
-            format!("θi={:.1}° TIR: R=1", theta(f.cos_i))
-        } else {
-            format!(
-                "θi={:.1}° θt={:.1}° R={:.3} T={:.3}",
-                theta(f.cos_i),
-                theta(f.cos_t.unwrap_or(1.0)),
-                f.reflectance,
-                f.transmittance
-            )
-        };
-        c.queue_label(end, &text, font * 0.9, ANGLE, rank(3));
-    }
-    if progress.returned[r.id] && r.kind != RayKind::Shadow {
-        // A swatch of the returned colour at the ray's start.
-        let at = start + (end - start).normalize_or_zero() * 30.0;
-        c.rect(at.x as f32 - 7.0, at.y as f32 - 7.0, 14.0, 14.0, INK);
-        c.rect(at.x as f32 - 6.0, at.y as f32 - 6.0, 12.0, 12.0, srgb(r.color));
-        c.reserve(TextBox { x: at.x as f32 - 7.0, y: at.y as f32 - 7.0, w: 14.0, h: 14.0 });
-    }
-    (start, end)
 }

@@ -1,16 +1,33 @@
 //! What the samples of a pixel share: insets with the sample positions in the pixel and
-//! the lens points, and the other samples' rays drawn faintly behind the shown one.
+//! the lens points, and the other samples' rays drawn faintly behind the shown one (the
+//! [`OtherSamples`] layer).
 
 use super::canvas::{Canvas, TextBox};
 use super::draw::INK;
+use super::layer::{Context, Layer};
 use super::legend::{Area, SCALE_CORNERS, corner};
 use crate::geometry::RayKind;
 use crate::raytree::{PixelTrace, RayTree};
 use glam::{DVec2, DVec3};
 
+/// Draws [`other_samples`] when the diagram is of a pixel with several samples.
+pub(super) struct OtherSamples;
+
+impl Layer for OtherSamples {
+    fn draw(&self, ctx: &mut Context<'_>) {
+        let Some(trace) = ctx.pixel.filter(|t| t.samples.len() > 1) else { return };
+        let (frame, plane) = (ctx.frame, ctx.plane);
+        other_samples(ctx.canvas, trace, ctx.tree, &|p| frame.pixel_of(plane.project(p)), &|o, d| {
+            frame
+                .exit(plane.project(o), DVec2::new(d.dot(plane.u), d.dot(plane.v)))
+                .map(|e| frame.pixel_of(e))
+        });
+    }
+}
+
 /// The other samples' primary rays (to their first hit or the edge) and every sample's
 /// shadow rays to area lights, faint, so the spread of soft shadows and of the lens shows.
-pub(super) fn other_samples(
+fn other_samples(
     c: &mut Canvas,
     trace: &PixelTrace,
     shown: &RayTree,

@@ -8,8 +8,8 @@ use crate::accel::BoxLog;
 use crate::geometry::{Aabb, Ray, RayKind};
 use glam::{DVec2, DVec3};
 
-/// Draws the boxes or cells the selected ray (or, without a selection, the ray of the
-/// current step) visited.
+/// Draws the boxes or cells the selected ray visited, when
+/// [`DiagramOptions::structure`](super::DiagramOptions::structure) asks for them.
 pub(super) struct Structure;
 
 /// At most this many boxes are drawn (the first ones visited).
@@ -19,6 +19,9 @@ const NUMBERED: usize = 24;
 
 impl Layer for Structure {
     fn draw(&self, ctx: &mut Context<'_>) {
+        if !ctx.options.structure {
+            return;
+        }
         let Some(id) = ctx.options.selected else { return };
         let Some(r) = ctx.tree.rays.get(id) else { return };
         // The ray as it was queried: a shadow ray ends at its light.
