@@ -12,7 +12,7 @@
 use crate::image::ImageError;
 use crate::raytree::recorder::DEFAULT_RAY_CAP;
 use crate::raytree::{PixelTrace, Recorder};
-use crate::sampling::{CameraSample, SampleRng, concentric_disk};
+use crate::sampling::{CameraSample, SampleSource, concentric_disk};
 use crate::tracer::{NoObserver, Observer, RayStats, Tracer};
 use crate::{Color, Image, Scene};
 use rayon::prelude::*;
@@ -39,10 +39,10 @@ pub fn pixel_color<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u3
             tracer.mark_budget_exhausted();
             break;
         }
-        let rng = SampleRng::new(pixel, index);
-        let position = sampler.position(index, count, &rng);
-        let lens = camera.has_lens().then(|| concentric_disk([rng.get(2), rng.get(3)]));
-        let time = camera.has_shutter().then(|| camera.time(rng.get(4)));
+        let source = SampleSource::new(sampler, pixel, index, count);
+        let position = source.pixel_position();
+        let lens = camera.has_lens().then(|| concentric_disk(source.lens()));
+        let time = camera.has_shutter().then(|| camera.time(source.time()));
         let ray = camera.ray_through_lens_with(
             half,
             f64::from(x) + position[0],
@@ -51,7 +51,7 @@ pub fn pixel_color<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u3
             time.unwrap_or(camera.shutter[0]),
         );
         let sample = CameraSample { index, position, lens, time };
-        let color = tracer.trace_sample(&sample, rng, &ray);
+        let color = tracer.trace_sample(&sample, source, &ray);
         if count == 1 {
             return color;
         }

@@ -329,6 +329,8 @@ enum SamplerArg {
     Random,
     /// Jittered: one random sample in each cell of a grid.
     Stratified,
+    /// Owen-scrambled Sobol points (low discrepancy).
+    Sobol,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -431,6 +433,7 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
             SamplerArg::Regular => rayscope::sampling::Sampler::Regular,
             SamplerArg::Random => rayscope::sampling::Sampler::Random,
             SamplerArg::Stratified => rayscope::sampling::Sampler::Stratified,
+            SamplerArg::Sobol => rayscope::sampling::Sampler::Sobol,
         });
     }
     if let Some(a) = overrides.accel {

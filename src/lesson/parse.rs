@@ -202,12 +202,10 @@ fn apply_setting(s: &mut StepSettings, key: &str, value: &str, line: usize) -> R
         "width" => s.width = Some(at(line, crate::limits::image_side(number(value)?)?)),
         "height" => s.height = Some(at(line, crate::limits::image_side(number(value)?)?)),
         "sampler" => {
-            s.sampler = Some(match value {
-                "regular" => Sampler::Regular,
-                "random" => Sampler::Random,
-                "stratified" => Sampler::Stratified,
-                _ => return Err(format!("`{value}`: expected regular, random or stratified")),
-            });
+            s.sampler = Some(
+                Sampler::from_name(value)
+                    .ok_or_else(|| format!("`{value}`: expected regular, random, stratified or sobol"))?,
+            );
         }
         "lights" => {
             let (word, list) = value.split_once(' ').unwrap_or((value, ""));

@@ -105,8 +105,9 @@ pub struct SettingsSpec {
     pub cutoff: f64,
     /// Samples per pixel, averaged with a box filter (default 1).
     pub samples_per_pixel: u32,
-    /// Where the samples go: `regular`, `random` or `stratified` (default: `regular` for one
-    /// sample, which is the pixel centre, and `stratified` for more).
+    /// Where the samples go: `regular`, `random`, `stratified` or `sobol` (default: `regular`
+    /// for one sample, which is the pixel centre, and `stratified` for more). It places every
+    /// random dimension: pixel position, lens, time, area-light points, glossy directions.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sampler: Option<crate::sampling::Sampler>,
     /// The most rays one pixel may trace, over all its samples (default

@@ -41,7 +41,7 @@ pub use stats::RayStats;
 
 use crate::geometry::{Ray, RayKind, SurfacePoint, spawn_ray, spawn_ray_to};
 use crate::optics::{Fresnel, glossy, reflect};
-use crate::sampling::{CameraSample, DimensionCounter, SampleRng};
+use crate::sampling::{CameraSample, SampleSource, Sampler};
 use crate::{Color, Scene};
 use medium::{Crossing, Media};
 
@@ -51,7 +51,7 @@ pub struct Tracer<'a, O: Observer> {
     observer: O,
     stats: RayStats,
     /// The current sample's random numbers (area-light points, glossy directions).
-    dims: DimensionCounter,
+    dims: SampleSource,
     /// Rays the current pixel may still trace (counts down from the budget).
     rays_left: u64,
     /// Whether a ray of the current pixel was not cast because the budget was spent.
@@ -74,7 +74,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             scene,
             observer,
             stats: RayStats::default(),
-            dims: DimensionCounter::new(SampleRng::new(0, 0)),
+            dims: SampleSource::new(Sampler::Random, 0, 0, 1),
             rays_left: Self::budget_of(scene),
             budget_exhausted: false,
             media: Media::VACUUM,
@@ -117,9 +117,10 @@ impl<'a, O: Observer> Tracer<'a, O> {
         self.budget_exhausted = true;
     }
 
-    /// Traces one camera sample: `ray` is its primary ray, `rng` its random numbers.
-    pub fn trace_sample(&mut self, sample: &CameraSample, rng: SampleRng, ray: &Ray) -> Color {
-        self.dims = DimensionCounter::new(rng);
+    /// Traces one camera sample: `ray` is its primary ray, `source` the rest of its random
+    /// numbers (the camera's dimensions already taken).
+    pub fn trace_sample(&mut self, sample: &CameraSample, source: SampleSource, ray: &Ray) -> Color {
+        self.dims = source;
         self.observer.sample_started(sample);
         let color = self.trace_primary(ray);
         self.observer.sample_finished(color);
@@ -208,7 +209,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             local += material.ambient * material.color * radiance;
             // An area light is sampled: one shadow ray to one random point on it.
             let target =
-                if light.is_area() { light.sample_point(self.dims.next_2d()) } else { light.position };
+                if light.is_area() { light.sample_point(self.dims.get_2d()) } else { light.position };
             let to_light = spawn_ray_to(surface, target).at_time(ray.time);
             if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
                 let l = to_light.direction;
@@ -238,7 +239,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
         // 2–3. The reflected and refracted branches and their weights.
         let mut reflected = reflect(u, n);
         if material.roughness > 0.0 {
-            reflected = glossy(reflected, n, material.roughness, material.glossy, self.dims.next_2d());
+            reflected = glossy(reflected, n, material.roughness, material.glossy, self.dims.get_2d());
         }
         let mut branches: [Option<Branch>; 2] = [None, None];
         let (kr, kt) = (material.reflective, material.transparency);

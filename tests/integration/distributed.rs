@@ -50,6 +50,44 @@ fn stratified_sampling_beats_random_on_edge_pixels() {
     }
 }
 
+/// A floor in the penumbra of a 2×2 area light at height 4, half covered at height 2 by an
+/// occluder over x < 0, seen from straight above over x in (−0.9, 0.9): every pixel's value
+/// depends on which light points its shadow rays reach, and hardly on where in the pixel
+/// they start.
+fn penumbra_scene(spp: u32, sampler: Sampler) -> Scene {
+    with_sampling(
+        scene(
+            r#"{ "camera": { "position": [0, 1, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 25.36, "width": 32, "height": 8 },
+                 "settings": { "max_depth": 0 },
+                 "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [0, 0, 2] } ],
+                 "objects": [ { "type": "plane", "normal": [0, 1, 0] },
+                              { "type": "box", "min": [-10, 1.9999, -10], "max": [0, 2, 10] } ] }"#,
+        ),
+        spp,
+        sampler,
+    )
+}
+
+#[test]
+fn every_sampler_stratifies_the_area_light_too() {
+    // One sample source: the light points come from the pixel's sampler, so stratified and
+    // Sobol samples stratify the penumbra, not only the pixel positions.
+    let reference = render(&penumbra_scene(4096, Sampler::Stratified));
+    let all: Vec<usize> = (0..reference.pixels.len()).collect();
+    let lit = all.iter().filter(|&&i| reference.pixels[i].x > reference.pixels[0].x + 0.05).count();
+    assert!(lit > 100, "the strip crosses the penumbra ({lit} brighter pixels)");
+    let error = |spp, sampler| rmse(&render(&penumbra_scene(spp, sampler)), &reference, &all);
+    for spp in [16, 64] {
+        let (random, stratified, sobol) =
+            (error(spp, Sampler::Random), error(spp, Sampler::Stratified), error(spp, Sampler::Sobol));
+        assert!(stratified < 0.7 * random, "{spp} spp: stratified {stratified} vs random {random}");
+        assert!(sobol < 0.7 * random, "{spp} spp: sobol {sobol} vs random {random}");
+        if spp == 64 {
+            assert!(sobol <= 1.1 * stratified, "64 spp: sobol {sobol} vs stratified {stratified}");
+        }
+    }
+}
+
 #[test]
 fn regular_sampling_shows_structured_error_on_a_fine_pattern() {
     // Bars with a period of half a pixel: a regular 2×2 grid sees the same phase in every
@@ -274,6 +312,6 @@ fn area_light_fields_are_checked_by_type() {
     assert!(e.to_string().contains("lights[0].radius: a point light has no `radius`"), "{e}");
     let e = Scene::from_json_str(r#"{ "settings": { "samples_per_pixel": 0 } }"#, "l.json").unwrap_err();
     assert!(e.to_string().contains("settings.samples_per_pixel: must be between 1 and 16384, got 0"), "{e}");
-    let e = Scene::from_json_str(r#"{ "settings": { "sampler": "sobol" } }"#, "l.json").unwrap_err();
-    assert!(e.to_string().contains("unknown variant `sobol`"), "{e}");
+    let e = Scene::from_json_str(r#"{ "settings": { "sampler": "halton" } }"#, "l.json").unwrap_err();
+    assert!(e.to_string().contains("unknown variant `halton`"), "{e}");
 }

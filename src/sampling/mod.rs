@@ -4,7 +4,14 @@
 //! stream, so images and ray trees are the same for any thread count and tile order, and a
 //! pixel can be re-traced alone. Dimensions 0–1 place the sample in the pixel, 2–3 on the
 //! lens, 4 in the shutter interval; later ones are handed out in the order the tracer asks
-//! for them (area-light points, glossy directions), which is itself deterministic.
+//! for them (area-light points, glossy directions), which is itself deterministic. All of
+//! them come from one [`SampleSource`] per camera sample, shaped by the scene's
+//! [`Sampler`].
+
+pub mod sobol;
+mod source;
+
+pub use source::SampleSource;
 
 use serde::{Deserialize, Serialize};
 
@@ -32,6 +39,9 @@ pub enum Sampler {
     Random,
     /// Jittered: one random position in each cell of the grid.
     Stratified,
+    /// Owen-scrambled Sobol points: a low-discrepancy (0, 2)-net in every pair of
+    /// dimensions for power-of-two sample counts (see [`sobol`]).
+    Sobol,
 }
 
 impl Sampler {
@@ -42,20 +52,17 @@ impl Sampler {
             Sampler::Regular => "regular",
             Sampler::Random => "random",
             Sampler::Stratified => "stratified",
+            Sampler::Sobol => "sobol",
         }
     }
 
-    /// Position of sample `index` of `count` inside the pixel, in `[0, 1)²`; `rng` gives the
-    /// sample's random numbers.
+    /// Every sampler, in the order the documentation lists them.
+    pub const ALL: [Sampler; 4] = [Sampler::Regular, Sampler::Random, Sampler::Stratified, Sampler::Sobol];
+
+    /// The sampler called `name` in scene files and on the command line.
     #[must_use]
-    pub fn position(self, index: u32, count: u32, rng: &SampleRng) -> [f64; 2] {
-        let (cols, rows) = grid(count);
-        let (cx, cy) = (f64::from(index % cols), f64::from(index / cols));
-        match self {
-            Sampler::Regular => [(cx + 0.5) / f64::from(cols), (cy + 0.5) / f64::from(rows)],
-            Sampler::Random => [rng.get(0), rng.get(1)],
-            Sampler::Stratified => [(cx + rng.get(0)) / f64::from(cols), (cy + rng.get(1)) / f64::from(rows)],
-        }
+    pub fn from_name(name: &str) -> Option<Sampler> {
+        Sampler::ALL.into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -114,28 +121,6 @@ impl SampleRng {
     }
 }
 
-/// Hands out the dimensions after the fixed ones, in the order they are asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DimensionCounter {
-    rng: SampleRng,
-    next: u32,
-}
-
-impl DimensionCounter {
-    /// A counter over `rng`'s free dimensions.
-    #[must_use]
-    pub fn new(rng: SampleRng) -> Self {
-        DimensionCounter { rng, next: FIRST_FREE_DIMENSION }
-    }
-
-    /// The next pair of numbers.
-    pub fn next_2d(&mut self) -> [f64; 2] {
-        let d = self.next;
-        self.next += 2;
-        [self.rng.get(d), self.rng.get(d + 1)]
-    }
-}
-
 /// A point on the unit disk from two uniform numbers (Shirley's concentric map, which keeps
 /// strata intact).
 #[must_use]
@@ -174,7 +159,7 @@ mod tests {
         assert_eq!((cols, rows), (4, 4));
         let mut cells = vec![0; 16];
         for i in 0..16 {
-            let p = Sampler::Stratified.position(i, 16, &SampleRng::new(7, i));
+            let p = SampleSource::new(Sampler::Stratified, 7, i, 16).pixel_position();
             cells[(p[1] * 4.0) as usize * 4 + (p[0] * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
@@ -192,7 +177,7 @@ mod tests {
 
     #[test]
     fn one_regular_sample_is_the_pixel_centre() {
-        assert_eq!(Sampler::Regular.position(0, 1, &SampleRng::new(1, 0)), [0.5, 0.5]);
+        assert_eq!(SampleSource::new(Sampler::Regular, 1, 0, 1).pixel_position(), [0.5, 0.5]);
     }
 
     #[test]
