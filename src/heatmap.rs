@@ -158,45 +158,72 @@ impl CostMap {
     #[must_use]
     pub fn draw(&self, metric: Metric) -> Option<Pixmap> {
         let max = self.scale(metric);
-        let bar = 150u32;
-        let (w, h) = (self.width, self.height.max(120));
-        let mut c = Canvas::new(w + bar, h, [24, 24, 28, 255])?;
-        {
-            let data = c.pixmap.pixels_mut();
-            for y in 0..self.height {
-                for x in 0..self.width {
-                    let v = f64::from(metric.of(&self.costs[(y * self.width + x) as usize])) / f64::from(max);
-                    let [r, g, b] = colormap(v);
-                    if let Some(p) = tiny_skia::PremultipliedColorU8::from_rgba(r, g, b, 255) {
-                        data[(y * (w + bar) + x) as usize] = p;
-                    }
-                }
-            }
-        }
-        // The colour bar: 0 at the bottom, the maximum at the top.
-        let (x0, top, bottom) = (w as f32 + 16.0, 28.0f32, h as f32 - 28.0);
-        let steps = (bottom - top).max(1.0) as u32;
-        for i in 0..steps {
-            let v = 1.0 - f64::from(i) / f64::from(steps.max(1));
-            let [r, g, b] = colormap(v);
-            c.rect(x0, top + i as f32, 22.0, 1.0, [r, g, b, 255]);
-        }
-        let size = 12.0;
-        let white = [235, 235, 240, 255];
+        let values: Vec<f64> = self.costs.iter().map(|c| f64::from(metric.of(c))).collect();
         let top_label = if self.max(metric) > max { format!("{max}+") } else { format!("{max}") };
-        c.text(x0 + 28.0, top - 6.0, &top_label, size, white);
-        c.text(x0 + 28.0, (top + bottom) / 2.0 - 6.0, &format!("{}", max / 2), size, white);
-        c.text(x0 + 28.0, bottom - 6.0, "0", size, white);
         let word = match metric {
             Metric::Tests => "tests",
             Metric::Boxes => "box tests",
             Metric::Primitives => "prim. tests",
         };
-        c.text(x0 - 8.0, 6.0, word, size, white);
-        c.text(x0 - 8.0, bottom + 4.0, &format!("mean {:.0}", self.mean(metric)), size, white);
-        c.text(x0 - 8.0, bottom + 16.0, &format!("max {}", self.max(metric)), size, white);
-        Some(c.pixmap)
+        draw_values(
+            self.width,
+            self.height,
+            &values,
+            f64::from(max),
+            word,
+            [top_label, format!("{}", max / 2)],
+            &[format!("mean {:.0}", self.mean(metric)), format!("max {}", self.max(metric))],
+        )
     }
+}
+
+/// A false-colour image of one value per pixel (`width × height`, row by row), on a linear
+/// scale from 0 to `max` (higher values get the top colour), with a colour bar to the
+/// right: `title` above it, `scale` = [top label, middle label] beside it and `footer`
+/// lines below. `None` if the image cannot be allocated.
+#[must_use]
+pub fn draw_values(
+    width: u32,
+    height: u32,
+    values: &[f64],
+    max: f64,
+    title: &str,
+    scale: [String; 2],
+    footer: &[String],
+) -> Option<Pixmap> {
+    let bar = 150u32;
+    let (w, h) = (width, height.max(120));
+    let mut c = Canvas::new(w + bar, h, [24, 24, 28, 255])?;
+    {
+        let data = c.pixmap.pixels_mut();
+        for y in 0..height {
+            for x in 0..width {
+                let Some(&value) = values.get((y * width + x) as usize) else { continue };
+                let [r, g, b] = colormap(if max > 0.0 { value / max } else { 0.0 });
+                if let Some(p) = tiny_skia::PremultipliedColorU8::from_rgba(r, g, b, 255) {
+                    data[(y * (w + bar) + x) as usize] = p;
+                }
+            }
+        }
+    }
+    // The colour bar: 0 at the bottom, the maximum at the top.
+    let (x0, top, bottom) = (w as f32 + 16.0, 28.0f32, h as f32 - 28.0);
+    let steps = (bottom - top).max(1.0) as u32;
+    for i in 0..steps {
+        let v = 1.0 - f64::from(i) / f64::from(steps.max(1));
+        let [r, g, b] = colormap(v);
+        c.rect(x0, top + i as f32, 22.0, 1.0, [r, g, b, 255]);
+    }
+    let size = 12.0;
+    let white = [235, 235, 240, 255];
+    c.text(x0 + 28.0, top - 6.0, &scale[0], size, white);
+    c.text(x0 + 28.0, (top + bottom) / 2.0 - 6.0, &scale[1], size, white);
+    c.text(x0 + 28.0, bottom - 6.0, "0", size, white);
+    c.text(x0 - 8.0, 6.0, title, size, white);
+    for (k, line) in footer.iter().enumerate() {
+        c.text(x0 - 8.0, bottom + 4.0 + 12.0 * k as f32, line, size, white);
+    }
+    Some(c.pixmap)
 }
 
 /// A perceptually ordered colour for `v` in [0, 1]: dark blue through purple and orange to

@@ -125,24 +125,11 @@ pub fn measure(kinds: &[AccelKind], max: usize, runs: usize, pool: &rayon::Threa
 /// The chart: ns per ray against object count, log–log, one line per structure. The
 /// format follows the extension (`.svg`, else PNG); the file is replaced whole.
 pub fn chart(points: &[Point], path: &Path) -> Result<()> {
-    use plotters::prelude::*;
-    plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| anyhow::anyhow!("cannot load the chart font"))?;
     let (w, h) = (900u32, 600u32);
     let bytes = if path.extension().is_some_and(|e| e == "svg") {
-        let mut svg = String::new();
-        plot(SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(), points)?;
-        svg.into_bytes()
+        super::plot::svg(w, h, |area| plot(area, points))?.into_bytes()
     } else {
-        let mut rgb = vec![0u8; (w * h * 3) as usize];
-        plot(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), points)?;
-        let mut pixmap = tiny_skia::Pixmap::new(w, h).context("cannot allocate the chart")?;
-        for (dst, src) in pixmap.pixels_mut().iter_mut().zip(rgb.chunks_exact(3)) {
-            if let Some(p) = tiny_skia::PremultipliedColorU8::from_rgba(src[0], src[1], src[2], 255) {
-                *dst = p;
-            }
-        }
-        pixmap.encode_png().context("cannot encode the chart")?
+        super::plot::png(w, h, |area| plot(area, points))?
     };
     rayscope::output::write_file(path, |out| out.write_all(&bytes))?;
     Ok(())
@@ -152,8 +139,8 @@ fn plot<DB: plotters::prelude::DrawingBackend>(
     root: plotters::drawing::DrawingArea<DB, plotters::coord::Shift>,
     points: &[Point],
 ) -> Result<()> {
+    use super::plot::{COLORS, fail};
     use plotters::prelude::*;
-    let fail = |e: &dyn std::fmt::Debug| anyhow::anyhow!("cannot draw the chart: {e:?}");
     let kinds: Vec<AccelKind> =
         AccelKind::ALL.into_iter().filter(|k| points.iter().any(|p| p.kind == *k)).collect();
     let (x_max, y_min, y_max) = points.iter().fold((10.0f64, f64::INFINITY, 1.0f64), |(x, lo, hi), p| {
@@ -169,15 +156,8 @@ fn plot<DB: plotters::prelude::DrawingBackend>(
         .build_cartesian_2d((5.0f64..x_max * 2.0).log_scale(), (y_min..y_max * 2.0).log_scale())
         .map_err(|e| fail(&e))?;
     c.configure_mesh().x_desc("spheres").y_desc("ns per ray").draw().map_err(|e| fail(&e))?;
-    let colors = [
-        RGBColor(200, 40, 40),
-        RGBColor(230, 140, 0),
-        RGBColor(30, 100, 220),
-        RGBColor(20, 150, 80),
-        RGBColor(120, 40, 160),
-    ];
     for (i, kind) in kinds.iter().enumerate() {
-        let color = colors[i % colors.len()];
+        let color = COLORS[i % COLORS.len()];
         let series: Vec<(f64, f64)> =
             points.iter().filter(|p| p.kind == *kind).map(|p| (p.objects as f64, p.ns_per_ray)).collect();
         c.draw_series(LineSeries::new(series.clone(), color.stroke_width(2)))

@@ -6,7 +6,10 @@ mod clouds;
 mod commands;
 pub mod io;
 mod lesson;
+mod plot;
 mod progress;
+mod study;
+mod study_chart;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -120,6 +123,40 @@ enum Command {
         /// With --clouds: draw time per ray against object count to this PNG or SVG.
         #[arg(long, value_name = "FILE", requires = "clouds")]
         chart: Option<PathBuf>,
+    },
+    /// Speed against accuracy: render a reference, then each method of the varied axis at
+    /// each sample count; write study.csv, study.json, chart.png and chart.svg (RMSE against
+    /// time, log–log, with fitted slopes, guide lines and the Pareto front) and an error
+    /// image per configuration.
+    Study {
+        /// Scene file (JSON).
+        scene: PathBuf,
+        /// What to compare: `sampler=regular,random,stratified,sobol`, `accel=bvh,wide`,
+        /// `max_depth=1,2,5` or `cutoff=0,0.01,0.1`.
+        #[arg(long, default_value = "sampler=random,stratified,sobol")]
+        vary: String,
+        /// Samples per pixel to measure each method at.
+        #[arg(long, value_delimiter = ',', default_value = "1,4,16,64")]
+        spp: Vec<u32>,
+        /// Timed renders per configuration (the median is kept).
+        #[arg(long, default_value_t = 3)]
+        runs: u32,
+        /// Samples per pixel of the reference (default: 16 times the largest --spp, at
+        /// least 1024); it is cached in the output folder by scene content.
+        #[arg(long)]
+        reference_spp: Option<u32>,
+        /// Image width (the height follows the aspect ratio unless given too).
+        #[arg(long)]
+        width: Option<u32>,
+        /// Image height.
+        #[arg(long)]
+        height: Option<u32>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// The output folder.
+        #[arg(short, long, default_value = "study")]
+        output: PathBuf,
     },
     /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
     Lesson {
@@ -536,6 +573,27 @@ pub fn run() -> Result<ExitCode> {
                 return Ok(code);
             }
             bench::run(&scenes, width, height, runs, spp)
+        }
+        Some(Command::Study { scene, vary, spp, runs, reference_spp, width, height, threads, output }) => {
+            let vary = rayscope::study::Vary::parse(&vary).map_err(|e| anyhow::anyhow!("--vary {e}"))?;
+            anyhow::ensure!(!spp.is_empty(), "--spp: give at least one sample count");
+            for &n in &spp {
+                checked("--spp", n, limits::samples)?;
+            }
+            checked("--runs", runs as usize, limits::bench_runs)?;
+            let reference_spp = match reference_spp {
+                Some(n) => checked("--reference-spp", n, limits::samples)?,
+                None => study::default_reference_spp(&spp),
+            };
+            let pool = thread_pool(threads)?;
+            let overrides = Overrides { width, height, ..Overrides::default() };
+            let scene = load_scene(Some(&scene), overrides)?;
+            let request =
+                study::Request { scene: &scene, vary: &vary, spp: &spp, runs, reference_spp, out: &output };
+            match pool {
+                Some(pool) => pool.install(|| study::run(&request)),
+                None => study::run(&request),
+            }
         }
         Some(Command::Lesson { lesson, export, list, check, root }) => match (lesson, list, check) {
             (_, Some(dir), _) => lesson::list(&dir),

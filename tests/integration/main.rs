@@ -22,3 +22,4 @@ mod scene_errors;
 mod scene_limits;
 mod shading;
 mod snapshots;
+mod study;

@@ -1,0 +1,258 @@
+//! `rayscope study`: speed against accuracy. Renders a reference, then every configuration
+//! of the varied axis at every sample count, and writes `study.csv`, `study.json`,
+//! `chart.png`, `chart.svg` and an error image per configuration into the output folder.
+
+use super::io::note;
+use super::progress::RowProgress;
+use anyhow::{Context, Result};
+use rayscope::Scene;
+use rayscope::output::{StagedFiles, write_file};
+use rayscope::study::fit::{Fit, fits};
+use rayscope::study::regions::Regions;
+use rayscope::study::{Reference, Row, Vary, mark_pareto, measure, metrics, reference_key, render_reference};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// What `rayscope study` was asked.
+pub struct Request<'a> {
+    /// The scene, at the study's size.
+    pub scene: &'a Scene,
+    /// The axis and its values.
+    pub vary: &'a Vary,
+    /// Sample counts.
+    pub spp: &'a [u32],
+    /// Timed renders per configuration.
+    pub runs: u32,
+    /// Samples per pixel of the reference.
+    pub reference_spp: u32,
+    /// The output folder.
+    pub out: &'a Path,
+}
+
+/// The default reference sample count: 16 times the largest measured count (its error is
+/// then a quarter of the smallest measured one for plain Monte Carlo, far less for
+/// stratified), at least 1024, at most the sample limit.
+#[must_use]
+pub fn default_reference_spp(spp: &[u32]) -> u32 {
+    let max = spp.iter().copied().max().unwrap_or(1);
+    max.saturating_mul(16).clamp(1024, rayscope::limits::MAX_SAMPLES)
+}
+
+/// Runs the study.
+pub fn run(req: &Request<'_>) -> Result<ExitCode> {
+    std::fs::create_dir_all(req.out).with_context(|| format!("cannot create {}", req.out.display()))?;
+    let reference = cached_reference(req)?;
+    let regions = Regions::find(req.scene, &reference.image);
+    let total = req.vary.values.len() * req.spp.len();
+    let mut measured = Vec::new();
+    for value in &req.vary.values {
+        for &spp in req.spp {
+            let bar = RowProgress::new(req.scene.camera.height * req.runs.max(1));
+            let m = measure(req.scene, *value, spp, req.runs, &reference, &regions, &|| bar.row_done())?;
+            bar.finish();
+            note!(
+                "[{}/{total}] {} at {spp} spp: {:.3} s, RMSE {:.5}",
+                measured.len() + 1,
+                m.row.method,
+                m.row.time_s,
+                m.row.rmse
+            );
+            measured.push(m);
+        }
+    }
+    let mut rows: Vec<Row> = measured.iter().map(|m| m.row.clone()).collect();
+    mark_pareto(&mut rows);
+    let fitted = fits(&rows);
+
+    // Everything is drawn first, then written together.
+    let mut files = StagedFiles::new();
+    let csv = csv(&rows);
+    files.stage(&req.out.join("study.csv"), |w| w.write_all(csv.as_bytes()))?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "scene": req.scene.name,
+        "width": req.scene.camera.width,
+        "height": req.scene.camera.height,
+        "axis": req.vary.axis.name(),
+        "methods": req.vary.values.iter().map(|v| v.label()).collect::<Vec<_>>(),
+        "spp": req.spp,
+        "runs": req.runs,
+        "reference": { "spp": reference.spp, "sampler": reference.sampler.name() },
+        "regions": regions.named().map(|(n, m)| (n, m.iter().filter(|&&x| x).count())).collect::<std::collections::BTreeMap<_, _>>(),
+        "rows": rows,
+        "fits": fitted,
+    }))?;
+    files.stage(&req.out.join("study.json"), |w| w.write_all(json.as_bytes()))?;
+    let title = format!("{}: error against time, varying {}", req.scene.name, req.vary.axis.name());
+    let png = super::study_chart::png(&rows, &fitted, &title)?;
+    files.stage(&req.out.join("chart.png"), |w| w.write_all(&png))?;
+    let svg = super::study_chart::svg(&rows, &fitted, &title)?;
+    files.stage(&req.out.join("chart.svg"), |w| w.write_all(svg.as_bytes()))?;
+    // One error image per configuration, all on the scale of the largest error shown.
+    let maps: Vec<Vec<f64>> =
+        measured.iter().map(|m| metrics::error_map(&m.image, &reference.image)).collect();
+    let scale = percentile(maps.iter().flatten().copied(), 0.99).max(1e-6);
+    for (m, map) in measured.iter().zip(&maps) {
+        let pixmap = rayscope::heatmap::draw_values(
+            req.scene.camera.width,
+            req.scene.camera.height,
+            map,
+            scale,
+            "|error|",
+            [format!("{scale:.3}+"), format!("{:.3}", scale / 2.0)],
+            &[format!("{} spp", m.row.spp), format!("RMSE {:.4}", m.row.rmse)],
+        )
+        .context("cannot allocate an error image")?;
+        let png = pixmap.encode_png().context("cannot encode an error image")?;
+        let name = format!("error-{}-{}spp.png", file_word(&m.row.method), m.row.spp);
+        files.stage(&req.out.join(name), |w| w.write_all(&png))?;
+    }
+    files.commit()?;
+    print_summary(&fitted);
+    note!(
+        "wrote study.csv, study.json, chart.png, chart.svg and {} error images to {}",
+        measured.len(),
+        req.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The reference, from the cache in the output folder when the scene, size, sample count
+/// and sampler are the same as last time.
+fn cached_reference(req: &Request<'_>) -> Result<Reference> {
+    let sampler = rayscope::sampling::Sampler::Stratified;
+    let key = reference_key(req.scene, req.reference_spp, sampler);
+    let path = req.out.join("cache").join(format!("reference-{key:016x}.bin"));
+    let (w, h) = (req.scene.camera.width, req.scene.camera.height);
+    if let Ok(bytes) = std::fs::read(&path)
+        && let Some(image) = decode(&bytes, w, h)
+    {
+        note!("reference: {} spp, from {}", req.reference_spp, path.display());
+        return Ok(Reference { image, spp: req.reference_spp, sampler });
+    }
+    note!("reference: rendering {} spp ({sampler:?}) at {w}x{h}", req.reference_spp);
+    let bar = RowProgress::new(h);
+    let reference = render_reference(req.scene, req.reference_spp, &|| bar.row_done())?;
+    bar.finish();
+    std::fs::create_dir_all(path.parent().unwrap_or(req.out))?;
+    write_file(&path, |out| out.write_all(&encode(&reference.image)))?;
+    Ok(reference)
+}
+
+/// The cache format: "RSREF1", width and height (u32, little-endian), then RGB `f32`s.
+fn encode(image: &rayscope::Image) -> Vec<u8> {
+    let mut out = b"RSREF1".to_vec();
+    out.extend(image.width.to_le_bytes());
+    out.extend(image.height.to_le_bytes());
+    for p in &image.pixels {
+        for v in [p.x, p.y, p.z] {
+            out.extend(v.to_le_bytes());
+        }
+    }
+    out
+}
+
+/// Reads the cache format back, or `None` if it is not a `w × h` reference.
+fn decode(bytes: &[u8], w: u32, h: u32) -> Option<rayscope::Image> {
+    let body = bytes.strip_prefix(b"RSREF1")?;
+    let (size, data) = body.split_at_checked(8)?;
+    let (bw, bh) =
+        (u32::from_le_bytes(size[..4].try_into().ok()?), u32::from_le_bytes(size[4..].try_into().ok()?));
+    if (bw, bh) != (w, h) || data.len() != (w as usize) * (h as usize) * 12 {
+        return None;
+    }
+    let floats: Vec<f32> =
+        data.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    let pixels = floats.chunks_exact(3).map(|c| glam::Vec3::new(c[0], c[1], c[2])).collect();
+    Some(rayscope::Image { width: w, height: h, pixels })
+}
+
+/// The CSV: one row per configuration.
+fn csv(rows: &[Row]) -> String {
+    let regions: Vec<&str> =
+        rows.first().map(|r| r.region_rmse.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+    let mut out = String::from("method,spp,runs,time_s,time_min_s,time_max_s,rays,rmse,rel_mse");
+    for r in &regions {
+        out.push_str(&format!(",rmse_{r}"));
+    }
+    out.push_str(",efficiency,pareto\n");
+    for r in rows {
+        out.push_str(&format!(
+            "{},{},{},{:.6},{:.6},{:.6},{},{:.8},{:.8}",
+            csv_field(&r.method),
+            r.spp,
+            r.runs,
+            r.time_s,
+            r.time_min_s,
+            r.time_max_s,
+            r.rays,
+            r.rmse,
+            r.rel_mse
+        ));
+        for (_, v) in &r.region_rmse {
+            match v {
+                Some(v) => out.push_str(&format!(",{v:.8}")),
+                None => out.push(','),
+            }
+        }
+        out.push_str(&format!(",{:.6},{}\n", r.efficiency, r.pareto));
+    }
+    out
+}
+
+/// A CSV field, quoted if it needs to be.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+/// A method name as a file-name word.
+fn file_word(s: &str) -> String {
+    s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '-' }).collect()
+}
+
+/// The `q` quantile of `values` (0 for none).
+fn percentile(values: impl Iterator<Item = f64>, q: f64) -> f64 {
+    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+/// Prints each method's slope and efficiency.
+fn print_summary(fitted: &[Fit]) {
+    for f in fitted {
+        let slope = match (f.slope_spp, f.slope_spp_error) {
+            (Some(s), Some(e)) => format!("{s:.2} ± {e:.2}"),
+            (Some(s), None) => format!("{s:.2}"),
+            _ => "-".to_string(),
+        };
+        note!("{}: RMSE ∝ spp^{slope}, efficiency {:.3e}", f.method, f.efficiency);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reference_cache_round_trips_and_refuses_other_sizes() {
+        let image = rayscope::Image {
+            width: 2,
+            height: 1,
+            pixels: vec![glam::Vec3::new(0.1, 0.2, 0.3), glam::Vec3::new(1.5, 0.0, 7.25)],
+        };
+        let bytes = encode(&image);
+        assert_eq!(decode(&bytes, 2, 1).unwrap().pixels, image.pixels);
+        assert!(decode(&bytes, 1, 2).is_none());
+        assert!(decode(&bytes[..bytes.len() - 1], 2, 1).is_none());
+        assert!(decode(b"garbage", 2, 1).is_none());
+    }
+
+    #[test]
+    fn reference_counts_grow_with_the_study() {
+        assert_eq!(default_reference_spp(&[1, 4, 16]), 1024);
+        assert_eq!(default_reference_spp(&[1, 256]), 4096);
+        assert_eq!(default_reference_spp(&[16384]), rayscope::limits::MAX_SAMPLES);
+    }
+}

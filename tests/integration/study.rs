@@ -1,0 +1,192 @@
+//! Speed against accuracy: the study's measurements, fits and files.
+
+use super::common::scene;
+use rayscope::Scene;
+use rayscope::accel::AccelKind;
+use rayscope::sampling::Sampler;
+use rayscope::study::fit::fits;
+use rayscope::study::regions::Regions;
+use rayscope::study::{Row, Value, Vary, mark_pareto, measure, render_reference};
+
+/// A floor lit by a 2×2 area light and half shadowed by an occluder at height 2: the
+/// penumbra covers the whole strip the camera sees from above (smooth, area-lit).
+fn penumbra() -> Scene {
+    scene(
+        r#"{ "camera": { "position": [0, 1, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 25.36, "width": 32, "height": 8 },
+             "settings": { "max_depth": 0 },
+             "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [0, 0, 2] } ],
+             "objects": [ { "type": "plane", "normal": [0, 1, 0] },
+                          { "type": "sphere", "center": [5, 0, 5], "radius": 0.5 },
+                          { "type": "box", "min": [-10, 1.9999, -10], "max": [0, 2, 10] } ] }"#,
+    )
+}
+
+fn rows(scene: &Scene, values: &[Value], spps: &[u32], reference_spp: u32) -> Vec<Row> {
+    let reference = render_reference(scene, reference_spp, &|| {}).unwrap();
+    let regions = Regions::find(scene, &reference.image);
+    let mut rows = Vec::new();
+    for v in values {
+        for &n in spps {
+            rows.push(measure(scene, *v, n, 1, &reference, &regions, &|| {}).unwrap().row);
+        }
+    }
+    mark_pareto(&mut rows);
+    rows
+}
+
+#[test]
+fn random_sampling_converges_at_the_monte_carlo_rate() {
+    let rows = rows(&penumbra(), &[Value::Sampler(Sampler::Random)], &[4, 16, 64, 256], 4096);
+    let fit = &fits(&rows)[0];
+    let slope = fit.slope_spp.unwrap();
+    assert!((slope + 0.5).abs() < 0.1, "random: RMSE ∝ spp^{slope}");
+    assert!(fit.slope_spp_error.unwrap() < 0.1, "{fit:?}");
+    // The penumbra region covers the strip; a scene with no lens or glossy surface has
+    // neither region.
+    let regions = &rows[0].region_rmse;
+    let region = |name: &str| regions.iter().find(|(n, _)| n == name).unwrap().1;
+    assert!(region("penumbra").is_some());
+    assert_eq!(region("defocus"), None);
+    assert_eq!(region("glossy"), None);
+}
+
+#[test]
+fn stratified_and_sobol_converge_faster_than_random_on_the_penumbra() {
+    let values = [
+        Value::Sampler(Sampler::Random),
+        Value::Sampler(Sampler::Stratified),
+        Value::Sampler(Sampler::Sobol),
+    ];
+    let rows = rows(&penumbra(), &values, &[4, 16, 64], 4096);
+    let f = fits(&rows);
+    let slope = |i: usize| f[i].slope_spp.unwrap();
+    assert!(slope(1) < slope(0) - 0.1, "stratified {} vs random {}", slope(1), slope(0));
+    assert!(slope(2) < slope(0) - 0.1, "sobol {} vs random {}", slope(2), slope(0));
+    // At 64 spp the low-discrepancy sampler is no worse than stratified.
+    let at = |m: &str| rows.iter().find(|r| r.method == m && r.spp == 64).unwrap().rmse;
+    assert!(
+        at("sobol") <= 1.1 * at("stratified"),
+        "sobol {} vs stratified {}",
+        at("sobol"),
+        at("stratified")
+    );
+}
+
+#[test]
+fn the_acceleration_structure_costs_time_but_never_accuracy() {
+    let s = penumbra();
+    let values: Vec<Value> =
+        [AccelKind::None, AccelKind::Bvh, AccelKind::Grid, AccelKind::Wide].map(Value::Accel).to_vec();
+    let rows = rows(&s, &values, &[4], 64);
+    let first = rows[0].rmse;
+    assert!(first > 0.0);
+    for r in &rows {
+        assert_eq!(r.rmse.to_bits(), first.to_bits(), "{}: the image changed", r.method);
+    }
+}
+
+#[test]
+fn the_pareto_front_keeps_the_undominated_points() {
+    let row = |method: &str, time_s: f64, rmse: f64| Row {
+        method: method.into(),
+        spp: 1,
+        runs: 1,
+        time_s,
+        time_min_s: time_s,
+        time_max_s: time_s,
+        rays: 1,
+        rmse,
+        rel_mse: 0.0,
+        region_rmse: Vec::new(),
+        efficiency: 0.0,
+        pareto: false,
+    };
+    let mut rows = vec![row("a", 1.0, 0.5), row("b", 2.0, 0.2), row("c", 2.5, 0.3), row("d", 0.5, 0.9)];
+    mark_pareto(&mut rows);
+    let front: Vec<&str> = rows.iter().filter(|r| r.pareto).map(|r| r.method.as_str()).collect();
+    assert_eq!(front, ["a", "b", "d"], "c is slower and worse than b");
+}
+
+#[test]
+fn vary_names_its_problem() {
+    assert!(Vary::parse("sampler=random,sobol").is_ok());
+    assert_eq!(Vary::parse("max_depth=1,5").unwrap().values, [Value::MaxDepth(1), Value::MaxDepth(5)]);
+    let e = Vary::parse("sampler=random,halton").unwrap_err();
+    assert!(e.contains("sampler `halton`: expected regular, random, stratified or sobol"), "{e}");
+    assert!(
+        Vary::parse("colour=red")
+            .unwrap_err()
+            .contains("`colour`: expected sampler, accel, max_depth or cutoff")
+    );
+    assert!(Vary::parse("sampler").unwrap_err().contains("expected AXIS=V1,V2"));
+    assert!(Vary::parse("max_depth=99").unwrap_err().contains("from 0 to 64"));
+    assert!(Vary::parse("cutoff=2").unwrap_err().contains("from 0 to 1"));
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn the_study_command_writes_its_files() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("rayscope-study-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random,stratified", "--spp", "1,4"])
+        .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join("study.csv")).unwrap();
+    let mut lines = csv.lines();
+    insta::assert_snapshot!("study_csv_header", lines.next().unwrap());
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    assert_eq!(
+        rows.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>(),
+        [("random", "1"), ("random", "4"), ("stratified", "1"), ("stratified", "4")]
+    );
+    // The JSON's layout: its keys, and each row's and fit's keys.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("study.json")).unwrap()).unwrap();
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>().join(", ");
+    let layout = format!(
+        "top: {}\nrow: {}\nfit: {}\nreference: {}",
+        keys(&json),
+        keys(&json["rows"][0]),
+        keys(&json["fits"][0]),
+        keys(&json["reference"])
+    );
+    insta::assert_snapshot!("study_json_layout", layout);
+    assert_eq!(json["reference"]["spp"], 64);
+    for f in ["chart.png", "error-random-1spp.png", "error-stratified-4spp.png"] {
+        let bytes = std::fs::read(dir.join(f)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"), "{f}");
+    }
+    let svg = std::fs::read_to_string(dir.join("chart.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("random") && svg.contains("N^-1/2"));
+    // A second run reuses the reference from the cache.
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])
+        .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("from "), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn bad_study_arguments_are_named() {
+    use std::process::Command;
+    let run = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_rayscope")).arg("study").args(args).output().unwrap();
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    assert!(
+        run(&["scenes/soft-shadows.json", "--vary", "sampler=halton"]).contains("--vary sampler `halton`")
+    );
+    assert!(run(&["scenes/soft-shadows.json", "--spp", "0"]).contains("--spp 0"));
+    assert!(run(&["no-such-scene.json"]).contains("no-such-scene.json"));
+}
