@@ -285,6 +285,38 @@ struct Overrides {
     /// The acceleration structure (the image is the same with every one).
     #[arg(long, value_enum)]
     accel: Option<AccelArg>,
+    /// How secondary rays leave their surface: `robust` (the default), or for teaching
+    /// `none`, `epsilon:<e>` (a fixed distance along the ray) or `normal-epsilon:<e>`.
+    #[arg(long, value_parser = parse_offset, value_name = "METHOD")]
+    offset: Option<rayscope::geometry::Offset>,
+    /// Sphere roots: `stable` (the default) or `naive` (the textbook formula, for teaching).
+    #[arg(long, value_enum)]
+    sphere: Option<SphereArg>,
+    /// Triangle test: `watertight` (the default) or `moller-trumbore` (for teaching).
+    #[arg(long, value_enum)]
+    triangle: Option<TriangleArg>,
+}
+
+/// `--sphere`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum SphereArg {
+    /// The stable quadratic.
+    Stable,
+    /// The textbook quadratic.
+    Naive,
+}
+
+/// `--triangle`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum TriangleArg {
+    /// The watertight test.
+    Watertight,
+    /// Möller–Trumbore.
+    MollerTrumbore,
+}
+
+fn parse_offset(text: &str) -> Result<rayscope::geometry::Offset, String> {
+    rayscope::geometry::Offset::parse(text)
 }
 
 /// An entry of `bench --accel`.
@@ -475,6 +507,21 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     }
     if let Some(a) = overrides.accel {
         scene = scene.with_accel(a.into());
+    }
+    if let Some(o) = overrides.offset {
+        scene.settings.methods.offset = o;
+    }
+    if let Some(m) = overrides.sphere {
+        scene.settings.methods.sphere = match m {
+            SphereArg::Stable => rayscope::geometry::SphereRoots::Stable,
+            SphereArg::Naive => rayscope::geometry::SphereRoots::Naive,
+        };
+    }
+    if let Some(m) = overrides.triangle {
+        scene.settings.methods.triangle = match m {
+            TriangleArg::Watertight => rayscope::geometry::TriangleTest::Watertight,
+            TriangleArg::MollerTrumbore => rayscope::geometry::TriangleTest::MollerTrumbore,
+        };
     }
     Ok(scene)
 }

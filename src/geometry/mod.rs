@@ -2,6 +2,7 @@
 
 mod aabb;
 mod aabox;
+pub mod methods;
 mod plane;
 mod ray;
 mod shape;
@@ -10,6 +11,7 @@ mod triangle;
 
 pub use aabb::Aabb;
 pub use aabox::AaBox;
+pub use methods::{Methods, Offset, SphereRoots, TriangleTest};
 pub use plane::Plane;
 pub use ray::{Ray, RayKind, SurfacePoint, gamma, offset_origin, spawn_ray, spawn_ray_to};
 pub use shape::Shape;

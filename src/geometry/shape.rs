@@ -31,6 +31,19 @@ impl Shape {
         }
     }
 
+    /// [`Shape::intersect`] with the scene's choice of sphere and triangle tests (the
+    /// naive ones are for teaching; see [`super::methods`]).
+    #[must_use]
+    pub fn intersect_with(&self, ray: &Ray, methods: &super::Methods) -> Option<f64> {
+        use super::{SphereRoots, TriangleTest};
+        match (self, methods.sphere, methods.triangle) {
+            (Shape::Sphere(s), SphereRoots::Naive, _) => s.intersect_naive(ray),
+            (Shape::MovingSphere(m), SphereRoots::Naive, _) => m.at(ray.time).intersect_naive(ray),
+            (Shape::Triangle(t), _, TriangleTest::MollerTrumbore) => t.intersect_moller_trumbore(ray),
+            _ => self.intersect(ray),
+        }
+    }
+
     /// The surface point (refined position, normal, error bound) at parameter `t`.
     #[must_use]
     pub fn surface(&self, ray: &Ray, t: f64) -> SurfacePoint {

@@ -51,6 +51,25 @@ impl Sphere {
         [near, far].into_iter().find(|&t| t > 0.0 && t < ray.t_max)
     }
 
+    /// The textbook root, `(−b ± √(b² − 4ac)) / 2a`, for teaching
+    /// ([`SphereRoots::Naive`](super::SphereRoots::Naive)): for a small sphere far from the
+    /// ray's origin `b²` and `4ac` are nearly equal, their difference loses every digit, and
+    /// hits are missed or misplaced.
+    #[must_use]
+    pub fn intersect_naive(&self, ray: &Ray) -> Option<f64> {
+        let oc = ray.origin - self.center;
+        let a = ray.direction.dot(ray.direction);
+        let b = 2.0 * oc.dot(ray.direction);
+        let c = oc.dot(oc) - self.radius * self.radius;
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 || disc.is_nan() {
+            return None;
+        }
+        let root = disc.sqrt();
+        let (t0, t1) = ((-b - root) / (2.0 * a), (-b + root) / (2.0 * a));
+        [t0, t1].into_iter().find(|&t| t > 0.0 && t < ray.t_max)
+    }
+
     /// The hit point at `t`, re-projected onto the sphere, and its outward normal.
     #[must_use]
     pub fn surface(&self, ray: &Ray, t: f64) -> SurfacePoint {

@@ -90,6 +90,36 @@ impl Triangle {
         (t > 0.0 && t < ray.t_max && area2 > 0.0 && area2.is_finite()).then_some(t)
     }
 
+    /// Möller and Trumbore's test, for teaching
+    /// ([`TriangleTest::MollerTrumbore`](super::TriangleTest::MollerTrumbore)): barycentric
+    /// coordinates from a determinant, rejected below a fixed epsilon. Edges shared by two
+    /// triangles can let a ray through both (the test is not watertight), and the epsilon
+    /// drops hits at grazing angles and on small triangles.
+    #[must_use]
+    pub fn intersect_moller_trumbore(&self, ray: &Ray) -> Option<f64> {
+        const EPSILON: f64 = 1e-8;
+        let [v0, v1, v2] = self.vertices;
+        let (e1, e2) = (v1 - v0, v2 - v0);
+        let p = ray.direction.cross(e2);
+        let det = e1.dot(p);
+        if det.abs() < EPSILON {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let s = ray.origin - v0;
+        let u = s.dot(p) * inv;
+        if !(0.0..=1.0).contains(&u) {
+            return None;
+        }
+        let q = s.cross(e1);
+        let v = ray.direction.dot(q) * inv;
+        if v < 0.0 || u + v > 1.0 {
+            return None;
+        }
+        let t = e2.dot(q) * inv;
+        (t > 0.0 && t < ray.t_max).then_some(t)
+    }
+
     /// The hit point at `t`, projected back onto the triangle's plane.
     #[must_use]
     pub fn surface(&self, ray: &Ray, t: f64) -> SurfacePoint {

@@ -20,6 +20,10 @@ pub struct PixelTrace {
     pub samples_per_pixel: u32,
     /// How the samples were placed.
     pub sampler: Sampler,
+    /// The numerical methods, when the scene chose naive ones (left out for the robust
+    /// defaults).
+    #[serde(skip_serializing_if = "crate::geometry::Methods::is_default")]
+    pub methods: crate::geometry::Methods,
     /// The most rays the pixel may trace (`settings.ray_budget`).
     pub ray_budget: u64,
     /// Whether the pixel needed more rays than its budget: then the rays still open when it
@@ -132,6 +136,15 @@ impl PixelTrace {
                 ));
             }
             out.push_str(&format!("\nsample {shown}:\n"));
+        }
+        if !self.methods.is_default() {
+            let m = &self.methods;
+            out.push_str(&format!(
+                "methods (for teaching, not the robust defaults): offset {}, sphere {:?}, triangle {:?}\n",
+                m.offset.name(),
+                m.sphere,
+                m.triangle
+            ));
         }
         if let Some(tree) = self.samples.get(shown) {
             out.push_str(&tree.to_text());

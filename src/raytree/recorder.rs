@@ -72,6 +72,7 @@ impl<'a> Recorder<'a> {
             color,
             samples_per_pixel: settings.samples_per_pixel,
             sampler: settings.sampler(),
+            methods: settings.methods,
             ray_budget: settings.ray_budget(),
             budget_exhausted: self.budget_stop,
             traced_rays: self.started,

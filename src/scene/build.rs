@@ -370,6 +370,15 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
             let checked = r.iter().try_for_each(|&n| limits::grid_resolution(n).map(drop)).map(|()| r);
             ck.check(&p.key("grid_resolution"), checked)
         }),
+        methods: crate::geometry::Methods {
+            offset: s
+                .offset
+                .as_deref()
+                .and_then(|o| ck.check(&p.key("offset"), crate::geometry::Offset::parse(o)))
+                .unwrap_or_default(),
+            sphere: s.sphere.unwrap_or_default(),
+            triangle: s.triangle.unwrap_or_default(),
+        },
     }
 }
 

@@ -79,6 +79,8 @@ pub struct Settings {
     pub accel: crate::accel::AccelKind,
     /// Cells per axis of a uniform grid, if the scene sets them.
     pub grid_resolution: Option<[u32; 3]>,
+    /// The numerical methods: the robust defaults, or naive ones for teaching.
+    pub methods: crate::geometry::Methods,
 }
 
 impl Settings {
@@ -275,6 +277,12 @@ impl Scene {
     pub fn intersect_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         let ray = &within_reach(ray);
         let objects = &self.objects;
+        let methods = self.settings.methods;
+        if !methods.default_tests() {
+            return self
+                .acceleration
+                .intersect(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods));
+        }
         self.acceleration.intersect(ray, cost, |i, r| objects[i].shape.intersect(r))
     }
 
@@ -291,6 +299,12 @@ impl Scene {
     pub fn occluded_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         let ray = &within_reach(ray);
         let objects = &self.objects;
+        let methods = self.settings.methods;
+        if !methods.default_tests() {
+            return self
+                .acceleration
+                .occluded(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods));
+        }
         self.acceleration.occluded(ray, cost, |i, r| objects[i].shape.intersect(r))
     }
 

@@ -123,6 +123,16 @@ pub struct SettingsSpec {
     /// Cells per axis of the `grid` (default: from the object count).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grid_resolution: Option<[u32; 3]>,
+    /// How secondary rays leave their surface: `robust` (the default), or for teaching
+    /// `none`, `epsilon:<e>` (along the ray) or `normal-epsilon:<e>`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset: Option<String>,
+    /// Sphere roots: `stable` (the default) or `naive` (the textbook formula).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sphere: Option<crate::geometry::SphereRoots>,
+    /// Triangle test: `watertight` (the default) or `moller-trumbore`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub triangle: Option<crate::geometry::TriangleTest>,
 }
 
 fn is_auto(a: &crate::accel::AccelKind) -> bool {
@@ -139,6 +149,9 @@ impl Default for SettingsSpec {
             ray_budget: None,
             accel: crate::accel::AccelKind::Auto,
             grid_resolution: None,
+            offset: None,
+            sphere: None,
+            triangle: None,
         }
     }
 }

@@ -39,7 +39,7 @@ mod stats;
 pub use observer::{HitInfo, NoObserver, Observer, Stop};
 pub use stats::RayStats;
 
-use crate::geometry::{Ray, RayKind, SurfacePoint, spawn_ray, spawn_ray_to};
+use crate::geometry::{Ray, RayKind, SurfacePoint};
 use crate::optics::{Fresnel, glossy, reflect};
 use crate::sampling::{CameraSample, SampleSource, Sampler};
 use crate::{Color, Scene};
@@ -210,7 +210,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             // An area light is sampled: one shadow ray to one random point on it.
             let target =
                 if light.is_area() { light.sample_point(self.dims.get_2d()) } else { light.position };
-            let to_light = spawn_ray_to(surface, target).at_time(ray.time);
+            let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
             if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
                 let l = to_light.direction;
                 let n_dot_l = n.dot(l);
@@ -257,21 +257,21 @@ impl<'a, O: Observer> Tracer<'a, O> {
             if wr > 0.0 {
                 branches[0] = Some(Branch {
                     kind: RayKind::Reflected,
-                    ray: spawn_ray(surface, reflected).at_time(ray.time),
+                    ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
                     factor: wr,
                 });
             }
             if let Some(dir) = refracted.filter(|_| wt > 0.0) {
                 branches[1] = Some(Branch {
                     kind: RayKind::Refracted,
-                    ray: spawn_ray(surface, dir).at_time(ray.time),
+                    ray: scene.settings.methods.offset.spawn(surface, dir).at_time(ray.time),
                     factor: wt,
                 });
             }
         } else {
             branches[0] = Some(Branch {
                 kind: RayKind::Reflected,
-                ray: spawn_ray(surface, reflected).at_time(ray.time),
+                ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
                 factor: kr,
             });
         }
@@ -311,7 +311,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             return (Color::ZERO, Some(Stop::MaxDepth));
         }
         self.observer.fresnel_split(&Fresnel::unchanged_medium(ray.direction, n, crossing.n1));
-        let onward = spawn_ray(surface, ray.direction).at_time(ray.time);
+        let onward = self.scene.settings.methods.offset.spawn(surface, ray.direction).at_time(ray.time);
         let media = self.media;
         self.media = crossing.after;
         let color = self.trace(&onward, RayKind::Refracted, depth + 1, weight);

@@ -184,11 +184,22 @@ proptest! {
             let (a, b) = if inside[j].0 + inside[j].1 < 1.0 { inside[j] } else { (1.0 - inside[j].0, 1.0 - inside[j].1) };
             targets.push(fan.centre + (fan.rim[j] - fan.centre) * a + (fan.rim[(j + 1) % k] - fan.centre) * b);
         }
+        // A closed fan covers the neighbourhood of its centre, seen along a ray, exactly when
+        // every triangle faces the ray the same way (their projections then wind once around
+        // it). A jittered triangle spanning nearly 180° can tilt far from the axis, and seen
+        // obliquely the fan folds over its centre, which a ray may then pass beside: those
+        // rays are not a watertightness case and are left out.
+        let faces_all = |r: &Ray| {
+            let signs: Vec<f64> = triangles.iter().filter_map(|t| t.normal()).map(|n| n.dot(r.direction).signum()).collect();
+            signs.windows(2).all(|w| w[0] == w[1])
+        };
         let rays: Vec<Ray> = targets
             .iter()
             .zip(&from)
             .map(|(&target, &(q, d))| aimed(target + near_axis(fan.axis, 50.0, q) * (d * fan.scale), target))
+            .filter(|r| faces_all(r))
             .collect();
+        prop_assume!(!rays.is_empty());
         prop_assert_eq!(misses(&triangles, &rays), 0, "of {} rays", rays.len());
     }
 

@@ -194,3 +194,106 @@ fn a_whole_scene_at_extreme_scales_renders_the_same_picture() {
         assert!(differing <= 3, "scale {k}: {differing} of 1200 pixels differ");
     }
 }
+
+mod naive_methods {
+    use glam::DVec3;
+    use rayscope::geometry::{Ray, Sphere, Triangle};
+
+    #[test]
+    fn the_textbook_quadratic_loses_a_tiny_far_sphere_that_the_stable_one_keeps() {
+        // A 1 cm sphere 10 000 km away: b² and 4ac agree in every digit the f64 keeps.
+        let (d, r) = (1e7, 1e-2);
+        let s = Sphere { center: DVec3::new(0.3, -0.2, d), radius: r };
+        let mut wrong = 0;
+        for k in 0..200 {
+            // Rays through the sphere at different offsets from its centre.
+            let off = (f64::from(k) / 200.0 - 0.5) * 1.6 * r;
+            let target = s.center + DVec3::new(off, 0.0, 0.0);
+            let ray = Ray::new(DVec3::ZERO, target.normalize());
+            let truth = {
+                // Distance to the near surface, from the chord's half length; the miss
+                // distance from a cross product, which does not cancel.
+                let along = s.center.dot(ray.direction);
+                let miss = s.center.cross(ray.direction).length();
+                along - (r * r - miss * miss).max(0.0).sqrt()
+            };
+            let stable = s.intersect(&ray).expect("the stable roots find the sphere");
+            assert!((stable - truth).abs() < 1e-3 * r, "stable {stable} vs {truth}");
+            match s.intersect_naive(&ray) {
+                Some(t) if (t - truth).abs() < 1e-3 * r => {}
+                _ => wrong += 1,
+            }
+        }
+        assert!(wrong > 100, "the naive roots should miss or misplace most of these hits ({wrong} of 200)");
+    }
+
+    #[test]
+    fn moller_trumbore_agrees_with_the_watertight_test_away_from_edges() {
+        let t = Triangle {
+            vertices: [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, -1.0, 0.0), DVec3::new(0.0, 1.0, 0.0)],
+        };
+        let ray = Ray::new(DVec3::new(0.1, -0.2, 5.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(t.intersect(&ray), t.intersect_moller_trumbore(&ray));
+        // A grazing ray at 1e-9 rad: the watertight test keeps it, the epsilon drops it.
+        let graze = Ray::new(DVec3::new(0.0, -5.0, 5e-9), DVec3::new(0.0, 1.0, -1e-9).normalize());
+        assert!(t.intersect(&graze).is_some());
+        assert_eq!(t.intersect_moller_trumbore(&graze), None);
+    }
+}
+
+mod chosen_methods {
+    use super::super::common::{scene, shipped};
+    use rayscope::geometry::{Offset, SphereRoots};
+    use rayscope::{render, trace_pixel};
+
+    /// Pixels whose colour differs by more than 0.05 in some channel.
+    fn differing(a: &rayscope::Image, b: &rayscope::Image) -> usize {
+        a.pixels.iter().zip(&b.pixels).filter(|(p, q)| (**p - **q).abs().max_element() > 0.05).count()
+    }
+
+    #[test]
+    fn no_offset_gives_acne_and_the_robust_offset_none() {
+        let robust = shipped("shadows", 120, 90);
+        let mut none = robust.clone();
+        none.settings.methods.offset = Offset::None;
+        let (a, b) = (render(&robust), render(&none));
+        let acne = differing(&a, &b);
+        assert!(acne > a.pixels.len() / 100, "only {acne} acne pixels with no offset");
+        // A fixed epsilon suits this unit-sized scene: the picture is the robust one.
+        let mut eps = robust.clone();
+        eps.settings.methods.offset = Offset::Epsilon(1e-4);
+        assert!(differing(&a, &render(&eps)) < a.pixels.len() / 200);
+    }
+
+    #[test]
+    fn the_methods_are_read_from_the_scene_and_recorded_in_the_trace() {
+        let s = scene(
+            r#"{ "settings": { "offset": "epsilon:0.001", "sphere": "naive", "triangle": "moller-trumbore" },
+                 "camera": { "width": 8, "height": 6 }, "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1 } ] }"#,
+        );
+        assert_eq!(s.settings.methods.offset, Offset::Epsilon(0.001));
+        assert_eq!(s.settings.methods.sphere, SphereRoots::Naive);
+        let trace = trace_pixel(&s, 4, 3).unwrap();
+        let json = trace.to_json(0);
+        assert_eq!(json["methods"]["offset"], "epsilon:0.001");
+        assert_eq!(json["methods"]["sphere"], "naive");
+        assert_eq!(json["methods"]["triangle"], "moller-trumbore");
+        assert!(trace.to_text(0).contains("offset epsilon:0.001, sphere Naive, triangle MollerTrumbore"));
+        // The robust defaults are not written out.
+        let plain = trace_pixel(&shipped("shadows", 8, 6), 4, 3).unwrap().to_json(0);
+        assert!(plain.get("methods").is_none());
+    }
+
+    #[test]
+    fn a_bad_method_names_its_place() {
+        let e = rayscope::Scene::from_json_str(r#"{ "settings": { "offset": "epsilon:0" } }"#, "m.json")
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("settings.offset: `epsilon:0`: the distance must be a number in (0, 1]"),
+            "{e}"
+        );
+        let e =
+            rayscope::Scene::from_json_str(r#"{ "settings": { "sphere": "fast" } }"#, "m.json").unwrap_err();
+        assert!(e.to_string().contains("unknown variant `fast`"), "{e}");
+    }
+}
