@@ -154,6 +154,12 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Instead: the stability sweep. The scene is rendered at scales from 1e-6 to 1e6
+        /// with the robust ray offset and the naive ones (none, epsilon, normal-epsilon) and
+        /// the naive sphere roots, counting wrong pixels and self-intersections; writes
+        /// stability.csv, stability.json, stability.png and stability.svg.
+        #[arg(long)]
+        stability: bool,
         /// The output folder.
         #[arg(short, long, default_value = "study")]
         output: PathBuf,
@@ -621,7 +627,26 @@ pub fn run() -> Result<ExitCode> {
             }
             bench::run(&scenes, width, height, runs, spp)
         }
-        Some(Command::Study { scene, vary, spp, runs, reference_spp, width, height, threads, output }) => {
+        Some(Command::Study {
+            scene,
+            vary,
+            spp,
+            runs,
+            reference_spp,
+            width,
+            height,
+            threads,
+            stability,
+            output,
+        }) => {
+            if stability {
+                let pool = thread_pool(threads)?;
+                let scene = load_scene(Some(&scene), Overrides { width, height, ..Overrides::default() })?;
+                return match pool {
+                    Some(pool) => pool.install(|| study::stability(&scene, &output)),
+                    None => study::stability(&scene, &output),
+                };
+            }
             let vary = rayscope::study::Vary::parse(&vary).map_err(|e| anyhow::anyhow!("--vary {e}"))?;
             anyhow::ensure!(!spp.is_empty(), "--spp: give at least one sample count");
             for &n in &spp {

@@ -231,6 +231,80 @@ fn print_summary(fitted: &[Fit]) {
     }
 }
 
+/// `rayscope study --stability`: the scale sweep of [`rayscope::study::stability`], written
+/// as `stability.csv`, `stability.json`, `stability.png`, `stability.svg`, and the images
+/// at 10⁻⁵, 1 and 10⁵ in `images/` (for the failure gallery).
+pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
+    use rayscope::study::stability::{methods, scales, sweep};
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let total = scales().len() * methods().len() + 9;
+    let count = std::sync::atomic::AtomicUsize::new(0);
+    let result = sweep(scene, &|method, scale| {
+        let n = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        note!("[{n}/{total}] {method} at scale {scale:e}");
+    })?;
+    let mut files = StagedFiles::new();
+    let mut csv = String::from(
+        "method,sweep,scale,acne_pixels,acne_fraction,spawned,self_intersections,self_intersections_per_65536\n",
+    );
+    for p in &result.points {
+        csv.push_str(&format!(
+            "{},{},{:e},{},{:.6},{},{},{:.3}\n",
+            csv_field(&p.method),
+            p.sweep,
+            p.scale,
+            p.acne_pixels,
+            p.acne_fraction,
+            p.spawned,
+            p.self_intersections,
+            p.self_intersections_per_65536
+        ));
+    }
+    files.stage(&out.join("stability.csv"), |w| w.write_all(csv.as_bytes()))?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "scene": scene.name,
+        "width": scene.camera.width,
+        "height": scene.camera.height,
+        "acne_threshold": rayscope::study::stability::ACNE,
+        "points": result.points,
+    }))?;
+    files.stage(&out.join("stability.json"), |w| w.write_all(json.as_bytes()))?;
+    let title = format!("{}: where the ray-offset methods fail", scene.name);
+    let png = super::study_chart::stability(&result.points, &title, false)?;
+    files.stage(&out.join("stability.png"), |w| w.write_all(&png))?;
+    let svg = super::study_chart::stability(&result.points, &title, true)?;
+    files.stage(&out.join("stability.svg"), |w| w.write_all(&svg))?;
+    std::fs::create_dir_all(out.join("images"))?;
+    for (scale, row) in &result.images {
+        if ![1e-5, 1.0, 1e5].iter().any(|s| (scale / s - 1.0).abs() < 1e-9) {
+            continue;
+        }
+        for (method, image) in row {
+            let pixmap = image.to_pixmap().context("cannot allocate an image")?;
+            let png = pixmap.encode_png().context("cannot encode an image")?;
+            let name = format!("{}-{scale:e}.png", file_word(method));
+            files.stage(&out.join("images").join(name), |w| w.write_all(&png))?;
+        }
+    }
+    files.commit()?;
+    let names = methods().into_iter().map(|m| m.0).chain(["naive sphere".to_string()]);
+    for m in names {
+        let worst = result
+            .points
+            .iter()
+            .filter(|p| p.method == m)
+            .max_by(|a, b| a.acne_fraction.total_cmp(&b.acne_fraction));
+        if let Some(w) = worst {
+            note!("{m}: worst at {} {:e}, {:.1}% of pixels wrong", w.sweep, w.scale, 100.0 * w.acne_fraction);
+        }
+    }
+    note!(
+        "wrote stability.csv, stability.json, stability.png, stability.svg and images/ to {}",
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -119,3 +119,61 @@ fn draw<DB: DrawingBackend>(root: Area<'_, DB>, rows: &[Row], fits: &[Fit], titl
     root.present().map_err(|e| fail(&e))?;
     Ok(())
 }
+
+/// The stability chart: the share of pixels each method gets wrong against the scene's
+/// scale (log), one line per method.
+pub fn stability(points: &[rayscope::study::stability::Point], title: &str, svg: bool) -> Result<Vec<u8>> {
+    if svg {
+        Ok(super::plot::svg(SIZE.0, SIZE.1, |root| draw_stability(root, points, title))?.into_bytes())
+    } else {
+        super::plot::png(SIZE.0, SIZE.1, |root| draw_stability(root, points, title))
+    }
+}
+
+fn draw_stability<DB: DrawingBackend>(
+    root: Area<'_, DB>,
+    points: &[rayscope::study::stability::Point],
+    title: &str,
+) -> Result<()> {
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let mut c = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d((3e-7f64..3e8).log_scale(), -0.02f64..1.02)
+        .map_err(|e| fail(&e))?;
+    c.configure_mesh()
+        .x_label_formatter(&|x| format!("1e{}", x.log10().round() + 0.0))
+        .x_desc(
+            "scene scale (every length multiplied by); for the naive sphere, camera distance ×k, zoomed in",
+        )
+        .y_desc("share of pixels wrong (acne, leaks, lost hits)")
+        .draw()
+        .map_err(|e| fail(&e))?;
+    let mut methods: Vec<&str> = Vec::new();
+    for p in points {
+        if !methods.contains(&p.method.as_str()) {
+            methods.push(&p.method);
+        }
+    }
+    for (i, m) in methods.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let series: Vec<(f64, f64)> =
+            points.iter().filter(|p| p.method == *m).map(|p| (p.scale, p.acne_fraction)).collect();
+        c.draw_series(LineSeries::new(series.clone(), color.stroke_width(2)))
+            .map_err(|e| fail(&e))?
+            .label(*m)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        c.draw_series(series.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|e| fail(&e))?;
+    }
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperMiddle)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}

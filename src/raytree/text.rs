@@ -54,7 +54,8 @@ impl RayTree {
             let light = r.light.map_or("?".into(), |l| l.to_string());
             match &r.hit {
                 Some(h) => {
-                    let _ = write!(out, " -> light {light}: blocked by {} at t={:.4}", object_name(r), h.t);
+                    let _ =
+                        write!(out, " -> light {light}: blocked by {} at t={}", object_name(r), t_text(h.t));
                 }
                 None => {
                     let _ = write!(out, " -> light {light}: reached, returns {}", rgb(r.color));
@@ -66,7 +67,7 @@ impl RayTree {
         match &r.hit {
             Some(h) => {
                 let side = if h.front_face { "outside" } else { "inside" };
-                let _ = write!(out, "  t={:.4}  hit {} ({side})", h.t, object_name(r));
+                let _ = write!(out, "  t={}  hit {} ({side})", t_text(h.t), object_name(r));
             }
             None => out.push_str("  miss (background)"),
         }
@@ -95,4 +96,10 @@ impl RayTree {
             self.write_ray(out, child, &format!("{child_lead}{l}"), &format!("{child_lead}{c}"));
         }
     }
+}
+
+/// A ray parameter to four decimals, or in scientific notation when it is so small that
+/// four decimals would show 0 (a self-intersection's t of 1e-16 must not read as 0).
+fn t_text(t: f64) -> String {
+    if t != 0.0 && t.abs() < 1e-3 { format!("{t:.2e}") } else { format!("{t:.4}") }
 }

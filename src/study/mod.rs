@@ -12,6 +12,7 @@
 pub mod fit;
 pub mod metrics;
 pub mod regions;
+pub mod stability;
 
 use crate::accel::AccelKind;
 use crate::image::ImageError;

@@ -190,3 +190,34 @@ fn bad_study_arguments_are_named() {
     assert!(run(&["scenes/soft-shadows.json", "--spp", "0"]).contains("--spp 0"));
     assert!(run(&["no-such-scene.json"]).contains("no-such-scene.json"));
 }
+
+#[test]
+fn every_naive_method_fails_somewhere_in_the_sweep_and_the_robust_one_nowhere() {
+    use rayscope::study::stability::sweep;
+    let s = super::common::shipped("shadows", 48, 36);
+    let result = sweep(&s, &|_, _| {}).unwrap();
+    let worst = |method: &str, pick: &dyn Fn(f64) -> bool| {
+        result
+            .points
+            .iter()
+            .filter(|p| p.method == method && pick(p.scale))
+            .map(|p| p.acne_fraction)
+            .fold(0.0, f64::max)
+    };
+    let all = |_: f64| true;
+    assert_eq!(worst("robust", &all), 0.0, "the robust offset at every scale draws the scale-1 picture");
+    assert_eq!(
+        result.points.iter().filter(|p| p.method == "robust").map(|p| p.self_intersections).sum::<u64>(),
+        0
+    );
+    assert!(worst("none", &all) > 0.01, "no offset: acne at every scale");
+    assert!(result.points.iter().filter(|p| p.method == "none").all(|p| p.self_intersections > 0));
+    // A fixed epsilon fails at the small scales if it is large, at the large ones if small.
+    assert!(worst("epsilon:1e-4", &|s| s <= 1e-5) > 0.1);
+    assert_eq!(worst("epsilon:1e-4", &|s| (1e-2..=1e6).contains(&s)), 0.0);
+    assert!(worst("epsilon:1e-9", &|s| s >= 1e5) > 0.0);
+    assert!(worst("normal-epsilon:1e-4", &|s| s <= 1e-5) > 0.1);
+    // The textbook quadratic loses spheres once they are small and far away.
+    assert!(worst("naive sphere", &|k| k >= 1e7) > 0.01);
+    assert_eq!(worst("naive sphere", &|k| k <= 1e3), 0.0);
+}
