@@ -170,15 +170,16 @@ fn decode(bytes: &[u8], w: u32, h: u32) -> Option<rayscope::Image> {
 fn csv(rows: &[Row]) -> String {
     let regions: Vec<&str> =
         rows.first().map(|r| r.region_rmse.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
-    let mut out = String::from("method,spp,runs,time_s,time_min_s,time_max_s,rays,rmse,rel_mse");
+    let mut out = String::from("method,sampler,spp,runs,time_s,time_min_s,time_max_s,rays,rmse,rel_mse");
     for r in &regions {
         out.push_str(&format!(",rmse_{r}"));
     }
     out.push_str(",efficiency,pareto\n");
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{:.6},{:.6},{:.6},{},{:.8},{:.8}",
+            "{},{},{},{},{:.6},{:.6},{:.6},{},{:.8},{:.8}",
             csv_field(&r.method),
+            r.sampler,
             r.spp,
             r.runs,
             r.time_s,

@@ -151,6 +151,8 @@ impl Vary {
 pub struct Row {
     /// The method (the axis value).
     pub method: String,
+    /// The sampler the configuration used (the method itself when the sampler is varied).
+    pub sampler: String,
     /// Samples per pixel.
     pub spp: u32,
     /// Timed renders.
@@ -265,6 +267,7 @@ pub fn measure(
         .collect();
     let row = Row {
         method: value.label(),
+        sampler: s.settings.sampler().name().to_string(),
         spp,
         runs: runs.max(1),
         time_s,

@@ -89,6 +89,7 @@ fn the_acceleration_structure_costs_time_but_never_accuracy() {
 fn the_pareto_front_keeps_the_undominated_points() {
     let row = |method: &str, time_s: f64, rmse: f64| Row {
         method: method.into(),
+        sampler: "random".into(),
         spp: 1,
         runs: 1,
         time_s,
@@ -142,7 +143,7 @@ fn the_study_command_writes_its_files() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4);
     assert_eq!(
-        rows.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>(),
+        rows.iter().map(|r| (r[0], r[2])).collect::<Vec<_>>(),
         [("random", "1"), ("random", "4"), ("stratified", "1"), ("stratified", "4")]
     );
     // The JSON's layout: its keys, and each row's and fit's keys.
