@@ -249,15 +249,18 @@ pub fn measure(
     if (reference.image.width, reference.image.height) != (w, h) {
         return Err(StudyError::ReferenceSize(reference.image.width, reference.image.height, w, h));
     }
-    let mut times = Vec::new();
-    let mut last = None;
-    for _ in 0..runs.max(1) {
+    let timed = || -> Result<_, StudyError> {
         let start = Instant::now();
         let r = try_render_with(&s, || NoObserver, row_done)?;
-        times.push(start.elapsed().as_secs_f64());
-        last = Some(r);
+        Ok((r, start.elapsed().as_secs_f64()))
+    };
+    let (mut rendered, first) = timed()?;
+    let mut times = vec![first];
+    for _ in 1..runs.max(1) {
+        let (r, t) = timed()?;
+        times.push(t);
+        rendered = r;
     }
-    let Some(rendered) = last else { unreachable!("at least one run") };
     times.sort_by(f64::total_cmp);
     let time_s = times[times.len() / 2];
     let mse = metrics::mse(&rendered.image, &reference.image, None);

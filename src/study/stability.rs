@@ -111,6 +111,40 @@ pub struct Point {
     pub self_intersections_per_65536: f64,
 }
 
+impl Point {
+    /// The point of `method` whose render `image` should have been `truth`.
+    fn of(
+        method: &str,
+        sweep: &'static str,
+        scale: f64,
+        image: &Image,
+        truth: &Image,
+        spawned: u64,
+        self_hits: u64,
+    ) -> Point {
+        let wrong = image
+            .pixels
+            .iter()
+            .zip(&truth.pixels)
+            .filter(|(a, b)| (**a - **b).abs().max_element() > ACNE)
+            .count();
+        Point {
+            method: method.to_string(),
+            sweep,
+            scale,
+            acne_pixels: wrong,
+            acne_fraction: wrong as f64 / image.pixels.len().max(1) as f64,
+            spawned,
+            self_intersections: self_hits,
+            self_intersections_per_65536: if spawned > 0 {
+                self_hits as f64 * 65536.0 / spawned as f64
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
 /// Counts secondary rays and those that hit the surface they left, nearer than `near`.
 struct SelfHits {
     near: f64,
@@ -219,27 +253,7 @@ pub fn sweep(scene: &Scene, done: &dyn Fn(&str, f64)) -> Result<Sweep, super::St
         let mut row = Vec::new();
         for (name, methods) in methods() {
             let (image, spawned, self_hits) = render_counting(&at, methods, scale)?;
-            let acne = image
-                .pixels
-                .iter()
-                .zip(&truth.pixels)
-                .filter(|(a, b)| (**a - **b).abs().max_element() > ACNE)
-                .count();
-            let n = image.pixels.len().max(1);
-            points.push(Point {
-                method: name.clone(),
-                sweep: "scale",
-                scale,
-                acne_pixels: acne,
-                acne_fraction: acne as f64 / n as f64,
-                spawned,
-                self_intersections: self_hits,
-                self_intersections_per_65536: if spawned > 0 {
-                    self_hits as f64 * 65536.0 / spawned as f64
-                } else {
-                    0.0
-                },
-            });
+            points.push(Point::of(&name, "scale", scale, &image, &truth, spawned, self_hits));
             done(&name, scale);
             row.push((name, image));
         }
@@ -252,27 +266,7 @@ pub fn sweep(scene: &Scene, done: &dyn Fn(&str, f64)) -> Result<Sweep, super::St
         let at = zoomed(scene, k);
         let (stable, _, _) = render_counting(&at, Methods::default(), 1.0)?;
         let (image, spawned, self_hits) = render_counting(&at, naive, 1.0)?;
-        let wrong = image
-            .pixels
-            .iter()
-            .zip(&stable.pixels)
-            .filter(|(a, b)| (**a - **b).abs().max_element() > ACNE)
-            .count();
-        let n = image.pixels.len().max(1);
-        points.push(Point {
-            method: "naive sphere".into(),
-            sweep: "distance",
-            scale: k,
-            acne_pixels: wrong,
-            acne_fraction: wrong as f64 / n as f64,
-            spawned,
-            self_intersections: self_hits,
-            self_intersections_per_65536: if spawned > 0 {
-                self_hits as f64 * 65536.0 / spawned as f64
-            } else {
-                0.0
-            },
-        });
+        points.push(Point::of("naive sphere", "distance", k, &image, &stable, spawned, self_hits));
         done("naive sphere (camera distance)", k);
     }
     Ok(Sweep { points, images })
