@@ -147,14 +147,7 @@ impl WideBvh {
             nearest.consider(i, cost, &mut test);
         }
         let limit = nearest.limit();
-        let visit = |i, cost: &mut C| Some(nearest.consider(i, cost, &mut test));
-        #[cfg(target_arch = "x86_64")]
-        if avx2::available() {
-            // SAFETY: the processor supports AVX2.
-            unsafe { self.traverse_avx2(ray, true, cost, limit, visit) };
-            return nearest.hit();
-        }
-        self.traverse::<C, false>(ray, true, cost, limit, visit);
+        self.run(ray, true, cost, limit, |i, cost: &mut C| Some(nearest.consider(i, cost, &mut test)));
         nearest.hit()
     }
 
@@ -169,17 +162,10 @@ impl WideBvh {
             return Some(hit);
         }
         let mut found = None;
-        let visit = |i, cost: &mut C| {
+        self.run(ray, false, cost, ray.t_max, |i, cost: &mut C| {
             found = first_hit([i], ray, cost, &mut test);
             if found.is_some() { None } else { Some(ray.t_max) }
-        };
-        #[cfg(target_arch = "x86_64")]
-        if avx2::available() {
-            // SAFETY: the processor supports AVX2.
-            unsafe { self.traverse_avx2(ray, false, cost, ray.t_max, visit) };
-            return found;
-        }
-        self.traverse::<C, false>(ray, false, cost, ray.t_max, visit);
+        });
         found
     }
 
@@ -275,6 +261,25 @@ impl WideBvh {
                 }
             }
         }
+    }
+
+    /// [`WideBvh::traverse`] with AVX2 where the processor has it, else the portable one.
+    #[inline(always)]
+    fn run<C: Cost>(
+        &self,
+        ray: &Ray,
+        nearest_first: bool,
+        cost: &mut C,
+        limit: f64,
+        visit: impl FnMut(u32, &mut C) -> Option<f64>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2::available() {
+            // SAFETY: the processor supports AVX2.
+            unsafe { self.traverse_avx2(ray, nearest_first, cost, limit, visit) };
+            return;
+        }
+        self.traverse::<C, false>(ray, nearest_first, cost, limit, visit);
     }
 
     /// [`WideBvh::traverse`] compiled for AVX2, the four slab tests of a node in one pass.
