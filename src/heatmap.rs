@@ -1,13 +1,15 @@
 //! Where the work goes: a false-colour image of what each pixel's rays cost in the
-//! acceleration structure (`rayscope render --heatmap`), with a colour bar and its scale.
+//! acceleration structure, or of how many samples it took (`rayscope render --heatmap`),
+//! with a colour bar and its scale.
 //!
 //! Each pixel is traced by the render's own code path with an observer that sums the cost
-//! of every ray of the pixel (primary, shadow, reflected, refracted, over all samples).
+//! of every ray of the pixel (primary, shadow, reflected, refracted, over all samples), and
+//! the samples it took (fewer than `samples_per_pixel` where adaptive sampling stopped it).
 
 use crate::Scene;
 use crate::accel::RayCost;
 use crate::diagram::canvas::Canvas;
-use crate::render::pixel_color;
+use crate::render::pixel_sampled;
 use crate::tracer::{Observer, Tracer};
 use rayon::prelude::*;
 use tiny_skia::Pixmap;
@@ -21,16 +23,19 @@ pub enum Metric {
     Boxes,
     /// Primitive tests.
     Primitives,
+    /// Samples taken (where adaptive sampling sent them).
+    Samples,
 }
 
 impl Metric {
-    /// The value of `cost` this metric shows.
+    /// The value of a pixel's `cost` and `samples` this metric shows.
     #[must_use]
-    pub fn of(self, cost: &RayCost) -> u32 {
+    pub fn of(self, cost: &RayCost, samples: u32) -> u32 {
         match self {
             Metric::Tests => cost.tests(),
             Metric::Boxes => cost.boxes_tested,
             Metric::Primitives => cost.primitives_tested,
+            Metric::Samples => samples,
         }
     }
 
@@ -41,6 +46,7 @@ impl Metric {
             Metric::Tests => "intersection tests per pixel (boxes + primitives)",
             Metric::Boxes => "bounding-box tests per pixel",
             Metric::Primitives => "primitive tests per pixel",
+            Metric::Samples => "samples per pixel",
         }
     }
 }
@@ -67,6 +73,8 @@ pub struct CostMap {
     pub height: u32,
     /// The summed cost of each pixel's rays.
     pub costs: Vec<RayCost>,
+    /// The samples each pixel took.
+    pub samples: Vec<u32>,
 }
 
 impl CostMap {
@@ -76,7 +84,8 @@ impl CostMap {
     #[must_use]
     pub fn of(scene: &Scene) -> CostMap {
         let (w, h) = (scene.camera.width, scene.camera.height);
-        Self::trace(scene, Vec::with_capacity(w as usize * h as usize))
+        let n = w as usize * h as usize;
+        Self::trace(scene, Vec::with_capacity(n), Vec::with_capacity(n))
     }
 
     /// [`CostMap::of`], but a map too large for memory is an error, not an abort.
@@ -87,22 +96,33 @@ impl CostMap {
         let count = (w as usize).checked_mul(h as usize).ok_or_else(error)?;
         let mut costs = Vec::new();
         costs.try_reserve_exact(count).map_err(|_| error())?;
-        Ok(Self::trace(scene, costs))
+        let mut samples = Vec::new();
+        samples.try_reserve_exact(count).map_err(|_| error())?;
+        Ok(Self::trace(scene, costs, samples))
     }
 
-    fn trace(scene: &Scene, mut costs: Vec<RayCost>) -> CostMap {
+    fn trace(scene: &Scene, mut costs: Vec<RayCost>, mut samples: Vec<u32>) -> CostMap {
         let (w, h) = (scene.camera.width, scene.camera.height);
         // Within the capacity reserved: no second allocation.
         costs.resize(w as usize * h as usize, RayCost::default());
-        costs.par_chunks_mut((w as usize).max(1)).enumerate().for_each(|(y, row)| {
-            let mut tracer = Tracer::new(scene, CostSum::default());
-            for (x, cost) in row.iter_mut().enumerate() {
-                tracer.observer_mut().0 = RayCost::default();
-                let _ = pixel_color(&mut tracer, scene, x as u32, y as u32);
-                *cost = tracer.observer_mut().0;
-            }
-        });
-        CostMap { width: w, height: h, costs }
+        samples.resize(w as usize * h as usize, 0);
+        let width = (w as usize).max(1);
+        costs.par_chunks_mut(width).zip(samples.par_chunks_mut(width)).enumerate().for_each(
+            |(y, (row, taken))| {
+                let mut tracer = Tracer::new(scene, CostSum::default());
+                for (x, (cost, n)) in row.iter_mut().zip(taken.iter_mut()).enumerate() {
+                    tracer.observer_mut().0 = RayCost::default();
+                    *n = pixel_sampled(&mut tracer, scene, x as u32, y as u32).samples;
+                    *cost = tracer.observer_mut().0;
+                }
+            },
+        );
+        CostMap { width: w, height: h, costs, samples }
+    }
+
+    /// Each pixel's value of `metric`, row by row.
+    fn values(&self, metric: Metric) -> impl Iterator<Item = u32> + '_ {
+        self.costs.iter().zip(&self.samples).map(move |(c, &n)| metric.of(c, n))
     }
 
     /// The cost of pixel `(x, y)`.
@@ -114,21 +134,25 @@ impl CostMap {
     /// The largest value of `metric` over the image (at least 1).
     #[must_use]
     pub fn max(&self, metric: Metric) -> u32 {
-        self.costs.iter().map(|c| metric.of(c)).max().unwrap_or(0).max(1)
+        self.values(metric).max().unwrap_or(0).max(1)
     }
 
     /// The mean of `metric` per pixel.
     #[must_use]
     pub fn mean(&self, metric: Metric) -> f64 {
         let n = self.costs.len().max(1) as f64;
-        self.costs.iter().map(|c| f64::from(metric.of(c))).sum::<f64>() / n
+        self.values(metric).map(f64::from).sum::<f64>() / n
     }
 
     /// The 99th percentile of `metric` over the image (at least 1): the top of the colour
     /// scale, so that a few very costly pixels (deep glass) do not leave the rest dark.
     #[must_use]
     pub fn scale(&self, metric: Metric) -> u32 {
-        let mut v: Vec<u32> = self.costs.iter().map(|c| metric.of(c)).collect();
+        if metric == Metric::Samples {
+            // Sample counts are bounded by the scene's limit: show the whole range.
+            return self.max(metric);
+        }
+        let mut v: Vec<u32> = self.values(metric).collect();
         if v.is_empty() {
             return 1;
         }
@@ -143,8 +167,8 @@ impl CostMap {
     pub fn draw_map(&self, metric: Metric) -> Option<Pixmap> {
         let max = f64::from(self.scale(metric));
         let mut p = Pixmap::new(self.width, self.height)?;
-        for (dst, c) in p.pixels_mut().iter_mut().zip(&self.costs) {
-            let [r, g, b] = colormap(f64::from(metric.of(c)) / max);
+        for (dst, v) in p.pixels_mut().iter_mut().zip(self.values(metric)) {
+            let [r, g, b] = colormap(f64::from(v) / max);
             if let Some(px) = tiny_skia::PremultipliedColorU8::from_rgba(r, g, b, 255) {
                 *dst = px;
             }
@@ -158,12 +182,13 @@ impl CostMap {
     #[must_use]
     pub fn draw(&self, metric: Metric) -> Option<Pixmap> {
         let max = self.scale(metric);
-        let values: Vec<f64> = self.costs.iter().map(|c| f64::from(metric.of(c))).collect();
+        let values: Vec<f64> = self.values(metric).map(f64::from).collect();
         let top_label = if self.max(metric) > max { format!("{max}+") } else { format!("{max}") };
         let word = match metric {
             Metric::Tests => "tests",
             Metric::Boxes => "box tests",
             Metric::Primitives => "prim. tests",
+            Metric::Samples => "samples",
         };
         draw_values(
             self.width,

@@ -91,6 +91,21 @@ pub fn samples(value: u32) -> Result<u32, String> {
     between(value, 1, MAX_SAMPLES, "")
 }
 
+/// Samples an adaptive pixel takes before its first error estimate: `[2, MAX_SAMPLES]` (one
+/// sample has no spread to estimate).
+pub fn min_samples(value: u32) -> Result<u32, String> {
+    between(value, 2, MAX_SAMPLES, "")
+}
+
+/// Largest adaptive-sampling tolerance (a standard error in linear colour; far above any
+/// pixel's).
+pub const MAX_TOLERANCE: f64 = 1e3;
+
+/// An adaptive-sampling tolerance: `(0, MAX_TOLERANCE]`.
+pub fn tolerance(x: f64) -> Result<f64, String> {
+    up_to(x, MAX_TOLERANCE, true, "")
+}
+
 /// Cells of a uniform grid along one axis.
 pub fn grid_resolution(value: u32) -> Result<u32, String> {
     between(value, 1, MAX_GRID_RESOLUTION, "")

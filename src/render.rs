@@ -12,7 +12,8 @@
 use crate::image::ImageError;
 use crate::raytree::recorder::DEFAULT_RAY_CAP;
 use crate::raytree::{PixelTrace, Recorder};
-use crate::sampling::{CameraSample, SampleSource, concentric_disk};
+use crate::sampling::adaptive::{Estimate, PixelSampling, batch_key, batch_sizes};
+use crate::sampling::{CameraSample, SampleSource, SampleStop, Sampler, concentric_disk};
 use crate::tracer::{NoObserver, Observer, RayStats, Tracer};
 use crate::{Color, Image, Scene};
 use rayon::prelude::*;
@@ -24,41 +25,98 @@ use rayon::prelude::*;
 ///
 /// The pixel starts with a full ray budget ([`Tracer::start_pixel`]). If the budget runs out,
 /// no further sample is started and the colour is the average of the samples traced (the
-/// last of them cut short); [`Tracer::budget_exhausted`] then says so.
+/// last of them cut short); [`Tracer::budget_exhausted`] then says so. With a tolerance
+/// ([`Settings::adaptive`](crate::scene::Settings::adaptive)) the pixel may stop earlier:
+/// see [`pixel_sampled`], which also says how many samples it took.
 pub fn pixel_color<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u32, y: u32) -> Color {
+    pixel_sampled(tracer, scene, x, y).color
+}
+
+/// A pixel's colour and how its samples went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sampled {
+    /// The colour: the mean of the samples taken.
+    pub color: Color,
+    /// Samples taken (started: the last may have been cut short by the ray budget).
+    pub samples: u32,
+    /// Why the pixel took no more.
+    pub stop: SampleStop,
+    /// The estimated standard error of the mean, for an adaptive pixel with two samples or
+    /// more (`None` otherwise: it is not computed when nothing uses it).
+    pub std_error: Option<f64>,
+}
+
+/// [`pixel_color`], and how many samples the pixel took and why it stopped.
+///
+/// Without a tolerance the pixel takes its `samples_per_pixel` samples as one point set.
+/// With one, it takes them in batches (see [`crate::sampling::adaptive`]), each a whole
+/// point set of its size, and stops after the first batch that brings its estimated error
+/// to the tolerance.
+pub fn pixel_sampled<O: Observer>(tracer: &mut Tracer<'_, O>, scene: &Scene, x: u32, y: u32) -> Sampled {
     tracer.start_pixel();
     let count = scene.settings.samples_per_pixel.max(1);
     let sampler = scene.settings.sampler();
+    let adaptive = scene.settings.adaptive();
     let camera = &scene.camera;
     let pixel = u64::from(y) * u64::from(camera.width) + u64::from(x);
     let half = camera.half_extent();
     let mut sum = Color::ZERO;
     let mut traced = 0;
-    for index in 0..count {
-        if tracer.budget_exhausted() || tracer.budget_left() == 0 {
-            tracer.mark_budget_exhausted();
+    let mut estimate = Estimate::default();
+    let mut stop = SampleStop::SampleLimit;
+    let first = adaptive.map_or(count, |a| a.min_samples);
+    // Sobol points are one sequence whose power-of-two prefixes are nets: its batches are
+    // prefixes of the pixel's `count` samples. The other samplers' batches are point sets
+    // of their own.
+    let nested = sampler == Sampler::Sobol;
+    'batches: for (batch, size) in batch_sizes(first, count).enumerate() {
+        let key = if nested { pixel } else { batch_key(pixel, batch as u32) };
+        for j in 0..size {
+            if tracer.budget_exhausted() || tracer.budget_left() == 0 {
+                tracer.mark_budget_exhausted();
+                break 'batches;
+            }
+            let source = if nested {
+                SampleSource::new(sampler, key, traced, count)
+            } else {
+                SampleSource::new(sampler, key, j, size)
+            };
+            let position = source.pixel_position();
+            let lens = camera.has_lens().then(|| concentric_disk(source.lens()));
+            let time = camera.has_shutter().then(|| camera.time(source.time()));
+            let ray = camera.ray_through_lens_with(
+                half,
+                f64::from(x) + position[0],
+                f64::from(y) + position[1],
+                lens,
+                time.unwrap_or(camera.shutter[0]),
+            );
+            let sample = CameraSample { index: traced, position, lens, time };
+            let color = tracer.trace_sample(&sample, source, &ray);
+            if count == 1 {
+                let stop =
+                    if tracer.budget_exhausted() { SampleStop::RayBudget } else { SampleStop::SampleLimit };
+                return Sampled { color, samples: 1, stop, std_error: None };
+            }
+            sum += color;
+            traced += 1;
+            if adaptive.is_some() {
+                estimate.push(color);
+            }
+        }
+        if let Some(a) = adaptive
+            && traced < count
+            && estimate.std_error() <= a.tolerance
+        {
+            stop = SampleStop::Converged;
             break;
         }
-        let source = SampleSource::new(sampler, pixel, index, count);
-        let position = source.pixel_position();
-        let lens = camera.has_lens().then(|| concentric_disk(source.lens()));
-        let time = camera.has_shutter().then(|| camera.time(source.time()));
-        let ray = camera.ray_through_lens_with(
-            half,
-            f64::from(x) + position[0],
-            f64::from(y) + position[1],
-            lens,
-            time.unwrap_or(camera.shutter[0]),
-        );
-        let sample = CameraSample { index, position, lens, time };
-        let color = tracer.trace_sample(&sample, source, &ray);
-        if count == 1 {
-            return color;
-        }
-        sum += color;
-        traced += 1;
     }
-    sum / f64::from(traced)
+    if tracer.budget_exhausted() {
+        stop = SampleStop::RayBudget;
+    }
+    let std_error = (adaptive.is_some() && traced >= 2).then(|| estimate.std_error());
+    Sampled { color: sum / f64::from(traced), samples: traced, stop, std_error }
 }
 
 /// A rendered image and the rays it took.
@@ -71,6 +129,9 @@ pub struct Rendered {
     /// Pixels that needed more rays than `settings.ray_budget` allows: their trees end
     /// with [`Stop::RayBudget`](crate::tracer::Stop::RayBudget). 0 for a sane scene.
     pub budget_exhausted_pixels: u64,
+    /// Samples taken over all pixels: `samples_per_pixel` for each, unless adaptive
+    /// sampling stopped some earlier (or their ray budget ran out).
+    pub samples: u64,
 }
 
 /// Renders the scene with all threads of the current rayon pool.
@@ -116,28 +177,30 @@ where
     F: Fn() -> O + Sync,
 {
     let width = (image.width as usize).max(1);
-    let (stats, budget_exhausted_pixels) = image
+    let (stats, budget_exhausted_pixels, samples) = image
         .pixels
         .par_chunks_mut(width)
         .enumerate()
         .map(|(y, row)| {
             let mut tracer = Tracer::new(scene, observer());
-            let mut exhausted = 0;
+            let (mut exhausted, mut samples) = (0, 0);
             for (x, pixel) in row.iter_mut().enumerate() {
-                *pixel = pixel_color(&mut tracer, scene, x as u32, y as u32).as_vec3();
+                let sampled = pixel_sampled(&mut tracer, scene, x as u32, y as u32);
+                *pixel = sampled.color.as_vec3();
                 exhausted += u64::from(tracer.budget_exhausted());
+                samples += u64::from(sampled.samples);
             }
             row_done();
-            (tracer.stats(), exhausted)
+            (tracer.stats(), exhausted, samples)
         })
         .reduce(
-            || (RayStats::default(), 0),
-            |(mut a, m), (b, n)| {
+            || (RayStats::default(), 0, 0),
+            |(mut a, m, s), (b, n, t)| {
                 a += b;
-                (a, m + n)
+                (a, m + n, s + t)
             },
         );
-    Rendered { image, stats, budget_exhausted_pixels }
+    Rendered { image, stats, budget_exhausted_pixels, samples }
 }
 
 /// A pixel outside the image.
@@ -170,11 +233,19 @@ pub fn trace_pixel_capped(scene: &Scene, x: u32, y: u32, cap: usize) -> Result<P
         return Err(PixelOutOfRange { x, y, width, height });
     }
     let mut tracer = Tracer::new(scene, Recorder::new(scene, cap));
-    let color = pixel_color(&mut tracer, scene, x, y);
+    let sampled = pixel_sampled(&mut tracer, scene, x, y);
     let (exhausted, rays) = (tracer.budget_exhausted(), tracer.pixel_rays());
-    let mut trace = tracer.into_observer().finish([x, y], color);
+    let mut trace = tracer.into_observer().finish([x, y], sampled.color);
     trace.budget_exhausted = exhausted;
     trace.traced_rays = rays;
+    trace.sampling = scene.settings.adaptive().map(|a| PixelSampling {
+        samples: sampled.samples,
+        limit: scene.settings.samples_per_pixel,
+        stop: sampled.stop,
+        std_error: sampled.std_error,
+        tolerance: a.tolerance,
+        min_samples: a.min_samples,
+    });
     Ok(trace)
 }
 

@@ -101,6 +101,17 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
         rendered.stats.total(),
         rendered.stats.total() as f64 / seconds.max(1e-9) / 1e6
     );
+    if let Some(a) = scene.settings.adaptive() {
+        let pixels = f64::from(scene.camera.width) * f64::from(scene.camera.height);
+        let limit = scene.settings.samples_per_pixel;
+        let mean = rendered.samples as f64 / pixels.max(1.0);
+        note!(
+            "adaptive sampling (tolerance {}): {mean:.1} samples per pixel on average, from {} to {limit}: {:.0}% of a uniform render's",
+            a.tolerance,
+            a.min_samples,
+            100.0 * mean / f64::from(limit)
+        );
+    }
     if rendered.budget_exhausted_pixels > 0 {
         let (n, budget) = (rendered.budget_exhausted_pixels, scene.settings.ray_budget());
         note!("{n} pixels hit the ray budget (settings.ray_budget = {budget})");
@@ -186,6 +197,9 @@ pub fn check(path: &Path) -> Result<ExitCode> {
                 note!("warning: {w}");
             }
             outln!("{}: ok: {}", path.display(), scene.summary())?;
+            for d in scene.decisions() {
+                outln!("  {:<9} {} ({})", format!("{}:", d.topic), d.choice, d.why)?;
+            }
             Ok(ExitCode::SUCCESS)
         }
         Err(SceneError::Invalid(diagnostics)) => {

@@ -132,7 +132,8 @@ enum Command {
         /// Scene file (JSON).
         scene: PathBuf,
         /// What to compare: `sampler=regular,random,stratified,sobol`, `accel=bvh,wide`,
-        /// `max_depth=1,2,5` or `cutoff=0,0.01,0.1`.
+        /// `max_depth=1,2,5`, `cutoff=0,0.01,0.1`, or `tolerance=off,0.01,0.005` (adaptive
+        /// sampling against uniform; each --spp is then the pixels' sample limit).
         #[arg(long, default_value = "sampler=random,stratified,sobol")]
         vary: String,
         /// Samples per pixel to measure each method at.
@@ -301,6 +302,23 @@ struct Overrides {
     /// Triangle test: `watertight` (the default) or `moller-trumbore` (for teaching).
     #[arg(long, value_enum)]
     triangle: Option<TriangleArg>,
+    /// Adaptive sampling: a pixel stops taking samples once the standard error of its mean
+    /// is at most this (linear colour, e.g. 0.005), or at --spp; `off` takes every sample.
+    #[arg(long, value_parser = parse_tolerance, value_name = "T|off")]
+    tolerance: Option<Tolerance>,
+}
+
+/// `--tolerance`: a tolerance, or `off`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Tolerance(Option<f64>);
+
+fn parse_tolerance(text: &str) -> Result<Tolerance, String> {
+    if text.trim() == "off" {
+        return Ok(Tolerance(None));
+    }
+    let t: f64 =
+        text.trim().parse().map_err(|_| format!("`{text}`: expected a number such as 0.005, or off"))?;
+    limits::tolerance(t).map(|t| Tolerance(Some(t)))
 }
 
 /// `--sphere`.
@@ -353,6 +371,8 @@ pub enum HeatmapArg {
     Boxes,
     /// Primitive tests.
     Primitives,
+    /// Samples taken: where adaptive sampling (`settings.tolerance`) sent them.
+    Samples,
 }
 
 impl From<HeatmapArg> for rayscope::heatmap::Metric {
@@ -361,6 +381,7 @@ impl From<HeatmapArg> for rayscope::heatmap::Metric {
             HeatmapArg::Tests => rayscope::heatmap::Metric::Tests,
             HeatmapArg::Boxes => rayscope::heatmap::Metric::Boxes,
             HeatmapArg::Primitives => rayscope::heatmap::Metric::Primitives,
+            HeatmapArg::Samples => rayscope::heatmap::Metric::Samples,
         }
     }
 }
@@ -528,6 +549,12 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
             TriangleArg::Watertight => rayscope::geometry::TriangleTest::Watertight,
             TriangleArg::MollerTrumbore => rayscope::geometry::TriangleTest::MollerTrumbore,
         };
+    }
+    if let Some(Tolerance(t)) = overrides.tolerance {
+        scene.settings.tolerance = t;
+    }
+    if let Some(why) = scene.settings.adaptive_conflict() {
+        anyhow::bail!("{}: {why} (pass --sampler stratified or --tolerance off)", scene.name);
     }
     Ok(scene)
 }

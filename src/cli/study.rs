@@ -7,6 +7,7 @@ use super::progress::RowProgress;
 use anyhow::{Context, Result};
 use rayscope::Scene;
 use rayscope::output::{StagedFiles, write_file};
+use rayscope::study::compare::{Comparison, against_uniform};
 use rayscope::study::fit::{Fit, fits};
 use rayscope::study::regions::Regions;
 use rayscope::study::{Reference, Row, Vary, mark_pareto, measure, metrics, reference_key, render_reference};
@@ -63,6 +64,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
     let mut rows: Vec<Row> = measured.iter().map(|m| m.row.clone()).collect();
     mark_pareto(&mut rows);
     let fitted = fits(&rows);
+    let compared = against_uniform(&rows);
 
     // Everything is drawn first, then written together.
     let mut files = StagedFiles::new();
@@ -80,6 +82,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
         "regions": regions.named().map(|(n, m)| (n, m.iter().filter(|&&x| x).count())).collect::<std::collections::BTreeMap<_, _>>(),
         "rows": rows,
         "fits": fitted,
+        "adaptive_against_uniform": compared,
     }))?;
     files.stage(&req.out.join("study.json"), |w| w.write_all(json.as_bytes()))?;
     let title = format!("{}: error against time, varying {}", req.scene.name, req.vary.axis.name());
@@ -108,6 +111,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
     }
     files.commit()?;
     print_summary(&fitted);
+    print_comparisons(&compared);
     note!(
         "wrote study.csv, study.json, chart.png, chart.svg and {} error images to {}",
         measured.len(),
@@ -170,17 +174,19 @@ fn decode(bytes: &[u8], w: u32, h: u32) -> Option<rayscope::Image> {
 fn csv(rows: &[Row]) -> String {
     let regions: Vec<&str> =
         rows.first().map(|r| r.region_rmse.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
-    let mut out = String::from("method,sampler,spp,runs,time_s,time_min_s,time_max_s,rays,rmse,rel_mse");
+    let mut out =
+        String::from("method,sampler,spp,samples,runs,time_s,time_min_s,time_max_s,rays,rmse,rel_mse");
     for r in &regions {
         out.push_str(&format!(",rmse_{r}"));
     }
     out.push_str(",efficiency,pareto\n");
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{},{:.6},{:.6},{:.6},{},{:.8},{:.8}",
+            "{},{},{},{:.3},{},{:.6},{:.6},{:.6},{},{:.8},{:.8}",
             csv_field(&r.method),
             r.sampler,
             r.spp,
+            r.samples,
             r.runs,
             r.time_s,
             r.time_min_s,
@@ -229,6 +235,26 @@ fn print_summary(fitted: &[Fit]) {
             _ => "-".to_string(),
         };
         note!("{}: RMSE ∝ spp^{slope}, efficiency {:.3e}", f.method, f.efficiency);
+    }
+}
+
+/// Prints what adaptive sampling saved against uniform sampling.
+fn print_comparisons(compared: &[Comparison]) {
+    for c in compared {
+        let saved = c.samples_saved_at_equal_error.map_or_else(
+            || "outside the uniform points".to_string(),
+            |s| format!("{:.0}% fewer samples than uniform", 100.0 * s),
+        );
+        let at_time = c
+            .uniform_rmse_at_equal_time
+            .map_or(String::new(), |u| format!("; uniform in the same time: RMSE {u:.5}"));
+        note!(
+            "{} (limit {} spp): {:.1} samples per pixel, RMSE {:.5}: at equal error {saved}{at_time}",
+            c.method,
+            c.spp,
+            c.samples,
+            c.rmse
+        );
     }
 }
 

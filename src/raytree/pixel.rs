@@ -2,7 +2,7 @@
 
 use super::RayTree;
 use crate::Color;
-use crate::sampling::Sampler;
+use crate::sampling::{SampleStop, Sampler};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -33,6 +33,11 @@ pub struct PixelTrace {
     pub budget_exhausted: bool,
     /// Rays traced for the pixel, of every kind, over all samples (recorded or not).
     pub traced_rays: u64,
+    /// With adaptive sampling (`settings.tolerance`): how many samples the pixel took, why
+    /// it stopped and its estimated error then. Left out without a tolerance, when every
+    /// pixel takes `samples_per_pixel` samples.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<crate::sampling::adaptive::PixelSampling>,
     /// One tree per sample, in sample order.
     pub samples: Vec<RayTree>,
 }
@@ -144,6 +149,25 @@ impl PixelTrace {
                 m.offset.name(),
                 m.sphere,
                 m.triangle
+            ));
+        }
+        if let Some(a) = &self.sampling {
+            let error = a.std_error.map_or("not estimated".to_string(), |e| format!("{e:.5}"));
+            let why = match a.stop {
+                SampleStop::Converged => {
+                    format!("its standard error {error} reached the tolerance {}", a.tolerance)
+                }
+                SampleStop::SampleLimit => {
+                    format!(
+                        "it reached the sample limit with standard error {error} (tolerance {})",
+                        a.tolerance
+                    )
+                }
+                SampleStop::RayBudget => format!("its ray budget ran out (standard error {error})"),
+            };
+            out.push_str(&format!(
+                "adaptive sampling: {} of at most {} samples (at least {}); stopped because {why}\n",
+                a.samples, a.limit, a.min_samples
             ));
         }
         if let Some(tree) = self.samples.get(shown) {

@@ -76,6 +76,7 @@ impl<'a> Recorder<'a> {
             ray_budget: settings.ray_budget(),
             budget_exhausted: self.budget_stop,
             traced_rays: self.started,
+            sampling: None,
             samples: self
                 .done
                 .into_iter()

@@ -8,9 +8,11 @@
 //! them come from one [`SampleSource`] per camera sample, shaped by the scene's
 //! [`Sampler`].
 
+pub mod adaptive;
 pub mod sobol;
 mod source;
 
+pub use adaptive::{Adaptive, SampleStop};
 pub use source::SampleSource;
 
 use serde::{Deserialize, Serialize};

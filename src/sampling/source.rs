@@ -12,7 +12,8 @@
 //!   number), the strata of each dimension shuffled independently ("padded"), so that the
 //!   lens point of the sample in the top-left cell is not always in the lens's top-left;
 //! - `sobol`: Owen-scrambled Sobol points, a (0, 2)-net in every pair of dimensions when
-//!   `N` is a power of two, each pair shuffled and scrambled independently.
+//!   `N` is a power of two, each pair shuffled and scrambled independently; the shuffle
+//!   keeps every power-of-two prefix of the samples a net too.
 //!
 //! Every value is a pure function of (pixel, sample, dimension), so images and ray trees
 //! do not depend on the thread count, and a pixel can be traced alone.
@@ -100,9 +101,17 @@ impl SampleSource {
         (mix64(self.pixel.wrapping_mul(0xa076_1d64_78bd_642f) ^ mix64(u64::from(d) << 8 | salt)) >> 32) as u32
     }
 
-    /// Which of the `count` strata this sample takes in dimension `d`.
+    /// Which of the `count` strata this sample takes in dimension `d`. For `sobol`, which
+    /// Sobol point: the index shuffled by a nested (Owen) scramble of its bits, which maps
+    /// the first 2^m indices onto an aligned block of 2^m Sobol points, itself a (0, m, 2)-net
+    /// (Burley 2020). So every power-of-two prefix of a pixel's samples is a net in each
+    /// pair of dimensions, which is what lets adaptive sampling stop after 8, 16, 32, …
+    /// samples without losing the sequence's quality.
     fn stratum(&self, d: u32) -> u32 {
-        permutation_element(self.index, self.count, self.seed(d, 1))
+        match self.sampler {
+            Sampler::Sobol => owen_scramble(self.index, self.seed(d, 1)),
+            _ => permutation_element(self.index, self.count, self.seed(d, 1)),
+        }
     }
 
     /// The 1D value of dimension `d`.
@@ -188,16 +197,22 @@ mod tests {
         }
     }
 
+    /// Of 50 pixels, how many put sample 0 (of 16) in the same 4 × 4 cell of the pixel and
+    /// of the lens.
+    fn same_cell_twice(sampler: Sampler) -> usize {
+        let cell = |p: [f64; 2]| ((p[0] * 4.0) as u32, (p[1] * 4.0) as u32);
+        (0..50u64)
+            .filter(|&p| {
+                let s = SampleSource::new(sampler, p, 0, 16);
+                cell(s.pixel_position()) == cell(s.lens())
+            })
+            .count()
+    }
+
     #[test]
     fn dimensions_are_shuffled_independently() {
         // The sample in the first cell of the pixel is not always in the first cell of the lens.
-        let same = (0..50u64)
-            .filter(|&p| {
-                let s = SampleSource::new(Sampler::Stratified, p, 0, 16);
-                let (a, b) = (s.pixel_position(), s.lens());
-                ((a[0] * 4.0) as u32, (a[1] * 4.0) as u32) == ((b[0] * 4.0) as u32, (b[1] * 4.0) as u32)
-            })
-            .count();
+        let same = same_cell_twice(Sampler::Stratified);
         assert!(same < 10, "{same} of 50 pixels put sample 0 in the same cell twice");
     }
 
@@ -216,6 +231,31 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn every_power_of_two_prefix_of_a_sobol_pixel_is_a_net() {
+        // What adaptive sampling relies on: a pixel of 256 samples that stops after 16 or 64
+        // has still spread them as a net, in every pair of dimensions.
+        for pixel in [3u64, 99, 40_000] {
+            for f in [
+                (|s: &mut SampleSource| s.pixel_position()) as fn(&mut SampleSource) -> [f64; 2],
+                |s| s.lens(),
+                |s| s.get_2d(),
+            ] {
+                let pts = all(Sampler::Sobol, pixel, 256, f);
+                for m in [2u32, 4, 6] {
+                    let n = 1usize << m;
+                    for a in 0..=m {
+                        let (c, r) = (1 << a, 1 << (m - a));
+                        assert_eq!(cells_hit_once(&pts[..n], c, r), n, "prefix {n}, {c}x{r}");
+                    }
+                }
+            }
+        }
+        // Padding still holds: the same sample is not in the same cell of two dimensions.
+        let same = same_cell_twice(Sampler::Sobol);
+        assert!(same < 10, "{same} of 50 pixels put sample 0 in the same cell twice");
     }
 
     #[test]

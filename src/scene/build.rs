@@ -357,7 +357,7 @@ fn lens(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<(f64, Option
 
 fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
     let s = &spec.settings;
-    Settings {
+    let settings = Settings {
         max_depth: ck.check(&p.key("max_depth"), limits::max_depth(s.max_depth)).unwrap_or(0),
         cutoff: ck.number(&p.key("cutoff"), s.cutoff, limits::fraction),
         samples_per_pixel: ck
@@ -379,7 +379,14 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
             sphere: s.sphere.unwrap_or_default(),
             triangle: s.triangle.unwrap_or_default(),
         },
+        tolerance: s.tolerance.and_then(|t| ck.check(&p.key("tolerance"), limits::tolerance(t))),
+        min_samples: s.min_samples.and_then(|n| ck.check(&p.key("min_samples"), limits::min_samples(n))),
+    };
+    if let Some(why) = settings.adaptive_conflict() {
+        let key = if s.sampler.is_some() { "sampler" } else { "tolerance" };
+        ck.error(&p.key(key), why);
     }
+    settings
 }
 
 fn environment(ck: &mut Checker, spec: &SceneSpec, base: &Path, p: &JsonPath) -> Option<Environment> {

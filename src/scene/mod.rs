@@ -15,6 +15,7 @@
 //! types themselves are in [`spec`].
 
 mod build;
+pub mod decisions;
 mod error;
 mod file;
 pub mod locate;
@@ -81,6 +82,10 @@ pub struct Settings {
     pub grid_resolution: Option<[u32; 3]>,
     /// The numerical methods: the robust defaults, or naive ones for teaching.
     pub methods: crate::geometry::Methods,
+    /// Adaptive sampling's tolerance, if the scene asks for it (see [`Settings::adaptive`]).
+    pub tolerance: Option<f64>,
+    /// Samples an adaptive pixel takes before its first error estimate, if the scene says.
+    pub min_samples: Option<u32>,
 }
 
 impl Settings {
@@ -100,6 +105,35 @@ impl Settings {
             Sampler::Regular
         } else {
             Sampler::Stratified
+        })
+    }
+
+    /// Adaptive sampling, when the scene sets a `tolerance` and takes more than one sample
+    /// per pixel: [`Adaptive::min_samples`] is the scene's (default
+    /// [`DEFAULT_MIN_SAMPLES`](crate::sampling::adaptive::DEFAULT_MIN_SAMPLES)), at most
+    /// the sample count.
+    #[must_use]
+    pub fn adaptive(&self) -> Option<crate::sampling::Adaptive> {
+        let tolerance = self.tolerance?;
+        (self.samples_per_pixel > 1).then(|| crate::sampling::Adaptive {
+            tolerance,
+            min_samples: self
+                .min_samples
+                .unwrap_or(crate::sampling::adaptive::DEFAULT_MIN_SAMPLES)
+                .clamp(2, self.samples_per_pixel),
+        })
+    }
+
+    /// Why these settings cannot sample adaptively, if they cannot: the `regular` grid
+    /// fills its rows in order, so stopping after its first samples would see only the top
+    /// of the pixel.
+    #[must_use]
+    pub fn adaptive_conflict(&self) -> Option<String> {
+        (self.adaptive().is_some() && self.sampler() == Sampler::Regular).then(|| {
+            "adaptive sampling (a tolerance) needs the random, stratified or sobol sampler: \
+             the regular grid's first samples are its top rows, so a pixel that stops early \
+             would be biased"
+                .to_string()
         })
     }
 }

@@ -133,6 +133,15 @@ pub struct SettingsSpec {
     /// Triangle test: `watertight` (the default) or `moller-trumbore`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub triangle: Option<crate::geometry::TriangleTest>,
+    /// Adaptive sampling: a pixel stops taking samples once the estimated standard error of
+    /// its mean (largest channel, linear colour) is at most this, or at `samples_per_pixel`.
+    /// Unset (the default): every pixel takes every sample.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// Samples an adaptive pixel takes before it first estimates its error (default 16, at
+    /// least 2, at most `samples_per_pixel`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_samples: Option<u32>,
 }
 
 fn is_auto(a: &crate::accel::AccelKind) -> bool {
@@ -152,6 +161,8 @@ impl Default for SettingsSpec {
             offset: None,
             sphere: None,
             triangle: None,
+            tolerance: None,
+            min_samples: None,
         }
     }
 }

@@ -9,7 +9,8 @@ use serde::Serialize;
 pub struct Fit {
     /// The method.
     pub method: String,
-    /// Slope of log(RMSE) against log(samples per pixel): −0.5 for plain Monte Carlo.
+    /// Slope of log(RMSE) against log(samples per pixel taken, on average: the `spp` of
+    /// uniform sampling): −0.5 for plain Monte Carlo.
     pub slope_spp: Option<f64>,
     /// Its standard error (needs three points or more).
     pub slope_spp_error: Option<f64>,
@@ -59,7 +60,7 @@ pub fn fits(rows: &[Row]) -> Vec<Fit> {
         .map(|m| {
             let mine: Vec<&Row> =
                 rows.iter().filter(|r| r.method == m && r.rmse > 0.0 && r.time_s > 0.0).collect();
-            let by_spp: Vec<(f64, f64)> = mine.iter().map(|r| (f64::from(r.spp).ln(), r.rmse.ln())).collect();
+            let by_spp: Vec<(f64, f64)> = mine.iter().map(|r| (r.samples.ln(), r.rmse.ln())).collect();
             let by_time: Vec<(f64, f64)> = mine.iter().map(|r| (r.time_s.ln(), r.rmse.ln())).collect();
             let (slope_spp, slope_spp_error) = slope(&by_spp);
             let (slope_time, slope_time_error) = slope(&by_time);

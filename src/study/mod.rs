@@ -9,6 +9,7 @@
 //! front and the efficiency `1 / (MSE × time)`. This module knows nothing of files, charts
 //! or the command line; `rayscope study` and the app build on it.
 
+pub mod compare;
 pub mod fit;
 pub mod metrics;
 pub mod regions;
@@ -36,6 +37,9 @@ pub enum Axis {
     MaxDepth,
     /// `settings.cutoff`: the same, by weight.
     Cutoff,
+    /// `settings.tolerance`: adaptive sampling (the sample count is then each pixel's
+    /// limit) against uniform (`off`).
+    Tolerance,
 }
 
 impl Axis {
@@ -47,6 +51,7 @@ impl Axis {
             Axis::Accel => "accel",
             Axis::MaxDepth => "max_depth",
             Axis::Cutoff => "cutoff",
+            Axis::Tolerance => "tolerance",
         }
     }
 }
@@ -63,6 +68,8 @@ pub enum Value {
     MaxDepth(u32),
     /// A weight cutoff.
     Cutoff(f64),
+    /// An adaptive-sampling tolerance, or `None` for uniform sampling.
+    Tolerance(Option<f64>),
 }
 
 impl Value {
@@ -74,6 +81,8 @@ impl Value {
             Value::Accel(a) => a.name().to_string(),
             Value::MaxDepth(d) => format!("max_depth {d}"),
             Value::Cutoff(c) => format!("cutoff {c}"),
+            Value::Tolerance(None) => "uniform".to_string(),
+            Value::Tolerance(Some(t)) => format!("adaptive {t}"),
         }
     }
 
@@ -84,6 +93,7 @@ impl Value {
             Value::Accel(a) => scene = scene.with_accel(a),
             Value::MaxDepth(d) => scene.settings.max_depth = d,
             Value::Cutoff(c) => scene.settings.cutoff = c,
+            Value::Tolerance(t) => scene.settings.tolerance = t,
         }
         scene
     }
@@ -109,7 +119,10 @@ impl Vary {
             "accel" => Axis::Accel,
             "max_depth" => Axis::MaxDepth,
             "cutoff" => Axis::Cutoff,
-            other => return Err(format!("`{other}`: expected sampler, accel, max_depth or cutoff")),
+            "tolerance" => Axis::Tolerance,
+            other => {
+                return Err(format!("`{other}`: expected sampler, accel, max_depth, cutoff or tolerance"));
+            }
         };
         let mut values = Vec::new();
         for v in list.split(',').map(str::trim).filter(|v| !v.is_empty()) {
@@ -134,6 +147,12 @@ impl Vary {
                         .filter(|c| (0.0..=1.0).contains(c))
                         .ok_or_else(|| format!("cutoff `{v}`: expected a number from 0 to 1"))?,
                 ),
+                Axis::Tolerance if v == "off" => Value::Tolerance(None),
+                Axis::Tolerance => Value::Tolerance(Some(
+                    v.parse::<f64>().ok().and_then(|t| crate::limits::tolerance(t).ok()).ok_or_else(
+                        || format!("tolerance `{v}`: expected off or a number above 0 such as 0.005"),
+                    )?,
+                )),
             };
             if !values.contains(&value) {
                 values.push(value);
@@ -165,6 +184,9 @@ pub struct Row {
     pub time_max_s: f64,
     /// Rays traced by one render.
     pub rays: u64,
+    /// Samples per pixel taken, on average: `spp` for uniform sampling, fewer where
+    /// adaptive sampling stopped pixels early.
+    pub samples: f64,
     /// Root mean square error against the reference, over every pixel and channel.
     pub rmse: f64,
     /// Relative mean squared error: the mean of `(x − r)² / (r² + 0.01)`.
@@ -194,6 +216,14 @@ pub enum StudyError {
     /// An image could not be allocated.
     #[error(transparent)]
     Image(#[from] ImageError),
+    /// A configuration the scene cannot render as asked.
+    #[error("{method}: {why}")]
+    Configuration {
+        /// The method.
+        method: String,
+        /// What is wrong.
+        why: String,
+    },
     /// The reference does not have the study's size.
     #[error("the reference is {0}x{1}, the study renders {2}x{3}")]
     ReferenceSize(u32, u32, u32, u32),
@@ -208,7 +238,8 @@ pub fn reference_key(scene: &Scene, spp: u32, sampler: Sampler) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
-/// Renders the reference: `spp` stratified samples per pixel (its error falls fastest of
+/// Renders the reference: `spp` stratified samples per pixel, every pixel all of them
+/// (its error falls fastest of
 /// the unbiased samplers on every kind of pixel, and it is not one of the point sets whose
 /// own structure the study would then favour at equal counts).
 pub fn render_reference(
@@ -220,6 +251,7 @@ pub fn render_reference(
     let mut s = scene.clone();
     s.settings.samples_per_pixel = spp;
     s.settings.sampler = Some(sampler);
+    s.settings.tolerance = None;
     let image = try_render_with(&s, || NoObserver, row_done)?.image;
     Ok(Reference { image, spp, sampler })
 }
@@ -245,6 +277,9 @@ pub fn measure(
 ) -> Result<Measured, StudyError> {
     let mut s = value.apply(scene.clone());
     s.settings.samples_per_pixel = spp;
+    if let Some(why) = s.settings.adaptive_conflict() {
+        return Err(StudyError::Configuration { method: value.label(), why });
+    }
     let (w, h) = (s.camera.width, s.camera.height);
     if (reference.image.width, reference.image.height) != (w, h) {
         return Err(StudyError::ReferenceSize(reference.image.width, reference.image.height, w, h));
@@ -277,6 +312,7 @@ pub fn measure(
         time_min_s: times[0],
         time_max_s: times[times.len() - 1],
         rays: rendered.stats.total(),
+        samples: rendered.samples as f64 / (f64::from(w) * f64::from(h)).max(1.0),
         rmse: mse.sqrt(),
         rel_mse: metrics::rel_mse(&rendered.image, &reference.image),
         region_rmse,

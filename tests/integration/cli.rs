@@ -129,6 +129,64 @@ fn check_summarises_a_good_scene() {
 }
 
 #[test]
+fn check_says_what_rayscope_decided_and_why() {
+    let o = rayscope(&["check", scene_path("default").to_str().unwrap()]);
+    let t = text(&o);
+    assert!(t.contains("structure: none (auto: 5 bounded objects is under 12"), "{t}");
+    assert!(t.contains("path:     Whitted (one sample per pixel"), "{t}");
+    assert!(t.contains("methods:  robust"), "{t}");
+    assert!(!t.contains("sampled:"), "a Whitted scene samples nothing: {t}");
+    let o = rayscope(&["check", scene_path("rtiow-final").to_str().unwrap()]);
+    let t = text(&o);
+    assert!(t.contains("structure: wide (auto: 486 bounded objects"), "{t}");
+    assert!(t.contains("sampled:  pixel position (anti-aliasing); lens point (depth of field"), "{t}");
+    assert!(t.contains("glossy directions (63 rough reflective materials)"), "{t}");
+    assert!(t.contains("samples:  uniform, 4 per pixel"), "{t}");
+    let o = rayscope(&["check", scene_path("soft-shadows").to_str().unwrap()]);
+    assert!(text(&o).contains("points on area light 'panel' (soft shadows)"), "{}", text(&o));
+}
+
+#[test]
+fn adaptive_sampling_from_the_command_line() {
+    let dir = temp_dir("adaptive");
+    let heat = dir.join("samples.png");
+    let shadows = scene_path("shadows");
+    let args = ["render", shadows.to_str().unwrap(), "--width", "48", "--height", "36", "--spp", "64"];
+    let o = rayscope(
+        &[&args[..], &["--tolerance", "0.01", "--heatmap", "samples", "-o", heat.to_str().unwrap()]].concat(),
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("samples per pixel — mean") && text(&o).contains("max 64"), "{}", text(&o));
+    let png = png_size(&heat);
+    assert_eq!(png.1, 120, "the map, with room for its colour bar");
+    let out = dir.join("a.png");
+    let o = rayscope(&[&args[..], &["--tolerance", "0.01", "-o", out.to_str().unwrap()]].concat());
+    assert!(text(&o).contains("adaptive sampling (tolerance 0.01):"), "{}", text(&o));
+    let o = rayscope(&[
+        "trace",
+        shadows.to_str().unwrap(),
+        "--pixel",
+        "0,0",
+        "--spp",
+        "64",
+        "--tolerance",
+        "0.01",
+    ]);
+    assert!(
+        text(&o).contains("adaptive sampling: 16 of at most 64 samples (at least 16); stopped because"),
+        "{}",
+        text(&o)
+    );
+    // Errors name the argument and the reason.
+    let o = rayscope(&[&args[..], &["--tolerance=-2", "-o", out.to_str().unwrap()]].concat());
+    assert!(!o.status.success() && text(&o).contains("must be > 0"), "{}", text(&o));
+    let o = rayscope(
+        &[&args[..], &["--sampler", "regular", "--tolerance", "0.01", "-o", out.to_str().unwrap()]].concat(),
+    );
+    assert!(!o.status.success() && text(&o).contains("regular grid"), "{}", text(&o));
+}
+
+#[test]
 fn bad_arguments_are_explained() {
     let o = rayscope(&["trace", "--pixel", "10"]);
     assert!(!o.status.success());

@@ -1,6 +1,7 @@
 //! Integration tests: one binary, a module per subject.
 
 mod accel;
+mod adaptive;
 #[cfg(feature = "app")]
 mod app;
 #[cfg(feature = "cli")]

@@ -96,6 +96,7 @@ fn the_pareto_front_keeps_the_undominated_points() {
         time_min_s: time_s,
         time_max_s: time_s,
         rays: 1,
+        samples: 1.0,
         rmse,
         rel_mse: 0.0,
         region_rmse: Vec::new(),
@@ -117,7 +118,14 @@ fn vary_names_its_problem() {
     assert!(
         Vary::parse("colour=red")
             .unwrap_err()
-            .contains("`colour`: expected sampler, accel, max_depth or cutoff")
+            .contains("`colour`: expected sampler, accel, max_depth, cutoff or tolerance")
+    );
+    assert_eq!(
+        Vary::parse("tolerance=off,0.01").unwrap().values,
+        [Value::Tolerance(None), Value::Tolerance(Some(0.01))]
+    );
+    assert!(
+        Vary::parse("tolerance=0").unwrap_err().contains("tolerance `0`: expected off or a number above 0")
     );
     assert!(Vary::parse("sampler").unwrap_err().contains("expected AXIS=V1,V2"));
     assert!(Vary::parse("max_depth=99").unwrap_err().contains("from 0 to 64"));

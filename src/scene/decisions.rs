@@ -1,0 +1,158 @@
+//! What rayscope decided for a scene and why: the acceleration structure, the Whitted path
+//! or sampling, which random dimensions are sampled, uniform or adaptive sampling, and the
+//! numerical methods. `rayscope check` prints these; the app shows them beside the scene.
+//!
+//! Nothing is paid for a feature a scene does not use: a dimension that is not listed here
+//! draws no random number, and with one sample and no sampled dimension every pixel is one
+//! primary ray through its centre, exactly the classic recursive tracer.
+
+use super::Scene;
+use crate::accel::{AccelKind, BVH_THRESHOLD};
+use crate::geometry::Shape;
+
+/// One decision: what was chosen, and the reason.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Decision {
+    /// What the decision is about (`structure`, `path`, `sampled`, `samples`, `methods`).
+    pub topic: &'static str,
+    /// What was chosen.
+    pub choice: String,
+    /// Why.
+    pub why: String,
+}
+
+impl Scene {
+    /// The random dimensions the scene samples, in the order a sample draws them.
+    #[must_use]
+    pub fn sampled_dimensions(&self) -> Vec<String> {
+        let mut dims = Vec::new();
+        if self.settings.samples_per_pixel > 1 {
+            dims.push("pixel position (anti-aliasing)".to_string());
+        }
+        if self.camera.has_lens() {
+            dims.push(format!("lens point (depth of field, aperture {})", self.camera.aperture));
+        }
+        let moving = self.objects.iter().filter(|o| matches!(o.shape, Shape::MovingSphere(_))).count();
+        if self.camera.has_shutter() && moving > 0 {
+            dims.push(format!("shutter time (motion blur of {moving} moving sphere{})", plural(moving)));
+        }
+        let area: Vec<String> = self
+            .lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.is_area())
+            .map(|(i, l)| l.name.clone().map_or(format!("light {i}"), |n| format!("'{n}'")))
+            .collect();
+        if !area.is_empty() {
+            dims.push(format!(
+                "points on area light{} {} (soft shadows)",
+                plural(area.len()),
+                area.join(", ")
+            ));
+        }
+        let glossy = self.materials.iter().filter(|m| m.roughness > 0.0 && m.reflective > 0.0).count();
+        if glossy > 0 && self.settings.max_depth > 0 {
+            dims.push(format!("glossy directions ({glossy} rough reflective material{})", plural(glossy)));
+        }
+        dims
+    }
+
+    /// What rayscope decided for this scene, and why.
+    #[must_use]
+    pub fn decisions(&self) -> Vec<Decision> {
+        let mut out = Vec::new();
+        let asked = self.settings.accel;
+        let used = self.acceleration.kind();
+        let bounded = self.objects.iter().filter(|o| o.shape.bounds(self.camera.shutter).is_some()).count();
+        let why = if asked == AccelKind::Auto {
+            if used == AccelKind::None {
+                format!(
+                    "auto: {bounded} bounded object{} is under {BVH_THRESHOLD}, so testing each one costs \
+                     less than walking a hierarchy",
+                    plural(bounded)
+                )
+            } else {
+                format!(
+                    "auto: {bounded} bounded objects (at least {BVH_THRESHOLD}): a 4-wide hierarchy tests \
+                     a few boxes instead of every object"
+                )
+            }
+        } else {
+            format!("settings.accel asks for {}", asked.name())
+        };
+        out.push(Decision { topic: "structure", choice: used.name().to_string(), why });
+
+        let dims = self.sampled_dimensions();
+        let spp = self.settings.samples_per_pixel;
+        let sampler = self.settings.sampler();
+        let (choice, why) = if spp <= 1 && dims.is_empty() {
+            (
+                "Whitted".to_string(),
+                "one sample per pixel and nothing to sample: one primary ray through each pixel's centre"
+                    .to_string(),
+            )
+        } else if spp <= 1 {
+            (
+                format!("sampled, 1 {} sample per pixel", sampler.name()),
+                "the scene has sampled effects but takes one sample: expect noise (raise samples_per_pixel)"
+                    .to_string(),
+            )
+        } else {
+            let why = match self.settings.sampler {
+                Some(_) => format!("settings.sampler is {}", sampler.name()),
+                None => format!("{} is the default for more than one sample", sampler.name()),
+            };
+            (format!("sampled, {spp} {} samples per pixel", sampler.name()), why)
+        };
+        out.push(Decision { topic: "path", choice, why });
+        if !dims.is_empty() {
+            out.push(Decision {
+                topic: "sampled",
+                choice: dims.join("; "),
+                why: "each comes from the pixel's sample source, one dimension per effect".to_string(),
+            });
+        }
+        if spp > 1 {
+            let (choice, why) = match self.settings.adaptive() {
+                Some(a) => (
+                    format!("adaptive, {} to {spp} per pixel", a.min_samples),
+                    format!(
+                        "settings.tolerance {}: a pixel stops once the standard error of its mean is at most that",
+                        a.tolerance
+                    ),
+                ),
+                None => (format!("uniform, {spp} per pixel"), "no settings.tolerance".to_string()),
+            };
+            out.push(Decision { topic: "samples", choice, why });
+        }
+        let m = &self.settings.methods;
+        let (choice, why) = if m.is_default() {
+            (
+                "robust".to_string(),
+                "the defaults: error-bounded ray offsets, the stable quadratic, the watertight triangle test"
+                    .to_string(),
+            )
+        } else {
+            (
+                format!(
+                    "offset {}, sphere {}, triangle {}",
+                    m.offset.name(),
+                    serde_name(&m.sphere),
+                    serde_name(&m.triangle)
+                ),
+                "the scene chose naive methods, for teaching: expect the failures they show".to_string(),
+            )
+        };
+        out.push(Decision { topic: "methods", choice, why });
+        out
+    }
+}
+
+/// The name a value has in scene files.
+fn serde_name(v: &impl serde::Serialize) -> String {
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
