@@ -47,9 +47,9 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
                 .as_ref()
                 .map_or("", |h| if h.front_face { " from outside" } else { " from inside" });
             if ray(id).kind == RayKind::Shadow {
-                format!("Shadow ray #{id} meets {} at t = {t:.3}.", scene.object_label(object))
+                format!("Shadow ray #{id} meets {} at t = {}.", scene.object_label(object), t_text(t))
             } else {
-                format!("Ray #{id} hits {}{side} at t = {t:.3}.", scene.object_label(object))
+                format!("Ray #{id} hits {}{side} at t = {}.", scene.object_label(object), t_text(t))
             }
         }
         Event::Miss { ray: id } => {
@@ -61,10 +61,10 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
         }
         Event::ShadowTest { ray: id, light, blocked_by } => match blocked_by {
             Some(o) => format!(
-                "Shadow ray to {} is blocked by {} at t = {:.3}: only its ambient share is left.",
+                "Shadow ray to {} is blocked by {} at t = {}: only its ambient share is left.",
                 light_name(scene, light),
                 scene.object_label(o),
-                ray(id).hit.as_ref().map_or(0.0, |h| h.t)
+                t_text(ray(id).hit.as_ref().map_or(0.0, |h| h.t))
             ),
             None => format!("Shadow ray #{id} reaches {}: it lights the point.", light_name(scene, light)),
         },
@@ -90,5 +90,22 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
             None => format!("The primary ray returns the pixel colour {}.", rgb(color)),
             Some(p) => format!("Ray #{id} returns {} to ray #{p}.", rgb(color)),
         },
+    }
+}
+
+/// A ray parameter to three decimals, or in scientific notation when three decimals would
+/// show 0: the caption of a self-intersection must say t = 2.38e-16, not t = 0.000.
+fn t_text(t: f64) -> String {
+    if t != 0.0 && t.abs() < 5e-4 { format!("{t:.2e}") } else { format!("{t:.3}") }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tiny_t_is_not_written_as_zero() {
+        assert_eq!(super::t_text(2.38e-16), "2.38e-16");
+        assert_eq!(super::t_text(0.0687), "0.069");
+        assert_eq!(super::t_text(0.0), "0.000");
+        assert_eq!(super::t_text(10.1255), "10.126");
     }
 }

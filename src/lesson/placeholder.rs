@@ -13,9 +13,20 @@ pub struct Source<'a> {
     pub tree: &'a RayTree,
 }
 
-/// A number as lessons print it: 4 decimals (`0.0400`), never `-0.0000`.
+/// A number as lessons print it: 4 decimals (`0.0400`), never `-0.0000`; a number too small
+/// for 4 decimals but not zero in scientific notation with 3 digits (`2.38e-16`), so that
+/// the t of a self-intersecting shadow ray does not read as 0.
 #[must_use]
 pub fn number(x: f64) -> String {
+    if x != 0.0 && x.abs() < 5e-5 {
+        return format!("{x:.2e}");
+    }
+    fixed(x)
+}
+
+/// 4 decimals, never `-0.0000`: how vector components print (a component of 1e-16 is
+/// rounding, not news).
+fn fixed(x: f64) -> String {
     let s = format!("{x:.4}");
     if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
         s.trim_start_matches('-').to_owned()
@@ -27,7 +38,7 @@ pub fn number(x: f64) -> String {
 /// A vector as lessons print it: `(x, y, z)`, each with 4 decimals.
 #[must_use]
 pub fn vector(v: Color) -> String {
-    format!("({}, {}, {})", number(v.x), number(v.y), number(v.z))
+    format!("({}, {}, {})", fixed(v.x), fixed(v.y), fixed(v.z))
 }
 
 /// An angle in degrees as lessons print it: `41.8°`.
@@ -91,6 +102,16 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
         ["rays"] => tree.rays.len().to_string(),
         ["events"] => tree.events.len().to_string(),
         ["samples"] => s.trace.samples.len().to_string(),
+        ["samples", what @ ("limit" | "stop" | "error")] => {
+            let a = s.trace.sampling.as_ref().ok_or_else(|| {
+                format!("`samples {what}` needs adaptive sampling (settings.tolerance in the scene)")
+            })?;
+            match *what {
+                "limit" => a.limit.to_string(),
+                "stop" => a.stop.name().replace('_', " "),
+                _ => a.std_error.map_or_else(|| "none".to_string(), number),
+            }
+        }
         ["objects"] => s.scene.objects.len().to_string(),
         ["accel"] => s.scene.acceleration.kind().name().to_owned(),
         ["tests"] => tree.rays.iter().map(|r| u64::from(r.cost.tests())).sum::<u64>().to_string(),
@@ -155,9 +176,13 @@ mod tests {
     #[test]
     fn numbers_vectors_and_angles() {
         assert_eq!(number(0.04), "0.0400");
-        assert_eq!(number(-0.00001), "0.0000");
+        assert_eq!(number(-0.00004), "-4.00e-5");
+        assert_eq!(number(2.38e-16), "2.38e-16");
+        assert_eq!(number(0.00006), "0.0001");
+        assert_eq!(number(-0.0), "0.0000");
         assert_eq!(number(-1.5), "-1.5000");
         assert_eq!(vector(Color::new(1.0, -0.25, 0.0)), "(1.0000, -0.2500, 0.0000)");
+        assert_eq!(vector(Color::new(1.1e-16, -1e-9, 1.0)), "(0.0000, 0.0000, 1.0000)");
         assert_eq!(degrees(0.5), "60.0°");
         assert_eq!(degrees(1.0), "0.0°");
     }
