@@ -6,12 +6,14 @@
 
 mod scenes;
 mod state;
+pub mod study;
 mod ui;
 mod watch;
 mod worker;
 
 pub use scenes::{SceneSource, shipped_scenes};
 pub use state::{AppState, Command, LessonSession, LiveSettings, Pick, Prediction};
+pub use study::{StudyCommand, StudyState, StudyStatus};
 pub use ui::{RayscopeUi, ray_title};
 pub use worker::{PASSES, Pass, RenderWorker};
 

@@ -134,6 +134,8 @@ pub enum Command {
     /// The class's guess of where the predicted ray goes: a point of the cross-section
     /// plane (world units in the plane's axes). The true ray is then drawn.
     Guess([f64; 2]),
+    /// The Study panel: speed against accuracy on the scene as it is now.
+    Study(super::study::StudyCommand),
 }
 
 /// An open lesson.
@@ -221,6 +223,8 @@ pub struct AppState {
     pub presenting: bool,
     /// The screen is blanked (presenter mode's B key).
     pub blank: bool,
+    /// The Study panel: its fields, the study running or run, the picked configuration.
+    pub study: super::study::StudyState,
 }
 
 impl AppState {
@@ -234,7 +238,6 @@ impl AppState {
         AppState {
             source,
             scene: loaded.clone(),
-            loaded,
             settings,
             error,
             pick: None,
@@ -253,6 +256,8 @@ impl AppState {
             prediction: None,
             presenting: false,
             blank: false,
+            study: super::study::StudyState::new(&loaded),
+            loaded,
         }
     }
 
@@ -373,6 +378,7 @@ impl AppState {
             }
             Command::ToggleBlank => self.blank = !self.blank && self.presenting,
             Command::Guess(at) => self.guess(at),
+            Command::Study(c) => self.study.apply(c, &self.scene),
         }
     }
 
@@ -509,6 +515,9 @@ impl AppState {
                 // A reload keeps the user's size, depth and lights (unless the lights changed).
                 if reset_settings || !same_lights {
                     self.settings = LiveSettings::of(&self.loaded);
+                }
+                if reset_settings {
+                    self.study.fit_aspect(&self.loaded);
                 }
                 self.rebuild();
             }

@@ -23,3 +23,5 @@ mod scene_limits;
 mod shading;
 mod snapshots;
 mod study;
+#[cfg(feature = "app")]
+mod study_panel;

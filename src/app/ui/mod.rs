@@ -8,12 +8,14 @@
 mod diagram_view;
 mod lesson_panel;
 mod render_view;
+mod study_panel;
 mod timeline;
 mod toolbar;
 mod tree_view;
 
 use super::scenes::{SceneSource, shipped_scenes};
 use super::state::{AppState, Command};
+use super::study::StudyCommand;
 use super::watch::FileWatch;
 use super::worker::RenderWorker;
 use diagram_view::DiagramView;
@@ -62,6 +64,7 @@ pub struct RayscopeUi {
     desk_visuals: Option<egui::Visuals>,
     render: RenderView,
     diagram: DiagramView,
+    study_view: study_panel::StudyView,
     worker: RenderWorker,
     requested: Option<u64>,
     watch: Option<FileWatch>,
@@ -95,6 +98,7 @@ impl RayscopeUi {
             desk_visuals: None,
             render: RenderView::default(),
             diagram: DiagramView::default(),
+            study_view: study_panel::StudyView::default(),
             worker: RenderWorker::start(wake),
             requested: None,
             watch: None,
@@ -140,6 +144,12 @@ impl RayscopeUi {
     /// Whether the heatmap of the current scene is ready to show.
     pub fn heatmap_ready(&self) -> bool {
         self.render.heatmap_ready(self.state.scene_version)
+    }
+
+    /// Where the Study chart drew configuration `row` (an index into the study's rows) in
+    /// the last frame, if it did: for tests and tools that click the chart as a user would.
+    pub fn study_point_on_screen(&self, row: usize) -> Option<egui::Pos2> {
+        self.study_view.points_on_screen.get(row).copied().flatten()
     }
 
     /// Whether the render of the current scene has reached full resolution.
@@ -195,6 +205,11 @@ impl RayscopeUi {
     fn workbench(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("toolbar").show(ui, |ui| toolbar::show(self, ui));
         egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(self, ui));
+        if self.state.study.open {
+            egui::Panel::right("study").resizable(true).default_size(600.0).show(ui, |ui| {
+                study_panel::show(self, ui);
+            });
+        }
         egui::Panel::left("ray-tree").resizable(true).default_size(330.0).show(ui, |ui| {
             if let Some(command) = tree_view::show(&self.state, ui) {
                 self.dispatch(command);
@@ -315,6 +330,11 @@ impl RayscopeUi {
             if pass.version == version {
                 self.render.accept(ctx, pass);
             }
+        }
+        if self.state.study.is_running() {
+            self.dispatch(Command::Study(StudyCommand::Poll));
+            // The study thread does not wake the UI: the progress bar is polled.
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         if self.watch.as_ref().is_some_and(FileWatch::changed) {
             self.dispatch(Command::ReloadScene);

@@ -43,7 +43,7 @@ impl Default for RenderView {
 }
 
 /// The render as egui shows it: the same sRGB bytes the PNG export writes.
-fn to_color_image(image: &Image) -> egui::ColorImage {
+pub(super) fn to_color_image(image: &Image) -> egui::ColorImage {
     match image.to_pixmap() {
         // Opaque, so premultiplied and straight alpha coincide.
         Some(p) => {

@@ -36,6 +36,14 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
             app.dispatch(Command::ReloadScene);
         }
         super::lesson_panel::picker(app, ui);
+        let open = app.state.study.open;
+        if ui
+            .selectable_label(open, "Study")
+            .on_hover_text("Speed against accuracy: time and error of each method, on this scene")
+            .clicked()
+        {
+            app.dispatch(Command::Study(crate::app::study::StudyCommand::Show(!open)));
+        }
         ui.separator();
 
         let mut depth = app.state.settings.max_depth;
