@@ -97,6 +97,14 @@ pub fn min_samples(value: u32) -> Result<u32, String> {
     between(value, 2, MAX_SAMPLES, "")
 }
 
+/// Most shadow rays per area light, or glossy rays, from one hit.
+pub const MAX_RAYS_PER_HIT: u32 = 256;
+
+/// `light_samples` or `glossy_samples`: `[1, MAX_RAYS_PER_HIT]`.
+pub fn rays_per_hit(value: u32) -> Result<u32, String> {
+    between(value, 1, MAX_RAYS_PER_HIT, "")
+}
+
 /// Largest adaptive-sampling tolerance (a standard error in linear colour; far above any
 /// pixel's).
 pub const MAX_TOLERANCE: f64 = 1e3;

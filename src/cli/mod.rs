@@ -132,8 +132,9 @@ enum Command {
         /// Scene file (JSON).
         scene: PathBuf,
         /// What to compare: `sampler=regular,random,stratified,sobol`, `accel=bvh,wide`,
-        /// `max_depth=1,2,5`, `cutoff=0,0.01,0.1`, or `tolerance=off,0.01,0.005` (adaptive
-        /// sampling against uniform; each --spp is then the pixels' sample limit).
+        /// `max_depth=1,2,5`, `cutoff=0,0.01,0.1`, `tolerance=off,0.01,0.005` (adaptive
+        /// sampling against uniform; each --spp is then the pixels' sample limit),
+        /// `light_samples=1,4,16` or `glossy_samples=1,4,16` (rays per hit).
         #[arg(long, default_value = "sampler=random,stratified,sobol")]
         vary: String,
         /// Samples per pixel to measure each method at.
@@ -306,6 +307,12 @@ struct Overrides {
     /// is at most this (linear colour, e.g. 0.005), or at --spp; `off` takes every sample.
     #[arg(long, value_parser = parse_tolerance, value_name = "T|off")]
     tolerance: Option<Tolerance>,
+    /// Shadow rays to each area light from every hit (default: the scene's, else 1).
+    #[arg(long, value_name = "N")]
+    light_samples: Option<u32>,
+    /// Reflected rays from every glossy hit (default: the scene's, else 1).
+    #[arg(long, value_name = "N")]
+    glossy_samples: Option<u32>,
 }
 
 /// `--tolerance`: a tolerance, or `off`.
@@ -506,6 +513,12 @@ fn check_overrides(overrides: Overrides) -> Result<()> {
     if let Some(n) = overrides.spp {
         checked("--spp", n, limits::samples)?;
     }
+    if let Some(n) = overrides.light_samples {
+        checked("--light-samples", n, limits::rays_per_hit)?;
+    }
+    if let Some(n) = overrides.glossy_samples {
+        checked("--glossy-samples", n, limits::rays_per_hit)?;
+    }
     Ok(())
 }
 
@@ -552,6 +565,12 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     }
     if let Some(Tolerance(t)) = overrides.tolerance {
         scene.settings.tolerance = t;
+    }
+    if let Some(n) = overrides.light_samples {
+        scene.settings.light_samples = n;
+    }
+    if let Some(n) = overrides.glossy_samples {
+        scene.settings.glossy_samples = n;
     }
     if let Some(why) = scene.settings.adaptive_conflict() {
         anyhow::bail!("{}: {why} (pass --sampler stratified or --tolerance off)", scene.name);

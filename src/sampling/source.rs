@@ -96,6 +96,31 @@ impl SampleSource {
         self.at_2d(d)
     }
 
+    /// Reserves the next 2D dimension for a number drawn several times per sample (the
+    /// shadow rays to one area light from one hit, the glossy rays from one hit): read it
+    /// with [`SampleSource::split_2d`].
+    pub fn reserve_2d(&mut self) -> u32 {
+        let d = self.next;
+        self.next += 2;
+        d
+    }
+
+    /// Draw `k` of `m` of the reserved 2D dimension `d`: the strata of that dimension are
+    /// split over all `count × m` draws of the pixel, as if it had `m` times the samples,
+    /// so the `m` shadow rays of one camera sample go to different parts of the light (even
+    /// with one `regular` sample: then they are the centres of an m-cell grid). With
+    /// `m = 1` this is exactly the plain 2D number of that dimension.
+    #[must_use]
+    pub fn split_2d(&self, d: u32, k: u32, m: u32) -> [f64; 2] {
+        if m <= 1 {
+            return self.at_2d(d);
+        }
+        let index = self.index.saturating_mul(m).saturating_add(k);
+        let count = self.count.saturating_mul(m);
+        let split = SampleSource { index, count, rng: SampleRng::new(self.pixel, index), ..*self };
+        split.at_2d(d)
+    }
+
     /// A 32-bit seed for dimension `d` of this pixel (the same for all its samples).
     fn seed(&self, d: u32, salt: u64) -> u32 {
         (mix64(self.pixel.wrapping_mul(0xa076_1d64_78bd_642f) ^ mix64(u64::from(d) << 8 | salt)) >> 32) as u32
@@ -230,6 +255,32 @@ mod tests {
                     assert_eq!(cells_hit_once(&pts, c, r), 16, "{c}x{r}: {pts:?}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn split_draws_spread_over_the_light_even_for_one_sample() {
+        // One regular sample, four shadow rays: the centres of a 2 × 2 grid, all different.
+        let mut s = SampleSource::new(Sampler::Regular, 7, 0, 1);
+        let d = s.reserve_2d();
+        let mut points: Vec<[f64; 2]> = (0..4).map(|k| s.split_2d(d, k, 4)).collect();
+        points.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(points, [[0.25, 0.25], [0.25, 0.75], [0.75, 0.25], [0.75, 0.75]]);
+        // Stratified: 4 samples × 4 draws fill the 16 cells of the light once each.
+        let all: Vec<[f64; 2]> = (0..4u32)
+            .flat_map(|i| {
+                let mut s = SampleSource::new(Sampler::Stratified, 7, i, 4);
+                let d = s.reserve_2d();
+                (0..4).map(move |k| s.split_2d(d, k, 4))
+            })
+            .collect();
+        assert_eq!(cells_hit_once(&all, 4, 4), 16, "{all:?}");
+        // One draw is the plain number of the dimension, for every sampler.
+        for sampler in Sampler::ALL {
+            let mut a = SampleSource::new(sampler, 11, 2, 8);
+            let mut b = a;
+            let d = a.reserve_2d();
+            assert_eq!(a.split_2d(d, 0, 1), b.get_2d(), "{sampler:?}");
         }
     }
 

@@ -381,6 +381,10 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
         },
         tolerance: s.tolerance.and_then(|t| ck.check(&p.key("tolerance"), limits::tolerance(t))),
         min_samples: s.min_samples.and_then(|n| ck.check(&p.key("min_samples"), limits::min_samples(n))),
+        light_samples: ck.check(&p.key("light_samples"), limits::rays_per_hit(s.light_samples)).unwrap_or(1),
+        glossy_samples: ck
+            .check(&p.key("glossy_samples"), limits::rays_per_hit(s.glossy_samples))
+            .unwrap_or(1),
     };
     if let Some(why) = settings.adaptive_conflict() {
         let key = if s.sampler.is_some() { "sampler" } else { "tolerance" };

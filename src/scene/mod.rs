@@ -86,6 +86,10 @@ pub struct Settings {
     pub tolerance: Option<f64>,
     /// Samples an adaptive pixel takes before its first error estimate, if the scene says.
     pub min_samples: Option<u32>,
+    /// Shadow rays to each area light per hit (1: one per camera sample).
+    pub light_samples: u32,
+    /// Reflected rays per hit on a glossy surface (1: one per camera sample).
+    pub glossy_samples: u32,
 }
 
 impl Settings {

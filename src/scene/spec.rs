@@ -142,6 +142,12 @@ pub struct SettingsSpec {
     /// least 2, at most `samples_per_pixel`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_samples: Option<u32>,
+    /// Shadow rays to each area light from every hit, averaged (default 1, at most 256):
+    /// more rays per hit instead of more camera samples for soft shadows.
+    pub light_samples: u32,
+    /// Reflected rays from every hit on a glossy surface, averaged (default 1, at most 256).
+    /// Each level of glossy reflection multiplies the rays by this.
+    pub glossy_samples: u32,
 }
 
 fn is_auto(a: &crate::accel::AccelKind) -> bool {
@@ -163,6 +169,8 @@ impl Default for SettingsSpec {
             triangle: None,
             tolerance: None,
             min_samples: None,
+            light_samples: 1,
+            glossy_samples: 1,
         }
     }
 }

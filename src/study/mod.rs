@@ -40,6 +40,10 @@ pub enum Axis {
     /// `settings.tolerance`: adaptive sampling (the sample count is then each pixel's
     /// limit) against uniform (`off`).
     Tolerance,
+    /// `settings.light_samples`: shadow rays per area light per hit.
+    LightSamples,
+    /// `settings.glossy_samples`: reflected rays per glossy hit.
+    GlossySamples,
 }
 
 impl Axis {
@@ -52,6 +56,8 @@ impl Axis {
             Axis::MaxDepth => "max_depth",
             Axis::Cutoff => "cutoff",
             Axis::Tolerance => "tolerance",
+            Axis::LightSamples => "light_samples",
+            Axis::GlossySamples => "glossy_samples",
         }
     }
 }
@@ -70,6 +76,10 @@ pub enum Value {
     Cutoff(f64),
     /// An adaptive-sampling tolerance, or `None` for uniform sampling.
     Tolerance(Option<f64>),
+    /// Shadow rays per area light per hit.
+    LightSamples(u32),
+    /// Reflected rays per glossy hit.
+    GlossySamples(u32),
 }
 
 impl Value {
@@ -83,6 +93,8 @@ impl Value {
             Value::Cutoff(c) => format!("cutoff {c}"),
             Value::Tolerance(None) => "uniform".to_string(),
             Value::Tolerance(Some(t)) => format!("adaptive {t}"),
+            Value::LightSamples(n) => format!("light_samples {n}"),
+            Value::GlossySamples(n) => format!("glossy_samples {n}"),
         }
     }
 
@@ -94,6 +106,8 @@ impl Value {
             Value::MaxDepth(d) => scene.settings.max_depth = d,
             Value::Cutoff(c) => scene.settings.cutoff = c,
             Value::Tolerance(t) => scene.settings.tolerance = t,
+            Value::LightSamples(n) => scene.settings.light_samples = n,
+            Value::GlossySamples(n) => scene.settings.glossy_samples = n,
         }
         scene
     }
@@ -120,8 +134,12 @@ impl Vary {
             "max_depth" => Axis::MaxDepth,
             "cutoff" => Axis::Cutoff,
             "tolerance" => Axis::Tolerance,
+            "light_samples" => Axis::LightSamples,
+            "glossy_samples" => Axis::GlossySamples,
             other => {
-                return Err(format!("`{other}`: expected sampler, accel, max_depth, cutoff or tolerance"));
+                return Err(format!(
+                    "`{other}`: expected sampler, accel, max_depth, cutoff, tolerance, light_samples or glossy_samples"
+                ));
             }
         };
         let mut values = Vec::new();
@@ -147,6 +165,13 @@ impl Vary {
                         .filter(|c| (0.0..=1.0).contains(c))
                         .ok_or_else(|| format!("cutoff `{v}`: expected a number from 0 to 1"))?,
                 ),
+                Axis::LightSamples | Axis::GlossySamples => {
+                    let n =
+                        v.parse::<u32>().ok().and_then(|n| crate::limits::rays_per_hit(n).ok()).ok_or_else(
+                            || format!("{} `{v}`: expected a whole number from 1 to 256", axis.name()),
+                        )?;
+                    if axis == Axis::LightSamples { Value::LightSamples(n) } else { Value::GlossySamples(n) }
+                }
                 Axis::Tolerance if v == "off" => Value::Tolerance(None),
                 Axis::Tolerance => Value::Tolerance(Some(
                     v.parse::<f64>().ok().and_then(|t| crate::limits::tolerance(t).ok()).ok_or_else(

@@ -204,27 +204,38 @@ impl<'a, O: Observer> Tracer<'a, O> {
 
         // 1. Shadow rays and the local Phong colour.
         let mut local = Color::ZERO;
+        let light_samples = scene.settings.light_samples.max(1);
         for (index, light) in scene.lights.iter().enumerate() {
             let radiance = light.radiance();
             local += material.ambient * material.color * radiance;
-            // An area light is sampled: one shadow ray to one random point on it.
-            let target =
-                if light.is_area() { light.sample_point(self.dims.get_2d()) } else { light.position };
-            let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
-            if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
-                let l = to_light.direction;
-                let n_dot_l = n.dot(l);
-                if n_dot_l > 0.0 {
-                    let r = reflect(-l, n);
-                    // No highlight when R points away from the eye, even for n = 0.
-                    let r_dot_v = r.dot(-u);
-                    let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
-                        material.specular * r_dot_v.powf(material.shininess)
-                    } else {
-                        0.0
-                    };
-                    local +=
-                        (material.diffuse * n_dot_l * material.color + Color::splat(specular)) * radiance;
+            // An area light is sampled: `light_samples` shadow rays to random points on it,
+            // averaged (one by default). A point light needs one.
+            let (rays, share) =
+                if light.is_area() { (light_samples, 1.0 / f64::from(light_samples)) } else { (1, 1.0) };
+            let d = if light.is_area() { self.dims.reserve_2d() } else { 0 };
+            for k in 0..rays {
+                let target = if light.is_area() {
+                    light.sample_point(self.dims.split_2d(d, k, rays))
+                } else {
+                    light.position
+                };
+                let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
+                if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
+                    let l = to_light.direction;
+                    let n_dot_l = n.dot(l);
+                    if n_dot_l > 0.0 {
+                        let r = reflect(-l, n);
+                        // No highlight when R points away from the eye, even for n = 0.
+                        let r_dot_v = r.dot(-u);
+                        let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
+                            material.specular * r_dot_v.powf(material.shininess)
+                        } else {
+                            0.0
+                        };
+                        local += (material.diffuse * n_dot_l * material.color + Color::splat(specular))
+                            * radiance
+                            * share;
+                    }
                 }
             }
         }
@@ -236,10 +247,18 @@ impl<'a, O: Observer> Tracer<'a, O> {
             return (local, Some(Stop::MaxDepth));
         }
 
-        // 2–3. The reflected and refracted branches and their weights.
-        let mut reflected = reflect(u, n);
+        // 2–3. The reflected and refracted branches and their weights. A glossy surface
+        // sends `glossy_samples` reflected rays (one by default), each with its share of the
+        // reflected weight; the first direction is drawn here, the others just before they
+        // are traced.
+        let glossy_rays = if material.roughness > 0.0 { scene.settings.glossy_samples.max(1) } else { 1 };
+        let share = if glossy_rays == 1 { 1.0 } else { 1.0 / f64::from(glossy_rays) };
+        let mirror = reflect(u, n);
+        let mut reflected = mirror;
+        let glossy_dim = if material.roughness > 0.0 { self.dims.reserve_2d() } else { 0 };
         if material.roughness > 0.0 {
-            reflected = glossy(reflected, n, material.roughness, material.glossy, self.dims.get_2d());
+            let u2 = self.dims.split_2d(glossy_dim, 0, glossy_rays);
+            reflected = glossy(mirror, n, material.roughness, material.glossy, u2);
         }
         let mut branches: [Option<Branch>; 2] = [None, None];
         let (kr, kt) = (material.reflective, material.transparency);
@@ -258,7 +277,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 branches[0] = Some(Branch {
                     kind: RayKind::Reflected,
                     ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
-                    factor: wr,
+                    factor: wr * share,
                 });
             }
             if let Some(dir) = refracted.filter(|_| wt > 0.0) {
@@ -272,7 +291,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             branches[0] = Some(Branch {
                 kind: RayKind::Reflected,
                 ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
-                factor: kr,
+                factor: kr * share,
             });
         }
 
@@ -286,6 +305,15 @@ impl<'a, O: Observer> Tracer<'a, O> {
             traced = true;
             self.media = if branch.kind == RayKind::Refracted { beyond } else { media };
             color += branch.factor * self.trace(&branch.ray, branch.kind, depth + 1, child_weight);
+            if branch.kind == RayKind::Reflected {
+                for k in 1..glossy_rays {
+                    let u2 = self.dims.split_2d(glossy_dim, k, glossy_rays);
+                    let dir = glossy(mirror, n, material.roughness, material.glossy, u2);
+                    let again = scene.settings.methods.offset.spawn(surface, dir).at_time(ray.time);
+                    self.media = media;
+                    color += branch.factor * self.trace(&again, RayKind::Reflected, depth + 1, child_weight);
+                }
+            }
         }
         self.media = media;
         (color, if traced { None } else { Some(Stop::Cutoff) })

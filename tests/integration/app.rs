@@ -555,3 +555,15 @@ fn the_heatmap_replaces_the_render_and_a_click_on_it_traces_the_pixel() {
     click_render_centre(&mut h);
     assert_eq!(h.state().state.pick.as_ref().map(|p| p.pixel), Some((320, 240)));
 }
+
+#[test]
+fn the_tree_panel_says_what_rayscope_decided_and_why() {
+    let mut h = harness();
+    wait_for_render(&mut h);
+    h.get_by_label("What rayscope decided").click();
+    h.run();
+    h.get_by_label_contains("structure: none");
+    h.get_by_label_contains("under 12, so testing each one costs less");
+    h.get_by_label_contains("path: Whitted");
+    h.get_by_label_contains("methods: robust");
+}

@@ -315,3 +315,74 @@ fn area_light_fields_are_checked_by_type() {
     let e = Scene::from_json_str(r#"{ "settings": { "sampler": "halton" } }"#, "l.json").unwrap_err();
     assert!(e.to_string().contains("unknown variant `halton`"), "{e}");
 }
+
+#[test]
+fn light_samples_cast_that_many_shadow_rays_per_hit_and_their_average_is_the_visible_fraction() {
+    // The visible-fraction scene of above: with 64 shadow rays per hit, one camera sample
+    // already measures the fraction 0.65, and its tree holds all 64 rays.
+    let mut s = scene(
+        r#"{ "camera": { "position": [0.3, 1, 0], "look_at": [0.3, 0, 0], "up": [0, 0, -1], "fov": 0.001, "width": 1, "height": 1 },
+             "settings": { "max_depth": 0, "light_samples": 64 },
+             "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [0, 0, 2], "intensity": 1 } ],
+             "materials": { "m": { "color": [1, 1, 1], "ambient": 0, "diffuse": 1, "specular": 0 } },
+             "objects": [ { "type": "plane", "normal": [0, 1, 0], "material": "m" },
+                          { "type": "box", "min": [-10, 1.9999, -10], "max": [0, 2, 10], "material": "m" } ] }"#,
+    );
+    let trace = trace_pixel(&s, 0, 0).unwrap();
+    let tree = trace.tree();
+    let shadow: Vec<_> = tree.rays.iter().filter(|r| r.kind == RayKind::Shadow).collect();
+    assert_eq!((trace.samples.len(), shadow.len()), (1, 64));
+    let reached = shadow.iter().filter(|r| r.hit.is_none()).count() as f64 / 64.0;
+    // A regular sample: the 64 points are the centres of an 8 × 8 grid over the light. The
+    // visible part, lx > −0.3, is 5.2 columns wide, and 5 column centres lie in it: 40 of 64.
+    assert_eq!(reached, 40.0 / 64.0);
+    assert_eq!(tree.sample.light_points.len(), 64);
+    // The colour is the diffuse term averaged over the rays that got through.
+    assert_eq!(as_stored_color(trace.color), render(&s).get(0, 0).unwrap());
+    // One ray per hit by default: the tree of a Whitted scene keeps one shadow ray per light.
+    s.settings.light_samples = 1;
+    let one = trace_pixel(&s, 0, 0).unwrap();
+    assert_eq!(one.tree().rays.iter().filter(|r| r.kind == RayKind::Shadow).count(), 1);
+}
+
+#[test]
+fn more_light_samples_per_hit_lower_the_penumbras_error_at_one_camera_sample() {
+    let reference = render(&penumbra_scene(4096, Sampler::Stratified));
+    let all: Vec<usize> = (0..reference.pixels.len()).collect();
+    let error = |n| {
+        let mut s = penumbra_scene(1, Sampler::Random);
+        s.settings.light_samples = n;
+        rmse(&render(&s), &reference, &all)
+    };
+    let (one, four, sixteen) = (error(1), error(4), error(16));
+    assert!(four < 0.7 * one && sixteen < 0.7 * four, "1: {one}, 4: {four}, 16: {sixteen}");
+}
+
+#[test]
+fn glossy_samples_spawn_that_many_reflected_rays_each_with_its_share() {
+    let mut s = shipped("glossy", 48, 32);
+    s.settings.samples_per_pixel = 1;
+    s.settings.glossy_samples = 8;
+    let image = render(&s);
+    // Some pixel sees a glossy surface: its primary ray has 8 reflected children.
+    let mut found = false;
+    for (x, y) in (0..32).flat_map(|y| (0..48).map(move |x| (x, y))) {
+        let trace = trace_pixel(&s, x, y).unwrap();
+        let tree = trace.tree();
+        let children: Vec<_> = tree.children(0).filter(|c| c.kind == RayKind::Reflected).collect();
+        let material = tree.rays[0].hit.as_ref().map(|h| &s.materials[s.objects[h.object.index].material]);
+        if material.is_some_and(|m| m.roughness > 0.0 && m.reflective > 0.0) && !children.is_empty() {
+            assert_eq!(children.len(), 8, "({x}, {y})");
+            let w = children[0].weight;
+            assert!(children.iter().all(|c| (c.weight - w).abs() < 1e-12), "equal shares");
+            assert_eq!(as_stored_color(trace.color), image.get(x, y).unwrap(), "({x}, {y})");
+            found = true;
+            break;
+        }
+    }
+    assert!(found, "no glossy pixel found");
+}
+
+fn as_stored_color(c: rayscope::Color) -> glam::DVec3 {
+    rayscope::image::as_stored(c)
+}

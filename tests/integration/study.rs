@@ -115,11 +115,9 @@ fn vary_names_its_problem() {
     assert_eq!(Vary::parse("max_depth=1,5").unwrap().values, [Value::MaxDepth(1), Value::MaxDepth(5)]);
     let e = Vary::parse("sampler=random,halton").unwrap_err();
     assert!(e.contains("sampler `halton`: expected regular, random, stratified or sobol"), "{e}");
-    assert!(
-        Vary::parse("colour=red")
-            .unwrap_err()
-            .contains("`colour`: expected sampler, accel, max_depth, cutoff or tolerance")
-    );
+    assert!(Vary::parse("colour=red").unwrap_err().contains(
+        "`colour`: expected sampler, accel, max_depth, cutoff, tolerance, light_samples or glossy_samples"
+    ));
     assert_eq!(
         Vary::parse("tolerance=off,0.01").unwrap().values,
         [Value::Tolerance(None), Value::Tolerance(Some(0.01))]

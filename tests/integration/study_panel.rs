@@ -108,7 +108,11 @@ fn picking_a_point_selects_its_row_and_its_pixels_tell_their_error() {
 #[test]
 fn bad_fields_are_errors_in_words_and_start_nothing() {
     let cases: [(&str, &str, &str); 6] = [
-        ("colour=red", "1,4", "`colour`: expected sampler, accel, max_depth or cutoff"),
+        (
+            "colour=red",
+            "1,4",
+            "`colour`: expected sampler, accel, max_depth, cutoff, tolerance, light_samples or glossy_samples",
+        ),
         (
             "sampler=random,jittered",
             "1,4",
@@ -274,10 +278,12 @@ fn the_panel_runs_a_study_and_a_click_on_a_point_shows_its_images() {
     assert_eq!(h.state().state.study.status, StudyStatus::Finished);
     h.get_by_label("Study chart");
     // The legend: each method with its fitted slopes.
+    // (The slope against time depends on the timing, noisy for renders of a few
+    // milliseconds; the one against spp does not, and is negative.)
     for method in ["random", "stratified"] {
-        h.get_by_label_contains(&format!("{method}: -"));
+        h.get_by_label_contains(&format!("{method}: "));
     }
-    assert_eq!(h.query_all_by_label_contains(" vs time, ").count(), 2);
+    assert_eq!(h.query_all_by_label_contains(" vs time, -").count(), 2);
     assert!(h.query_all_by_label_contains("Click a point of the chart").count() > 0);
     let target = 3;
     let at = h.state().study_point_on_screen(target).expect("the point is drawn");

@@ -30,6 +30,7 @@ pub fn ray_title(scene: &Scene, r: &RayRecord) -> String {
 
 pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
     ui.heading("Ray tree");
+    decisions(state, ui);
     let Some(pick) = &state.pick else {
         ui.label("Click a pixel of the render to see its rays.");
         return None;
@@ -56,6 +57,16 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
             values.push_str(&format!(", {} light point(s)", tree.sample.light_points.len()));
         }
         ui.label(format!("{values}: color {}", rgb(tree.color)));
+    }
+    if let Some(a) = &pick.trace.sampling {
+        let error = a.std_error.map_or("not estimated".to_string(), |e| format!("{e:.4}"));
+        ui.label(format!(
+            "adaptive: {} of at most {} samples; stopped: {} (standard error {error}, tolerance {})",
+            a.samples,
+            a.limit,
+            a.stop.name().replace('_', " "),
+            a.tolerance
+        ));
     }
     if tree.truncated {
         ui.colored_label(
@@ -157,4 +168,18 @@ fn details(scene: &Scene, r: &RayRecord, ui: &mut egui::Ui) {
         row("stopped", r.stop.map_or("spawned children".into(), |s| s.name().into()));
         row("cost", r.cost.describe());
     });
+}
+
+/// "What rayscope decided" for the scene: the structure, the Whitted path or sampling, the
+/// sampled dimensions, uniform or adaptive sampling and the methods, each with its reason.
+fn decisions(state: &AppState, ui: &mut egui::Ui) {
+    egui::CollapsingHeader::new("What rayscope decided").id_salt("decisions").default_open(false).show(
+        ui,
+        |ui| {
+            for d in state.scene.decisions() {
+                ui.label(egui::RichText::new(format!("{}: {}", d.topic, d.choice)).strong());
+                ui.label(egui::RichText::new(d.why).small());
+            }
+        },
+    );
 }
