@@ -262,26 +262,32 @@ fn print_comparisons(compared: &[Comparison]) {
 /// as `stability.csv`, `stability.json`, `stability.png`, `stability.svg`, and the images
 /// at 10⁻⁵, 1 and 10⁵ in `images/` (for the failure gallery).
 pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
-    use rayscope::study::stability::{methods, scales, sweep};
+    use super::study_chart::StabilityChart;
+    use rayscope::study::stability::{grazing_angles, methods, scales, sweep, sweep_grazing};
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let total = scales().len() * methods().len() + 9;
+    let total = scales().len() * methods().len() + 9 + grazing_angles().len() * (methods().len() + 1);
     let count = std::sync::atomic::AtomicUsize::new(0);
-    let result = sweep(scene, &|method, scale| {
+    let mut result = sweep(scene, &|method, scale| {
         let n = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         note!("[{n}/{total}] {method} at scale {scale:e}");
     })?;
+    result.points.extend(sweep_grazing(&|method, angle| {
+        let n = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        note!("[{n}/{total}] {method} at {angle}° above the floor");
+    })?);
     let mut files = StagedFiles::new();
     let mut csv = String::from(
-        "method,sweep,scale,acne_pixels,acne_fraction,spawned,self_intersections,self_intersections_per_65536\n",
+        "method,sweep,scale,acne_pixels,acne_fraction,missed_pixels,spawned,self_intersections,self_intersections_per_65536\n",
     );
     for p in &result.points {
         csv.push_str(&format!(
-            "{},{},{:e},{},{:.6},{},{},{:.3}\n",
+            "{},{},{:e},{},{:.6},{},{},{},{:.3}\n",
             csv_field(&p.method),
             p.sweep,
             p.scale,
             p.acne_pixels,
             p.acne_fraction,
+            p.missed_pixels,
             p.spawned,
             p.self_intersections,
             p.self_intersections_per_65536
@@ -297,10 +303,15 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     }))?;
     files.stage(&out.join("stability.json"), |w| w.write_all(json.as_bytes()))?;
     let title = format!("{}: where the ray-offset methods fail", scene.name);
-    let png = super::study_chart::stability(&result.points, &title, false)?;
+    let png = super::study_chart::stability(&result.points, &title, StabilityChart::Scale, false)?;
     files.stage(&out.join("stability.png"), |w| w.write_all(&png))?;
-    let svg = super::study_chart::stability(&result.points, &title, true)?;
+    let svg = super::study_chart::stability(&result.points, &title, StabilityChart::Scale, true)?;
     files.stage(&out.join("stability.svg"), |w| w.write_all(&svg))?;
+    let title = "toward grazing: ray offsets and triangle tests on a tilted floor";
+    let png = super::study_chart::stability(&result.points, title, StabilityChart::Grazing, false)?;
+    files.stage(&out.join("grazing.png"), |w| w.write_all(&png))?;
+    let svg = super::study_chart::stability(&result.points, title, StabilityChart::Grazing, true)?;
+    files.stage(&out.join("grazing.svg"), |w| w.write_all(&svg))?;
     std::fs::create_dir_all(out.join("images"))?;
     for (scale, row) in &result.images {
         if ![1e-5, 1.0, 1e5].iter().any(|s| (scale / s - 1.0).abs() < 1e-9) {
@@ -314,19 +325,28 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
         }
     }
     files.commit()?;
-    let names = methods().into_iter().map(|m| m.0).chain(["naive sphere".to_string()]);
+    let names =
+        methods().into_iter().map(|m| m.0).chain(["naive sphere".to_string(), "moller-trumbore".to_string()]);
     for m in names {
-        let worst = result
-            .points
-            .iter()
-            .filter(|p| p.method == m)
-            .max_by(|a, b| a.acne_fraction.total_cmp(&b.acne_fraction));
-        if let Some(w) = worst {
-            note!("{m}: worst at {} {:e}, {:.1}% of pixels wrong", w.sweep, w.scale, 100.0 * w.acne_fraction);
+        for sweep in ["scale", "distance", "grazing"] {
+            let worst = result
+                .points
+                .iter()
+                .filter(|p| p.method == m && p.sweep == sweep)
+                .max_by(|a, b| a.acne_fraction.total_cmp(&b.acne_fraction));
+            if let Some(w) = worst {
+                note!(
+                    "{m}: worst at {} {:e}, {:.1}% of pixels wrong ({} lost hits)",
+                    w.sweep,
+                    w.scale,
+                    100.0 * w.acne_fraction,
+                    w.missed_pixels
+                );
+            }
         }
     }
     note!(
-        "wrote stability.csv, stability.json, stability.png, stability.svg and images/ to {}",
+        "wrote stability.csv, stability.json, stability.png/svg, grazing.png/svg and images/ to {}",
         out.display()
     );
     Ok(ExitCode::SUCCESS)

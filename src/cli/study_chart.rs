@@ -120,13 +120,32 @@ fn draw<DB: DrawingBackend>(root: Area<'_, DB>, rows: &[Row], fits: &[Fit], titl
     Ok(())
 }
 
+/// What a stability chart shows: the scale sweeps, or the grazing sweep.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum StabilityChart {
+    /// Failure against the scene's scale (and the naive sphere's camera distance).
+    Scale,
+    /// Failure against the angle above a floor of triangles.
+    Grazing,
+}
+
 /// The stability chart: the share of pixels each method gets wrong against the scene's
-/// scale (log), one line per method.
-pub fn stability(points: &[rayscope::study::stability::Point], title: &str, svg: bool) -> Result<Vec<u8>> {
+/// scale (log), or against the grazing angle, one line per method.
+pub fn stability(
+    points: &[rayscope::study::stability::Point],
+    title: &str,
+    kind: StabilityChart,
+    svg: bool,
+) -> Result<Vec<u8>> {
+    let shown: Vec<_> = points
+        .iter()
+        .filter(|p| (p.sweep == "grazing") == (kind == StabilityChart::Grazing))
+        .cloned()
+        .collect();
     if svg {
-        Ok(super::plot::svg(SIZE.0, SIZE.1, |root| draw_stability(root, points, title))?.into_bytes())
+        Ok(super::plot::svg(SIZE.0, SIZE.1, |root| draw_stability(root, &shown, title, kind))?.into_bytes())
     } else {
-        super::plot::png(SIZE.0, SIZE.1, |root| draw_stability(root, points, title))
+        super::plot::png(SIZE.0, SIZE.1, |root| draw_stability(root, &shown, title, kind))
     }
 }
 
@@ -134,6 +153,7 @@ fn draw_stability<DB: DrawingBackend>(
     root: Area<'_, DB>,
     points: &[rayscope::study::stability::Point],
     title: &str,
+    kind: StabilityChart,
 ) -> Result<()> {
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut c = ChartBuilder::on(&root)
@@ -141,13 +161,26 @@ fn draw_stability<DB: DrawingBackend>(
         .margin(16)
         .x_label_area_size(44)
         .y_label_area_size(70)
-        .build_cartesian_2d((3e-7f64..3e8).log_scale(), -0.02f64..1.02)
+        .build_cartesian_2d(
+            if kind == StabilityChart::Grazing {
+                (3e-8f64..100.0).log_scale()
+            } else {
+                (3e-7f64..3e8).log_scale()
+            },
+            -0.02f64..1.02,
+        )
         .map_err(|e| fail(&e))?;
+    let x_desc = match kind {
+        StabilityChart::Scale => {
+            "scene scale (every length multiplied by); for the naive sphere, camera distance ×k, zoomed in"
+        }
+        StabilityChart::Grazing => {
+            "angle of the camera and the light above a floor of two triangles (degrees)"
+        }
+    };
     c.configure_mesh()
         .x_label_formatter(&|x| format!("1e{}", x.log10().round() + 0.0))
-        .x_desc(
-            "scene scale (every length multiplied by); for the naive sphere, camera distance ×k, zoomed in",
-        )
+        .x_desc(x_desc)
         .y_desc("share of pixels wrong (acne, leaks, lost hits)")
         .draw()
         .map_err(|e| fail(&e))?;

@@ -3,9 +3,15 @@
 //!
 //! At each scale every length in the scene (camera, lights, shapes) is multiplied by the
 //! scale, so a correct tracer draws the same picture. Per method it counts the acne pixels
-//! (those whose colour differs from the robust render at scale 1 by more than [`ACNE`]) and the
-//! self-intersections: secondary rays whose first hit, or shadow rays whose blocker, is the
-//! surface they left, closer than 10⁻⁶ of the scale.
+//! (those whose colour differs from the robust render at scale 1 by more than [`ACNE`]), the
+//! missed hits (pixels that show the background where the robust render shows an object) and
+//! the self-intersections: secondary rays whose first hit, or shadow rays whose blocker, is
+//! the surface they left, closer than 10⁻⁶ of the scale.
+//!
+//! A second sweep ([`sweep_grazing`]) tilts a floor of two triangles toward grazing: the
+//! camera and the light go down from 30° above it to 10⁻⁷°, so primary rays meet the floor
+//! and shadow rays leave it at that angle. It sets each ray offset and Möller–Trumbore's
+//! triangle test against the robust render at the same angle.
 
 use crate::geometry::{Methods, Offset, Ray, RayKind, Shape, SphereRoots};
 use crate::render::try_render_with;
@@ -93,8 +99,9 @@ pub fn scaled(scene: &Scene, s: f64) -> Scene {
 pub struct Point {
     /// The method.
     pub method: String,
-    /// What was swept: `scale` (every length times the scale) or `distance` (the camera
-    /// `scale` times as far, zoomed in to match).
+    /// What was swept: `scale` (every length times the scale), `distance` (the camera
+    /// `scale` times as far, zoomed in to match) or `grazing` (`scale` is the angle above
+    /// the floor, in degrees).
     pub sweep: &'static str,
     /// The scene's scale, or the camera distance factor.
     pub scale: f64,
@@ -103,6 +110,9 @@ pub struct Point {
     pub acne_pixels: usize,
     /// Their share of the image.
     pub acne_fraction: f64,
+    /// Of them, the pixels that show the background where the robust render shows an
+    /// object: hits the method lost (0 for a scene with an environment map).
+    pub missed_pixels: usize,
     /// Secondary rays spawned.
     pub spawned: u64,
     /// Of them, the ones that hit the surface they left.
@@ -113,12 +123,14 @@ pub struct Point {
 
 impl Point {
     /// The point of `method` whose render `image` should have been `truth`.
+    #[allow(clippy::too_many_arguments)]
     fn of(
         method: &str,
         sweep: &'static str,
         scale: f64,
         image: &Image,
         truth: &Image,
+        background: Option<glam::Vec3>,
         spawned: u64,
         self_hits: u64,
     ) -> Point {
@@ -128,12 +140,16 @@ impl Point {
             .zip(&truth.pixels)
             .filter(|(a, b)| (**a - **b).abs().max_element() > ACNE)
             .count();
+        let missed = background.map_or(0, |bg| {
+            image.pixels.iter().zip(&truth.pixels).filter(|(a, b)| **a == bg && **b != bg).count()
+        });
         Point {
             method: method.to_string(),
             sweep,
             scale,
             acne_pixels: wrong,
             acne_fraction: wrong as f64 / image.pixels.len().max(1) as f64,
+            missed_pixels: missed,
             spawned,
             self_intersections: self_hits,
             self_intersections_per_65536: if spawned > 0 {
@@ -248,12 +264,13 @@ pub fn sweep(scene: &Scene, done: &dyn Fn(&str, f64)) -> Result<Sweep, super::St
     let mut images = Vec::new();
     // The picture every scale should give: the robust render at scale 1.
     let (truth, _, _) = render_counting(scene, Methods::default(), 1.0)?;
+    let background = background_of(scene);
     for scale in scales() {
         let at = scaled(scene, scale);
         let mut row = Vec::new();
         for (name, methods) in methods() {
             let (image, spawned, self_hits) = render_counting(&at, methods, scale)?;
-            points.push(Point::of(&name, "scale", scale, &image, &truth, spawned, self_hits));
+            points.push(Point::of(&name, "scale", scale, &image, &truth, background, spawned, self_hits));
             done(&name, scale);
             row.push((name, image));
         }
@@ -266,8 +283,79 @@ pub fn sweep(scene: &Scene, done: &dyn Fn(&str, f64)) -> Result<Sweep, super::St
         let at = zoomed(scene, k);
         let (stable, _, _) = render_counting(&at, Methods::default(), 1.0)?;
         let (image, spawned, self_hits) = render_counting(&at, naive, 1.0)?;
-        points.push(Point::of("naive sphere", "distance", k, &image, &stable, spawned, self_hits));
+        points.push(Point::of(
+            "naive sphere",
+            "distance",
+            k,
+            &image,
+            &stable,
+            background,
+            spawned,
+            self_hits,
+        ));
         done("naive sphere (camera distance)", k);
     }
     Ok(Sweep { points, images })
+}
+
+/// The colour a pixel that sees nothing has, as the image stores it (`None` with an
+/// environment map, whose misses vary).
+fn background_of(scene: &Scene) -> Option<glam::Vec3> {
+    scene.environment.is_none().then(|| crate::image::as_stored(scene.background).as_vec3())
+}
+
+/// The angles of [`sweep_grazing`], in degrees above the floor.
+#[must_use]
+pub fn grazing_angles() -> Vec<f64> {
+    vec![30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.03, 0.01, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
+}
+
+/// A 2 × 2 floor of two triangles seen, and lit, from `angle` degrees above it. The
+/// camera looks at the floor's centre (across the triangles' shared diagonal) through a
+/// field of view narrowed so that the floor fills the image; the light is on the far side,
+/// where the floor mirrors it into the camera. The floor is purely specular (shininess 1),
+/// so a lit pixel is about 1 however flat the light falls (a diffuse floor would fade as
+/// sin(angle)) and a shadowed one 0. The background is blue, so a lost hit shows.
+#[must_use]
+pub fn grazing_scene(angle: f64) -> Scene {
+    let (s, c) = angle.to_radians().sin_cos();
+    let fov = 2.0 * (0.5 * s / 3.0).atan().to_degrees();
+    let json = format!(
+        r#"{{ "name": "grazing {angle}°",
+            "camera": {{ "position": [0, {cy}, {cz}], "look_at": [0, 0, 0], "fov": {fov}, "width": 32, "height": 32 }},
+            "background": [0, 0, 1],
+            "settings": {{ "max_depth": 0 }},
+            "lights": [ {{ "position": [0, {ly}, {lz}] }} ],
+            "materials": {{ "floor": {{ "color": [1, 1, 1], "ambient": 0, "diffuse": 0, "specular": 1, "shininess": 1 }} }},
+            "objects": [
+              {{ "type": "triangle", "vertices": [[-1, 0, -1], [1, 0, -1], [1, 0, 1]], "material": "floor" }},
+              {{ "type": "triangle", "vertices": [[-1, 0, -1], [1, 0, 1], [-1, 0, 1]], "material": "floor" }} ] }}"#,
+        cy = 3.0 * s,
+        cz = -3.0 * c,
+        ly = 10.0 * s,
+        lz = 10.0 * c,
+    );
+    Scene::from_json_str(&json, "grazing.json").expect("the grazing scene is valid")
+}
+
+/// Sweeps [`grazing_scene`] over [`grazing_angles`] with every one of [`methods`] and with
+/// Möller–Trumbore's triangle test, each against the robust render at the same angle.
+pub fn sweep_grazing(done: &dyn Fn(&str, f64)) -> Result<Vec<Point>, super::StudyError> {
+    let mut all = methods();
+    all.push((
+        "moller-trumbore".into(),
+        Methods { triangle: crate::geometry::TriangleTest::MollerTrumbore, ..Methods::default() },
+    ));
+    let mut points = Vec::new();
+    for angle in grazing_angles() {
+        let scene = grazing_scene(angle);
+        let background = background_of(&scene);
+        let (truth, _, _) = render_counting(&scene, Methods::default(), 1.0)?;
+        for (name, methods) in &all {
+            let (image, spawned, self_hits) = render_counting(&scene, *methods, 1.0)?;
+            points.push(Point::of(name, "grazing", angle, &image, &truth, background, spawned, self_hits));
+            done(name, angle);
+        }
+    }
+    Ok(points)
 }

@@ -228,3 +228,39 @@ fn every_naive_method_fails_somewhere_in_the_sweep_and_the_robust_one_nowhere() 
     assert!(worst("naive sphere", &|k| k >= 1e7) > 0.01);
     assert_eq!(worst("naive sphere", &|k| k <= 1e3), 0.0);
 }
+
+#[test]
+fn toward_grazing_the_normal_offset_and_moller_trumbore_fail_and_the_robust_methods_do_not() {
+    use rayscope::study::stability::{grazing_angles, grazing_scene, sweep_grazing};
+    let points = sweep_grazing(&|_, _| {}).unwrap();
+    assert_eq!(points.len(), grazing_angles().len() * 6);
+    let at = |method: &str, angle: f64| {
+        points.iter().find(|p| p.method == method && p.scale == angle && p.sweep == "grazing").unwrap()
+    };
+    for &angle in &grazing_angles() {
+        let robust = at("robust", angle);
+        assert_eq!((robust.acne_pixels, robust.self_intersections), (0, 0), "{angle}°");
+    }
+    // The floor fills the image at every angle: the robust render shows no background.
+    let s = grazing_scene(0.01);
+    let image = rayscope::render(&s);
+    assert!(image.pixels.iter().all(|p| p.z < 0.99 || p.x > 0.0), "no blue background pixel");
+    // Möller–Trumbore's determinant test drops rays that are nearly parallel to a
+    // triangle: at 1e-7° every hit is lost, at 1e-3° and above none.
+    let mt = at("moller-trumbore", 1e-7);
+    assert_eq!(mt.missed_pixels, 32 * 32);
+    assert!(
+        grazing_angles().iter().filter(|&&a| a >= 1e-3).all(|&a| at("moller-trumbore", a).missed_pixels == 0)
+    );
+    // An offset of 1e-4 along the normal: once the light (10 away) is lower above the floor
+    // than that, below 5.7e-4°, every shadow ray leaves from above the light and hits the
+    // floor; above it, none does.
+    for angle in [1e-4, 1e-5, 1e-7] {
+        assert_eq!(at("normal-epsilon:1e-4", angle).acne_fraction, 1.0, "{angle}°");
+    }
+    for angle in [1e-3, 1e-2, 1.0, 30.0] {
+        assert_eq!(at("normal-epsilon:1e-4", angle).acne_pixels, 0, "{angle}°");
+    }
+    // Without an offset the floor shadows itself at every angle somewhere.
+    assert!(points.iter().filter(|p| p.method == "none").any(|p| p.acne_fraction > 0.1));
+}
