@@ -56,7 +56,12 @@ for scale in ["1e-5", "1e0", "1e5"]:
         else:
             cells.append("")
         row = next((r for r in rows if r["method"] == m and r["sweep"] == "scale" and float(r["scale"]) == float(scale)), None)
-        numbers.append(f"wrong {100 * float(row['acne_fraction']):.1f}%, self-hits {float(row['self_intersections_per_65536']):.0f}" if row else "")
+        numbers.append(
+            f"wrong {100 * float(row['acne_fraction']):.1f}%, self-hits {float(row['self_intersections_per_65536']):.0f}"
+            + (f", {row['leak_pixels']} light leaks" if row and int(row["leak_pixels"]) else "")
+            if row
+            else ""
+        )
     lines.append("| " + " | ".join(cells) + " |")
     lines.append("| " + " | ".join(numbers) + " |")
     lines.append("")
@@ -73,6 +78,28 @@ lines.append("| camera distance × k | " + " | ".join(r["scale"] for r in rows i
 lines.append("|---|" + "---|" * sum(1 for r in rows if r["sweep"] == "distance"))
 lines.append("| wrong | " + " | ".join(f"{100 * float(r['acne_fraction']):.1f}%" for r in rows if r["sweep"] == "distance") + " |")
 lines.append("")
+grazing = [r for r in rows if r["sweep"] == "grazing"]
+angles = sorted({float(r["scale"]) for r in grazing}, reverse=True)
+lines.append("## Toward grazing")
+lines.append("")
+lines.append("A floor of two triangles, with the camera and the light on either side of it, lowered from 30° above it")
+lines.append("to 1e-7°. The floor mirrors the light into the camera, so a lit pixel stays bright at every angle.")
+lines.append("Each method is compared with the robust render at the same angle. \"Lost\" counts the pixels that")
+lines.append("show the background where the robust methods see the floor.")
+lines.append("")
+lines.append("![Share of wrong pixels against the grazing angle for each method](images/gallery/grazing.png)")
+lines.append("")
+lines.append("| method | " + " | ".join(f"{a:g}°" for a in angles) + " |")
+lines.append("|---|" + "---|" * len(angles))
+for m in dict.fromkeys(r["method"] for r in grazing):
+    cells = []
+    for a in angles:
+        r = next(r for r in grazing if r["method"] == m and float(r["scale"]) == a)
+        lost = int(r["missed_pixels"])
+        cells.append(f"{100 * float(r['acne_fraction']):.0f}%" + (f" ({lost} lost)" if lost else ""))
+    lines.append(f"| {m} | " + " | ".join(cells) + " |")
+lines.append("")
 shutil.copy(f"{out}/stability.png", f"{images}/stability.png")
+shutil.copy(f"{out}/grazing.png", f"{images}/grazing.png")
 open("docs/failure-gallery.md", "w").write("\n".join(lines))
 print("wrote docs/failure-gallery.md and", images)

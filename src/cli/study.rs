@@ -277,17 +277,18 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     })?);
     let mut files = StagedFiles::new();
     let mut csv = String::from(
-        "method,sweep,scale,acne_pixels,acne_fraction,missed_pixels,spawned,self_intersections,self_intersections_per_65536\n",
+        "method,sweep,scale,acne_pixels,acne_fraction,missed_pixels,leak_pixels,spawned,self_intersections,self_intersections_per_65536\n",
     );
     for p in &result.points {
         csv.push_str(&format!(
-            "{},{},{:e},{},{:.6},{},{},{},{:.3}\n",
+            "{},{},{:e},{},{:.6},{},{},{},{},{:.3}\n",
             csv_field(&p.method),
             p.sweep,
             p.scale,
             p.acne_pixels,
             p.acne_fraction,
             p.missed_pixels,
+            p.leak_pixels,
             p.spawned,
             p.self_intersections,
             p.self_intersections_per_65536
@@ -336,11 +337,12 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
                 .max_by(|a, b| a.acne_fraction.total_cmp(&b.acne_fraction));
             if let Some(w) = worst {
                 note!(
-                    "{m}: worst at {} {:e}, {:.1}% of pixels wrong ({} lost hits)",
+                    "{m}: worst at {} {:e}, {:.1}% of pixels wrong ({} lost hits, {} light leaks)",
                     w.sweep,
                     w.scale,
                     100.0 * w.acne_fraction,
-                    w.missed_pixels
+                    w.missed_pixels,
+                    w.leak_pixels
                 );
             }
         }

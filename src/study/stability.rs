@@ -3,8 +3,8 @@
 //!
 //! At each scale every length in the scene (camera, lights, shapes) is multiplied by the
 //! scale, so a correct tracer draws the same picture. Per method it counts the acne pixels
-//! (those whose colour differs from the robust render at scale 1 by more than [`ACNE`]), the
-//! missed hits (pixels that show the background where the robust render shows an object) and
+//! (those whose colour differs from the robust render at scale 1 by more than [`ACNE`]), among
+//! them the light leaks (pixels brighter than they should be) and the missed hits (pixels that show the background where the robust render shows an object) and
 //! the self-intersections: secondary rays whose first hit, or shadow rays whose blocker, is
 //! the surface they left, closer than 10⁻⁶ of the scale.
 //!
@@ -113,6 +113,9 @@ pub struct Point {
     /// Of them, the pixels that show the background where the robust render shows an
     /// object: hits the method lost (0 for a scene with an environment map).
     pub missed_pixels: usize,
+    /// Of them, the pixels brighter than the robust render in every channel that differs:
+    /// light that leaked through a surface (a shadow ray that started beyond its blocker).
+    pub leak_pixels: usize,
     /// Secondary rays spawned.
     pub spawned: u64,
     /// Of them, the ones that hit the surface they left.
@@ -140,6 +143,15 @@ impl Point {
             .zip(&truth.pixels)
             .filter(|(a, b)| (**a - **b).abs().max_element() > ACNE)
             .count();
+        let leaks = image
+            .pixels
+            .iter()
+            .zip(&truth.pixels)
+            .filter(|(a, b)| {
+                let d = **a - **b;
+                d.max_element() > ACNE && d.min_element() >= -ACNE
+            })
+            .count();
         let missed = background.map_or(0, |bg| {
             image.pixels.iter().zip(&truth.pixels).filter(|(a, b)| **a == bg && **b != bg).count()
         });
@@ -150,6 +162,7 @@ impl Point {
             acne_pixels: wrong,
             acne_fraction: wrong as f64 / image.pixels.len().max(1) as f64,
             missed_pixels: missed,
+            leak_pixels: leaks,
             spawned,
             self_intersections: self_hits,
             self_intersections_per_65536: if spawned > 0 {

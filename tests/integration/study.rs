@@ -264,3 +264,24 @@ fn toward_grazing_the_normal_offset_and_moller_trumbore_fail_and_the_robust_meth
     // Without an offset the floor shadows itself at every angle somewhere.
     assert!(points.iter().filter(|p| p.method == "none").any(|p| p.acne_fraction > 0.1));
 }
+
+#[test]
+fn a_large_epsilon_at_a_small_scale_leaks_light_through_the_blocker() {
+    use rayscope::study::stability::sweep;
+    let result = sweep(&super::common::shipped("shadows", 48, 36), &|_, _| {}).unwrap();
+    let at = |method: &str, scale: f64| {
+        result.points.iter().find(|p| p.method == method && p.sweep == "scale" && p.scale == scale).unwrap()
+    };
+    // epsilon:1e-4 in a scene 1e-5 its size: shadow rays start beyond the spheres that
+    // should block them, so the shadows on the floor light up.
+    assert!(at("epsilon:1e-4", 1e-5).leak_pixels > 20, "{:?}", at("epsilon:1e-4", 1e-5));
+    // No offset darkens (acne), it never brightens; robust does neither.
+    assert!(result.points.iter().filter(|p| p.method == "none").all(|p| p.leak_pixels == 0));
+    assert!(
+        result
+            .points
+            .iter()
+            .filter(|p| p.method == "robust")
+            .all(|p| p.leak_pixels == 0 && p.missed_pixels == 0)
+    );
+}
