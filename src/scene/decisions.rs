@@ -30,7 +30,7 @@ impl Scene {
             dims.push("pixel position (anti-aliasing)".to_string());
         }
         if self.camera.has_lens() {
-            dims.push(format!("lens point (depth of field, aperture {})", self.camera.aperture));
+            dims.push(format!("lens point (depth of field, aperture {:.3})", self.camera.aperture));
         }
         let moving = self.objects.iter().filter(|o| matches!(o.shape, Shape::MovingSphere(_))).count();
         if self.camera.has_shutter() && moving > 0 {
