@@ -51,6 +51,7 @@ pub mod raytree;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod schema;
 pub mod study;
 pub mod tracer;
 

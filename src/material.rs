@@ -52,7 +52,9 @@ pub struct Material {
 }
 
 /// The distribution of glossy reflected directions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum GlossyLobe {
     /// The lecture's: uniform in a square of side `roughness` around the mirror direction.

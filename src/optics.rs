@@ -72,7 +72,7 @@ pub fn glossy(r: DVec3, n: DVec3, roughness: f64, lobe: crate::material::GlossyL
 }
 
 /// How light splits where a ray meets a dielectric: what the tree records as `fresnel`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Fresnel {
     /// Index of refraction on the incoming side.
     pub n1: f64,

@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 pub const BVH_THRESHOLD: usize = 12;
 
 /// Which structure a scene uses (`settings.accel`, `--accel`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AccelKind {
     /// Every primitive is tested: the lecture's baseline.
@@ -127,7 +127,7 @@ impl Cost for BoxLog {
 impl Cost for () {}
 
 /// The counts of one ray's queries, as ray trees record them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, schemars::JsonSchema)]
 pub struct RayCost {
     /// Bounding boxes tested (for a hierarchy, every slab test: the node's own box and the
     /// two children's entry points used to order them).

@@ -93,6 +93,13 @@ enum Command {
         /// Scene file (JSON).
         scene: PathBuf,
     },
+    /// Print a JSON Schema: of scene files (for editors; see README "Scenes") or of
+    /// `trace --format json`.
+    Schema {
+        /// Which schema.
+        #[arg(value_enum)]
+        which: SchemaArg,
+    },
     /// Measure rays per second for scenes, on one thread and on all threads.
     Bench {
         /// Scene files (default: the shipped one-sample scenes, or with --spp the shipped
@@ -230,6 +237,15 @@ pub struct DiagramArgs {
     /// plane: the acceleration structure as the ray met it.
     #[arg(long, value_name = "RAY")]
     pub structure: Option<usize>,
+}
+
+/// What `rayscope schema` prints.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SchemaArg {
+    /// The scene format (`docs/scene.schema.json`).
+    Scene,
+    /// The JSON of `rayscope trace --format json` (`docs/trace.schema.json`).
+    Trace,
 }
 
 /// `--frame`.
@@ -609,6 +625,14 @@ pub fn run() -> Result<ExitCode> {
             commands::diagram(&scene, &inputs, &request, &output)
         }
         Some(Command::Check { scene }) => commands::check(&scene),
+        Some(Command::Schema { which }) => {
+            let schema = match which {
+                SchemaArg::Scene => rayscope::schema::scene(),
+                SchemaArg::Trace => rayscope::schema::trace(),
+            };
+            io::write_stdout(rayscope::schema::pretty(&schema).as_bytes())?;
+            Ok(ExitCode::SUCCESS)
+        }
         Some(Command::Bench { scenes, width, height, runs, spp, accel, clouds, chart }) => {
             checked("--width", width, limits::image_side)?;
             checked("--height", height, limits::image_side)?;

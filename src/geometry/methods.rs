@@ -18,7 +18,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// How a secondary ray's origin is moved off its surface (`settings.offset`).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "String", into = "String")]
 pub enum Offset {
     /// The error-bounded offset along the normal ([`spawn_ray`]).
@@ -119,7 +119,7 @@ impl From<Offset> for String {
 }
 
 /// How the sphere quadratic is solved (`settings.sphere`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SphereRoots {
     /// The stable form (the default).
@@ -130,7 +130,7 @@ pub enum SphereRoots {
 }
 
 /// Which ray–triangle test is used (`settings.triangle`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleTest {
     /// Woop, Benthin and Wald's watertight test (the default).
@@ -141,7 +141,7 @@ pub enum TriangleTest {
 }
 
 /// The methods a scene uses.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default)]
 pub struct Methods {
     /// Ray offsets.

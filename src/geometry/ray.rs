@@ -49,7 +49,7 @@ impl Ray {
 }
 
 /// What a secondary ray is for: the closed set of ray kinds in a Whitted tracer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RayKind {
     /// From the eye through a pixel.

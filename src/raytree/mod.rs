@@ -7,6 +7,7 @@
 //! Serialised as JSON it is the schema of `rayscope trace --format json`
 //! (see `docs/trace-format.md`).
 
+pub mod json;
 pub mod pixel;
 pub mod recorder;
 mod snapshot;
@@ -21,13 +22,15 @@ use crate::optics::Fresnel;
 use crate::sampling::CameraSample;
 use crate::tracer::Stop;
 use glam::DVec3;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// Index of a ray in [`RayTree::rays`].
 pub type RayId = usize;
 
 /// An object as the tree refers to it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ObjectRef {
     /// Index in the scene's `objects`.
     pub index: usize,
@@ -36,22 +39,26 @@ pub struct ObjectRef {
 }
 
 /// Where a ray met a surface.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct HitRecord {
     /// Ray parameter (distance, for unit directions).
     pub t: f64,
     /// The object hit.
     pub object: ObjectRef,
     /// Hit point.
+    #[schemars(with = "[f64; 3]")]
     pub point: DVec3,
     /// Unit normal, facing the incoming ray.
+    #[schemars(with = "[f64; 3]")]
     pub normal: DVec3,
     /// Whether the outside of the surface was hit.
     pub front_face: bool,
 }
 
 /// One ray of the tree.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RayRecord {
     /// Index in [`RayTree::rays`].
     pub id: RayId,
@@ -62,8 +69,10 @@ pub struct RayRecord {
     /// Recursion depth: 0 for the primary ray, parent's depth + 1 otherwise.
     pub depth: u32,
     /// Start point (already offset from the surface it leaves).
+    #[schemars(with = "[f64; 3]")]
     pub origin: DVec3,
     /// Unit direction.
+    #[schemars(with = "[f64; 3]")]
     pub direction: DVec3,
     /// Its factor in the pixel colour (1 for the primary ray).
     pub weight: f64,
@@ -74,6 +83,7 @@ pub struct RayRecord {
     pub light: Option<usize>,
     /// For shadow rays to area lights: the point chosen on the light.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<[f64; 3]>")]
     pub light_point: Option<DVec3>,
     /// For shadow rays: the object that blocked the light, or `None` if it got through.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -81,8 +91,10 @@ pub struct RayRecord {
     /// Where light split at a dielectric hit by this ray.
     pub fresnel: Option<Fresnel>,
     /// The local (Phong) colour at its hit.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub local: Option<Color>,
     /// The colour it returned to its parent.
+    #[schemars(with = "[f64; 3]")]
     pub color: Color,
     /// Why it has no further children (`None` if it spawned reflected/refracted rays).
     pub stop: Option<Stop>,
@@ -92,7 +104,8 @@ pub struct RayRecord {
 }
 
 /// One step of the recursion, in the order the tracer ran it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Event {
     /// A ray is spawned.
@@ -143,6 +156,7 @@ pub enum Event {
         /// The ray.
         ray: RayId,
         /// The colour.
+        #[schemars(with = "[f64; 3]")]
         color: Color,
     },
     /// A ray returns its colour to its parent.
@@ -150,6 +164,7 @@ pub enum Event {
         /// The ray.
         ray: RayId,
         /// The colour.
+        #[schemars(with = "[f64; 3]")]
         color: Color,
     },
 }
@@ -171,18 +186,21 @@ impl Event {
 }
 
 /// A point an area light's shadow ray was aimed at.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct LightPoint {
     /// The shadow ray.
     pub ray: RayId,
     /// The light.
     pub light: usize,
     /// The point on it.
+    #[schemars(with = "[f64; 3]")]
     pub point: DVec3,
 }
 
 /// A sample's values: where and when it looked, and the light points its shadow rays chose.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct SampleValues {
     /// Position in the pixel, lens point, time.
     #[serde(flatten)]
@@ -192,13 +210,15 @@ pub struct SampleValues {
 }
 
 /// The full record of one camera sample of a pixel: its rays and its event log.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RayTree {
     /// Scene name.
     pub scene: String,
     /// The pixel `[x, y]`.
     pub pixel: [u32; 2],
     /// The sample's linear colour (for a one-sample pixel, exactly what the renderer writes).
+    #[schemars(with = "[f64; 3]")]
     pub color: Color,
     /// The sample's values.
     pub sample: SampleValues,

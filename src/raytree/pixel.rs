@@ -3,18 +3,21 @@
 use super::RayTree;
 use crate::Color;
 use crate::sampling::{SampleStop, Sampler};
+use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
 
 /// What `trace_pixel` returns: every sample's tree; `color` is their average, exactly the
 /// rendered pixel.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct PixelTrace {
     /// Scene name.
     pub scene: String,
     /// The pixel `[x, y]`.
     pub pixel: [u32; 2],
     /// The pixel's linear colour: exactly what the renderer writes for it.
+    #[schemars(with = "[f64; 3]")]
     pub color: Color,
     /// Samples per pixel.
     pub samples_per_pixel: u32,
@@ -76,19 +79,19 @@ impl PixelTrace {
     /// (`budget_exhausted`, with its `traced_rays`).
     #[must_use]
     pub fn to_json(&self, shown: usize) -> Value {
-        let mut value = serde_json::to_value(self).unwrap_or(Value::Null);
-        if let (Value::Object(map), Some(tree)) = (&mut value, self.samples.get(shown)) {
-            map.insert("sample".into(), Value::from(shown));
-            map.insert("truncated".into(), Value::from(self.truncated()));
-            map.insert("ray_cap".into(), Value::from(tree.ray_cap));
-            map.insert(
-                "unrecorded_rays".into(),
-                Value::from(self.samples.iter().map(|s| s.unrecorded_rays).sum::<u64>()),
-            );
-            map.insert("rays".into(), serde_json::to_value(&tree.rays).unwrap_or(Value::Null));
-            map.insert("events".into(), serde_json::to_value(&tree.events).unwrap_or(Value::Null));
-        }
-        value
+        let value = match self.samples.get(shown) {
+            Some(tree) => serde_json::to_value(super::json::TraceJson {
+                trace: self,
+                sample: shown,
+                truncated: self.truncated(),
+                ray_cap: tree.ray_cap,
+                unrecorded_rays: self.samples.iter().map(|s| s.unrecorded_rays).sum::<u64>(),
+                rays: &tree.rays,
+                events: &tree.events,
+            }),
+            None => serde_json::to_value(self),
+        };
+        value.unwrap_or(Value::Null)
     }
 
     /// [`PixelTrace::to_json`] of sample 0 with floats rounded for snapshots.

@@ -5,8 +5,10 @@
 //! They are public so that a scene can also be written in code. See `docs/scene-format.md`
 //! for the whole format with an example of every type.
 
+use schemars::JsonSchema;
 use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -16,9 +18,13 @@ pub use crate::limits::{MAX_DEPTH as MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_SAMPLE
 pub type Vec3Spec = [f64; 3];
 
 /// A whole scene file.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
+    /// The JSON Schema the file follows, for editors (such as `../docs/scene.schema.json`);
+    /// accepted and ignored by the tracer.
+    #[serde(rename = "$schema", default, skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
     /// Shown in titles and trace output; defaults to the file name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
@@ -50,7 +56,7 @@ pub struct SceneSpec {
 }
 
 /// `camera`: see [`Camera`](crate::Camera). `fov` is vertical, in degrees.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CameraSpec {
     /// The eye (default `[0, 0, 5]`).
@@ -95,7 +101,7 @@ impl Default for CameraSpec {
 }
 
 /// `settings`: when the recursion stops.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SettingsSpec {
     /// Deepest recursion level of reflected/refracted rays (default 5; 0 is ray casting).
@@ -168,7 +174,7 @@ impl Default for SettingsSpec {
 }
 
 /// `environment`: a latitude–longitude PNG.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSpec {
     /// The PNG, relative to the scene file.
@@ -182,7 +188,7 @@ pub struct EnvironmentSpec {
 }
 
 /// The `type` of a light.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LightKind {
     /// A point (the default).
@@ -195,7 +201,7 @@ pub enum LightKind {
 }
 
 /// One entry of `lights`: a point light.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
     /// `point` (default), `rect` or `sphere`.
@@ -233,30 +239,40 @@ fn one() -> f64 {
 }
 
 /// A material: all fields optional, see [`Material`](crate::Material) for the defaults.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct MaterialSpec {
+    /// Surface colour, scaling ambient and diffuse light (linear RGB, default `[0.8, 0.8, 0.8]`).
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_rgb")]
     pub color: Option<Vec3Spec>,
+    /// Share of each light that arrives even in shadow (default 0.1, 0 to 1000).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ambient: Option<f64>,
+    /// Lambert coefficient (default 0.9, 0 to 1000).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diffuse: Option<f64>,
+    /// Phong coefficient; the highlight has the light's colour (default 0, 0 to 1000).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub specular: Option<f64>,
+    /// Phong exponent n of `(R·V)^n` (default 32, 0 to 10⁶).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shininess: Option<f64>,
+    /// Weight of the mirror-reflected ray, 0 to 1 (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reflective: Option<f64>,
+    /// Weight of the refracted ray, 0 to 1 (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transparency: Option<f64>,
+    /// Index of refraction of the inside; the outside is the medium around the object (default 1.5).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ior: Option<f64>,
+    /// Blur of the reflected ray, 0 to 1 (default 0: a perfect mirror).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roughness: Option<f64>,
+    /// How `roughness` spreads reflected rays: `square` (default) or `phong`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub glossy: Option<crate::material::GlossyLobe>,
+    /// For overlapping transparent objects: a ray inside several is in the medium of the one with the highest priority (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priority: Option<u32>,
 }
@@ -289,6 +305,20 @@ impl<'de> Deserialize<'de> for MaterialRef {
     }
 }
 
+impl JsonSchema for MaterialRef {
+    fn schema_name() -> Cow<'static, str> {
+        "MaterialRef".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let inline = generator.subschema_for::<MaterialSpec>();
+        schemars::json_schema!({
+            "description": "The name of an entry of `materials`, or a material inline.",
+            "anyOf": [{ "type": "string" }, inline]
+        })
+    }
+}
+
 impl Serialize for MaterialRef {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         match self {
@@ -299,7 +329,7 @@ impl Serialize for MaterialRef {
 }
 
 /// The `type` of an object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ShapeKind {
     /// Needs `center` and `radius`.
@@ -364,6 +394,20 @@ impl<'de> Deserialize<'de> for ScaleSpec {
     }
 }
 
+impl JsonSchema for ScaleSpec {
+    fn schema_name() -> Cow<'static, str> {
+        "ScaleSpec".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let axes = generator.subschema_for::<Vec3Spec>();
+        schemars::json_schema!({
+            "description": "One factor for every axis, or one per axis `[sx, sy, sz]`.",
+            "anyOf": [{ "type": "number" }, axes]
+        })
+    }
+}
+
 impl Serialize for ScaleSpec {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         match self {
@@ -375,31 +419,40 @@ impl Serialize for ScaleSpec {
 
 /// One entry of `objects`. The fields a shape needs depend on its `type`; a field that
 /// belongs to another type is an error.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct ObjectSpec {
+    /// `sphere`, `plane`, `triangle`, `box` or `mesh`; the fields the object needs depend on it.
     #[serde(rename = "type")]
     pub kind: ShapeKind,
+    /// Name shown by the debugger (unique among the objects).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// The name of an entry of `materials`, or a material inline (default: the default material).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<MaterialRef>,
+    /// Spheres: the centre.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub center: Option<Vec3Spec>,
+    /// Spheres: the radius (> 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// Spheres only: the centre at time 1 (the sphere moves in a straight line).
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub center_end: Option<Vec3Spec>,
+    /// Planes: a point on the plane (default the origin).
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub point: Option<Vec3Spec>,
+    /// Planes: the normal (non-zero); its side is the front face.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub normal: Option<Vec3Spec>,
+    /// Triangles: three points; the front face is the side of (v1 − v0) × (v2 − v0).
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_vertices")]
     pub vertices: Option<[Vec3Spec; 3]>,
+    /// Boxes: the corner with the smallest coordinates.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub min: Option<Vec3Spec>,
+    /// Boxes: the opposite corner; it must exceed `min` on every axis.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "opt_xyz")]
     pub max: Option<Vec3Spec>,
     /// Meshes only: the Wavefront OBJ file, relative to the scene file's folder.

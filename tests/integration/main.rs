@@ -21,6 +21,7 @@ mod pixels;
 mod robustness;
 mod scene_errors;
 mod scene_limits;
+mod schemas;
 mod shading;
 mod snapshots;
 mod study;
