@@ -40,7 +40,8 @@ pub struct SceneSpec {
     /// Recursion and sampling settings.
     #[serde(default)]
     pub settings: SettingsSpec,
-    /// A latitude–longitude image seen by rays that hit nothing (instead of `background`).
+    /// A latitude–longitude map (PNG, Radiance HDR or OpenEXR) seen by rays that hit nothing
+    /// (instead of `background`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub environment: Option<EnvironmentSpec>,
     /// Point lights.
@@ -173,16 +174,19 @@ impl Default for SettingsSpec {
     }
 }
 
-/// `environment`: a latitude–longitude PNG.
+/// `environment`: a latitude–longitude map, seen by every ray that hits nothing. It does not
+/// light diffuse surfaces (only `lights` do); mirrors and glass show it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSpec {
-    /// The PNG, relative to the scene file.
+    /// The image, relative to the scene file: a Radiance HDR (`.hdr`) or OpenEXR (`.exr`)
+    /// file, read as linear radiance (values above 1 kept), or else a PNG (sRGB, decoded to
+    /// linear).
     pub image: String,
-    /// Multiplies the image (default 1).
+    /// Multiplies the map (default 1, at most 10⁶).
     #[serde(default = "one")]
     pub intensity: f64,
-    /// Turn about the vertical axis in degrees (default 0).
+    /// Turn about the vertical axis in degrees, −360 to 360 (default 0).
     #[serde(default)]
     pub rotation: f64,
 }

@@ -12,6 +12,7 @@ mod common;
 mod diagram;
 mod diagram_limits;
 mod distributed;
+mod environment_maps;
 mod fuzz;
 mod lesson_export;
 mod lessons;

@@ -4,14 +4,20 @@
 //! "environment": { "image": "sky.png", "intensity": 1, "rotation": 90 }
 //! ```
 //!
-//! `image` is a PNG (sRGB, converted to linear), relative to the scene file. The direction
-//! `(x, y, z)` maps to longitude `atan2(x, −z) + rotation` (the image centre is seen looking
-//! along −z) and latitude `acos(y)` (the top row is straight up).
+//! `image` is relative to the scene file and, by its extension, a Radiance HDR (`.hdr`) or
+//! OpenEXR (`.exr`) file, read as linear radiance (values above 1 are kept: a sun can be
+//! thousands of times brighter than the sky), or else a PNG (sRGB, converted to linear, so
+//! at most 1). The direction `(x, y, z)` maps to longitude `atan2(x, −z) + rotation` (the
+//! image centre is seen looking along −z) and latitude `acos(y)` (the top row is straight
+//! up): texel column `i` of `W` has its centre at longitude `((i + ½)/W − ½)·2π`, row `j` of
+//! `H` at latitude `(j + ½)/H·π`, and between centres the map is bilinear.
 
 use crate::Color;
 use crate::limits::MAX_ENVIRONMENT_BYTES;
 use glam::DVec3;
 use std::path::Path;
+
+mod linear;
 
 /// The eight bytes every PNG file starts with.
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
@@ -54,8 +60,25 @@ fn srgb_to_linear(c: u8) -> f64 {
     if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
 }
 
+/// A PNG's size and linear texels (sRGB decoded), its header checked first.
+fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
+    let (width, height) = png_size(bytes)?;
+    crate::limits::environment_texels(width, height)?;
+    let pixmap = tiny_skia::Pixmap::decode_png(bytes).map_err(|e| e.to_string())?;
+    let texels = pixmap
+        .pixels()
+        .iter()
+        .map(|p| {
+            let c = p.demultiply();
+            Color::new(srgb_to_linear(c.red()), srgb_to_linear(c.green()), srgb_to_linear(c.blue()))
+        })
+        .collect();
+    Ok((pixmap.width(), pixmap.height(), texels))
+}
+
 impl Environment {
-    /// Reads a PNG; the error says what went wrong with which file.
+    /// Reads a PNG, a Radiance HDR (`.hdr`) or an OpenEXR (`.exr`) map, chosen by the
+    /// file's extension; the error says what went wrong with which file.
     ///
     /// Only a regular file of at most [`MAX_ENVIRONMENT_BYTES`] is read, and the size its
     /// header claims is checked against
@@ -63,28 +86,16 @@ impl Environment {
     /// decoded, so a small file that claims a huge image cannot exhaust memory.
     pub fn load(path: &Path, intensity: f64, rotation_degrees: f64) -> Result<Environment, String> {
         let name = crate::limits::shorten(&path.to_string_lossy()).into_owned();
-        let fail = |problem: String| format!("cannot read PNG {name}: {problem}");
+        let format = linear::Format::of(path);
+        let what = format.map_or("PNG", linear::Format::name);
+        let fail = |problem: String| format!("cannot read {what} {name}: {problem}");
         let bytes =
             crate::scene::read_regular_file(path, MAX_ENVIRONMENT_BYTES).map_err(|e| fail(e.to_string()))?;
-        let (width, height) = png_size(&bytes).map_err(fail)?;
-        crate::limits::environment_texels(width, height).map_err(fail)?;
-        let pixmap = tiny_skia::Pixmap::decode_png(&bytes).map_err(|e| fail(e.to_string()))?;
-        let texels = pixmap
-            .pixels()
-            .iter()
-            .map(|p| {
-                let c = p.demultiply();
-                Color::new(srgb_to_linear(c.red()), srgb_to_linear(c.green()), srgb_to_linear(c.blue()))
-            })
-            .collect();
-        Ok(Environment {
-            width: pixmap.width(),
-            height: pixmap.height(),
-            texels,
-            intensity,
-            rotation_degrees,
-            source: Some(path.to_owned()),
-        })
+        let (width, height, texels) = match format {
+            Some(format) => linear::decode(&bytes, format).map_err(fail)?,
+            None => decode_png(&bytes).map_err(fail)?,
+        };
+        Ok(Environment { width, height, texels, intensity, rotation_degrees, source: Some(path.to_owned()) })
     }
 
     /// The colour seen along the unit direction `d` (bilinear, wrapping in longitude).

@@ -1,0 +1,106 @@
+//! High-dynamic-range maps: Radiance HDR (RGBE) and OpenEXR, decoded by the `image` crate
+//! into linear `f32` RGB, within the same limits as PNG maps.
+
+use crate::Color;
+use crate::limits::{self, MAX_ENVIRONMENT_TEXELS, MAX_RADIANCE};
+use image::{ImageFormat, ImageReader, Limits};
+use std::io::Cursor;
+use std::path::Path;
+
+/// A linear map format, known by its file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Format {
+    /// Radiance RGBE (`.hdr`).
+    Hdr,
+    /// OpenEXR (`.exr`).
+    Exr,
+}
+
+impl Format {
+    /// The format of `path` by its extension (any case); `None` for anything else (a PNG).
+    pub(super) fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_string_lossy().to_ascii_lowercase();
+        match ext.as_str() {
+            "hdr" => Some(Format::Hdr),
+            "exr" => Some(Format::Exr),
+            _ => None,
+        }
+    }
+
+    /// How messages name it.
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Format::Hdr => "Radiance HDR",
+            Format::Exr => "OpenEXR",
+        }
+    }
+
+    fn image_format(self) -> ImageFormat {
+        match self {
+            Format::Hdr => ImageFormat::Hdr,
+            Format::Exr => ImageFormat::OpenExr,
+        }
+    }
+}
+
+/// What the decoder may allocate: the decoded image at the texel limit as RGBA `f32`
+/// (16 bytes a texel), twice over for the decoder's own buffers.
+const MAX_DECODER_BYTES: u64 = 32 * MAX_ENVIRONMENT_TEXELS;
+
+/// The size and linear texels of an HDR or EXR file's bytes.
+///
+/// The header's size is checked against the texel limit before anything is decoded.
+/// Components must be finite and at most [`MAX_RADIANCE`]; negative ones (which some
+/// filters leave behind) are read as 0. A decoder that panics on a corrupt file is reported
+/// as an error, not a crash.
+pub(super) fn decode(bytes: &[u8], format: Format) -> Result<(u32, u32, Vec<Color>), String> {
+    let reader = || {
+        let mut reader = ImageReader::with_format(Cursor::new(bytes), format.image_format());
+        let mut limits = Limits::default();
+        limits.max_alloc = Some(MAX_DECODER_BYTES);
+        reader.limits(limits);
+        reader
+    };
+    let (width, height) = reader().into_dimensions().map_err(|e| describe(&e))?;
+    limits::environment_texels(width, height)?;
+    let decoded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| reader().decode()))
+        .map_err(|_| "the decoder failed on it (the file is corrupt)".to_string())?
+        .map_err(|e| describe(&e))?
+        .into_rgb32f();
+    if decoded.width() != width || decoded.height() != height {
+        return Err(format!(
+            "its header says {width} × {height} texels but {} × {} were decoded",
+            decoded.width(),
+            decoded.height()
+        ));
+    }
+    let mut texels = Vec::with_capacity(decoded.as_raw().len() / 3);
+    for (i, rgb) in decoded.as_raw().chunks_exact(3).enumerate() {
+        let c = Color::new(f64::from(rgb[0]), f64::from(rgb[1]), f64::from(rgb[2]));
+        if !c.is_finite() || c.max_element() > MAX_RADIANCE {
+            let (x, y) = (i % width as usize, i / width as usize);
+            return Err(format!(
+                "texel ({x}, {y}) is ({}, {}, {}): components must be finite and at most {}",
+                rgb[0],
+                rgb[1],
+                rgb[2],
+                limits::fmt_number(MAX_RADIANCE)
+            ));
+        }
+        texels.push(c.max(Color::ZERO));
+    }
+    Ok((width, height, texels))
+}
+
+/// The decoder's error in words (the caller names the file).
+fn describe(e: &image::ImageError) -> String {
+    match e {
+        image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            "the file is cut short".into()
+        }
+        image::ImageError::Limits(_) => {
+            format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels, 8192 × 4096)")
+        }
+        _ => e.to_string(),
+    }
+}
