@@ -154,7 +154,9 @@ pub(crate) fn build(
         acceleration: crate::accel::Accel::List { count: 0 },
         mesh_files,
     };
-    Ok((scene, ck.warnings))
+    let mut warnings = ck.warnings;
+    warnings.extend(super::unused::warnings(spec));
+    Ok((scene, warnings))
 }
 
 /// The materials (named ones first, in name order; inline ones appended as objects use

@@ -21,6 +21,7 @@ mod file;
 pub mod locate;
 mod mesh;
 pub mod spec;
+mod unused;
 
 pub use error::{Diagnostic, SceneError};
 pub use file::read_regular_file;

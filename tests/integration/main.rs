@@ -22,6 +22,7 @@ mod pixels;
 mod robustness;
 mod scene_errors;
 mod scene_limits;
+mod scene_warnings;
 mod schemas;
 mod shading;
 mod snapshots;
