@@ -32,8 +32,31 @@ pub(crate) fn warnings(spec: &SceneSpec) -> Vec<Problem> {
             out.add(&p.key("color"), "is black: the light adds nothing to the scene");
         }
     }
+    rays_per_hit(&mut out, spec, &root.key("settings"));
     materials(&mut out, spec, &root);
     out.0
+}
+
+/// `light_samples` without an area light, `glossy_samples` without a rough material.
+fn rays_per_hit(out: &mut Warnings, spec: &SceneSpec, p: &JsonPath) {
+    let s = &spec.settings;
+    if s.light_samples > 1 && !spec.lights.iter().any(|l| l.kind != super::spec::LightKind::Point) {
+        out.add(
+            &p.key("light_samples"),
+            "does nothing: every light is a point, and a point light needs one shadow ray",
+        );
+    }
+    let inline = spec.objects.iter().filter_map(|o| match &o.material {
+        Some(MaterialRef::Inline(m)) => Some(m),
+        _ => None,
+    });
+    let rough = spec.materials.values().chain(inline).any(|m| m.roughness.is_some_and(|r| r > 0.0));
+    if s.glossy_samples > 1 && !rough {
+        out.add(
+            &p.key("glossy_samples"),
+            "does nothing: no material has a roughness above 0, so every reflection is a mirror's",
+        );
+    }
 }
 
 #[derive(Default)]

@@ -201,3 +201,45 @@ fn the_hdr_scene_renders_with_its_sun_in_the_mirror() {
     let brightest = image.pixels.iter().map(|c| c.max_element()).fold(0.0, f32::max);
     assert!(brightest > 1.0, "the sun's reflection is brighter than white: {brightest}");
 }
+
+#[test]
+fn the_exr_and_the_hdr_sky_are_the_same_sky() {
+    // scripts/make-hdr-sky.py writes the same radiance to both files: 32-bit floats in the
+    // EXR, 8-bit mantissas with a shared exponent (under 1% off) in the HDR.
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let load = |file: &str| Environment::load(&root.join(file), 1.0, 0.0).unwrap();
+    let (hdr, exr) = (load("sky.hdr"), load("sky.exr"));
+    for k in 0..400 {
+        // Directions spread over the sphere (a Fibonacci lattice), the sun included below.
+        let y = 1.0 - (f64::from(k) + 0.5) / 200.0;
+        let r = (1.0 - y * y).sqrt();
+        let phi = f64::from(k) * PI * (3.0 - 5f64.sqrt());
+        let d = DVec3::new(r * phi.cos(), y, r * phi.sin());
+        let (a, b) = (hdr.lookup(d), exr.lookup(d));
+        assert!((a - b).abs().max_element() <= 0.01 * b.max_element() + 1e-6, "{d}: hdr {a} exr {b}");
+    }
+    let sun = DVec3::new(0.433, 0.5, 0.75).normalize();
+    assert!(exr.lookup(sun).max_element() > 500.0);
+}
+
+#[test]
+fn the_direction_map_shows_every_miss_its_own_direction() {
+    // maps/directions.exr holds 4 (0.5 + 0.5 d) at each texel's direction d, and the scene
+    // sees it at intensity 1/4: a ray that misses returns 0.5 + 0.5 d, up to the bilinear
+    // blend of 32 × 16 texels.
+    let scene =
+        Scene::from_json_file(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/directions.json"))
+            .unwrap()
+            .with_image_size(32, 24);
+    for (x, y) in [(0, 0), (31, 0), (0, 23), (31, 23), (16, 1), (2, 12)] {
+        let trace = rayscope::trace_pixel(&scene, x, y).unwrap();
+        let ray = &trace.tree().rays[0];
+        assert!(ray.hit.is_none(), "({x}, {y}) misses the ball");
+        let expected = Color::splat(0.5) + 0.5 * ray.direction;
+        assert!(
+            (trace.color - expected).abs().max_element() < 0.02,
+            "({x}, {y}): {} vs {expected}",
+            trace.color
+        );
+    }
+}

@@ -264,8 +264,10 @@ fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
     let scene = load(&path);
     let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
     assert_eq!(names, ["m[0]", "m[3]"], "the triangles keep their numbers in the file");
-    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
-    let w = scene.warnings[0].to_string();
+    // (The shared scene's unused "glass" material gets its own warning.)
+    let mesh: Vec<_> = scene.warnings.iter().filter(|w| w.path.starts_with("objects")).collect();
+    assert_eq!(mesh.len(), 1, "{:?}", scene.warnings);
+    let w = mesh[0].to_string();
     assert!(
         w.contains(
             "scene.json: line 9, column 1: objects[0]: 2 of the 4 triangles of model.obj are degenerate"

@@ -10,7 +10,7 @@ const IDLE: &str = r#"{
   "background": [0.2, 0.3, 0.4],
   "environment": { "image": "environment.png" },
   "settings": { "max_depth": 0, "cutoff": 0.01, "tolerance": 0.01, "min_samples": 4,
-                "grid_resolution": [4, 4, 4], "accel": "bvh" },
+                "grid_resolution": [4, 4, 4], "accel": "bvh", "light_samples": 4 },
   "lights": [ { "position": [0, 5, 0], "intensity": 0 }, { "position": [0, 5, 5], "color": [0, 0, 0] } ],
   "materials": {
     "unused": { "roughness": 0.3, "ior": 1.3 },
@@ -25,7 +25,7 @@ const IDLE: &str = r#"{
 /// A scene with the camera fields that need samples, at one sample per pixel.
 const PINHOLE: &str = r#"{
   "camera": { "aperture": 0, "focus_distance": 3 },
-  "settings": { "sampler": "random", "min_samples": 4, "tolerance": 0.1, "samples_per_pixel": 8 },
+  "settings": { "sampler": "random", "min_samples": 4, "tolerance": 0.1, "samples_per_pixel": 8, "glossy_samples": 4 },
   "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1 } ]
 }"#;
 
