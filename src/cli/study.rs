@@ -30,14 +30,7 @@ pub struct Request<'a> {
     pub out: &'a Path,
 }
 
-/// The default reference sample count: 16 times the largest measured count (its error is
-/// then a quarter of the smallest measured one for plain Monte Carlo, far less for
-/// stratified), at least 1024, at most the sample limit.
-#[must_use]
-pub fn default_reference_spp(spp: &[u32]) -> u32 {
-    let max = spp.iter().copied().max().unwrap_or(1);
-    max.saturating_mul(16).clamp(1024, rayscope::limits::MAX_SAMPLES)
-}
+pub use rayscope::study::default_reference_spp;
 
 /// Runs the study.
 pub fn run(req: &Request<'_>) -> Result<ExitCode> {
@@ -93,7 +86,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
     // One error image per configuration, all on the scale of the largest error shown.
     let maps: Vec<Vec<f64>> =
         measured.iter().map(|m| metrics::error_map(&m.image, &reference.image)).collect();
-    let scale = percentile(maps.iter().flatten().copied(), 0.99).max(1e-6);
+    let scale = metrics::error_scale(&maps);
     for (m, map) in measured.iter().zip(&maps) {
         let pixmap = rayscope::heatmap::draw_values(
             req.scene.camera.width,
@@ -214,16 +207,6 @@ fn csv_field(s: &str) -> String {
 /// A method name as a file-name word.
 fn file_word(s: &str) -> String {
     s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '-' }).collect()
-}
-
-/// The `q` quantile of `values` (0 for none).
-fn percentile(values: impl Iterator<Item = f64>, q: f64) -> f64 {
-    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
 /// Prints each method's slope and efficiency.

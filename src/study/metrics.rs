@@ -54,6 +54,18 @@ pub fn error_map(image: &Image, reference: &Image) -> Vec<f64> {
         .collect()
 }
 
+/// The top of a set of error images' shared colour scale: the 99th percentile of their
+/// finite values, so a few extreme pixels do not leave the rest dark (at least 1e-6).
+#[must_use]
+pub fn error_scale(maps: &[Vec<f64>]) -> f64 {
+    let mut v: Vec<f64> = maps.iter().flatten().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return 1e-6;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * 0.99).round() as usize].max(1e-6)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,5 +89,13 @@ mod tests {
         let rel = (0.25 / (0.25 + 0.01) + 0.25 / (0.5625 + 0.01)) / 4.0;
         assert!((rel_mse(&a, &r) - rel).abs() < 1e-12);
         assert_eq!(error_map(&a, &r), vec![0.0, 0.5, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn the_error_scale_is_the_99th_percentile_of_every_map() {
+        let maps = vec![(0..=50).map(f64::from).collect::<Vec<_>>(), (51..=100).map(f64::from).collect()];
+        assert_eq!(error_scale(&maps), 99.0);
+        assert_eq!(error_scale(&[vec![f64::NAN, 0.0]]), 1e-6, "never 0, NaN left out");
+        assert_eq!(error_scale(&[]), 1e-6);
     }
 }

@@ -263,6 +263,16 @@ pub fn reference_key(scene: &Scene, spp: u32, sampler: Sampler) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
+/// The reference's samples per pixel when none is given: 16 times the largest measured
+/// count (its error is then a quarter of the smallest measured one for plain Monte Carlo,
+/// far less for stratified), at least 1024, at most the sample limit. `rayscope study` and
+/// the app's Study panel both use it.
+#[must_use]
+pub fn default_reference_spp(spp: &[u32]) -> u32 {
+    let max = spp.iter().copied().max().unwrap_or(1);
+    max.saturating_mul(16).clamp(1024, crate::limits::MAX_SAMPLES)
+}
+
 /// Renders the reference: `spp` stratified samples per pixel, every pixel all of them
 /// (its error falls fastest of
 /// the unbiased samplers on every kind of pixel, and it is not one of the point sets whose

@@ -163,25 +163,26 @@ fn wait_for_render(h: &mut Harness<'static, RayscopeUi>) {
     h.run();
 }
 
+/// A press and release of the primary button at `at`, as a user clicks.
+pub(super) fn click(h: &mut Harness<'static, RayscopeUi>, at: egui::Pos2) {
+    h.event(egui::Event::PointerMoved(at));
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        });
+        h.step();
+    }
+    h.run();
+}
+
 /// Clicks the centre of the render, as a user would.
 fn click_render_centre(h: &mut Harness<'static, RayscopeUi>) {
     wait_for_render(h);
     let centre = h.get_by_label("Render").rect().center();
-    h.event(egui::Event::PointerMoved(centre));
-    h.event(egui::Event::PointerButton {
-        pos: centre,
-        button: egui::PointerButton::Primary,
-        pressed: true,
-        modifiers: Default::default(),
-    });
-    h.step();
-    h.event(egui::Event::PointerButton {
-        pos: centre,
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: Default::default(),
-    });
-    h.run();
+    click(h, centre);
 }
 
 #[test]
@@ -486,17 +487,7 @@ fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
     // ray is drawn.
     let p = h.state().state.prediction.clone().expect("step 1 predicts a ray");
     let at = h.get_by_label("Cross-section diagram").rect().center();
-    h.event(egui::Event::PointerMoved(at));
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Default::default(),
-        });
-        h.step();
-    }
-    h.run();
+    click(&mut h, at);
     let state = &h.state().state;
     assert!(state.prediction.as_ref().unwrap().guess.is_some(), "the click was not taken as a guess");
     assert_eq!(state.step, p.reveal);

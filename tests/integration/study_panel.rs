@@ -1,6 +1,7 @@
 //! The app's Study panel: the study job through its commands (no window), the chart's
 //! geometry, and the panel itself driven with egui_kittest.
 
+use super::app::click;
 use super::common::scene_path;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -215,20 +216,6 @@ fn each_method_gets_its_fitted_line_and_slope_in_the_legend() {
 }
 
 // ---- The panel in the real UI, driven with egui_kittest ----
-
-fn click(h: &mut Harness<'static, RayscopeUi>, at: egui::Pos2) {
-    h.event(egui::Event::PointerMoved(at));
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Default::default(),
-        });
-        h.step();
-    }
-    h.run();
-}
 
 #[test]
 fn the_panel_runs_a_study_and_a_click_on_a_point_shows_its_images() {

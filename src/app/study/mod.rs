@@ -95,13 +95,7 @@ pub fn parse_spp(text: &str) -> Result<Vec<u32>, String> {
     Ok(counts)
 }
 
-/// The reference's samples per pixel when none is given, as `rayscope study` chooses it:
-/// 16 times the largest measured count, at least 1024, at most the sample limit.
-#[must_use]
-pub fn default_reference_spp(spp: &[u32]) -> u32 {
-    let max = spp.iter().copied().max().unwrap_or(1);
-    max.saturating_mul(16).clamp(1024, crate::limits::MAX_SAMPLES)
-}
+pub use crate::study::default_reference_spp;
 
 /// A checked study: what the form asked for.
 #[derive(Debug, Clone, PartialEq)]
@@ -225,7 +219,7 @@ impl StudyResults {
         self.rows = self.measured.iter().map(|m| m.row.clone()).collect();
         mark_pareto(&mut self.rows);
         self.fits = fits(&self.rows);
-        self.error_scale = percentile(self.errors.iter().flatten().copied(), 0.99).max(1e-6);
+        self.error_scale = crate::study::metrics::error_scale(&self.errors);
     }
 
     /// Pixel `(x, y)` of configuration `index`: its error and both colours.
@@ -250,16 +244,6 @@ impl StudyResults {
     pub fn chart_points(&self) -> Vec<Option<[f64; 2]>> {
         self.rows.iter().map(chart::point).collect()
     }
-}
-
-/// The `q` quantile of the finite `values` (0 for none).
-fn percentile(values: impl Iterator<Item = f64>, q: f64) -> f64 {
-    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
 /// Everything the Study panel can do.
