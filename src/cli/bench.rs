@@ -70,6 +70,35 @@ fn time(runs: usize, mut f: impl FnMut() -> Rendered) -> (f64, Rendered) {
     (median(samples), last)
 }
 
+/// A candidate timed against a baseline in alternating runs (baseline, candidate, baseline,
+/// …) after one warm-up call of each, so that a change in the machine's load between
+/// them falls on both: the medians of each one's seconds, the median of the per-pair
+/// ratios baseline / candidate (above 1: the candidate is faster), and the candidate's
+/// last result.
+fn paired(
+    runs: usize,
+    mut baseline: impl FnMut() -> Rendered,
+    mut candidate: impl FnMut() -> Rendered,
+) -> (f64, f64, f64, Rendered) {
+    let secs = |f: &mut dyn FnMut() -> Rendered| {
+        let start = Instant::now();
+        let r = f();
+        (start.elapsed().as_secs_f64(), r)
+    };
+    drop(baseline());
+    let mut last = candidate();
+    let (mut base, mut cand, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..runs.max(1) {
+        let (b, _) = secs(&mut baseline);
+        let (c, r) = secs(&mut candidate);
+        last = r;
+        base.push(b);
+        cand.push(c);
+        ratios.push(b / c.max(f64::MIN_POSITIVE));
+    }
+    (median(base), median(cand), median(ratios), last)
+}
+
 fn pool(threads: usize) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start the thread pool")
 }
@@ -266,8 +295,7 @@ pub fn accel(
         let loaded = Scene::from_json_file(&file)?.with_image_size(width, height);
         // The baseline of the ratios, measured in this run whether or not it is listed.
         let bvh = loaded.clone().with_accel(AccelKind::Bvh);
-        let (b1, reference) = one.install(|| time(runs, || render_with(&bvh, || NoObserver, &|| {})));
-        let (bn, _) = many.install(|| time(runs, || render_with(&bvh, || NoObserver, &|| {})));
+        let reference = one.install(|| render_with(&bvh, || NoObserver, &|| {}));
         for &kind in kinds {
             let started = Instant::now();
             let scene = loaded.clone().with_accel(kind);
@@ -278,8 +306,11 @@ pub fn accel(
             } else {
                 runs
             };
-            let (t1, r) = one.install(|| time(k_runs, || render_with(&scene, || NoObserver, &|| {})));
-            let (tn, _) = many.install(|| time(k_runs, || render_with(&scene, || NoObserver, &|| {})));
+            // Each structure alternates with the baseline, so that the ratio compares runs
+            // made under the same load.
+            let render = |s: &Scene| render_with(s, || NoObserver, &|| {});
+            let (_, t1, ratio1, r) = one.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
+            let (_, tn, ration, _) = many.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
             anyhow::ensure!(
                 r.image == reference.image,
                 "{}: --accel {} gives another image than bvh (a bug: please report it)",
@@ -302,14 +333,16 @@ pub fn accel(
                 tests / rays.max(1.0),
                 rays / t1 / 1e6,
                 rays / tn / 1e6,
-                b1 / t1,
-                bn / tn
+                ratio1,
+                ration
             )?;
         }
     }
     outln!("")?;
     outln!("tests/ray: box and primitive tests over all rays (shadow rays stop at their first blocker).")?;
-    outln!("vs bvh: the bvh's time over this structure's, both measured in this run (above 1: faster).")?;
+    outln!(
+        "vs bvh: the median over alternating runs of the bvh's time over this structure's, measured in this run (above 1: faster)."
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -340,4 +373,45 @@ fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Resu
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::RefCell;
+
+    fn nothing() -> Rendered {
+        Rendered {
+            image: rayscope::Image::new(1, 1),
+            stats: rayscope::tracer::RayStats::default(),
+            budget_exhausted_pixels: 0,
+            samples: 0,
+        }
+    }
+
+    #[test]
+    fn the_baseline_and_the_candidate_alternate_after_a_warm_up_of_each() {
+        let log = RefCell::new(String::new());
+        let (b, c, ratio, _) = paired(
+            3,
+            || {
+                log.borrow_mut().push('b');
+                nothing()
+            },
+            || {
+                log.borrow_mut().push('c');
+                std::thread::sleep(std::time::Duration::from_millis(2));
+                nothing()
+            },
+        );
+        assert_eq!(log.into_inner(), "bcbcbcbc");
+        assert!(c >= 0.002 && b < c, "medians {b} and {c}");
+        assert!(ratio > 0.0 && ratio < 1.0, "the slower candidate's ratio is below 1: {ratio}");
+    }
+
+    #[test]
+    fn a_median_is_the_middle_value_or_the_mean_of_the_two_middle_ones() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+    }
 }
