@@ -70,8 +70,8 @@ fn time(runs: usize, mut f: impl FnMut() -> Rendered) -> (f64, Rendered) {
     (median(samples), last)
 }
 
-/// A candidate timed against a baseline in alternating runs (baseline, candidate, baseline,
-/// …) after one warm-up call of each, so that a change in the machine's load between
+/// A candidate timed against a baseline in alternating runs (baseline, candidate,
+/// candidate, baseline, …) after one warm-up call of each, so that a change in the machine's load between
 /// them falls on both: the medians of each one's seconds, the median of the per-pair
 /// ratios baseline / candidate (above 1: the candidate is faster), and the candidate's
 /// last result.
@@ -88,9 +88,17 @@ fn paired(
     drop(baseline());
     let mut last = candidate();
     let (mut base, mut cand, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..runs.max(1) {
-        let (b, _) = secs(&mut baseline);
-        let (c, r) = secs(&mut candidate);
+    for run in 0..runs.max(1) {
+        // ABBA order: which one goes first alternates, so neither gains from going second.
+        let (b, c, r) = if run % 2 == 0 {
+            let (b, _) = secs(&mut baseline);
+            let (c, r) = secs(&mut candidate);
+            (b, c, r)
+        } else {
+            let (c, r) = secs(&mut candidate);
+            let (b, _) = secs(&mut baseline);
+            (b, c, r)
+        };
         last = r;
         base.push(b);
         cand.push(c);
@@ -390,7 +398,7 @@ mod tests {
     }
 
     #[test]
-    fn the_baseline_and_the_candidate_alternate_after_a_warm_up_of_each() {
+    fn the_baseline_and_the_candidate_alternate_in_abba_order_after_a_warm_up_of_each() {
         let log = RefCell::new(String::new());
         let (b, c, ratio, _) = paired(
             3,
@@ -404,7 +412,7 @@ mod tests {
                 nothing()
             },
         );
-        assert_eq!(log.into_inner(), "bcbcbcbc");
+        assert_eq!(log.into_inner(), "bcbccbbc");
         assert!(c >= 0.002 && b < c, "medians {b} and {c}");
         assert!(ratio > 0.0 && ratio < 1.0, "the slower candidate's ratio is below 1: {ratio}");
     }
