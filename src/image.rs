@@ -184,6 +184,9 @@ impl Image {
         let mut encoder = png::Encoder::new(&mut w, self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
+        // fdeflate's fast mode: on rtiow-final at 1024x576 the render command takes 6% less
+        // time than with the default, for a file 11% larger.
+        encoder.set_compression(png::Compression::Fast);
         let mut writer = encoder.write_header().map_err(encode)?;
         let mut stream = writer.stream_writer().map_err(encode)?;
         for rows in self.pixels.chunks(band_rows * self.width as usize) {
