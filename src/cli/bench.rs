@@ -57,54 +57,53 @@ fn median(mut xs: Vec<f64>) -> f64 {
     if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 }
 }
 
+/// The seconds one call of `f` takes, and its result.
+fn timed<R>(f: impl FnOnce() -> R) -> (f64, R) {
+    let start = Instant::now();
+    let r = f();
+    (start.elapsed().as_secs_f64(), r)
+}
+
 /// Median seconds of `runs` calls of `f`, after one warm-up call.
 fn time(runs: usize, mut f: impl FnMut() -> Rendered) -> (f64, Rendered) {
     let mut last = f();
     let samples = (0..runs.max(1))
         .map(|_| {
-            let start = Instant::now();
-            last = f();
-            start.elapsed().as_secs_f64()
+            let (secs, r) = timed(&mut f);
+            last = r;
+            secs
         })
         .collect();
     (median(samples), last)
 }
 
 /// A candidate timed against a baseline in alternating runs (baseline, candidate,
-/// candidate, baseline, …) after one warm-up call of each, so that a change in the machine's load between
-/// them falls on both: the medians of each one's seconds, the median of the per-pair
-/// ratios baseline / candidate (above 1: the candidate is faster), and the candidate's
-/// last result.
+/// candidate, baseline, …) after one warm-up call of each, so that a change in the
+/// machine's load falls on both. Returns the candidate's median seconds, the median of the
+/// per-pair ratios baseline / candidate (above 1: the candidate is faster), and the
+/// candidate's last result.
 fn paired(
     runs: usize,
     mut baseline: impl FnMut() -> Rendered,
     mut candidate: impl FnMut() -> Rendered,
-) -> (f64, f64, f64, Rendered) {
-    let secs = |f: &mut dyn FnMut() -> Rendered| {
-        let start = Instant::now();
-        let r = f();
-        (start.elapsed().as_secs_f64(), r)
-    };
+) -> (f64, f64, Rendered) {
     drop(baseline());
     let mut last = candidate();
-    let (mut base, mut cand, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut secs, mut ratios) = (Vec::new(), Vec::new());
     for run in 0..runs.max(1) {
         // ABBA order: which one goes first alternates, so neither gains from going second.
-        let (b, c, r) = if run % 2 == 0 {
-            let (b, _) = secs(&mut baseline);
-            let (c, r) = secs(&mut candidate);
-            (b, c, r)
+        let (b, (c, r)) = if run % 2 == 0 {
+            let b = timed(&mut baseline).0;
+            (b, timed(&mut candidate))
         } else {
-            let (c, r) = secs(&mut candidate);
-            let (b, _) = secs(&mut baseline);
-            (b, c, r)
+            let c = timed(&mut candidate);
+            (timed(&mut baseline).0, c)
         };
         last = r;
-        base.push(b);
-        cand.push(c);
+        secs.push(c);
         ratios.push(b / c.max(f64::MIN_POSITIVE));
     }
-    (median(base), median(cand), median(ratios), last)
+    (median(secs), median(ratios), last)
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool> {
@@ -317,8 +316,8 @@ pub fn accel(
             // Each structure alternates with the baseline, so that the ratio compares runs
             // made under the same load.
             let render = |s: &Scene| render_with(s, || NoObserver, &|| {});
-            let (_, t1, ratio1, r) = one.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
-            let (_, tn, ration, _) = many.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
+            let (t1, ratio_1, r) = one.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
+            let (tn, ratio_n, _) = many.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
             anyhow::ensure!(
                 r.image == reference.image,
                 "{}: --accel {} gives another image than bvh (a bug: please report it)",
@@ -341,8 +340,8 @@ pub fn accel(
                 tests / rays.max(1.0),
                 rays / t1 / 1e6,
                 rays / tn / 1e6,
-                ratio1,
-                ration
+                ratio_1,
+                ratio_n
             )?;
         }
     }
@@ -400,7 +399,7 @@ mod tests {
     #[test]
     fn the_baseline_and_the_candidate_alternate_in_abba_order_after_a_warm_up_of_each() {
         let log = RefCell::new(String::new());
-        let (b, c, ratio, _) = paired(
+        let (c, ratio, _) = paired(
             3,
             || {
                 log.borrow_mut().push('b');
@@ -413,7 +412,7 @@ mod tests {
             },
         );
         assert_eq!(log.into_inner(), "bcbccbbc");
-        assert!(c >= 0.002 && b < c, "medians {b} and {c}");
+        assert!(c >= 0.002, "the candidate's median {c} s");
         assert!(ratio > 0.0 && ratio < 1.0, "the slower candidate's ratio is below 1: {ratio}");
     }
 

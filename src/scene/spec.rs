@@ -323,12 +323,18 @@ impl JsonSchema for MaterialRef {
     }
 
     fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
-        let inline = generator.subschema_for::<MaterialSpec>();
-        schemars::json_schema!({
-            "description": "The name of an entry of `materials`, or a material inline.",
-            "anyOf": [{ "type": "string" }, inline]
-        })
+        plain_or(
+            "The name of an entry of `materials`, or a material inline.",
+            "string",
+            generator.subschema_for::<MaterialSpec>(),
+        )
     }
+}
+
+/// The schema of a field written either as a plain JSON value of type `plain` or as
+/// `other` (the hand-written `Deserialize` impls above and below accept exactly these two).
+fn plain_or(description: &str, plain: &str, other: schemars::Schema) -> schemars::Schema {
+    schemars::json_schema!({ "description": description, "anyOf": [{ "type": plain }, other] })
 }
 
 impl Serialize for MaterialRef {
@@ -412,11 +418,11 @@ impl JsonSchema for ScaleSpec {
     }
 
     fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
-        let axes = generator.subschema_for::<Vec3Spec>();
-        schemars::json_schema!({
-            "description": "One factor for every axis, or one per axis `[sx, sy, sz]`.",
-            "anyOf": [{ "type": "number" }, axes]
-        })
+        plain_or(
+            "One factor for every axis, or one per axis `[sx, sy, sz]`.",
+            "number",
+            generator.subschema_for::<Vec3Spec>(),
+        )
     }
 }
 
