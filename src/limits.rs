@@ -141,14 +141,25 @@ pub fn ray_budget(value: u64) -> Result<u64, String> {
     between(value, 1, MAX_RAY_BUDGET, " rays")
 }
 
-/// A name shown by the debugger.
+/// A name shown by the debugger: not empty, at most [`MAX_NAME_CHARS`] characters, and
+/// no control characters (names are printed to terminals, where an escape sequence would
+/// be obeyed, and drawn in the app).
 pub fn name(value: &str) -> Result<&str, String> {
     let chars = value.chars().count();
     if chars > MAX_NAME_CHARS {
-        Err(format!("must be at most {MAX_NAME_CHARS} characters, got {chars}"))
-    } else {
-        Ok(value)
+        return Err(format!("must be at most {MAX_NAME_CHARS} characters, got {chars}"));
     }
+    if value.is_empty() {
+        return Err("must not be empty (leave the name out instead)".into());
+    }
+    if let Some((i, c)) = value.chars().enumerate().find(|(_, c)| c.is_control()) {
+        return Err(format!(
+            "must not contain control characters; character {} is U+{:04X}",
+            i + 1,
+            u32::from(c)
+        ));
+    }
+    Ok(value)
 }
 
 /// Hits farther along a ray than this are ignored. With every coordinate within

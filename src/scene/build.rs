@@ -251,7 +251,7 @@ impl Meshes {
             return ck.error(
                 &file_path,
                 format!(
-                    "its {} triangles would bring the scene's meshes to {}, more than the limit of {}                      for one scene",
+                    "its {} triangles would bring the scene's meshes to {}, more than the limit of {} for one scene",
                     source.triangles,
                     self.triangles + source.triangles,
                     limits::MAX_SCENE_MESH_TRIANGLES

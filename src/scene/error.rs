@@ -18,6 +18,19 @@ pub struct Diagnostic {
     pub message: String,
 }
 
+/// How many problems `diagnostics` stand for: the last one may say that more like the
+/// ones shown were found and not shown (a scene with thousands of bad objects).
+#[must_use]
+pub fn problem_count(diagnostics: &[Diagnostic]) -> usize {
+    let hidden = diagnostics.last().and_then(|d| {
+        d.message.strip_prefix("and ")?.strip_suffix(" more like these, not shown")?.parse::<usize>().ok()
+    });
+    match hidden {
+        Some(n) => diagnostics.len() - 1 + n,
+        None => diagnostics.len(),
+    }
+}
+
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -14,6 +14,7 @@
 //! The full format, with an example of every type, is in `docs/scene-format.md`; the
 //! types themselves are in [`spec`].
 
+mod arrays;
 mod build;
 pub mod decisions;
 mod error;
@@ -23,7 +24,7 @@ mod mesh;
 pub mod spec;
 mod unused;
 
-pub use error::{Diagnostic, SceneError};
+pub use error::{Diagnostic, SceneError, problem_count};
 pub use file::read_regular_file;
 pub use spec::SceneSpec;
 
@@ -400,6 +401,19 @@ fn plural(kind: &str) -> &'static str {
 
 /// Deserialises, keeping the JSON path and position of the first error.
 fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
+    // serde would read an object's fields from an array by position; the format has none.
+    if let Ok(document) = serde_json::from_str::<serde_json::Value>(src)
+        && let Some(path) = arrays::first_array_for_object(&document)
+    {
+        let (line, column) = line_column(src, locate(src, &path));
+        return Err(SceneError::Invalid(vec![Diagnostic {
+            file: file.into(),
+            line,
+            column,
+            path: path.to_string(),
+            message: "expected an object ({ \"key\": value, … }), found an array".into(),
+        }]));
+    }
     let mut de = serde_json::Deserializer::from_str(src);
     let result: Result<SceneSpec, _> = serde_path_to_error::deserialize(&mut de);
     let spec = result.map_err(|e| {
@@ -415,12 +429,18 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
         } else {
             line_column(src, locate(src, &path))
         };
+        let message = match not_a_json_number(src, line, column) {
+            Some(word) if message == "expected value" || message == "invalid number" => {
+                format!("{word} is not a JSON number: write a finite number")
+            }
+            _ => tidy(&message),
+        };
         SceneError::Invalid(vec![Diagnostic {
             file: file.into(),
             line,
             column,
             path: path.to_string(),
-            message: tidy(&message),
+            message,
         }])
     })?;
     // Trailing garbage after the document is an error too.
@@ -462,6 +482,44 @@ fn tidy(message: &str) -> String {
         rest = &body[close + 1..];
     }
     out.push_str(rest);
+    plain_words(&out)
+}
+
+/// `NaN` or `Infinity` (as JavaScript writes them) at 1-based `line` and `column` of
+/// `src`: JSON has no such numbers, and serde only says it expected a value there.
+fn not_a_json_number(src: &str, line: usize, column: usize) -> Option<&'static str> {
+    let text = src.lines().nth(line.checked_sub(1)?)?;
+    // serde points at the word, or just after a sign before it.
+    let at: String = text.chars().skip(column.saturating_sub(2)).take(10).collect();
+    let at = at.trim_start_matches([' ', ':', ',', '[', '-', '+']);
+    ["NaN", "Infinity", "nan", "inf"]
+        .into_iter()
+        .find(|w| at.starts_with(w))
+        .map(|w| if w.starts_with('N') || w.starts_with('n') { "NaN" } else { "Infinity" })
+}
+
+/// serde's words for what it expected, in the scene format's terms: `struct CameraSpec`
+/// is "an object", `u32` a whole number in its range.
+fn plain_words(message: &str) -> String {
+    let mut out = message.to_owned();
+    if let Some(at) = out.find("expected struct ") {
+        let end = out[at + 16..]
+            .find(|c: char| !c.is_alphanumeric() && c != '_')
+            .map_or(out.len(), |e| at + 16 + e);
+        out.replace_range(at..end, "expected an object");
+    }
+    for (from, to) in [
+        ("expected u32", "expected a whole number from 0 to 4294967295"),
+        ("expected u64", "expected a whole number from 0 to 18446744073709551615"),
+        ("expected usize", "expected a whole number from 0 to 18446744073709551615"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected an array"),
+        ("invalid type: sequence", "invalid type: array"),
+        ("invalid type: map", "invalid type: object"),
+        ("invalid type: floating point", "invalid type: number with a fraction or exponent"),
+    ] {
+        out = out.replace(from, to);
+    }
     out
 }
 

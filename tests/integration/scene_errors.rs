@@ -106,7 +106,7 @@ fn numbers_too_large_for_a_double_and_wrong_types_are_reported() {
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0], "radius": 1 } ] }"#);
     assert!(e[0].ends_with("objects[0].center: expected 3 numbers [x, y, z], got 2"), "{}", e[0]);
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": "one" } ] }"#);
-    assert!(e[0].contains("objects[0].radius: invalid type: string \"one\", expected f64"), "{}", e[0]);
+    assert!(e[0].contains("objects[0].radius: invalid type: string \"one\", expected a number"), "{}", e[0]);
 }
 
 #[test]
@@ -183,7 +183,11 @@ fn a_wrong_number_of_elements_says_how_many_were_expected_and_given() {
         e[0]
     );
     let e = errors(r#"{ "lights": [ { "position": [0, "up", 0] } ] }"#);
-    assert!(e[0].contains("lights[0].position[1]: invalid type: string \"up\", expected f64"), "{}", e[0]);
+    assert!(
+        e[0].contains("lights[0].position[1]: invalid type: string \"up\", expected a number"),
+        "{}",
+        e[0]
+    );
 }
 
 #[test]
@@ -226,7 +230,13 @@ fn echoed_values_are_short() {
     let e = errors(r#"{ "camera": { "fov": 1e308 } }"#);
     assert!(e[0].ends_with("camera.fov: must be between 0 and 180 degrees, got 1e308"), "{}", e[0]);
     let e = errors(r#"{ "camera": { "width": 1e308 } }"#);
-    assert!(e[0].contains("camera.width: invalid type: floating point `1e308`, expected u32"), "{}", e[0]);
+    assert!(
+        e[0].contains(
+            "camera.width: invalid type: number with a fraction or exponent `1e308`, expected a whole number from 0 to 4294967295"
+        ),
+        "{}",
+        e[0]
+    );
     let long = "x".repeat(1_000_000);
     for src in [
         format!(
@@ -341,4 +351,73 @@ fn an_overflowing_camera_names_the_real_cause() {
     assert!(s.is_ok(), "{:?}", s.err().map(|e| e.to_string()));
     let e = errors(r#"{ "camera": { "position": [1e-300, 0, 0], "look_at": [2e-300, 0, 0] } }"#);
     assert!(e[0].contains("camera.look_at: is too close to camera.position"), "{}", e[0]);
+}
+
+#[test]
+fn an_array_where_the_format_has_an_object_is_an_error_where_it_is() {
+    // serde alone reads a struct from an array by position: these were accepted.
+    for (src, at) in [
+        ("[]", "line 1, column 1: (root)"),
+        (r#"["a name"]"#, "line 1, column 1: (root)"),
+        ("{\n  \"camera\": [[0, 0, 9], [0, 0, 0], [0, 1, 0], 170]\n}", "line 2, column 13: camera"),
+        (r#"{ "settings": [] }"#, "line 1, column 15: settings"),
+        (r#"{ "lights": [ [1, 2, 3] ] }"#, "line 1, column 15: lights[0]"),
+    ] {
+        let e = errors(src);
+        assert_eq!(e.len(), 1, "{src}: {e:?}");
+        assert!(
+            e[0].ends_with(&format!("{at}: expected an object ({{ \"key\": value, … }}), found an array")),
+            "{src}: {}",
+            e[0]
+        );
+    }
+}
+
+#[test]
+fn nan_and_infinity_are_named_and_serde_type_names_are_not() {
+    for (word, src) in [
+        ("NaN", r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": NaN } ] }"#),
+        ("Infinity", r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": -Infinity } ] }"#),
+        ("Infinity", r#"{ "camera": { "fov": Infinity } }"#),
+    ] {
+        let e = errors(src);
+        assert!(
+            e[0].contains(&format!("{word} is not a JSON number: write a finite number")),
+            "{src}: {}",
+            e[0]
+        );
+    }
+    let e = errors(r#"{ "camera": 5 }"#);
+    assert!(e[0].ends_with("camera: invalid type: integer `5`, expected an object"), "{}", e[0]);
+    let e = errors(r#"{ "settings": { "samples_per_pixel": 4294967296 } }"#);
+    assert!(e[0].contains("expected a whole number from 0 to 4294967295"), "{}", e[0]);
+    assert!(!e[0].contains("u32"), "{}", e[0]);
+}
+
+#[test]
+fn names_are_neither_empty_nor_terminal_control_sequences() {
+    let e =
+        errors(r#"{ "objects": [ { "type": "sphere", "name": "", "center": [0, 0, 0], "radius": 1 } ] }"#);
+    assert!(e[0].contains("objects[0].name: must not be empty"), "{}", e[0]);
+    let e = errors(r#"{ "name": "a\u001b]0;TITLE\u0007b" }"#);
+    assert!(e[0].contains("name: must not contain control characters; character 2 is U+001B"), "{}", e[0]);
+    let e = errors(r#"{ "lights": [ { "name": "sun\nmoon", "position": [0, 1, 0] } ] }"#);
+    assert!(
+        e[0].contains("lights[0].name: must not contain control characters; character 4 is U+000A"),
+        "{}",
+        e[0]
+    );
+    let e = errors(r#"{ "materials": { "": { "color": [1, 0, 0] } } }"#);
+    assert!(e[0].contains("the name must not be empty"), "{}", e[0]);
+}
+
+#[test]
+fn a_scene_with_thousands_of_problems_counts_them_all() {
+    let bad: Vec<String> =
+        (0..250).map(|_| r#"{ "type": "sphere", "center": [0, 0, 0], "radius": -1 }"#.to_string()).collect();
+    let src = format!(r#"{{ "objects": [ {} ] }}"#, bad.join(", "));
+    let e = Scene::from_json_str(&src, "bad.json").unwrap_err();
+    let d = e.diagnostics();
+    assert_eq!(d.len(), rayscope::limits::MAX_DIAGNOSTICS + 1, "the first ones located, the rest counted");
+    assert_eq!(rayscope::scene::problem_count(d), 250);
 }
