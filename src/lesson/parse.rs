@@ -42,12 +42,14 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
         .map(|p| p + 1)
         .ok_or_else(|| err(1, "the front matter has no closing `---` line".into()))?;
     let (mut title, mut lecture, mut scene) = (None, None, None);
+    let mut given = Given::default();
     for &(n, line) in &lines[1..close] {
         if line.trim().is_empty() {
             continue;
         }
         let (key, value) =
             split_key(line).ok_or_else(|| err(n, format!("expected `key: value`, got `{line}`")))?;
+        given.once(key, n).map_err(|what| err(n, what))?;
         let value = value.to_owned();
         match key {
             "title" => title = Some(value),
@@ -83,6 +85,21 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
         return Err(err(lines.len().max(1), "the lesson has no steps (each `## Heading` starts one)".into()));
     }
     Ok(Lesson { file: file.to_owned(), title, lecture, intro, steps })
+}
+
+/// The keys of one block (the front matter, a step's settings) seen so far, with their
+/// lines: a key given twice is an error, not the last one silently winning.
+#[derive(Default)]
+struct Given(Vec<(String, usize)>);
+
+impl Given {
+    fn once(&mut self, key: &str, line: usize) -> Result<(), String> {
+        if let Some((_, first)) = self.0.iter().find(|(k, _)| k == key) {
+            return Err(format!("`{key}` is given twice (first at line {first})"));
+        }
+        self.0.push((key.to_owned(), line));
+        Ok(())
+    }
 }
 
 fn is_heading(line: &str) -> bool {
@@ -121,6 +138,7 @@ fn parse_step(
     settings.show = Spanned { value: Anchor::Last, line: heading_line };
     let skip = lines.iter().position(|(_, l)| !l.trim().is_empty()).unwrap_or(lines.len());
     let mut i = skip;
+    let mut given = Given::default();
     while let Some(&(n, line)) = lines.get(i) {
         let Some((key, value)) = split_key(line) else { break };
         if !KEYS.contains(&key) {
@@ -132,6 +150,7 @@ fn parse_step(
                 ),
             ));
         }
+        given.once(key, n).map_err(|what| err(n, what))?;
         apply_setting(&mut settings, key, value, n).map_err(|what| err(n, format!("{key}: {what}")))?;
         i += 1;
     }

@@ -85,6 +85,16 @@ fn parse_errors_name_the_line() {
         ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n? Why?\n", 8, "no answer"),
         ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n! Because.\n", 8, "needs a question"),
         ("---\ntitle: T\nscene: x\n---\nno steps\n", 5, "no steps"),
+        (
+            "---\ntitle: T\nscene: x\ntitle: U\n---\n## S\npixel: 1, 1\n",
+            4,
+            "`title` is given twice (first at line 2)",
+        ),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_depth: 2\npixel: 2, 2\n",
+            8,
+            "`pixel` is given twice (first at line 6)",
+        ),
     ];
     for (src, line, what) in cases {
         let e = Lesson::from_str(src, "lessons/bad.md").unwrap_err();
