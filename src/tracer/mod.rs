@@ -214,6 +214,13 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 if light.is_area() { (light_samples, 1.0 / f64::from(light_samples)) } else { (1, 1.0) };
             let d = if light.is_area() { self.dims.reserve_2d() } else { 0 };
             for k in 0..rays {
+                if self.rays_left == 0 {
+                    // The budget is spent: the remaining shadow rays would each be refused
+                    // (and add nothing), so they are not even sampled. Only the cheap ambient
+                    // terms of the remaining lights are still added.
+                    self.budget_exhausted = true;
+                    break;
+                }
                 let target = if light.is_area() {
                     light.sample_point(self.dims.split_2d(d, k, rays))
                 } else {
@@ -307,6 +314,11 @@ impl<'a, O: Observer> Tracer<'a, O> {
             color += branch.factor * self.trace(&branch.ray, branch.kind, depth + 1, child_weight);
             if branch.kind == RayKind::Reflected {
                 for k in 1..glossy_rays {
+                    if self.rays_left == 0 {
+                        // Each further ray would be refused and add nothing.
+                        self.budget_exhausted = true;
+                        break;
+                    }
                     let u2 = self.dims.split_2d(glossy_dim, k, glossy_rays);
                     let dir = glossy(mirror, n, material.roughness, material.glossy, u2);
                     let again = scene.settings.methods.offset.spawn(surface, dir).at_time(ray.time);
