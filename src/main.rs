@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     ignore_file_size_signal();
+    remove_temporary_files_on_interrupt();
     match cli::run() {
         Ok(code) => code,
         // The reader of standard output went away (`| head`): that is not a failure.
@@ -27,4 +28,17 @@ fn ignore_file_size_signal() {
     unsafe {
         libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
+}
+
+/// Ctrl-C, `kill` and a closed terminal (SIGINT, SIGTERM, SIGHUP) end the run at once, as
+/// before, but first remove the temporary files of outputs not yet in place (a long
+/// `diagram --all-steps` stages thousands), so an interrupted run leaves the folder as it
+/// found it. The handler runs on its own thread; it waits for a set of files being renamed
+/// into place to finish. The exit status is 130, the shell's for an interrupted command.
+fn remove_temporary_files_on_interrupt() {
+    // A failure to install the handler (another one is installed) only loses the clean-up.
+    let _ = ctrlc::set_handler(|| {
+        rayscope::output::remove_temporary_files();
+        std::process::exit(130);
+    });
 }

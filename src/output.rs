@@ -6,11 +6,18 @@
 //! full disk, a file-size limit) removes the temporary file and leaves the old one whole.
 //! A [`StagedFiles`] set does the same for several files at once: nothing is renamed into
 //! place until every file of the set has been written.
+//!
+//! A symbolic link is written through (its target is replaced, the link stays); a device
+//! or a named pipe (`/dev/null`, a FIFO) is written in place, as a shell redirection would;
+//! a folder is refused. The temporary files of a run are remembered, so that a run
+//! interrupted by a signal can remove them ([`remove_temporary_files`]) and leave the
+//! folder as it found it.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{LazyLock, Mutex, MutexGuard};
 
 /// Why an output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -102,8 +109,43 @@ impl<W: Write> Write for Watched<W> {
     }
 }
 
-/// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new.
-fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+/// The temporary files this process has made and not yet renamed or removed.
+#[derive(Debug, Default)]
+struct Temporaries {
+    paths: std::collections::HashSet<PathBuf>,
+    /// Set once [`remove_temporary_files`] has run: no new temporary file may be made.
+    closed: bool,
+}
+
+static TEMPORARIES: LazyLock<Mutex<Temporaries>> = LazyLock::new(Mutex::default);
+
+/// The registry, also after a panic elsewhere poisoned its lock (it holds only paths).
+fn temporaries() -> MutexGuard<'static, Temporaries> {
+    TEMPORARIES.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Removes every temporary file this process has made and not yet put in place, and
+/// makes any later attempt to write a file fail. For a signal handler that ends the run:
+/// it waits for a [`StagedFiles::commit`] in progress to finish, so the user's old files
+/// are either all replaced or all as they were. Returns how many files it removed.
+pub fn remove_temporary_files() -> usize {
+    let mut live = temporaries();
+    live.closed = true;
+    let mut removed = 0;
+    for path in live.paths.drain() {
+        if std::fs::remove_file(&path).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new and remembered
+/// in `live`.
+fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<(PathBuf, File)> {
+    if live.closed {
+        return Err(io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted"));
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -113,11 +155,79 @@ fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let temp = dir.join(format!(".{name}.rayscope-{}-{n}.tmp", std::process::id()));
         match OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(file) => return Ok((temp, file)),
+            Ok(file) => {
+                live.paths.insert(temp.clone());
+                return Ok((temp, file));
+            }
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
             Err(e) => return Err(e),
         }
     }
+}
+
+/// [`create_temp_in`] the registry.
+fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+    create_temp_in(&mut temporaries(), path)
+}
+
+/// Removes a temporary file and forgets it.
+fn discard(live: &mut Temporaries, temp: &Path) {
+    let _ = std::fs::remove_file(temp);
+    live.paths.remove(temp);
+}
+
+/// Renames a temporary file into place and forgets it.
+fn put_in_place(live: &mut Temporaries, temp: &Path, path: &Path) -> io::Result<()> {
+    let result = std::fs::rename(temp, path);
+    if result.is_ok() {
+        live.paths.remove(temp);
+    }
+    result
+}
+
+/// What an output path names, once symbolic links are followed.
+#[derive(Debug, PartialEq, Eq)]
+enum Destination {
+    /// A regular file, or nothing yet: replaced whole through a temporary file.
+    File(PathBuf),
+    /// A device, a named pipe or a socket: written in place.
+    Special(PathBuf),
+}
+
+/// Follows `path` to what it names. A folder is an error; so is a chain of more than 40
+/// symbolic links.
+fn destination(path: &Path) -> io::Result<Destination> {
+    let mut path = path.to_owned();
+    for _ in 0..40 {
+        let meta = match std::fs::symlink_metadata(&path) {
+            Ok(meta) => meta,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Destination::File(path)),
+            Err(e) => return Err(e),
+        };
+        let kind = meta.file_type();
+        if kind.is_symlink() {
+            // A link to a file that does not exist yet is followed too: the file is made.
+            let target = std::fs::read_link(&path)?;
+            path = match path.parent() {
+                Some(dir) if target.is_relative() => dir.join(target),
+                _ => target,
+            };
+        } else if kind.is_dir() {
+            return Err(io::Error::other("it is a folder"));
+        } else if kind.is_file() {
+            return Ok(Destination::File(path));
+        } else {
+            return Ok(Destination::Special(path));
+        }
+    }
+    Err(io::Error::other("too many levels of symbolic links"))
+}
+
+/// Writes `write` straight into a device or pipe.
+fn write_special(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
+    let file = OpenOptions::new().write(true).open(path)?;
+    let mut out = Watched::new(BufWriter::new(file));
+    write(&mut out).and_then(|()| out.flush()).map_err(|e| out.cause(e))
 }
 
 /// Writes a temporary file beside `path` with `write`, flushed and synced; removes it on
@@ -135,21 +245,27 @@ fn write_temp(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>)
     match result {
         Ok(()) => Ok(temp),
         Err(e) => {
-            let _ = std::fs::remove_file(&temp);
+            discard(&mut temporaries(), &temp);
             Err(e)
         }
     }
 }
 
-/// Replaces `path` whole with what `write` writes, or leaves it as it was.
+/// Replaces `path` whole with what `write` writes, or leaves it as it was. (A link is
+/// written through, a device or pipe in place; see the module's documentation.)
 pub fn write_file(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutputError> {
     let err = |source| OutputError::Write { path: path.to_owned(), cause: source };
-    let temp = write_temp(path, write).map_err(err)?;
-    std::fs::rename(&temp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
+    let real = match destination(path).map_err(err)? {
+        Destination::Special(device) => return write_special(&device, write).map_err(err),
+        Destination::File(real) => real,
+    };
+    let temp = write_temp(&real, write).map_err(err)?;
+    let mut live = temporaries();
+    put_in_place(&mut live, &temp, &real).map_err(|e| {
+        discard(&mut live, &temp);
         err(e)
     })
 }
@@ -192,9 +308,13 @@ impl StagedFiles {
         path: &Path,
         write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> Result<(), OutputError> {
-        let temp = write_temp(path, write)
-            .map_err(|source| OutputError::Write { path: path.to_owned(), cause: source })?;
-        self.staged.push((temp, path.to_owned()));
+        let fail = |source| OutputError::Write { path: path.to_owned(), cause: source };
+        let real = match destination(path).map_err(fail)? {
+            Destination::File(real) => real,
+            Destination::Special(_) => return Err(fail(io::Error::other("a device or pipe is in the way"))),
+        };
+        let temp = write_temp(&real, write).map_err(fail)?;
+        self.staged.push((temp, real));
         Ok(())
     }
 
@@ -216,46 +336,56 @@ impl StagedFiles {
     pub fn commit(mut self) -> Result<(), OutputError> {
         let staged = std::mem::take(&mut self.staged);
         let fail = |path: &Path, source| OutputError::Write { path: path.to_owned(), cause: source };
-        let clean = |staged: &[(PathBuf, PathBuf)]| {
+        // Held to the end: an interruption waits until the set is whole, one way or the other.
+        let mut live = temporaries();
+        let clean = |live: &mut Temporaries, staged: &[(PathBuf, PathBuf)]| {
             for (temp, _) in staged {
-                let _ = std::fs::remove_file(temp);
+                discard(live, temp);
             }
         };
         if let Some((_, path)) = staged.iter().find(|(_, p)| p.exists() && !p.is_file()) {
-            clean(&staged);
+            clean(&mut live, &staged);
             return Err(fail(path, io::Error::other("a folder or device is in the way")));
         }
         // Set the old files aside, so that a failure below can restore them.
         let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();
-        let restore = |aside: &[(PathBuf, PathBuf)]| {
+        let restore = |live: &mut Temporaries, aside: &[(PathBuf, PathBuf)]| {
             for (backup, path) in aside {
-                let _ = std::fs::rename(backup, path);
+                let _ = put_in_place(live, backup, path);
             }
         };
         for (_, path) in staged.iter().filter(|(_, p)| p.is_file()) {
-            let backup = create_temp(path).map(|(backup, _)| backup);
-            if let Err(source) = backup.and_then(|backup| {
-                std::fs::rename(path, &backup)?;
-                aside.push((backup, path.clone()));
-                Ok(())
-            }) {
-                restore(&aside);
-                clean(&staged);
+            let moved = match create_temp_in(&mut live, path) {
+                Ok((backup, _)) => match std::fs::rename(path, &backup) {
+                    Ok(()) => {
+                        aside.push((backup, path.clone()));
+                        Ok(())
+                    }
+                    Err(e) => {
+                        discard(&mut live, &backup);
+                        Err(e)
+                    }
+                },
+                Err(e) => Err(e),
+            };
+            if let Err(source) = moved {
+                restore(&mut live, &aside);
+                clean(&mut live, &staged);
                 return Err(fail(path, source));
             }
         }
         for (i, (temp, path)) in staged.iter().enumerate() {
-            if let Err(source) = std::fs::rename(temp, path) {
+            if let Err(source) = put_in_place(&mut live, temp, path) {
                 for (_, placed) in &staged[..i] {
                     let _ = std::fs::remove_file(placed);
                 }
-                restore(&aside);
-                clean(&staged[i..]);
+                restore(&mut live, &aside);
+                clean(&mut live, &staged[i..]);
                 return Err(fail(path, source));
             }
         }
         for (backup, _) in &aside {
-            let _ = std::fs::remove_file(backup);
+            discard(&mut live, backup);
         }
         Ok(())
     }
@@ -263,8 +393,9 @@ impl StagedFiles {
 
 impl Drop for StagedFiles {
     fn drop(&mut self) {
+        let mut live = temporaries();
         for (temp, _) in &self.staged {
-            let _ = std::fs::remove_file(temp);
+            discard(&mut live, temp);
         }
     }
 }

@@ -126,7 +126,7 @@ pub fn measure(kinds: &[AccelKind], max: usize, runs: usize, pool: &rayon::Threa
 /// format follows the extension (`.svg`, else PNG); the file is replaced whole.
 pub fn chart(points: &[Point], path: &Path) -> Result<()> {
     let (w, h) = (900u32, 600u32);
-    let bytes = if path.extension().is_some_and(|e| e == "svg") {
+    let bytes = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
         super::plot::svg(w, h, |area| plot(area, points))?.into_bytes()
     } else {
         super::plot::png(w, h, |area| plot(area, points))?

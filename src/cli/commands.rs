@@ -63,13 +63,61 @@ impl Inputs {
         Inputs { files }
     }
 
-    /// Where `output` goes, refusing an input of the run.
+    /// The scene files of a run that reads several (`bench`).
+    pub fn of_files(paths: &[PathBuf]) -> Inputs {
+        Inputs { files: paths.iter().map(|p| (p.clone(), "scene file")).collect() }
+    }
+
+    /// Where `output` goes, refusing an input of the run, and a folder before any work.
     fn target(&self, output: &Path) -> Result<Target> {
         let target = Target::from_arg(output);
         if let Target::File(path) = &target {
             refuse_inputs(path, &self.files)?;
+            anyhow::ensure!(!path.is_dir(), "-o {}: it is a folder; give the name of a file", path.display());
         }
         Ok(target)
+    }
+
+    /// [`Inputs::target`] for a PNG: an existing file there must be a PNG (or empty), so
+    /// that a slip of `-o` cannot replace a scene or a note with an image.
+    fn png_target(&self, output: &Path) -> Result<Target> {
+        let target = self.target(output)?;
+        if let Target::File(path) = &target
+            && path.is_file()
+        {
+            let mut head = [0u8; 8];
+            let read = std::fs::File::open(path).and_then(|mut f| io::Read::read(&mut f, &mut head));
+            let png = matches!(read, Ok(0)) || (matches!(read, Ok(8)) && head == *b"\x89PNG\r\n\x1a\n");
+            anyhow::ensure!(
+                png,
+                "refusing to replace {}: it is not a PNG image; remove it first or choose another name",
+                path.display()
+            );
+        }
+        Ok(target)
+    }
+
+    /// Refuses `output` if it is an input of the run.
+    pub fn refuse(&self, output: &Path) -> Result<()> {
+        Ok(refuse_inputs(output, &self.files)?)
+    }
+
+    /// Refuses an output folder in which a run would replace one of its inputs: an input
+    /// whose path inside `folder` is one that `writes` says the run writes.
+    pub fn refuse_in_folder(&self, folder: &Path, writes: impl Fn(&Path) -> bool) -> Result<()> {
+        let Ok(folder) = folder.canonicalize() else { return Ok(()) };
+        for (input, what) in &self.files {
+            if let Some(inside) =
+                input.canonicalize().ok().and_then(|i| i.strip_prefix(&folder).ok().map(Path::to_owned))
+                && writes(&inside)
+            {
+                anyhow::bail!(
+                    "refusing to write {}: it is the {what} this run reads (choose another output folder)",
+                    folder.join(inside).display()
+                );
+            }
+        }
+        Ok(())
     }
 }
 
@@ -84,7 +132,7 @@ fn emit(target: &Target, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -
 }
 
 pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode> {
-    let target = inputs.target(output)?;
+    let target = inputs.png_target(output)?;
     let progress = RowProgress::new(scene.camera.height);
     let start = Instant::now();
     let rendered = try_render_with(scene, || NoObserver, &|| progress.row_done())?;
@@ -126,7 +174,7 @@ pub fn heatmap(
     output: &Path,
     metric: rayscope::heatmap::Metric,
 ) -> Result<ExitCode> {
-    let target = inputs.target(output)?;
+    let target = inputs.png_target(output)?;
     // The map is drawn at the image size plus a colour bar; refuse what cannot be allocated.
     drop(rayscope::Image::try_new(scene.camera.width + 150, scene.camera.height.max(120))?);
     let start = Instant::now();
@@ -206,12 +254,8 @@ pub fn check(path: &Path) -> Result<ExitCode> {
             for d in &diagnostics {
                 note!("error: {d}");
             }
-            note!(
-                "{}: {} problem{} found",
-                path.display(),
-                diagnostics.len(),
-                if diagnostics.len() == 1 { "" } else { "s" }
-            );
+            let count = rayscope::scene::problem_count(&diagnostics);
+            note!("{}: {count} problem{} found", path.display(), plural(count));
             Ok(ExitCode::FAILURE)
         }
         Err(e) => Err(e.into()),
@@ -223,9 +267,25 @@ fn png_bytes(pixmap: &tiny_skia::Pixmap) -> io::Result<Vec<u8>> {
 }
 
 pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
-    let target = inputs.target(output)?;
+    let target = if req.all_steps { inputs.target(output)? } else { inputs.png_target(output)? };
     let trace = trace_arg(scene, req.pixel)?;
     let tree = sample_of(&trace, req.sample)?;
+    if let Some(step) = req.step {
+        let last = tree.events.len();
+        anyhow::ensure!(
+            step <= last,
+            "--step {step}: step {step} does not exist: this tree has steps 0 to {last}"
+        );
+    }
+    if let Some(ray) = req.structure {
+        let n = tree.rays.len();
+        anyhow::ensure!(
+            ray < n,
+            "--structure {ray}: the tree has {n} ray{}, 0 to {}",
+            plural(n),
+            n.saturating_sub(1)
+        );
+    }
     let image =
         if req.side_by_side { Some(try_render_with(scene, || NoObserver, &|| {})?.image) } else { None };
     let mut options = DiagramOptions {
@@ -290,4 +350,9 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         note!("wrote {}", gif_path.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// "s" unless `n` is 1.
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }

@@ -539,6 +539,19 @@ fn check_overrides(overrides: Overrides) -> Result<()> {
 }
 
 /// Loads the scene at `path`, or the built-in default, and applies the overrides.
+/// `bench --chart`'s path, checked before the benchmark runs: a PNG or SVG name, not a
+/// folder, and none of the scene files the benchmark reads.
+fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    anyhow::ensure!(
+        matches!(ext.as_deref(), Some("png" | "svg")),
+        "--chart {}: the name must end in .png or .svg (the format is chosen by it)",
+        path.display()
+    );
+    anyhow::ensure!(!path.is_dir(), "--chart {}: it is a folder; give the name of a file", path.display());
+    commands::Inputs::of_files(scenes).refuse(path)
+}
+
 fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     check_overrides(overrides)?;
     let mut scene = match path {
@@ -636,8 +649,11 @@ pub fn run() -> Result<ExitCode> {
             commands::trace(&scene, &inputs, pixel, sample, format == Format::Json, &output)
         }
         Some(Command::Diagram { scene, request, output, overrides }) => {
-            checked("--size", request.size.0, limits::diagram_side)
-                .and_then(|_| checked("--size", request.size.1, limits::diagram_side))?;
+            let (w, h) = request.size;
+            for (side, value) in [("width", w), ("height", h)] {
+                limits::diagram_side(value)
+                    .map_err(|message| anyhow::anyhow!("--size {w}x{h}: the {side} {message}"))?;
+            }
             let path = scene;
             let scene = load_scene(path.as_deref(), overrides)?;
             let inputs = commands::Inputs::of(path.as_deref(), &scene);
@@ -684,6 +700,9 @@ pub fn run() -> Result<ExitCode> {
                         "--clouds {max}: expected 10 to 1000000 spheres"
                     );
                 }
+                if let Some(path) = &chart {
+                    check_chart_path(path, &scenes)?;
+                }
                 let code = bench::accel(&scenes, width, height, runs, &kinds)?;
                 if let Some(max) = clouds {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
@@ -711,7 +730,10 @@ pub fn run() -> Result<ExitCode> {
         }) => {
             if stability {
                 let pool = thread_pool(threads)?;
-                let scene = load_scene(Some(&scene), Overrides { width, height, ..Overrides::default() })?;
+                let path = scene;
+                let scene = load_scene(Some(&path), Overrides { width, height, ..Overrides::default() })?;
+                commands::Inputs::of(Some(&path), &scene)
+                    .refuse_in_folder(&output, study::stability_writes)?;
                 return match pool {
                     Some(pool) => pool.install(|| study::stability(&scene, &output)),
                     None => study::stability(&scene, &output),
@@ -723,13 +745,27 @@ pub fn run() -> Result<ExitCode> {
                 checked("--spp", n, limits::samples)?;
             }
             checked("--runs", runs as usize, limits::bench_runs)?;
+            // A sample count given twice is measured once, as a method given twice is.
+            let mut spp = spp;
+            let mut seen = std::collections::HashSet::new();
+            spp.retain(|n| seen.insert(*n));
             let reference_spp = match reference_spp {
-                Some(n) => checked("--reference-spp", n, limits::samples)?,
+                Some(n) => {
+                    let n = checked("--reference-spp", n, limits::samples)?;
+                    let most = spp.iter().copied().max().unwrap_or(1);
+                    anyhow::ensure!(
+                        n >= most,
+                        "--reference-spp {n}: fewer samples than --spp {most}; the reference must be less noisy than what it measures"
+                    );
+                    n
+                }
                 None => study::default_reference_spp(&spp),
             };
             let pool = thread_pool(threads)?;
             let overrides = Overrides { width, height, ..Overrides::default() };
-            let scene = load_scene(Some(&scene), overrides)?;
+            let path = scene;
+            let scene = load_scene(Some(&path), overrides)?;
+            commands::Inputs::of(Some(&path), &scene).refuse_in_folder(&output, study::writes)?;
             let request =
                 study::Request { scene: &scene, vary: &vary, spp: &spp, runs, reference_spp, out: &output };
             match pool {

@@ -32,9 +32,48 @@ pub struct Request<'a> {
 
 pub use rayscope::study::default_reference_spp;
 
+/// Whether `study` writes the path `inside` its output folder: `study.csv`, `study.json`,
+/// `chart.png`, `chart.svg`, the error images and the reference cache.
+pub fn writes(inside: &Path) -> bool {
+    let name = inside.to_string_lossy();
+    matches!(&*name, "study.csv" | "study.json" | "chart.png" | "chart.svg")
+        || (inside.components().count() == 1 && name.starts_with("error-") && name.ends_with("spp.png"))
+        || inside.starts_with("cache")
+}
+
+/// Whether `study --stability` writes the path `inside` its output folder: its tables and
+/// charts and the images in `images/`.
+pub fn stability_writes(inside: &Path) -> bool {
+    let name = inside.to_string_lossy();
+    let table = ["stability.csv", "stability.json", "stability.png", "stability.svg"];
+    table.contains(&&*name) || matches!(&*name, "grazing.png" | "grazing.svg") || inside.starts_with("images")
+}
+
+/// The output folder, made (with its `subfolders`) before any work, so that a path that
+/// cannot be a folder fails at once and names itself.
+pub fn make_folder(out: &Path, subfolders: &[&str]) -> Result<()> {
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "-o {}: it is a file; study writes its results into a folder (give a folder's path)",
+        out.display()
+    );
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create the folder {}", out.display()))?;
+    for sub in subfolders {
+        let dir = out.join(sub);
+        anyhow::ensure!(
+            !dir.exists() || dir.is_dir(),
+            "cannot use {}: study keeps a folder of that name there, and it is a file",
+            dir.display()
+        );
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    }
+    Ok(())
+}
+
 /// Runs the study.
 pub fn run(req: &Request<'_>) -> Result<ExitCode> {
-    std::fs::create_dir_all(req.out).with_context(|| format!("cannot create {}", req.out.display()))?;
+    make_folder(req.out, &["cache"])?;
     let reference = cached_reference(req)?;
     let regions = Regions::find(req.scene, &reference.image);
     let total = req.vary.values.len() * req.spp.len();
@@ -130,7 +169,6 @@ fn cached_reference(req: &Request<'_>) -> Result<Reference> {
     let bar = RowProgress::new(h);
     let reference = render_reference(req.scene, req.reference_spp, &|| bar.row_done())?;
     bar.finish();
-    std::fs::create_dir_all(path.parent().unwrap_or(req.out))?;
     write_file(&path, |out| out.write_all(&encode(&reference.image)))?;
     Ok(reference)
 }
@@ -194,7 +232,10 @@ fn csv(rows: &[Row]) -> String {
                 None => out.push(','),
             }
         }
-        out.push_str(&format!(",{:.6},{}\n", r.efficiency, r.pareto));
+        // No error measured: an efficiency without bound, left empty (as JSON has it null).
+        let efficiency =
+            if r.efficiency.is_finite() { format!("{:.6}", r.efficiency) } else { String::new() };
+        out.push_str(&format!(",{efficiency},{}\n", r.pareto));
     }
     out
 }
@@ -215,9 +256,19 @@ fn print_summary(fitted: &[Fit]) {
         let slope = match (f.slope_spp, f.slope_spp_error) {
             (Some(s), Some(e)) => format!("{s:.2} ± {e:.2}"),
             (Some(s), None) => format!("{s:.2}"),
-            _ => "-".to_string(),
+            _ => String::new(),
         };
-        note!("{}: RMSE ∝ spp^{slope}, efficiency {:.3e}", f.method, f.efficiency);
+        let slope = if slope.is_empty() {
+            "no slope (it needs two sample counts or more)".to_string()
+        } else {
+            format!("RMSE ∝ spp^{slope}")
+        };
+        let efficiency = if f.efficiency.is_finite() {
+            format!("{:.3e}", f.efficiency)
+        } else {
+            "unbounded (no error measured)".to_string()
+        };
+        note!("{}: {slope}, efficiency {efficiency}", f.method);
     }
 }
 
@@ -247,7 +298,7 @@ fn print_comparisons(compared: &[Comparison]) {
 pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     use super::study_chart::StabilityChart;
     use rayscope::study::stability::{grazing_angles, methods, scales, sweep, sweep_grazing};
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    make_folder(out, &["images"])?;
     let total = scales().len() * methods().len() + 9 + grazing_angles().len() * (methods().len() + 1);
     let count = std::sync::atomic::AtomicUsize::new(0);
     let mut result = sweep(scene, &|method, scale| {
@@ -296,7 +347,6 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     files.stage(&out.join("grazing.png"), |w| w.write_all(&png))?;
     let svg = super::study_chart::stability(&result.points, title, StabilityChart::Grazing, true)?;
     files.stage(&out.join("grazing.svg"), |w| w.write_all(&svg))?;
-    std::fs::create_dir_all(out.join("images"))?;
     for (scale, row) in &result.images {
         if ![1e-5, 1.0, 1e5].iter().any(|s| (scale / s - 1.0).abs() < 1e-9) {
             continue;

@@ -330,3 +330,207 @@ fn an_image_too_large_for_memory_is_a_clean_error_in_every_command() {
         );
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn a_link_is_written_through_and_a_pipe_in_place() {
+    let dir = temp_dir("special");
+    // A symbolic link: its target gets the PNG, the link stays a link.
+    let target = dir.join("target.png");
+    std::fs::write(&target, b"").unwrap();
+    let link = dir.join("link.png");
+    std::os::unix::fs::symlink("target.png", &link).unwrap();
+    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", link.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+    assert!(std::fs::read(&target).unwrap().starts_with(b"\x89PNG"), "the target did not get the PNG");
+    // A link to a file not yet made: the file is made where the link points.
+    let dangling = dir.join("dangling.png");
+    std::os::unix::fs::symlink("made.png", &dangling).unwrap();
+    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", dangling.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
+    assert!(std::fs::read(dir.join("made.png")).unwrap().starts_with(b"\x89PNG"));
+    // A named pipe is written into (a reader gets the PNG), not replaced by a file.
+    let fifo = dir.join("pipe.png");
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", fifo.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let got = reader.join().unwrap();
+    assert!(got.starts_with(b"\x89PNG"), "the reader got {} bytes", got.len());
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the pipe was replaced");
+    // A folder is refused before any work, naming the flag.
+    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("it is a folder; give the name of a file"), "{}", text(&o));
+    assert!(temp_files(&dir).is_empty(), "{:?}", temp_files(&dir));
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_removes_its_temporary_files() {
+    // Every step of a deep tree is staged before any is put in place: thousands of files.
+    let dir = temp_dir("interrupt");
+    let scene = dir.join("deep.json");
+    std::fs::write(
+        &scene,
+        r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
+             "settings": { "max_depth": 64, "cutoff": 0 },
+             "lights": [ { "position": [0, 3, 0] } ],
+             "objects": [
+               { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
+               { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
+               { "type": "sphere", "center": [0, 0, -2], "radius": 1, "material": { "transparency": 1, "reflective": 1, "ior": 1.5 } }
+             ] }"#,
+    )
+    .unwrap();
+    let steps = dir.join("steps");
+    std::fs::create_dir_all(&steps).unwrap();
+    let mut child = bin()
+        .args(["diagram", scene.to_str().unwrap(), "--pixel", "8,8", "--size", "64x64", "--all-steps"])
+        .arg("-o")
+        .arg(steps.join("d.png"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until temporary files exist, then interrupt as Ctrl-C would.
+    let start = std::time::Instant::now();
+    while temp_files(&steps).len() < 20 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
+        assert!(start.elapsed().as_secs() < 120, "no temporary files appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(temp_files(&steps).is_empty(), "left behind: {} files", temp_files(&steps).len());
+    assert!(std::fs::read_dir(&steps).unwrap().next().is_none(), "nothing was put in place");
+}
+
+#[test]
+fn study_and_bench_never_write_over_their_inputs() {
+    let dir = temp_dir("study-inputs");
+    // The scene is called study.json and lies in the output folder.
+    let out = dir.join("results");
+    std::fs::create_dir_all(&out).unwrap();
+    let scene = out.join("study.json");
+    std::fs::copy(scene_path("shadows"), &scene).unwrap();
+    let before = std::fs::read(&scene).unwrap();
+    let args = ["--spp", "1,2", "--runs", "1", "--reference-spp", "4", "--width", "16", "--height", "12"];
+    let o = bin().arg("study").arg(&scene).args(args).arg("-o").arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it is the scene file this run reads"), "{}", text(&o));
+    assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
+    // An output path that is a file, and a `cache` that is a file, are named.
+    let file = dir.join("a-file");
+    std::fs::write(&file, b"mine").unwrap();
+    let o = bin().arg("study").arg(scene_path("shadows")).args(args).arg("-o").arg(&file).output().unwrap();
+    assert!(text(&o).contains("it is a file; study writes its results into a folder"), "{}", text(&o));
+    assert_eq!(std::fs::read(&file).unwrap(), b"mine");
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("cache"), b"mine").unwrap();
+    let o = bin().arg("study").arg(scene_path("shadows")).args(args).arg("-o").arg(&other).output().unwrap();
+    assert!(
+        text(&o).contains("cache: study keeps a folder of that name there, and it is a file"),
+        "{}",
+        text(&o)
+    );
+    // A reference noisier than what it measures is refused.
+    let o = bin()
+        .arg("study")
+        .arg(scene_path("shadows"))
+        .args(["--spp", "1,16", "--reference-spp", "4", "-o"])
+        .arg(dir.join("r"))
+        .output()
+        .unwrap();
+    assert!(text(&o).contains("--reference-spp 4: fewer samples than --spp 16"), "{}", text(&o));
+    // bench --chart: never a scene it reads, only .png or .svg, checked before it runs.
+    let copy = dir.join("scene.json");
+    std::fs::copy(scene_path("shadows"), &copy).unwrap();
+    for (chart, expect) in [
+        (copy.clone(), "the name must end in .png or .svg"),
+        (dir.join("chart.txt"), "the name must end in .png or .svg"),
+    ] {
+        let o = bin()
+            .arg("bench")
+            .arg(&copy)
+            .args([
+                "--width", "16", "--height", "16", "--runs", "1", "--accel", "none", "--clouds", "100",
+                "--chart",
+            ])
+            .arg(&chart)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains(expect), "{}", text(&o));
+        assert!(!text(&o).contains("Mrays/s"), "refused before the benchmark: {}", text(&o));
+    }
+    assert_eq!(std::fs::read(&copy).unwrap(), std::fs::read(scene_path("shadows")).unwrap());
+    assert!(!dir.join("chart.txt").exists());
+}
+
+#[test]
+fn diagram_steps_rays_and_sizes_out_of_range_are_named_whole() {
+    for (args, expect) in [
+        (["--structure", "999"], "--structure 999: the tree has"),
+        (
+            ["--step", "18446744073709551615"],
+            "--step 18446744073709551615: step 18446744073709551615 does not exist: this tree has steps 0 to",
+        ),
+        (["--size", "64x40"], "--size 64x40: the height must be between 64 and"),
+    ] {
+        let o =
+            bin().args(["diagram", &shadows(), "--pixel", "10,10", "-o", "-"]).args(args).output().unwrap();
+        assert!(text(&o).contains(expect), "{}", text(&o));
+        assert_eq!(o.status.code(), Some(1));
+        assert!(o.stdout.is_empty(), "nothing drawn");
+    }
+}
+
+#[test]
+fn a_png_never_replaces_a_file_that_is_not_one() {
+    let dir = temp_dir("not-png");
+    let notes = dir.join("notes.json");
+    std::fs::write(&notes, b"{ \"mine\": true }").unwrap();
+    for args in [
+        vec!["render", &shadows(), "--width", "16", "--height", "12"],
+        vec!["render", &shadows(), "--width", "16", "--height", "12", "--heatmap", "tests"],
+        vec!["diagram", &shadows(), "--pixel", "10,10"],
+    ] {
+        let o = bin().args(&args).arg("-o").arg(&notes).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
+        assert!(
+            text(&o).contains("it is not a PNG image; remove it first or choose another name"),
+            "{}",
+            text(&o)
+        );
+        assert_eq!(std::fs::read(&notes).unwrap(), b"{ \"mine\": true }");
+    }
+    // A PNG from an earlier run, or an empty file, is replaced.
+    let out = dir.join("out.png");
+    for _ in 0..2 {
+        let o = bin()
+            .args(["render", &shadows(), "--width", "16", "--height", "12", "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    }
+    std::fs::write(&out, b"").unwrap();
+    let o = bin()
+        .args(["render", &shadows(), "--width", "16", "--height", "12", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
