@@ -2,23 +2,200 @@
 //!
 //! serde reads a struct from a JSON array too, field by field in declaration order, so
 //! `"camera": [[0, 0, 9], [0, 0, 0]]` or a whole scene written as `["name"]` would be
-//! accepted, and the rule that unknown fields are errors would not apply. This check walks
+//! accepted, and the rule that unknown fields are errors would not apply. This check reads
 //! the document beside the scene's JSON Schema (generated from the same serde types, see
 //! [`crate::schema::scene`]) and reports the first array found where the schema allows only
-//! an object.
+//! an object. It streams the text (nothing of the document is kept but the keys on the way
+//! to the current value) and stops at the first such array.
 
-use super::locate::JsonPath;
+use super::locate::{JsonPath, Segment};
+use serde::de::{DeserializeSeed, Error as _, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
+use std::borrow::Cow;
+use std::cell::RefCell;
+use std::fmt;
 use std::sync::LazyLock;
 
 /// The scene schema, generated once.
 static SCHEMA: LazyLock<Value> = LazyLock::new(crate::schema::scene);
 
-/// The path of the first array in `document` where the scene format has an object.
+/// The path of the first array in the JSON text `src` where the scene format has an
+/// object; `None` if there is none (or the text is not JSON: the parser's own error says
+/// where).
 #[must_use]
-pub fn first_array_for_object(document: &Value) -> Option<JsonPath> {
+pub fn first_array_for_object(src: &str) -> Option<JsonPath> {
     let defs = SCHEMA.get("$defs").and_then(Value::as_object)?;
-    walk(document, &SCHEMA, defs, &JsonPath::default())
+    let found = RefCell::new(None);
+    let root = Chain { parent: None, step: Step::Root };
+    let mut de = serde_json::Deserializer::from_str(src);
+    // The first find ends the read with an error of its own; the path is in `found`.
+    let _ = Check { node: &SCHEMA, defs, chain: &root, found: &found }.deserialize(&mut de);
+    found.into_inner()
+}
+
+/// One step of the path to the value being read.
+enum Step<'a> {
+    Root,
+    Key(&'a str),
+    Index(usize),
+}
+
+/// The path to the value being read, as a chain of steps up to the root (nothing is
+/// allocated for it unless an array is found).
+struct Chain<'a> {
+    parent: Option<&'a Chain<'a>>,
+    step: Step<'a>,
+}
+
+impl Chain<'_> {
+    fn path(&self) -> JsonPath {
+        let mut segments = Vec::new();
+        let mut at = Some(self);
+        while let Some(link) = at {
+            match link.step {
+                Step::Root => {}
+                Step::Key(k) => segments.push(Segment::Key(k.to_owned())),
+                Step::Index(i) => segments.push(Segment::Index(i)),
+            }
+            at = link.parent;
+        }
+        segments.reverse();
+        JsonPath(segments)
+    }
+}
+
+/// An object's key, borrowed from the text unless it has escapes.
+struct Key;
+
+impl<'de> DeserializeSeed<'de> for Key {
+    type Value = Cow<'de, str>;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, deserializer: D) -> Result<Self::Value, D::Error> {
+        deserializer.deserialize_str(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Key {
+    type Value = Cow<'de, str>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a key")
+    }
+
+    fn visit_borrowed_str<E>(self, v: &'de str) -> Result<Self::Value, E> {
+        Ok(Cow::Borrowed(v))
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Self::Value, E> {
+        Ok(Cow::Owned(v.to_owned()))
+    }
+}
+
+/// Reads one value against the schema `node`.
+struct Check<'a> {
+    node: &'a Value,
+    defs: &'a Map<String, Value>,
+    chain: &'a Chain<'a>,
+    found: &'a RefCell<Option<JsonPath>>,
+}
+
+impl<'de> DeserializeSeed<'de> for Check<'_> {
+    type Value = ();
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, deserializer: D) -> Result<(), D::Error> {
+        deserializer.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Check<'_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_str<E>(self, _: &str) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_unit<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_none<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        let node = resolve(self.node, self.defs);
+        if expects_object(node, self.defs) && !accepts_array(node, self.defs) {
+            *self.found.borrow_mut() = Some(self.chain.path());
+            return Err(A::Error::custom("an array where the format has an object"));
+        }
+        let Some(item) = array_items(node, self.defs).filter(|i| !is_leaf(i, self.defs)) else {
+            while seq.next_element::<IgnoredAny>()?.is_some() {}
+            return Ok(());
+        };
+        for i in 0.. {
+            let chain = Chain { parent: Some(self.chain), step: Step::Index(i) };
+            let check = Check { node: item, defs: self.defs, chain: &chain, found: self.found };
+            if seq.next_element_seed(check)?.is_none() {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let node = resolve(self.node, self.defs);
+        // The alternatives that are objects (a material is a name or an object).
+        let one = [node];
+        let objects: &[&Value] = match alternatives(node) {
+            Some(_) => &[],
+            None => &one,
+        };
+        while let Some(key) = map.next_key_seed(Key)? {
+            let sub = match alternatives(node) {
+                Some(list) => list
+                    .iter()
+                    .map(|a| resolve(a, self.defs))
+                    .filter(|a| expects_object(a, self.defs))
+                    .find_map(|a| describe(a, &key)),
+                None => objects.iter().find_map(|schema| describe(schema, &key)),
+            };
+            match sub.filter(|sub| !is_leaf(sub, self.defs)) {
+                Some(sub) => {
+                    let chain = Chain { parent: Some(self.chain), step: Step::Key(&key) };
+                    map.next_value_seed(Check {
+                        node: sub,
+                        defs: self.defs,
+                        chain: &chain,
+                        found: self.found,
+                    })?;
+                }
+                None => {
+                    map.next_value::<IgnoredAny>()?;
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// `node` with its `$ref` followed (to a definition of `defs`).
@@ -36,12 +213,26 @@ fn resolve<'a>(node: &'a Value, defs: &'a Map<String, Value>) -> &'a Value {
     node
 }
 
-/// The JSON types `node` names with `type` (none: any).
-fn types(node: &Value) -> Vec<&str> {
+/// Whether `node` names the JSON type `t` with `type`; `None` if it names none (any type).
+fn has_type(node: &Value, t: &str) -> Option<bool> {
     match node.get("type") {
-        Some(Value::String(t)) => vec![t.as_str()],
-        Some(Value::Array(list)) => list.iter().filter_map(Value::as_str).collect(),
-        _ => Vec::new(),
+        Some(Value::String(name)) => Some(name == t),
+        Some(Value::Array(list)) => Some(list.iter().any(|n| n.as_str() == Some(t))),
+        _ => None,
+    }
+}
+
+/// Whether a value of schema `node` can hold no object or array at any depth (a number, a
+/// string, a list of numbers): it is then skipped without being read.
+fn is_leaf(node: &Value, defs: &Map<String, Value>) -> bool {
+    let node = resolve(node, defs);
+    if alternatives(node).is_some() {
+        return false;
+    }
+    match (has_type(node, "object"), has_type(node, "array")) {
+        (Some(false), Some(false)) => true,
+        (Some(false), Some(true)) => node.get("items").is_some_and(|i| i.is_object() && is_leaf(i, defs)),
+        _ => false,
     }
 }
 
@@ -51,8 +242,7 @@ fn accepts_array(node: &Value, defs: &Map<String, Value>) -> bool {
     if let Some(alternatives) = alternatives(node) {
         return alternatives.iter().any(|a| accepts_array(a, defs));
     }
-    let t = types(node);
-    t.is_empty() || t.contains(&"array")
+    has_type(node, "array").unwrap_or(true)
 }
 
 /// Whether `node` (resolved) is, or may be, an object.
@@ -61,47 +251,18 @@ fn expects_object(node: &Value, defs: &Map<String, Value>) -> bool {
     if let Some(alternatives) = alternatives(node) {
         return alternatives.iter().any(|a| expects_object(a, defs));
     }
-    types(node).contains(&"object")
+    has_type(node, "object").unwrap_or(false)
+}
+
+/// The schema of member `key` of an object described by `schema`.
+fn describe<'a>(schema: &'a Value, key: &str) -> Option<&'a Value> {
+    let property = schema.get("properties").and_then(|p| p.get(key));
+    property.or_else(|| schema.get("additionalProperties").filter(|a| a.is_object()))
 }
 
 /// The alternatives of an `anyOf` or `oneOf`.
 fn alternatives(node: &Value) -> Option<&Vec<Value>> {
     node.get("anyOf").or_else(|| node.get("oneOf")).and_then(Value::as_array)
-}
-
-fn walk(value: &Value, node: &Value, defs: &Map<String, Value>, path: &JsonPath) -> Option<JsonPath> {
-    let node = resolve(node, defs);
-    match value {
-        Value::Array(items) => {
-            if expects_object(node, defs) && !accepts_array(node, defs) {
-                return Some(path.clone());
-            }
-            let item = array_items(node, defs)?;
-            items.iter().enumerate().find_map(|(i, v)| walk(v, item, defs, &path.index(i)))
-        }
-        Value::Object(members) => {
-            // Every alternative that is an object is walked: a member is checked against
-            // each schema that describes it.
-            let objects: Vec<&Value> = match alternatives(node) {
-                Some(list) => {
-                    list.iter().map(|a| resolve(a, defs)).filter(|a| expects_object(a, defs)).collect()
-                }
-                None => vec![node],
-            };
-            for schema in objects {
-                let properties = schema.get("properties").and_then(Value::as_object);
-                let additional = schema.get("additionalProperties").filter(|a| a.is_object());
-                for (key, member) in members {
-                    let sub = properties.and_then(|p| p.get(key)).or(additional);
-                    if let Some(found) = sub.and_then(|s| walk(member, s, defs, &path.key(key))) {
-                        return Some(found);
-                    }
-                }
-            }
-            None
-        }
-        _ => None,
-    }
 }
 
 /// The schema of an array's elements, where `node` (or one of its alternatives) is an
@@ -120,7 +281,7 @@ mod tests {
     use serde_json::json;
 
     fn found(doc: Value) -> Option<String> {
-        first_array_for_object(&doc).map(|p| p.to_string())
+        first_array_for_object(&doc.to_string()).map(|p| p.to_string())
     }
 
     #[test]
@@ -142,8 +303,7 @@ mod tests {
     fn arrays_where_the_format_has_arrays_are_not_reported() {
         for file in ["scenes/rtiow-final.json", "scenes/bunny.json", "scenes/mirror-glass.json"] {
             let src = std::fs::read_to_string(file).unwrap();
-            let doc: Value = serde_json::from_str(&src).unwrap();
-            assert_eq!(first_array_for_object(&doc), None, "{file}");
+            assert_eq!(first_array_for_object(&src), None, "{file}");
         }
         let scaled = json!({"objects": [{"type": "mesh", "scale": [1, 2, 3]}, {"type": "mesh", "scale": 2}]});
         assert_eq!(found(scaled), None, "a mesh's scale may be a number or three");

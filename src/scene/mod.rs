@@ -402,9 +402,7 @@ fn plural(kind: &str) -> &'static str {
 /// Deserialises, keeping the JSON path and position of the first error.
 fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
     // serde would read an object's fields from an array by position; the format has none.
-    if let Ok(document) = serde_json::from_str::<serde_json::Value>(src)
-        && let Some(path) = arrays::first_array_for_object(&document)
-    {
+    if let Some(path) = arrays::first_array_for_object(src) {
         let (line, column) = line_column(src, locate(src, &path));
         return Err(SceneError::Invalid(vec![Diagnostic {
             file: file.into(),
