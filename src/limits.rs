@@ -149,8 +149,8 @@ pub fn name(value: &str) -> Result<&str, String> {
     if chars > MAX_NAME_CHARS {
         return Err(format!("must be at most {MAX_NAME_CHARS} characters, got {chars}"));
     }
-    if value.is_empty() {
-        return Err("must not be empty (leave the name out instead)".into());
+    if value.trim().is_empty() {
+        return Err("must not be empty or only spaces (leave the name out instead)".into());
     }
     if let Some((i, c)) = value.chars().enumerate().find(|(_, c)| c.is_control()) {
         return Err(format!(
@@ -203,14 +203,23 @@ pub fn fmt_vector(v: [f64; 3]) -> String {
 }
 
 /// User text as messages echo it: itself if short, else its first [`MAX_ECHO_CHARS`]
-/// characters, `…` and the full length.
+/// characters, `…` and the full length. Control characters are written as escapes
+/// (`\u{1b}`), so that text from a file cannot send a terminal an escape sequence.
 #[must_use]
 pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
-    match text.char_indices().nth(MAX_ECHO_CHARS) {
-        None => std::borrow::Cow::Borrowed(text),
-        Some((cut, _)) => {
-            std::borrow::Cow::Owned(format!("{}… ({} characters)", &text[..cut], text.chars().count()))
-        }
+    let cut = text.char_indices().nth(MAX_ECHO_CHARS).map(|(cut, _)| cut);
+    let shown = &text[..cut.unwrap_or(text.len())];
+    let shown: std::borrow::Cow<'_, str> = if shown.chars().any(char::is_control) {
+        shown
+            .chars()
+            .map(|c| if c.is_control() { c.escape_unicode().to_string() } else { c.to_string() })
+            .collect()
+    } else {
+        shown.into()
+    };
+    match cut {
+        None => shown,
+        Some(_) => std::borrow::Cow::Owned(format!("{shown}… ({} characters)", text.chars().count())),
     }
 }
 

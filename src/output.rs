@@ -7,11 +7,12 @@
 //! A [`StagedFiles`] set does the same for several files at once: nothing is renamed into
 //! place until every file of the set has been written.
 //!
-//! A symbolic link is written through (its target is replaced, the link stays); a device
-//! or a named pipe (`/dev/null`, a FIFO) is written in place, as a shell redirection would;
-//! a folder is refused. The temporary files of a run are remembered, so that a run
-//! interrupted by a signal can remove them ([`remove_temporary_files`]) and leave the
-//! folder as it found it.
+//! An existing file is only replaced by one of its kind (an image by an image of its
+//! format, text by text), so a slip of `-o` cannot turn a scene into a PNG. A device or a
+//! named pipe (`/dev/null`, a FIFO, `/dev/stdout`) is written in place, as a shell
+//! redirection would; a folder or a symbolic link to anything else is refused. The
+//! temporary files of a run are remembered, so that a run interrupted by a signal can
+//! remove them ([`remove_temporary_files`]) and leave the folder as it found it.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -194,33 +195,97 @@ enum Destination {
     Special(PathBuf),
 }
 
-/// Follows `path` to what it names. A folder is an error; so is a chain of more than 40
-/// symbolic links.
+/// What `path` names. A folder is an error, and so is a symbolic link, unless it leads to a
+/// device or pipe (`/dev/stdout` is one).
 fn destination(path: &Path) -> io::Result<Destination> {
-    let mut path = path.to_owned();
-    for _ in 0..40 {
-        let meta = match std::fs::symlink_metadata(&path) {
-            Ok(meta) => meta,
-            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Destination::File(path)),
-            Err(e) => return Err(e),
-        };
-        let kind = meta.file_type();
-        if kind.is_symlink() {
-            // A link to a file that does not exist yet is followed too: the file is made.
-            let target = std::fs::read_link(&path)?;
-            path = match path.parent() {
-                Some(dir) if target.is_relative() => dir.join(target),
-                _ => target,
-            };
-        } else if kind.is_dir() {
-            return Err(io::Error::other("it is a folder"));
-        } else if kind.is_file() {
-            return Ok(Destination::File(path));
-        } else {
-            return Ok(Destination::Special(path));
+    let kind = match std::fs::symlink_metadata(path) {
+        Ok(meta) => meta.file_type(),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Destination::File(path.to_owned())),
+        Err(e) => return Err(e),
+    };
+    if kind.is_symlink() {
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+            return Ok(Destination::Special(path.to_owned()));
+        }
+        // Neither replaced (the link is the user's) nor followed (what it points to may be
+        // anything: a scene, a lesson, a note).
+        let target = std::fs::read_link(path).map_or_else(|_| "?".into(), |t| t.display().to_string());
+        return Err(io::Error::other(format!(
+            "it is a symbolic link (to {target}); outputs are not written through links: give the file's own path, or remove the link"
+        )));
+    }
+    if kind.is_dir() {
+        return Err(io::Error::other("it is a folder"));
+    }
+    Ok(if kind.is_file() {
+        Destination::File(path.to_owned())
+    } else {
+        Destination::Special(path.to_owned())
+    })
+}
+
+/// What a file holds, as far as replacing it goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Empty,
+    Png,
+    Gif,
+    /// Text (a trace, a table, SVG) or anything else.
+    Other,
+}
+
+impl Kind {
+    /// The kind of the file at `path`, from its first bytes.
+    fn of(path: &Path) -> io::Result<Kind> {
+        let mut head = [0u8; 8];
+        let mut file = File::open(path)?;
+        let mut n = 0;
+        while n < head.len() {
+            match io::Read::read(&mut file, &mut head[n..])? {
+                0 => break,
+                k => n += k,
+            }
+        }
+        Ok(match &head[..n] {
+            [] => Kind::Empty,
+            b"\x89PNG\r\n\x1a\n" => Kind::Png,
+            [b'G', b'I', b'F', b'8', ..] => Kind::Gif,
+            _ => Kind::Other,
+        })
+    }
+
+    fn words(self) -> &'static str {
+        match self {
+            Kind::Empty => "nothing",
+            Kind::Png => "a PNG image",
+            Kind::Gif => "a GIF",
+            Kind::Other => "text or other data",
         }
     }
-    Err(io::Error::other("too many levels of symbolic links"))
+}
+
+/// Refuses to replace the existing file `path` with the written `temp` unless it is empty
+/// or of the same kind: an image only by an image of its format, text only by what is not
+/// an image. So a render cannot land on a scene or a note, nor a trace on a PNG.
+fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
+    if !path.is_file() {
+        return Ok(());
+    }
+    let (old, new) = (Kind::of(path)?, Kind::of(temp)?);
+    if old == Kind::Empty || old == new {
+        return Ok(());
+    }
+    Err(io::Error::other(format!(
+        "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
+        old.words(),
+        new.words()
+    )))
+}
+
+/// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so
+/// that a command can say so before any work.
+pub fn check_destination(path: &Path) -> Result<(), OutputError> {
+    destination(path).map(|_| ()).map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
 }
 
 /// Writes `write` straight into a device or pipe.
@@ -264,7 +329,7 @@ pub fn write_file(
     };
     let temp = write_temp(&real, write).map_err(err)?;
     let mut live = temporaries();
-    put_in_place(&mut live, &temp, &real).map_err(|e| {
+    check_replace(&real, &temp).and_then(|()| put_in_place(&mut live, &temp, &real)).map_err(|e| {
         discard(&mut live, &temp);
         err(e)
     })
@@ -346,6 +411,12 @@ impl StagedFiles {
         if let Some((_, path)) = staged.iter().find(|(_, p)| p.exists() && !p.is_file()) {
             clean(&mut live, &staged);
             return Err(fail(path, io::Error::other("a folder or device is in the way")));
+        }
+        for (temp, path) in &staged {
+            if let Err(source) = check_replace(path, temp) {
+                clean(&mut live, &staged);
+                return Err(fail(path, source));
+            }
         }
         // Set the old files aside, so that a failure below can restore them.
         let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();

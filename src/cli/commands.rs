@@ -74,6 +74,7 @@ impl Inputs {
         if let Target::File(path) = &target {
             refuse_inputs(path, &self.files)?;
             anyhow::ensure!(!path.is_dir(), "-o {}: it is a folder; give the name of a file", path.display());
+            rayscope::output::check_destination(path)?;
         }
         Ok(target)
     }
@@ -105,6 +106,13 @@ impl Inputs {
     /// Refuses an output folder in which a run would replace one of its inputs: an input
     /// whose path inside `folder` is one that `writes` says the run writes.
     pub fn refuse_in_folder(&self, folder: &Path, writes: impl Fn(&Path) -> bool) -> Result<()> {
+        // A link at a name the run writes would be refused when written: say so now.
+        for entry in std::fs::read_dir(folder).into_iter().flatten().flatten() {
+            let name = PathBuf::from(entry.file_name());
+            if writes(&name) && entry.file_type().is_ok_and(|t| t.is_symlink()) {
+                rayscope::output::check_destination(&entry.path())?;
+            }
+        }
         let Ok(folder) = folder.canonicalize() else { return Ok(()) };
         for (input, what) in &self.files {
             if let Some(inside) =

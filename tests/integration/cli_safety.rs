@@ -333,40 +333,43 @@ fn an_image_too_large_for_memory_is_a_clean_error_in_every_command() {
 
 #[cfg(unix)]
 #[test]
-fn a_link_is_written_through_and_a_pipe_in_place() {
+fn a_link_is_refused_and_a_pipe_is_written_in_place() {
     let dir = temp_dir("special");
-    // A symbolic link: its target gets the PNG, the link stays a link.
-    let target = dir.join("target.png");
-    std::fs::write(&target, b"").unwrap();
-    let link = dir.join("link.png");
-    std::os::unix::fs::symlink("target.png", &link).unwrap();
-    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", link.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
-    assert!(std::fs::read(&target).unwrap().starts_with(b"\x89PNG"), "the target did not get the PNG");
-    // A link to a file not yet made: the file is made where the link points.
-    let dangling = dir.join("dangling.png");
-    std::os::unix::fs::symlink("made.png", &dangling).unwrap();
-    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", dangling.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
-    assert!(std::fs::read(dir.join("made.png")).unwrap().starts_with(b"\x89PNG"));
-    // A named pipe is written into (a reader gets the PNG), not replaced by a file.
+    let args = ["render", &shadows(), "--width", "16", "--height", "12", "-o"];
+    // A symbolic link is neither replaced nor followed: what it points to may be anything.
+    let notes = dir.join("notes.txt");
+    std::fs::write(&notes, b"mine").unwrap();
+    for (name, to) in [("link.png", "notes.txt"), ("dangling.png", "made.png")] {
+        let link = dir.join(name);
+        std::os::unix::fs::symlink(to, &link).unwrap();
+        let o = bin().args(args).arg(&link).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains(&format!("it is a symbolic link (to {to})")), "{}", text(&o));
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+    }
+    assert_eq!(std::fs::read(&notes).unwrap(), b"mine");
+    assert!(!dir.join("made.png").exists());
+    // A named pipe is written into (a reader gets the PNG), not replaced by a file; so is a
+    // link to one (as /dev/stdout is).
     let fifo = dir.join("pipe.png");
     let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
     assert!(made.success());
-    let reader = {
-        let fifo = fifo.clone();
-        std::thread::spawn(move || std::fs::read(fifo).unwrap())
-    };
-    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", fifo.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let got = reader.join().unwrap();
-    assert!(got.starts_with(b"\x89PNG"), "the reader got {} bytes", got.len());
+    let to_pipe = dir.join("to-pipe.png");
+    std::os::unix::fs::symlink("pipe.png", &to_pipe).unwrap();
+    for out in [&fifo, &to_pipe] {
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        let o = bin().args(args).arg(out).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        let got = reader.join().unwrap();
+        assert!(got.starts_with(b"\x89PNG"), "the reader got {} bytes", got.len());
+    }
     use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the pipe was replaced");
     // A folder is refused before any work, naming the flag.
-    let o = run(&["render", &shadows(), "--width", "16", "--height", "12", "-o", dir.to_str().unwrap()]);
+    let o = bin().args(args).arg(&dir).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("it is a folder; give the name of a file"), "{}", text(&o));
     assert!(temp_files(&dir).is_empty(), "{:?}", temp_files(&dir));
@@ -445,6 +448,19 @@ fn study_and_bench_never_write_over_their_inputs() {
         "{}",
         text(&o)
     );
+    // A link at a name study writes is refused before any work; what it points to is kept.
+    #[cfg(unix)]
+    {
+        let linked = dir.join("linked");
+        std::fs::create_dir_all(&linked).unwrap();
+        std::os::unix::fs::symlink("../a-file", linked.join("chart.png")).unwrap();
+        let o =
+            bin().arg("study").arg(scene_path("shadows")).args(args).arg("-o").arg(&linked).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains("it is a symbolic link (to ../a-file)"), "{}", text(&o));
+        assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
+        assert_eq!(std::fs::read(&file).unwrap(), b"mine");
+    }
     // A reference noisier than what it measures is refused.
     let o = bin()
         .arg("study")
@@ -516,6 +532,33 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
         );
         assert_eq!(std::fs::read(&notes).unwrap(), b"{ \"mine\": true }");
     }
+    // The same holds for outputs named by the run: a step of --all-steps, a trace over a PNG.
+    let steps = dir.join("steps");
+    std::fs::create_dir_all(&steps).unwrap();
+    std::fs::write(steps.join("d-001.png"), b"mine").unwrap();
+    let o = bin()
+        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "-o"])
+        .arg(steps.join("d.png"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it holds text or other data, and this output is a PNG image"), "{}", text(&o));
+    assert_eq!(std::fs::read(steps.join("d-001.png")).unwrap(), b"mine");
+    assert!(!steps.join("d-000.png").exists(), "the set lands whole or not at all");
+    assert!(temp_files(&steps).is_empty());
+    let png = dir.join("render.png");
+    assert!(
+        bin()
+            .args(["render", &shadows(), "--width", "16", "--height", "12", "-o"])
+            .arg(&png)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let o = bin().args(["trace", &shadows(), "--pixel", "10,10", "-o"]).arg(&png).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it holds a PNG image, and this output is text or other data"), "{}", text(&o));
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     // A PNG from an earlier run, or an empty file, is replaced.
     let out = dir.join("out.png");
     for _ in 0..2 {

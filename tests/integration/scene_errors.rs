@@ -409,6 +409,14 @@ fn names_are_neither_empty_nor_terminal_control_sequences() {
     );
     let e = errors(r#"{ "materials": { "": { "color": [1, 0, 0] } } }"#);
     assert!(e[0].contains("the name must not be empty"), "{}", e[0]);
+    let e = errors(r#"{ "lights": [ { "name": "  ", "position": [0, 1, 0] } ] }"#);
+    assert!(e[0].contains("lights[0].name: must not be empty or only spaces"), "{}", e[0]);
+    // Text echoed from the file never reaches the terminal as an escape sequence.
+    let e = errors(
+        r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "\u001b[31mred" } ] }"#,
+    );
+    assert!(e[0].contains("no material named `\\u{1b}[31mred`"), "{}", e[0]);
+    assert!(!e.iter().any(|m| m.contains('\u{1b}')), "{e:?}");
 }
 
 #[test]
