@@ -285,7 +285,17 @@ fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
 /// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so
 /// that a command can say so before any work.
 pub fn check_destination(path: &Path) -> Result<(), OutputError> {
-    destination(path).map(|_| ()).map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
+    let fail = |cause| OutputError::Write { path: path.to_owned(), cause };
+    // The temporary file is made beside it (and a device has a folder too): it must be one.
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        let what = if dir.exists() { "is not a folder" } else { "does not exist" };
+        return Err(fail(io::Error::other(format!("its folder {} {what}", dir.display()))));
+    }
+    destination(path).map(|_| ()).map_err(fail)
 }
 
 /// Writes `write` straight into a device or pipe.

@@ -106,10 +106,12 @@ impl Inputs {
     /// Refuses an output folder in which a run would replace one of its inputs: an input
     /// whose path inside `folder` is one that `writes` says the run writes.
     pub fn refuse_in_folder(&self, folder: &Path, writes: impl Fn(&Path) -> bool) -> Result<()> {
-        // A link at a name the run writes would be refused when written: say so now.
+        // A link, or a folder, at a name the run writes would be refused when written: say
+        // so now. (`cache` and `images` are the run's own folders.)
         for entry in std::fs::read_dir(folder).into_iter().flatten().flatten() {
             let name = PathBuf::from(entry.file_name());
-            if writes(&name) && entry.file_type().is_ok_and(|t| t.is_symlink()) {
+            let own = name == Path::new("cache") || name == Path::new("images");
+            if writes(&name) && !own {
                 rayscope::output::check_destination(&entry.path())?;
             }
         }
@@ -329,6 +331,11 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let dir = output.parent().unwrap_or(Path::new("")).to_owned();
     let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
     let gif_path = dir.join(format!("{stem}.gif"));
+    // The names the set will take, checked before any step is drawn.
+    rayscope::output::check_destination(&step_path(0))?;
+    if req.gif {
+        rayscope::output::check_destination(&gif_path)?;
+    }
     let count = diagram::step_count(tree);
     // Every file is staged first: a run that fails part way leaves the previous set.
     let mut staged = StagedFiles::new();

@@ -549,6 +549,7 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
         path.display()
     );
     anyhow::ensure!(!path.is_dir(), "--chart {}: it is a folder; give the name of a file", path.display());
+    rayscope::output::check_destination(path)?;
     commands::Inputs::of_files(scenes).refuse(path)
 }
 

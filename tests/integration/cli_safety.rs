@@ -577,3 +577,42 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
         .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
 }
+
+#[test]
+fn an_output_path_that_cannot_be_written_is_named_before_any_work() {
+    let dir = temp_dir("unwritable");
+    let file = dir.join("a-file");
+    std::fs::write(&file, b"mine").unwrap();
+    let render = ["render", &shadows(), "--width", "16", "--height", "12", "-o"];
+    for (out, expect) in
+        [(dir.join("missing").join("x.png"), "does not exist"), (file.join("x.png"), "is not a folder")]
+    {
+        let o = bin().args(render).arg(&out).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains(expect), "{}", text(&o));
+        assert!(!text(&o).contains("rendered"), "refused before the render: {}", text(&o));
+    }
+    // --all-steps: a folder where the GIF goes is found before any step is drawn.
+    std::fs::create_dir_all(dir.join("d.gif")).unwrap();
+    let o = bin()
+        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "--gif", "-o"])
+        .arg(dir.join("d.png"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("d.gif: it is a folder"), "{}", text(&o));
+    assert!(!dir.join("d-000.png").exists());
+    // study: a folder where study.csv goes.
+    let out = dir.join("study");
+    std::fs::create_dir_all(out.join("study.csv")).unwrap();
+    let o = bin()
+        .arg("study")
+        .arg(scene_path("shadows"))
+        .args(["--spp", "1", "--runs", "1", "--width", "16", "--height", "12", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("study.csv: it is a folder"), "{}", text(&o));
+    assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
+}
