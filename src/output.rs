@@ -110,6 +110,14 @@ impl<W: Write> Write for Watched<W> {
     }
 }
 
+/// The folder `path` is in (`.` for a bare name): where its temporary file is made.
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
 /// The temporary files this process has made and not yet renamed or removed.
 #[derive(Debug, Default)]
 struct Temporaries {
@@ -128,17 +136,13 @@ fn temporaries() -> MutexGuard<'static, Temporaries> {
 /// Removes every temporary file this process has made and not yet put in place, and
 /// makes any later attempt to write a file fail. For a signal handler that ends the run:
 /// it waits for a [`StagedFiles::commit`] in progress to finish, so the user's old files
-/// are either all replaced or all as they were. Returns how many files it removed.
-pub fn remove_temporary_files() -> usize {
+/// are either all replaced or all as they were.
+pub fn remove_temporary_files() {
     let mut live = temporaries();
     live.closed = true;
-    let mut removed = 0;
     for path in live.paths.drain() {
-        if std::fs::remove_file(&path).is_ok() {
-            removed += 1;
-        }
+        let _ = std::fs::remove_file(&path);
     }
-    removed
 }
 
 /// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new and remembered
@@ -147,10 +151,7 @@ fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<(PathBuf, F
     if live.closed {
         return Err(io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted"));
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = folder_of(path);
     let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
     loop {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
@@ -186,13 +187,13 @@ fn put_in_place(live: &mut Temporaries, temp: &Path, path: &Path) -> io::Result<
     result
 }
 
-/// What an output path names, once symbolic links are followed.
-#[derive(Debug, PartialEq, Eq)]
+/// What an output path names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Destination {
     /// A regular file, or nothing yet: replaced whole through a temporary file.
-    File(PathBuf),
-    /// A device, a named pipe or a socket: written in place.
-    Special(PathBuf),
+    File,
+    /// A device, a named pipe or a socket (or a link to one): written in place.
+    Special,
 }
 
 /// What `path` names. A folder is an error, and so is a symbolic link, unless it leads to a
@@ -200,12 +201,12 @@ enum Destination {
 fn destination(path: &Path) -> io::Result<Destination> {
     let kind = match std::fs::symlink_metadata(path) {
         Ok(meta) => meta.file_type(),
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Destination::File(path.to_owned())),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Destination::File),
         Err(e) => return Err(e),
     };
     if kind.is_symlink() {
         if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-            return Ok(Destination::Special(path.to_owned()));
+            return Ok(Destination::Special);
         }
         // Neither replaced (the link is the user's) nor followed (what it points to may be
         // anything: a scene, a lesson, a note).
@@ -217,11 +218,7 @@ fn destination(path: &Path) -> io::Result<Destination> {
     if kind.is_dir() {
         return Err(io::Error::other("it is a folder"));
     }
-    Ok(if kind.is_file() {
-        Destination::File(path.to_owned())
-    } else {
-        Destination::Special(path.to_owned())
-    })
+    Ok(if kind.is_file() { Destination::File } else { Destination::Special })
 }
 
 /// What a file holds, as far as replacing it goes.
@@ -237,16 +234,9 @@ enum Kind {
 impl Kind {
     /// The kind of the file at `path`, from its first bytes.
     fn of(path: &Path) -> io::Result<Kind> {
-        let mut head = [0u8; 8];
-        let mut file = File::open(path)?;
-        let mut n = 0;
-        while n < head.len() {
-            match io::Read::read(&mut file, &mut head[n..])? {
-                0 => break,
-                k => n += k,
-            }
-        }
-        Ok(match &head[..n] {
+        let mut head = Vec::with_capacity(8);
+        io::Read::read_to_end(&mut io::Read::take(File::open(path)?, 8), &mut head)?;
+        Ok(match head.as_slice() {
             [] => Kind::Empty,
             b"\x89PNG\r\n\x1a\n" => Kind::Png,
             [b'G', b'I', b'F', b'8', ..] => Kind::Gif,
@@ -262,6 +252,12 @@ impl Kind {
             Kind::Other => "text or other data",
         }
     }
+}
+
+/// Whether the file at `path` is a PNG or empty: one a PNG output may replace.
+#[must_use]
+pub fn holds_png_or_nothing(path: &Path) -> bool {
+    matches!(Kind::of(path), Ok(Kind::Png | Kind::Empty))
 }
 
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty
@@ -287,10 +283,7 @@ fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
 pub fn check_destination(path: &Path) -> Result<(), OutputError> {
     let fail = |cause| OutputError::Write { path: path.to_owned(), cause };
     // The temporary file is made beside it (and a device has a folder too): it must be one.
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = folder_of(path);
     if !dir.is_dir() {
         let what = if dir.exists() { "is not a folder" } else { "does not exist" };
         return Err(fail(io::Error::other(format!("its folder {} {what}", dir.display()))));
@@ -326,20 +319,20 @@ fn write_temp(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>)
     }
 }
 
-/// Replaces `path` whole with what `write` writes, or leaves it as it was. (A link is
-/// written through, a device or pipe in place; see the module's documentation.)
+/// Replaces `path` whole with what `write` writes, or leaves it as it was. (A device or
+/// pipe is written in place; a folder, a link to a file, and a file of another kind are
+/// refused: see the module's documentation.)
 pub fn write_file(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutputError> {
     let err = |source| OutputError::Write { path: path.to_owned(), cause: source };
-    let real = match destination(path).map_err(err)? {
-        Destination::Special(device) => return write_special(&device, write).map_err(err),
-        Destination::File(real) => real,
-    };
-    let temp = write_temp(&real, write).map_err(err)?;
+    if destination(path).map_err(err)? == Destination::Special {
+        return write_special(path, write).map_err(err);
+    }
+    let temp = write_temp(path, write).map_err(err)?;
     let mut live = temporaries();
-    check_replace(&real, &temp).and_then(|()| put_in_place(&mut live, &temp, &real)).map_err(|e| {
+    check_replace(path, &temp).and_then(|()| put_in_place(&mut live, &temp, path)).map_err(|e| {
         discard(&mut live, &temp);
         err(e)
     })
@@ -384,12 +377,11 @@ impl StagedFiles {
         write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> Result<(), OutputError> {
         let fail = |source| OutputError::Write { path: path.to_owned(), cause: source };
-        let real = match destination(path).map_err(fail)? {
-            Destination::File(real) => real,
-            Destination::Special(_) => return Err(fail(io::Error::other("a device or pipe is in the way"))),
-        };
-        let temp = write_temp(&real, write).map_err(fail)?;
-        self.staged.push((temp, real));
+        if destination(path).map_err(fail)? == Destination::Special {
+            return Err(fail(io::Error::other("a device or pipe is in the way")));
+        }
+        let temp = write_temp(path, write).map_err(fail)?;
+        self.staged.push((temp, path.to_owned()));
         Ok(())
     }
 
@@ -488,11 +480,7 @@ fn canonical(path: &Path) -> Option<PathBuf> {
         return Some(p);
     }
     let name = path.file_name()?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    Some(dir.canonicalize().ok()?.join(name))
+    Some(folder_of(path).canonicalize().ok()?.join(name))
 }
 
 /// Refuses an output that is one of the run's inputs (compared as canonical paths, so

@@ -86,11 +86,8 @@ impl Inputs {
         if let Target::File(path) = &target
             && path.is_file()
         {
-            let mut head = [0u8; 8];
-            let read = std::fs::File::open(path).and_then(|mut f| io::Read::read(&mut f, &mut head));
-            let png = matches!(read, Ok(0)) || (matches!(read, Ok(8)) && head == *b"\x89PNG\r\n\x1a\n");
             anyhow::ensure!(
-                png,
+                rayscope::output::holds_png_or_nothing(path),
                 "refusing to replace {}: it is not a PNG image; remove it first or choose another name",
                 path.display()
             );

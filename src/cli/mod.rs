@@ -538,7 +538,6 @@ fn check_overrides(overrides: Overrides) -> Result<()> {
     Ok(())
 }
 
-/// Loads the scene at `path`, or the built-in default, and applies the overrides.
 /// `bench --chart`'s path, checked before the benchmark runs: a PNG or SVG name, not a
 /// folder, and none of the scene files the benchmark reads.
 fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
@@ -553,6 +552,7 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
     commands::Inputs::of_files(scenes).refuse(path)
 }
 
+/// Loads the scene at `path`, or the built-in default, and applies the overrides.
 fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     check_overrides(overrides)?;
     let mut scene = match path {

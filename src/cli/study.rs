@@ -45,8 +45,15 @@ pub fn writes(inside: &Path) -> bool {
 /// charts and the images in `images/`.
 pub fn stability_writes(inside: &Path) -> bool {
     let name = inside.to_string_lossy();
-    let table = ["stability.csv", "stability.json", "stability.png", "stability.svg"];
-    table.contains(&&*name) || matches!(&*name, "grazing.png" | "grazing.svg") || inside.starts_with("images")
+    matches!(
+        &*name,
+        "stability.csv"
+            | "stability.json"
+            | "stability.png"
+            | "stability.svg"
+            | "grazing.png"
+            | "grazing.svg"
+    ) || inside.starts_with("images")
 }
 
 /// The output folder, made (with its `subfolders`) before any work, so that a path that
@@ -254,14 +261,9 @@ fn file_word(s: &str) -> String {
 fn print_summary(fitted: &[Fit]) {
     for f in fitted {
         let slope = match (f.slope_spp, f.slope_spp_error) {
-            (Some(s), Some(e)) => format!("{s:.2} ± {e:.2}"),
-            (Some(s), None) => format!("{s:.2}"),
-            _ => String::new(),
-        };
-        let slope = if slope.is_empty() {
-            "no slope (it needs two sample counts or more)".to_string()
-        } else {
-            format!("RMSE ∝ spp^{slope}")
+            (Some(s), Some(e)) => format!("RMSE ∝ spp^{s:.2} ± {e:.2}"),
+            (Some(s), None) => format!("RMSE ∝ spp^{s:.2}"),
+            _ => "no slope (it needs two sample counts or more)".to_string(),
         };
         let efficiency = if f.efficiency.is_finite() {
             format!("{:.3e}", f.efficiency)

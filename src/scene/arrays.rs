@@ -164,20 +164,15 @@ impl<'de> Visitor<'de> for Check<'_> {
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
         let node = resolve(self.node, self.defs);
-        // The alternatives that are objects (a material is a name or an object).
-        let one = [node];
-        let objects: &[&Value] = match alternatives(node) {
-            Some(_) => &[],
-            None => &one,
-        };
         while let Some(key) = map.next_key_seed(Key)? {
+            // Of alternatives, the ones that are objects (a material is a name or an object).
             let sub = match alternatives(node) {
                 Some(list) => list
                     .iter()
                     .map(|a| resolve(a, self.defs))
                     .filter(|a| expects_object(a, self.defs))
                     .find_map(|a| describe(a, &key)),
-                None => objects.iter().find_map(|schema| describe(schema, &key)),
+                None => describe(node, &key),
             };
             match sub.filter(|sub| !is_leaf(sub, self.defs)) {
                 Some(sub) => {

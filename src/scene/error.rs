@@ -18,13 +18,30 @@ pub struct Diagnostic {
     pub message: String,
 }
 
-/// How many problems `diagnostics` stand for: the last one may say that more like the
-/// ones shown were found and not shown (a scene with thousands of bad objects).
+/// The end of the message of [`Diagnostic::not_shown`].
+const NOT_SHOWN: &str = " more like these, not shown";
+
+impl Diagnostic {
+    /// The last diagnostic of a list cut short: `hidden` more problems were found.
+    #[must_use]
+    pub fn not_shown(file: &str, hidden: usize) -> Diagnostic {
+        Diagnostic {
+            file: file.into(),
+            line: 1,
+            column: 1,
+            path: "(root)".into(),
+            message: format!("and {hidden}{NOT_SHOWN}"),
+        }
+    }
+}
+
+/// How many problems `diagnostics` stand for: the last one may be a
+/// [`Diagnostic::not_shown`] (a scene with thousands of bad objects).
 #[must_use]
 pub fn problem_count(diagnostics: &[Diagnostic]) -> usize {
-    let hidden = diagnostics.last().and_then(|d| {
-        d.message.strip_prefix("and ")?.strip_suffix(" more like these, not shown")?.parse::<usize>().ok()
-    });
+    let hidden = diagnostics
+        .last()
+        .and_then(|d| d.message.strip_prefix("and ")?.strip_suffix(NOT_SHOWN)?.parse::<usize>().ok());
     match hidden {
         Some(n) => diagnostics.len() - 1 + n,
         None => diagnostics.len(),

@@ -191,13 +191,7 @@ impl Scene {
             let mut located: Vec<Diagnostic> =
                 problems.iter().take(max).map(|p| diagnostic(src, file, p)).collect();
             if total > max {
-                located.push(Diagnostic {
-                    file: file.into(),
-                    line: 1,
-                    column: 1,
-                    path: "(root)".into(),
-                    message: format!("and {} more like these, not shown", total - max),
-                });
+                located.push(Diagnostic::not_shown(file, total - max));
             }
             located
         };

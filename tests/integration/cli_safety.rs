@@ -400,7 +400,7 @@ fn an_interrupted_run_removes_its_temporary_files() {
         .arg("-o")
         .arg(steps.join("d.png"))
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stderr(Stdio::null())
         .spawn()
         .unwrap();
     // Wait until temporary files exist, then interrupt as Ctrl-C would.
@@ -561,21 +561,20 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     // A PNG from an earlier run, or an empty file, is replaced.
     let out = dir.join("out.png");
-    for _ in 0..2 {
-        let o = bin()
+    let render = || {
+        bin()
             .args(["render", &shadows(), "--width", "16", "--height", "12", "-o"])
             .arg(&out)
             .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+            .unwrap()
+    };
+    for before in ["nothing", "an earlier PNG", "an empty file"] {
+        if before == "an empty file" {
+            std::fs::write(&out, b"").unwrap();
+        }
+        let o = render();
+        assert_eq!(o.status.code(), Some(0), "over {before}: {}", text(&o));
     }
-    std::fs::write(&out, b"").unwrap();
-    let o = bin()
-        .args(["render", &shadows(), "--width", "16", "--height", "12", "-o"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
 }
 
 #[test]
