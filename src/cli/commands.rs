@@ -70,11 +70,20 @@ impl Inputs {
 
     /// Where `output` goes, refusing an input of the run, and a folder before any work.
     fn target(&self, output: &Path) -> Result<Target> {
+        let target = self.pattern_target(output)?;
+        if let Target::File(path) = &target {
+            anyhow::ensure!(!path.is_dir(), "-o {}: it is a folder; give the name of a file", path.display());
+            rayscope::output::check_destination(path)?;
+        }
+        Ok(target)
+    }
+
+    /// Where the files named after `output` go (`--all-steps`: OUT-000.png, …), refusing an
+    /// input of the run; the names themselves are checked when they are made.
+    fn pattern_target(&self, output: &Path) -> Result<Target> {
         let target = Target::from_arg(output);
         if let Target::File(path) = &target {
             refuse_inputs(path, &self.files)?;
-            anyhow::ensure!(!path.is_dir(), "-o {}: it is a folder; give the name of a file", path.display());
-            rayscope::output::check_destination(path)?;
         }
         Ok(target)
     }
@@ -274,7 +283,7 @@ fn png_bytes(pixmap: &tiny_skia::Pixmap) -> io::Result<Vec<u8>> {
 }
 
 pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
-    let target = if req.all_steps { inputs.target(output)? } else { inputs.png_target(output)? };
+    let target = if req.all_steps { inputs.pattern_target(output)? } else { inputs.png_target(output)? };
     let trace = trace_arg(scene, req.pixel)?;
     let tree = sample_of(&trace, req.sample)?;
     if let Some(step) = req.step {
@@ -328,7 +337,12 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let dir = output.parent().unwrap_or(Path::new("")).to_owned();
     let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
     let gif_path = dir.join(format!("{stem}.gif"));
-    // The names the set will take, checked before any step is drawn.
+    // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
+    // names the set will take are checked, before any step is drawn.
+    if !dir.as_os_str().is_empty() && !dir.exists() {
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    }
     rayscope::output::check_destination(&step_path(0))?;
     if req.gif {
         rayscope::output::check_destination(&gif_path)?;

@@ -615,3 +615,29 @@ fn an_output_path_that_cannot_be_written_is_named_before_any_work() {
     assert!(text(&o).contains("study.csv: it is a folder"), "{}", text(&o));
     assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
 }
+
+#[test]
+fn all_steps_makes_the_folder_of_its_set_as_the_readme_line_expects() {
+    // README: `diagram scenes/lecture-2d.json --pixel 320,200 --all-steps --gif -o steps/diagram.png`.
+    let dir = temp_dir("all-steps-folder");
+    let out = dir.join("steps").join("diagram.png");
+    let o = bin()
+        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "--gif", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(dir.join("steps").join("diagram-000.png").is_file());
+    assert!(dir.join("steps").join("diagram.gif").is_file());
+    // A file where the folder should be is still named before any work.
+    let blocked = dir.join("blocked");
+    std::fs::write(&blocked, b"mine").unwrap();
+    let o = bin()
+        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "-o"])
+        .arg(blocked.join("d.png"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("blocked is not a folder"), "{}", text(&o));
+    assert_eq!(std::fs::read(&blocked).unwrap(), b"mine");
+}
