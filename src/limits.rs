@@ -159,7 +159,30 @@ pub fn name(value: &str) -> Result<&str, String> {
             u32::from(c)
         ));
     }
+    if let Some((i, c)) = value.chars().enumerate().find(|&(_, c)| is_hidden(c)) {
+        return Err(format!(
+            "must not contain invisible or direction-changing characters; character {} is \
+             U+{:04X}, which would make the name look like another one",
+            i + 1,
+            u32::from(c)
+        ));
+    }
     Ok(value)
+}
+
+/// Characters that print as nothing or reorder the text around them: zero-width spaces
+/// and the byte-order mark, and the bidirectional overrides, embeddings, isolates and
+/// marks. Two names that differ only by one of these look the same, and a message that
+/// echoes one can show its text in a different order from the file's. (The zero-width
+/// joiner and non-joiner are allowed: emoji sequences and several scripts need them.)
+#[must_use]
+pub fn is_hidden(c: char) -> bool {
+    matches!(
+        c,
+        '\u{200B}' | '\u{200E}' | '\u{200F}' | '\u{2060}' | '\u{FEFF}' | '\u{061C}'
+            | '\u{202A}'..='\u{202E}'
+            | '\u{2066}'..='\u{2069}'
+    )
 }
 
 /// Hits farther along a ray than this are ignored. With every coordinate within
@@ -203,16 +226,18 @@ pub fn fmt_vector(v: [f64; 3]) -> String {
 }
 
 /// User text as messages echo it: itself if short, else its first [`MAX_ECHO_CHARS`]
-/// characters, `…` and the full length. Control characters are written as escapes
-/// (`\u{1b}`), so that text from a file cannot send a terminal an escape sequence.
+/// characters, `…` and the full length. Control characters and [`is_hidden`] ones are
+/// written as escapes (`\u{1b}`, `\u{202e}`), so that text from a file can neither send a
+/// terminal an escape sequence nor reorder the message it is quoted in.
 #[must_use]
 pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
     let cut = text.char_indices().nth(MAX_ECHO_CHARS).map(|(cut, _)| cut);
     let shown = &text[..cut.unwrap_or(text.len())];
-    let shown: std::borrow::Cow<'_, str> = if shown.chars().any(char::is_control) {
+    let escaped = |c: char| c.is_control() || is_hidden(c);
+    let shown: std::borrow::Cow<'_, str> = if shown.chars().any(escaped) {
         shown
             .chars()
-            .map(|c| if c.is_control() { c.escape_unicode().to_string() } else { c.to_string() })
+            .map(|c| if escaped(c) { c.escape_unicode().to_string() } else { c.to_string() })
             .collect()
     } else {
         shown.into()
@@ -406,6 +431,20 @@ mod tests {
             name(&"x".repeat(MAX_NAME_CHARS + 1)).unwrap_err(),
             "must be at most 200 characters, got 201"
         );
+    }
+
+    #[test]
+    fn names_that_would_look_like_others_are_refused_and_echoed_escaped() {
+        // A zero-width space makes "gla​ss" print as "glass"; U+202E reverses what follows.
+        let err = name("gla\u{200B}ss").unwrap_err();
+        assert!(err.contains("character 4 is U+200B"), "{err}");
+        assert!(name("evil\u{202E}txt").unwrap_err().contains("U+202E"));
+        assert!(name("\u{FEFF}glass").is_err());
+        // Joiners are part of emoji and of several scripts.
+        assert!(name("👩\u{200D}🔬 lab").is_ok());
+        assert!(name("نامه\u{200C}ای").is_ok());
+        assert_eq!(shorten("a\u{202E}b"), "a\\u{202e}b");
+        assert_eq!(shorten("a\u{1b}[31mb"), "a\\u{1b}[31mb");
     }
 
     #[test]

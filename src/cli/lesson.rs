@@ -88,8 +88,14 @@ pub fn find(name: &Path) -> Result<PathBuf> {
         .collect();
     match matches.as_slice() {
         [one] => Ok(one.clone()),
+        [] if !dir.is_dir() => anyhow::bail!(
+            "{}: no such lesson: it is not a file, and there is no {}/ folder here to look the \
+             name up in (run from the folder that holds lessons/, or give the lesson's path)",
+            name.display(),
+            dir.display()
+        ),
         [] => anyhow::bail!(
-            "{}: no such lesson (not a file, and no lesson of {} is named so; see `rayscope lesson --list`)",
+            "{}: no such lesson (not a file, and no lesson in {}/ is named so; see `rayscope lesson --list`)",
             name.display(),
             dir.display()
         ),

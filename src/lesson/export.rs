@@ -146,9 +146,17 @@ pub fn export(
     dir: &Path,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Exported, ExportError> {
+    let folder_error =
+        |cause: &str| ExportError::Folder { path: dir.to_owned(), cause: std::io::Error::other(cause) };
     if dir.exists() && !dir.is_dir() {
-        let cause = std::io::Error::other("it is a file, not a folder");
-        return Err(ExportError::Folder { path: dir.to_owned(), cause });
+        return Err(folder_error("it is a file, not a folder"));
+    }
+    if !dir.exists() && dir.symlink_metadata().is_ok() {
+        let target = std::fs::read_link(dir).map(|t| t.display().to_string()).unwrap_or_default();
+        return Err(folder_error(&format!(
+            "it is a symbolic link to {target}, which does not exist; remove the link or export \
+             to another folder"
+        )));
     }
     // An index.html that this program did not write is the user's: never replace it.
     let index = dir.join("index.html");
@@ -165,9 +173,16 @@ pub fn export(
             return Err(ExportError::Folder { path: dir.to_owned(), cause });
         }
     }
-    // Everything is traced and drawn before the first byte is written.
-    let slides = slides(lesson, root, progress)?;
+    // The folder is made first, so that a path that cannot be one is named before any
+    // work; it is removed again if nothing is written to it.
+    let made = !dir.exists();
     std::fs::create_dir_all(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
+    // Everything is traced and drawn before the first byte is written.
+    let slides = slides(lesson, root, progress).inspect_err(|_| {
+        if made {
+            let _ = std::fs::remove_dir(dir);
+        }
+    })?;
     let mut staged = StagedFiles::new();
     let mut paths = Vec::with_capacity(slides.len());
     for (i, (_, png)) in slides.iter().enumerate() {

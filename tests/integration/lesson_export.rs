@@ -130,6 +130,35 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     let file = dir.join("index.html");
     let e = export(&short, &root(), &file, &mut |_, _| {}).unwrap_err().to_string();
     assert!(e.contains("index.html") && e.contains("not a folder"), "{e}");
+
+    // A new folder is made before any work, and removed again when the export fails.
+    let fresh = dir.join("fresh");
+    let e = export(&broken, &root(), &fresh, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("broken.md:13"), "{e}");
+    assert!(!fresh.exists(), "the failed export left its new folder");
+    // A folder under a file is named before any slide is drawn.
+    let mut drawn = 0;
+    let e = export(&short, &root(), &file.join("slides"), &mut |_, _| drawn += 1).unwrap_err();
+    assert!(e.to_string().contains("cannot export to"), "{e}");
+    assert_eq!(drawn, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn a_dangling_link_in_place_of_the_folder_is_named() {
+    let dir = temp_dir("dangling");
+    std::fs::create_dir_all(&dir).unwrap();
+    let link = dir.join("slides");
+    std::os::unix::fs::symlink(dir.join("gone"), &link).unwrap();
+    let short = Lesson::from_str(
+        "---\ntitle: Short\nscene: lecture-2d\n---\n\n## Only\npixel: 320, 200\n\nOne step.\n",
+        root().join("lessons/short.md"),
+    )
+    .unwrap();
+    let e = export(&short, &root(), &link, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("symbolic link to") && e.contains("gone, which does not exist"), "{e}");
+    assert!(!dir.join("gone").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

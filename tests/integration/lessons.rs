@@ -402,6 +402,14 @@ mod cli_export {
         let o = run(&["app", "--present", "no-such-topic"]);
         assert_eq!(o.status.code(), Some(1));
         assert!(String::from_utf8_lossy(&o.stderr).contains("no such lesson"));
+        // Run from a folder without lessons/, the message says that is why.
+        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+            .args(["lesson", "ray-sphere"])
+            .current_dir(std::env::temp_dir())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("there is no lessons/ folder here"), "{err}");
         let o = run(&["app", "--help"]);
         let help = String::from_utf8_lossy(&o.stdout);
         assert!(help.contains("--present <LESSON>") && help.contains("--lesson <LESSON>"), "{help}");
