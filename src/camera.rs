@@ -121,13 +121,17 @@ impl Camera {
         lens: Option<[f64; 2]>,
         time: f64,
     ) -> Ray {
-        let pinhole = self.ray_with(half, px, py).at_time(time);
-        let Some([lx, ly]) = lens.filter(|_| self.has_lens()) else { return pinhole };
-        // The pinhole ray meets the plane of focus here; every lens point aims at it.
-        let focus = pinhole.at(self.focus_distance / pinhole.direction.dot(self.forward));
+        let Some([lx, ly]) = lens.filter(|_| self.has_lens()) else {
+            return self.ray_with(half, px, py).at_time(time);
+        };
+        // The pinhole ray meets the plane of focus here; every lens point aims at it. Its
+        // direction need not be unit length to find that point, which saves normalising
+        // it (a square root and a division per camera ray).
+        let d = self.image_point(half, px, py);
+        let focus = self.position + d * (self.focus_distance / d.dot(self.forward));
         let r = self.aperture * 0.5;
         let origin = self.position + self.right * (lx * r) + self.up * (ly * r);
-        Ray::new(origin, (focus - origin).normalize_or(pinhole.direction)).at_time(time)
+        Ray::new(origin, (focus - origin).normalize_or(self.forward)).at_time(time)
     }
 
     /// Half the width and half the height of the image plane at distance 1 from the eye:
@@ -147,17 +151,27 @@ impl Camera {
     }
 
     /// [`Camera::ray`] with the [`Camera::half_extent`] given.
-    fn ray_with(&self, [half_width, half_height]: [f64; 2], px: f64, py: f64) -> Ray {
+    fn ray_with(&self, half: [f64; 2], px: f64, py: f64) -> Ray {
+        let d = self.image_point(half, px, py);
+        if d == self.forward {
+            // Exactly the view direction (renormalising could change its last bit).
+            return Ray::new(self.position, self.forward);
+        }
+        Ray::new(self.position, d.normalize_or(self.forward))
+    }
+
+    /// The point of the image plane at distance 1 in front of the eye that `(px, py)` maps
+    /// to, relative to the eye: the pinhole ray's direction before it is normalised.
+    #[inline]
+    fn image_point(&self, [half_width, half_height]: [f64; 2], px: f64, py: f64) -> DVec3 {
         let (w, h) = (f64::from(self.width), f64::from(self.height));
         // Map to [-1, 1]; for the centre of a 1×1 image both are exactly 0.
         let sx = (2.0 * px / w - 1.0) * half_width;
         let sy = (1.0 - 2.0 * py / h) * half_height;
         if sx == 0.0 && sy == 0.0 {
-            // Exactly the view direction (renormalising could change its last bit).
-            return Ray::new(self.position, self.forward);
+            return self.forward;
         }
-        let d = self.forward + sx * self.right + sy * self.up;
-        Ray::new(self.position, d.normalize_or(self.forward))
+        self.forward + sx * self.right + sy * self.up
     }
 
     /// The pixel whose area the point `p` projects into, if it is in front of the camera
