@@ -124,14 +124,16 @@ impl Camera {
         let Some([lx, ly]) = lens.filter(|_| self.has_lens()) else {
             return self.ray_with(half, px, py).at_time(time);
         };
-        // The pinhole ray meets the plane of focus here; every lens point aims at it. Its
-        // direction need not be unit length to find that point, which saves normalising
-        // it (a square root and a division per camera ray).
+        // The pinhole ray meets the plane of focus here; every lens point aims at it. The
+        // pinhole direction before normalising, `d`, has a forward component of 1 (the
+        // image plane is at distance 1), so the plane at `focus_distance` is met at
+        // `d · focus_distance`: no square root, division or dot product per camera ray.
         let d = self.image_point(half, px, py);
-        let focus = self.position + d * (self.focus_distance / d.dot(self.forward));
+        let focus = self.position + d * self.focus_distance;
         let r = self.aperture * 0.5;
         let origin = self.position + self.right * (lx * r) + self.up * (ly * r);
-        Ray::new(origin, (focus - origin).normalize_or(self.forward)).at_time(time)
+        let direction = (focus - origin).try_normalize().unwrap_or_else(|| d.normalize_or(self.forward));
+        Ray::new(origin, direction).at_time(time)
     }
 
     /// Half the width and half the height of the image plane at distance 1 from the eye:
@@ -154,7 +156,9 @@ impl Camera {
     fn ray_with(&self, half: [f64; 2], px: f64, py: f64) -> Ray {
         let d = self.image_point(half, px, py);
         if d == self.forward {
-            // Exactly the view direction (renormalising could change its last bit).
+            // Exactly the view direction (renormalising could change its last bit). This is
+            // the image centre, or an offset so small (about 1e-13 of the image) that adding
+            // it rounds away.
             return Ray::new(self.position, self.forward);
         }
         Ray::new(self.position, d.normalize_or(self.forward))

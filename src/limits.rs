@@ -141,9 +141,10 @@ pub fn ray_budget(value: u64) -> Result<u64, String> {
     between(value, 1, MAX_RAY_BUDGET, " rays")
 }
 
-/// A name shown by the debugger: not empty, at most [`MAX_NAME_CHARS`] characters, and
-/// no control characters (names are printed to terminals, where an escape sequence would
-/// be obeyed, and drawn in the app).
+/// A name shown by the debugger: not empty, at most [`MAX_NAME_CHARS`] characters, no
+/// control characters (names are printed to terminals, where an escape sequence would be
+/// obeyed, and drawn in the app), and none of the [`is_hidden`] ones, which would let two
+/// names that differ look the same.
 pub fn name(value: &str) -> Result<&str, String> {
     let chars = value.chars().count();
     if chars > MAX_NAME_CHARS {
@@ -170,18 +171,24 @@ pub fn name(value: &str) -> Result<&str, String> {
     Ok(value)
 }
 
-/// Characters that print as nothing or reorder the text around them: zero-width spaces
-/// and the byte-order mark, and the bidirectional overrides, embeddings, isolates and
-/// marks. Two names that differ only by one of these look the same, and a message that
-/// echoes one can show its text in a different order from the file's. (The zero-width
-/// joiner and non-joiner are allowed: emoji sequences and several scripts need them.)
+/// Characters that print as nothing, break the line, or reorder the text around them:
+/// the zero-width space, word joiner and byte-order mark, the soft hyphen, the invisible
+/// operators and the deprecated format controls, the combining grapheme joiner, the
+/// Mongolian vowel separator, the Hangul fillers, the line and paragraph separators, and
+/// the bidirectional marks, embeddings, overrides and isolates. Two names that differ only
+/// by one of these look the same, and a message that echoes one can show its text in
+/// another order than the file's. (The zero-width joiner and non-joiner are allowed: emoji
+/// sequences and several scripts need them.)
 #[must_use]
 pub fn is_hidden(c: char) -> bool {
     matches!(
         c,
-        '\u{200B}' | '\u{200E}' | '\u{200F}' | '\u{2060}' | '\u{FEFF}' | '\u{061C}'
-            | '\u{202A}'..='\u{202E}'
-            | '\u{2066}'..='\u{2069}'
+        '\u{00AD}' | '\u{034F}' | '\u{061C}' | '\u{115F}' | '\u{1160}' | '\u{180E}'
+            | '\u{200B}' | '\u{200E}' | '\u{200F}'
+            | '\u{2028}'..='\u{202E}'
+            | '\u{2060}'..='\u{2064}'
+            | '\u{2066}'..='\u{206F}'
+            | '\u{3164}' | '\u{FEFF}' | '\u{FFA0}'
     )
 }
 
@@ -439,7 +446,9 @@ mod tests {
         let err = name("gla\u{200B}ss").unwrap_err();
         assert!(err.contains("character 4 is U+200B"), "{err}");
         assert!(name("evil\u{202E}txt").unwrap_err().contains("U+202E"));
-        assert!(name("\u{FEFF}glass").is_err());
+        for hidden in ['\u{FEFF}', '\u{00AD}', '\u{202A}', '\u{2069}', '\u{061C}', '\u{2028}', '\u{3164}'] {
+            assert!(name(&format!("gla{hidden}ss")).is_err(), "U+{:04X}", u32::from(hidden));
+        }
         // Joiners are part of emoji and of several scripts.
         assert!(name("👩\u{200D}🔬 lab").is_ok());
         assert!(name("نامه\u{200C}ای").is_ok());

@@ -147,16 +147,22 @@ pub fn export(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Exported, ExportError> {
     let folder_error =
-        |cause: &str| ExportError::Folder { path: dir.to_owned(), cause: std::io::Error::other(cause) };
+        |cause: String| ExportError::Folder { path: dir.to_owned(), cause: std::io::Error::other(cause) };
     if dir.exists() && !dir.is_dir() {
-        return Err(folder_error("it is a file, not a folder"));
+        return Err(folder_error("it is a file, not a folder".into()));
     }
     if !dir.exists() && dir.symlink_metadata().is_ok() {
-        let target = std::fs::read_link(dir).map(|t| t.display().to_string()).unwrap_or_default();
-        return Err(folder_error(&format!(
-            "it is a symbolic link to {target}, which does not exist; remove the link or export \
-             to another folder"
-        )));
+        // A link that cannot be followed: to nothing, in a loop, or through a folder that
+        // cannot be searched.
+        let target = std::fs::read_link(dir).map_or_else(|_| "?".into(), |t| t.display().to_string());
+        return Err(folder_error(match std::fs::metadata(dir) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => format!(
+                "it is a symbolic link to {target}, which does not exist; remove the link or \
+                 export to another folder"
+            ),
+            Err(e) => format!("it is a symbolic link to {target}, which cannot be followed: {e}"),
+            Ok(_) => format!("it is a symbolic link to {target}, which cannot be followed"),
+        }));
     }
     // An index.html that this program did not write is the user's: never replace it.
     let index = dir.join("index.html");
@@ -167,22 +173,56 @@ pub fn export(
             .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, 4096), &mut head));
         let ours = read.is_ok() && head.windows(GENERATOR.len()).any(|w| w == GENERATOR.as_bytes());
         if !ours {
-            let cause = std::io::Error::other(
-                "it holds an index.html that rayscope did not write; export to an empty or new folder",
-            );
-            return Err(ExportError::Folder { path: dir.to_owned(), cause });
+            return Err(folder_error(
+                "it holds an index.html that rayscope did not write; export to an empty or new folder".into(),
+            ));
         }
     }
     // The folder is made first, so that a path that cannot be one is named before any
-    // work; it is removed again if nothing is written to it.
-    let made = !dir.exists();
-    std::fs::create_dir_all(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
-    // Everything is traced and drawn before the first byte is written.
-    let slides = slides(lesson, root, progress).inspect_err(|_| {
-        if made {
-            let _ = std::fs::remove_dir(dir);
+    // work. If the export then fails, the folders it made are removed again (each only
+    // while empty), and the user's folders are as they were.
+    let made = make_folders(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
+    let exported = write_export(lesson, root, dir, &index, progress);
+    if exported.is_err() {
+        for folder in &made {
+            let _ = std::fs::remove_dir(folder);
         }
-    })?;
+    }
+    exported
+}
+
+/// Makes `dir` and any missing folders above it; returns the ones it made, deepest first.
+/// A folder made meanwhile by someone else is not counted as made.
+fn make_folders(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let missing: Vec<&Path> =
+        dir.ancestors().take_while(|p| !p.as_os_str().is_empty() && p.symlink_metadata().is_err()).collect();
+    let mut made = Vec::new();
+    for folder in missing.iter().rev() {
+        match std::fs::create_dir(folder) {
+            Ok(()) => made.push(folder.to_path_buf()),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && folder.is_dir() => {}
+            Err(e) => {
+                for m in made.iter().rev() {
+                    let _ = std::fs::remove_dir(m);
+                }
+                return Err(e);
+            }
+        }
+    }
+    made.reverse();
+    Ok(made)
+}
+
+/// The export's slides and deck, drawn and then written into the folder `dir`.
+fn write_export(
+    lesson: &Lesson,
+    root: &Path,
+    dir: &Path,
+    index: &Path,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Exported, ExportError> {
+    // Everything is traced and drawn before the first byte is written.
+    let slides = slides(lesson, root, progress)?;
     let mut staged = StagedFiles::new();
     let mut paths = Vec::with_capacity(slides.len());
     for (i, (_, png)) in slides.iter().enumerate() {
@@ -191,13 +231,13 @@ pub fn export(
         paths.push(path);
     }
     let html = deck(lesson, &slides);
-    staged.stage(&index, |w| w.write_all(html.as_bytes()))?;
+    staged.stage(index, |w| w.write_all(html.as_bytes()))?;
     staged.commit()?;
     let mut stale = slides.len();
     while std::fs::remove_file(dir.join(slide_name(stale))).is_ok() {
         stale += 1;
     }
-    Ok(Exported { slides: paths, index })
+    Ok(Exported { slides: paths, index: index.to_owned() })
 }
 
 /// The deck: every slide embedded as a data URI, the narration, question and answer as

@@ -131,11 +131,15 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     let e = export(&short, &root(), &file, &mut |_, _| {}).unwrap_err().to_string();
     assert!(e.contains("index.html") && e.contains("not a folder"), "{e}");
 
-    // A new folder is made before any work, and removed again when the export fails.
-    let fresh = dir.join("fresh");
-    let e = export(&broken, &root(), &fresh, &mut |_, _| {}).unwrap_err().to_string();
+    // A new folder (two levels here) is made before any work, and both levels are removed
+    // again when the export fails; the folder that was there stays.
+    let fresh = dir.join("new").join("fresh");
+    let mut seen = false;
+    let e = export(&broken, &root(), &fresh, &mut |_, _| seen = fresh.is_dir()).unwrap_err().to_string();
     assert!(e.contains("broken.md:13"), "{e}");
-    assert!(!fresh.exists(), "the failed export left its new folder");
+    assert!(seen, "the folder was not there while the first slide was drawn");
+    assert!(!dir.join("new").exists(), "the failed export left the folders it made");
+    assert!(dir.is_dir());
     // A folder under a file is named before any slide is drawn.
     let mut drawn = 0;
     let e = export(&short, &root(), &file.join("slides"), &mut |_, _| drawn += 1).unwrap_err();
@@ -156,9 +160,16 @@ fn a_dangling_link_in_place_of_the_folder_is_named() {
         root().join("lessons/short.md"),
     )
     .unwrap();
-    let e = export(&short, &root(), &link, &mut |_, _| {}).unwrap_err().to_string();
+    let mut drawn = 0;
+    let e = export(&short, &root(), &link, &mut |_, _| drawn += 1).unwrap_err().to_string();
     assert!(e.contains("symbolic link to") && e.contains("gone, which does not exist"), "{e}");
-    assert!(!dir.join("gone").exists());
+    assert_eq!(drawn, 0, "slides were drawn before the link was named");
+    assert!(link.symlink_metadata().is_ok_and(|m| m.file_type().is_symlink()), "the link was touched");
+    // A link in a loop is named as one that cannot be followed, not as missing.
+    let looped = dir.join("loop");
+    std::os::unix::fs::symlink(&looped, &looped).unwrap();
+    let e = export(&short, &root(), &looped, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("cannot be followed"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

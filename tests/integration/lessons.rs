@@ -403,11 +403,15 @@ mod cli_export {
         assert_eq!(o.status.code(), Some(1));
         assert!(String::from_utf8_lossy(&o.stderr).contains("no such lesson"));
         // Run from a folder without lessons/, the message says that is why.
+        let empty = std::env::temp_dir().join(format!("rayscope-no-lessons-{}", std::process::id()));
+        std::fs::create_dir_all(&empty).unwrap();
         let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
             .args(["lesson", "ray-sphere"])
-            .current_dir(std::env::temp_dir())
+            .current_dir(&empty)
             .output()
             .unwrap();
+        std::fs::remove_dir(&empty).unwrap();
+        assert_eq!(o.status.code(), Some(1));
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("there is no lessons/ folder here"), "{err}");
         let o = run(&["app", "--help"]);
