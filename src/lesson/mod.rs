@@ -257,6 +257,27 @@ pub fn lessons_in(dir: &Path) -> Vec<PathBuf> {
 impl Lesson {
     /// Parses a lesson; `file` is the name errors use.
     pub fn from_str(src: &str, file: impl AsRef<Path>) -> Result<Lesson, LessonError> {
+        // A lesson is printed to terminals and echoed in messages: a control character
+        // (other than tab and the line ends) would be obeyed there, not shown.
+        let control = src.lines().enumerate().find_map(|(i, line)| {
+            let end = line.chars().count().saturating_sub(1);
+            line.chars()
+                .enumerate()
+                .position(|(col, c)| c.is_control() && c != '\t' && !(c == '\r' && col == end))
+                .map(|col| (i, col, line))
+        });
+        if let Some((i, col, line)) = control {
+            let c = line.chars().nth(col).unwrap_or_default();
+            return Err(LessonError::new(
+                file.as_ref(),
+                i + 1,
+                format!(
+                    "control character U+{:04X} at column {} (a terminal would obey it; remove it)",
+                    u32::from(c),
+                    col + 1
+                ),
+            ));
+        }
         parse::parse(src, file.as_ref())
     }
 

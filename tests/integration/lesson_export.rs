@@ -193,6 +193,18 @@ fn a_lesson_path_that_is_not_a_text_file_is_an_error_not_a_hang() {
     std::fs::write(&path, b"---\ntitle: T\n\xff\xfe\n").unwrap();
     let e = Lesson::from_file(&path).unwrap_err();
     assert_eq!((e.line, e.what.as_str()), (3, "the lesson is not UTF-8 text (byte 13)"));
+    // An escape sequence in a lesson is refused where it is, before any of it is echoed.
+    std::fs::write(&path, "---\ntitle: T\nscene: \u{1b}[2Jlecture-2d\n---\n").unwrap();
+    let e = Lesson::from_file(&path).unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+    assert!(e.what.starts_with("control character U+001B at column 8"), "{e}");
+    // Tabs and Windows line ends are text.
+    std::fs::write(
+        &path,
+        "---\r\ntitle: T\r\nscene: lecture-2d\r\n---\r\n\r\n## A\r\npixel: 1, 1\r\n\r\n\tHi.\r\n",
+    )
+    .unwrap();
+    assert!(Lesson::from_file(&path).is_ok());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
