@@ -12,7 +12,8 @@
 //! named pipe (`/dev/null`, a FIFO, `/dev/stdout`) is written in place, as a shell
 //! redirection would; a folder or a symbolic link to anything else is refused. The
 //! temporary files of a run are remembered, so that a run interrupted by a signal can
-//! remove them ([`remove_temporary_files`]) and leave the folder as it found it.
+//! remove them ([`remove_temporary_files`]) and leave the folder as it found it; so are
+//! the folders made for a run's outputs ([`MadeFolders`]), removed again while empty.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -122,6 +123,8 @@ fn folder_of(path: &Path) -> &Path {
 #[derive(Debug, Default)]
 struct Temporaries {
     paths: std::collections::HashSet<PathBuf>,
+    /// Folders made for outputs that are not yet known to be kept ([`MadeFolders`]).
+    folders: Vec<PathBuf>,
     /// Set once [`remove_temporary_files`] has run: no new temporary file may be made.
     closed: bool,
 }
@@ -142,6 +145,65 @@ pub fn remove_temporary_files() {
     live.closed = true;
     for path in live.paths.drain() {
         let _ = std::fs::remove_file(&path);
+    }
+    // Deepest first; a folder that holds anything is left (`remove_dir` removes only an
+    // empty one).
+    for folder in live.folders.drain(..).rev() {
+        let _ = std::fs::remove_dir(&folder);
+    }
+}
+
+/// The folders made for a run's outputs: `folder` and any missing folder above it. Unless
+/// [`MadeFolders::keep`] is called, they are removed again when this is dropped (the run
+/// failed) or when the run is interrupted ([`remove_temporary_files`]), each only if it is
+/// still empty, so that a failed run leaves the folders as it found them.
+#[derive(Debug)]
+#[must_use = "the folders are removed again when this is dropped; call keep() once the outputs are written"]
+pub struct MadeFolders {
+    made: Vec<PathBuf>,
+}
+
+impl MadeFolders {
+    /// Makes `folder` and the missing folders above it. A folder made meanwhile by someone
+    /// else is not counted as made.
+    pub fn make(folder: &Path) -> io::Result<MadeFolders> {
+        let missing: Vec<&Path> = folder
+            .ancestors()
+            .take_while(|p| !p.as_os_str().is_empty() && p.symlink_metadata().is_err())
+            .collect();
+        let mut made = MadeFolders { made: Vec::new() };
+        for dir in missing.iter().rev() {
+            let mut live = temporaries();
+            if live.closed {
+                return Err(io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted"));
+            }
+            match std::fs::create_dir(dir) {
+                Ok(()) => {
+                    live.folders.push(dir.to_path_buf());
+                    made.made.push(dir.to_path_buf());
+                }
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists && dir.is_dir() => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(made)
+    }
+
+    /// The folders were used: keep them.
+    pub fn keep(mut self) {
+        let mut live = temporaries();
+        live.folders.retain(|f| !self.made.contains(f));
+        self.made.clear();
+    }
+}
+
+impl Drop for MadeFolders {
+    fn drop(&mut self) {
+        let mut live = temporaries();
+        for folder in self.made.iter().rev() {
+            let _ = std::fs::remove_dir(folder);
+        }
+        live.folders.retain(|f| !self.made.contains(f));
     }
 }
 
@@ -508,6 +570,31 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         dir
+    }
+
+    #[test]
+    fn made_folders_are_removed_unless_kept_and_only_while_empty() {
+        let dir = temp_dir("made");
+        let deep = dir.join("a").join("b").join("c");
+        drop(MadeFolders::make(&deep).unwrap());
+        assert!(!dir.join("a").exists(), "a failed run left the folders it made");
+        assert!(dir.is_dir(), "a folder that was there is removed");
+        MadeFolders::make(&deep).unwrap().keep();
+        assert!(deep.is_dir());
+        // Folders that already exist are not counted as made; one holding a file stays.
+        let again = MadeFolders::make(&deep.join("d")).unwrap();
+        std::fs::write(deep.join("d").join("mine.txt"), b"x").unwrap();
+        drop(again);
+        assert!(deep.join("d").join("mine.txt").is_file());
+        // A file where a folder should be is an error, and nothing made is left.
+        std::fs::write(dir.join("file"), b"x").unwrap();
+        assert!(MadeFolders::make(&dir.join("file").join("x")).is_err());
+        let e = dir.join("e");
+        assert!(MadeFolders::make(&e.join("f").join("g")).is_ok_and(|m| {
+            drop(m);
+            !e.exists()
+        }));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     fn leftovers(dir: &Path) -> Vec<String> {

@@ -339,10 +339,8 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let gif_path = dir.join(format!("{stem}.gif"));
     // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
     // names the set will take are checked, before any step is drawn.
-    if !dir.as_os_str().is_empty() && !dir.exists() {
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    }
+    let made = rayscope::output::MadeFolders::make(&dir)
+        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
     rayscope::output::check_destination(&step_path(0))?;
     if req.gif {
         rayscope::output::check_destination(&gif_path)?;
@@ -366,6 +364,7 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         staged.stage(&gif_path, |w| super::animation::write_gif(w, &frames))?;
     }
     staged.commit()?;
+    made.keep();
     // Steps left over from an earlier, longer run are not part of this set.
     let mut stale = count;
     while std::fs::remove_file(step_path(stale)).is_ok() {

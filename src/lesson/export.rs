@@ -7,7 +7,7 @@ use super::slide::{self, SlideError, SlideHeader};
 use super::{Lesson, LessonError, ResolvedStep};
 use crate::Image;
 use crate::image::ImageError;
-use crate::output::{OutputError, StagedFiles};
+use crate::output::{MadeFolders, OutputError, StagedFiles};
 use crate::render::try_render_with;
 use crate::tracer::NoObserver;
 use base64::Engine;
@@ -179,38 +179,12 @@ pub fn export(
         }
     }
     // The folder is made first, so that a path that cannot be one is named before any
-    // work. If the export then fails, the folders it made are removed again (each only
-    // while empty), and the user's folders are as they were.
-    let made = make_folders(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
-    let exported = write_export(lesson, root, dir, &index, progress);
-    if exported.is_err() {
-        for folder in &made {
-            let _ = std::fs::remove_dir(folder);
-        }
-    }
-    exported
-}
-
-/// Makes `dir` and any missing folders above it; returns the ones it made, deepest first.
-/// A folder made meanwhile by someone else is not counted as made.
-fn make_folders(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let missing: Vec<&Path> =
-        dir.ancestors().take_while(|p| !p.as_os_str().is_empty() && p.symlink_metadata().is_err()).collect();
-    let mut made = Vec::new();
-    for folder in missing.iter().rev() {
-        match std::fs::create_dir(folder) {
-            Ok(()) => made.push(folder.to_path_buf()),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && folder.is_dir() => {}
-            Err(e) => {
-                for m in made.iter().rev() {
-                    let _ = std::fs::remove_dir(m);
-                }
-                return Err(e);
-            }
-        }
-    }
-    made.reverse();
-    Ok(made)
+    // work. If the export then fails or is interrupted, the folders it made are removed
+    // again (each only while empty), and the user's folders are as they were.
+    let made = MadeFolders::make(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
+    let exported = write_export(lesson, root, dir, &index, progress)?;
+    made.keep();
+    Ok(exported)
 }
 
 /// The export's slides and deck, drawn and then written into the folder `dir`.

@@ -393,8 +393,8 @@ fn an_interrupted_run_removes_its_temporary_files() {
              ] }"#,
     )
     .unwrap();
-    let steps = dir.join("steps");
-    std::fs::create_dir_all(&steps).unwrap();
+    // The run makes the folder of its set (two levels), and removes it when interrupted.
+    let steps = dir.join("new").join("steps");
     let mut child = bin()
         .args(["diagram", scene.to_str().unwrap(), "--pixel", "8,8", "--size", "64x64", "--all-steps"])
         .arg("-o")
@@ -405,7 +405,7 @@ fn an_interrupted_run_removes_its_temporary_files() {
         .unwrap();
     // Wait until temporary files exist, then interrupt as Ctrl-C would.
     let start = std::time::Instant::now();
-    while temp_files(&steps).len() < 20 {
+    while !steps.is_dir() || temp_files(&steps).len() < 20 {
         assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
         assert!(start.elapsed().as_secs() < 120, "no temporary files appeared");
         std::thread::sleep(std::time::Duration::from_millis(20));
@@ -414,8 +414,8 @@ fn an_interrupted_run_removes_its_temporary_files() {
     assert!(killed.success());
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "{status:?}");
-    assert!(temp_files(&steps).is_empty(), "left behind: {} files", temp_files(&steps).len());
-    assert!(std::fs::read_dir(&steps).unwrap().next().is_none(), "nothing was put in place");
+    assert!(!dir.join("new").exists(), "the folders the run made are left: nothing was put in place");
+    assert!(dir.join("deep.json").is_file());
 }
 
 #[test]
