@@ -111,6 +111,11 @@ impl<W: Write> Write for Watched<W> {
     }
 }
 
+/// Where the symbolic link `path` points, as messages show it (`?` if it cannot be read).
+pub(crate) fn link_target(path: &Path) -> String {
+    std::fs::read_link(path).map_or_else(|_| "?".into(), |t| t.display().to_string())
+}
+
 /// The folder `path` is in (`.` for a bare name): where its temporary file is made.
 fn folder_of(path: &Path) -> &Path {
     match path.parent() {
@@ -175,7 +180,7 @@ impl MadeFolders {
         for dir in missing.iter().rev() {
             let mut live = temporaries();
             if live.closed {
-                return Err(io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted"));
+                return Err(interrupted());
             }
             match std::fs::create_dir(dir) {
                 Ok(()) => {
@@ -207,11 +212,16 @@ impl Drop for MadeFolders {
     }
 }
 
+/// The error of a write attempted after [`remove_temporary_files`] has run.
+fn interrupted() -> io::Error {
+    io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted")
+}
+
 /// A temporary file beside `path`: `.NAME.rayscope-PID-N.tmp`, created new and remembered
 /// in `live`.
 fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<(PathBuf, File)> {
     if live.closed {
-        return Err(io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted"));
+        return Err(interrupted());
     }
     let dir = folder_of(path);
     let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
@@ -272,7 +282,7 @@ fn destination(path: &Path) -> io::Result<Destination> {
         }
         // Neither replaced (the link is the user's) nor followed (what it points to may be
         // anything: a scene, a lesson, a note).
-        let target = std::fs::read_link(path).map_or_else(|_| "?".into(), |t| t.display().to_string());
+        let target = link_target(path);
         return Err(io::Error::other(format!(
             "it is a symbolic link (to {target}); outputs are not written through links: give the file's own path, or remove the link"
         )));
@@ -586,14 +596,10 @@ mod tests {
         std::fs::write(deep.join("d").join("mine.txt"), b"x").unwrap();
         drop(again);
         assert!(deep.join("d").join("mine.txt").is_file());
-        // A file where a folder should be is an error, and nothing made is left.
+        // A file where a folder should be is an error, and the file is left as it was.
         std::fs::write(dir.join("file"), b"x").unwrap();
         assert!(MadeFolders::make(&dir.join("file").join("x")).is_err());
-        let e = dir.join("e");
-        assert!(MadeFolders::make(&e.join("f").join("g")).is_ok_and(|m| {
-            drop(m);
-            !e.exists()
-        }));
+        assert_eq!(std::fs::read(dir.join("file")).unwrap(), b"x");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

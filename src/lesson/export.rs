@@ -151,17 +151,19 @@ pub fn export(
     if dir.exists() && !dir.is_dir() {
         return Err(folder_error("it is a file, not a folder".into()));
     }
-    if !dir.exists() && dir.symlink_metadata().is_ok() {
+    if let Err(e) = std::fs::metadata(dir)
+        && dir.symlink_metadata().is_ok()
+    {
         // A link that cannot be followed: to nothing, in a loop, or through a folder that
         // cannot be searched.
-        let target = std::fs::read_link(dir).map_or_else(|_| "?".into(), |t| t.display().to_string());
-        return Err(folder_error(match std::fs::metadata(dir) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => format!(
+        let target = crate::output::link_target(dir);
+        return Err(folder_error(if e.kind() == std::io::ErrorKind::NotFound {
+            format!(
                 "it is a symbolic link to {target}, which does not exist; remove the link or \
                  export to another folder"
-            ),
-            Err(e) => format!("it is a symbolic link to {target}, which cannot be followed: {e}"),
-            Ok(_) => format!("it is a symbolic link to {target}, which cannot be followed"),
+            )
+        } else {
+            format!("it is a symbolic link to {target}, which cannot be followed: {e}")
         }));
     }
     // An index.html that this program did not write is the user's: never replace it.
@@ -182,19 +184,6 @@ pub fn export(
     // work. If the export then fails or is interrupted, the folders it made are removed
     // again (each only while empty), and the user's folders are as they were.
     let made = MadeFolders::make(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
-    let exported = write_export(lesson, root, dir, &index, progress)?;
-    made.keep();
-    Ok(exported)
-}
-
-/// The export's slides and deck, drawn and then written into the folder `dir`.
-fn write_export(
-    lesson: &Lesson,
-    root: &Path,
-    dir: &Path,
-    index: &Path,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<Exported, ExportError> {
     // Everything is traced and drawn before the first byte is written.
     let slides = slides(lesson, root, progress)?;
     let mut staged = StagedFiles::new();
@@ -205,13 +194,14 @@ fn write_export(
         paths.push(path);
     }
     let html = deck(lesson, &slides);
-    staged.stage(index, |w| w.write_all(html.as_bytes()))?;
+    staged.stage(&index, |w| w.write_all(html.as_bytes()))?;
     staged.commit()?;
+    made.keep();
     let mut stale = slides.len();
     while std::fs::remove_file(dir.join(slide_name(stale))).is_ok() {
         stale += 1;
     }
-    Ok(Exported { slides: paths, index: index.to_owned() })
+    Ok(Exported { slides: paths, index })
 }
 
 /// The deck: every slide embedded as a data URI, the narration, question and answer as

@@ -260,14 +260,11 @@ impl Lesson {
         // A lesson is printed to terminals and echoed in messages: a control character
         // (other than tab and the line ends) would be obeyed there, not shown.
         let control = src.lines().enumerate().find_map(|(i, line)| {
-            let end = line.chars().count().saturating_sub(1);
-            line.chars()
-                .enumerate()
-                .position(|(col, c)| c.is_control() && c != '\t' && !(c == '\r' && col == end))
-                .map(|col| (i, col, line))
+            // `lines` strips `\r\n`; a lone `\r` can still end the last line.
+            let line = line.strip_suffix('\r').unwrap_or(line);
+            line.chars().enumerate().find(|&(_, c)| c.is_control() && c != '\t').map(|(col, c)| (i, col, c))
         });
-        if let Some((i, col, line)) = control {
-            let c = line.chars().nth(col).unwrap_or_default();
+        if let Some((i, col, c)) = control {
             return Err(LessonError::new(
                 file.as_ref(),
                 i + 1,

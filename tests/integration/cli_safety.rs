@@ -30,6 +30,18 @@ fn shadows() -> String {
     scene_path("shadows").to_str().unwrap().to_owned()
 }
 
+/// `diagram shadows.json --pixel 10,10 --all-steps [--gif] -o OUT`.
+fn all_steps(out: &Path, gif: bool) -> Output {
+    let gif: &[&str] = if gif { &["--gif"] } else { &[] };
+    bin()
+        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps"])
+        .args(gif)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 /// No panic message, no abort, and an exit code a shell script can read (0 or 1).
 fn assert_clean(o: &Output, what: &str) {
     let t = text(o);
@@ -536,11 +548,7 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
     let steps = dir.join("steps");
     std::fs::create_dir_all(&steps).unwrap();
     std::fs::write(steps.join("d-001.png"), b"mine").unwrap();
-    let o = bin()
-        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "-o"])
-        .arg(steps.join("d.png"))
-        .output()
-        .unwrap();
+    let o = all_steps(&steps.join("d.png"), false);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("it holds text or other data, and this output is a PNG image"), "{}", text(&o));
     assert_eq!(std::fs::read(steps.join("d-001.png")).unwrap(), b"mine");
@@ -593,11 +601,7 @@ fn an_output_path_that_cannot_be_written_is_named_before_any_work() {
     }
     // --all-steps: a folder where the GIF goes is found before any step is drawn.
     std::fs::create_dir_all(dir.join("d.gif")).unwrap();
-    let o = bin()
-        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "--gif", "-o"])
-        .arg(dir.join("d.png"))
-        .output()
-        .unwrap();
+    let o = all_steps(&dir.join("d.png"), true);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("d.gif: it is a folder"), "{}", text(&o));
     assert!(!dir.join("d-000.png").exists());
@@ -621,22 +625,14 @@ fn all_steps_makes_the_folder_of_its_set_as_the_readme_line_expects() {
     // README: `diagram scenes/lecture-2d.json --pixel 320,200 --all-steps --gif -o steps/diagram.png`.
     let dir = temp_dir("all-steps-folder");
     let out = dir.join("steps").join("diagram.png");
-    let o = bin()
-        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "--gif", "-o"])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = all_steps(&out, true);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     assert!(dir.join("steps").join("diagram-000.png").is_file());
     assert!(dir.join("steps").join("diagram.gif").is_file());
     // A file where the folder should be is still named before any work.
     let blocked = dir.join("blocked");
     std::fs::write(&blocked, b"mine").unwrap();
-    let o = bin()
-        .args(["diagram", &shadows(), "--pixel", "10,10", "--all-steps", "-o"])
-        .arg(blocked.join("d.png"))
-        .output()
-        .unwrap();
+    let o = all_steps(&blocked.join("d.png"), false);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("blocked is not a folder"), "{}", text(&o));
     assert_eq!(std::fs::read(&blocked).unwrap(), b"mine");
