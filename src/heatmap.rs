@@ -131,10 +131,10 @@ impl CostMap {
         (x < self.width && y < self.height).then(|| self.costs[(y * self.width + x) as usize])
     }
 
-    /// The largest value of `metric` over the image (at least 1).
+    /// The largest value of `metric` over the image (0 for an image of no cost).
     #[must_use]
     pub fn max(&self, metric: Metric) -> u32 {
-        self.values(metric).max().unwrap_or(0).max(1)
+        self.values(metric).max().unwrap_or(0)
     }
 
     /// The mean of `metric` per pixel.
@@ -150,7 +150,7 @@ impl CostMap {
     pub fn scale(&self, metric: Metric) -> u32 {
         if metric == Metric::Samples {
             // Sample counts are bounded by the scene's limit: show the whole range.
-            return self.max(metric);
+            return self.max(metric).max(1);
         }
         let mut v: Vec<u32> = self.values(metric).collect();
         if v.is_empty() {

@@ -160,7 +160,10 @@ pub fn name(value: &str) -> Result<&str, String> {
             u32::from(c)
         ));
     }
-    if let Some((i, c)) = value.chars().enumerate().find(|&(_, c)| is_hidden(c)) {
+    let chars: Vec<char> = value.chars().collect();
+    if let Some((i, &c)) =
+        chars.iter().enumerate().find(|&(i, &c)| is_hidden(c) || is_idle_selector(&chars, i))
+    {
         return Err(format!(
             "must not contain invisible or direction-changing characters; character {} is \
              U+{:04X}, which would make the name look like another one",
@@ -175,21 +178,40 @@ pub fn name(value: &str) -> Result<&str, String> {
 /// the zero-width space, word joiner and byte-order mark, the soft hyphen, the invisible
 /// operators and the deprecated format controls, the combining grapheme joiner, the
 /// Mongolian vowel separator, the Hangul fillers, the line and paragraph separators, and
-/// the bidirectional marks, embeddings, overrides and isolates. Two names that differ only
-/// by one of these look the same, and a message that echoes one can show its text in
-/// another order than the file's. (The zero-width joiner and non-joiner are allowed: emoji
-/// sequences and several scripts need them.)
+/// the bidirectional marks, embeddings, overrides and isolates; also the Khmer inherent
+/// vowels, the Mongolian variation selectors, the variation selectors other than the text
+/// and emoji ones (U+FE0E, U+FE0F: see [`name`]), the musical and shorthand format
+/// controls, the tag characters and the rest of plane 14, and the blank braille pattern.
+/// Two names that differ only by one of these look the same, and a message that echoes one
+/// can show its text in another order than the file's. (The zero-width joiner and
+/// non-joiner are allowed: emoji sequences and several scripts need them.)
 #[must_use]
 pub fn is_hidden(c: char) -> bool {
     matches!(
         c,
-        '\u{00AD}' | '\u{034F}' | '\u{061C}' | '\u{115F}' | '\u{1160}' | '\u{180E}'
+        '\u{00AD}' | '\u{034F}' | '\u{061C}' | '\u{115F}' | '\u{1160}'
+            | '\u{17B4}' | '\u{17B5}'
+            | '\u{180B}'..='\u{180F}'
             | '\u{200B}' | '\u{200E}' | '\u{200F}'
             | '\u{2028}'..='\u{202E}'
             | '\u{2060}'..='\u{2064}'
             | '\u{2066}'..='\u{206F}'
-            | '\u{3164}' | '\u{FEFF}' | '\u{FFA0}'
+            | '\u{2800}' | '\u{3164}'
+            | '\u{FE00}'..='\u{FE0D}'
+            | '\u{FEFF}' | '\u{FFA0}' | '\u{FFF0}'..='\u{FFF8}'
+            | '\u{1BCA0}'..='\u{1BCA3}'
+            | '\u{1D173}'..='\u{1D17A}'
+            | '\u{E0000}'..='\u{E0FFF}'
     )
+}
+
+/// Whether the text or emoji variation selector at `chars[i]` changes nothing visible: it
+/// follows an ASCII character (or nothing) and does not make a keycap (`1`, U+FE0F,
+/// U+20E3). After an emoji or another symbol it picks how that is drawn, and is allowed.
+fn is_idle_selector(chars: &[char], i: usize) -> bool {
+    matches!(chars[i], '\u{FE0E}' | '\u{FE0F}')
+        && i.checked_sub(1).is_none_or(|p| chars[p].is_ascii())
+        && chars.get(i + 1) != Some(&'\u{20E3}')
 }
 
 /// Hits farther along a ray than this are ignored. With every coordinate within
@@ -232,6 +254,26 @@ pub fn fmt_vector(v: [f64; 3]) -> String {
     format!("[{}, {}, {}]", fmt_number(v[0]), fmt_number(v[1]), fmt_number(v[2]))
 }
 
+/// `text` with its control characters and [`is_hidden`] ones written as escapes
+/// (`\u{1b}`, `\u{202e}`), and otherwise whole: for text that does not come from the
+/// user's typing, such as a file name found on disk, before it is printed or shown.
+#[must_use]
+pub fn escaped(text: &str) -> std::borrow::Cow<'_, str> {
+    let escape = |c: char| c.is_control() || is_hidden(c);
+    if text.chars().any(escape) {
+        text.chars().map(|c| if escape(c) { c.escape_unicode().to_string() } else { c.to_string() }).collect()
+    } else {
+        text.into()
+    }
+}
+
+/// A path as messages show it: [`escaped`], since a file's name can hold anything but `/`
+/// and NUL.
+#[must_use]
+pub fn shown_path(path: &std::path::Path) -> String {
+    escaped(&path.display().to_string()).into_owned()
+}
+
 /// User text as messages echo it: itself if short, else its first [`MAX_ECHO_CHARS`]
 /// characters, `…` and the full length. Control characters and [`is_hidden`] ones are
 /// written as escapes (`\u{1b}`, `\u{202e}`), so that text from a file can neither send a
@@ -239,16 +281,7 @@ pub fn fmt_vector(v: [f64; 3]) -> String {
 #[must_use]
 pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
     let cut = text.char_indices().nth(MAX_ECHO_CHARS).map(|(cut, _)| cut);
-    let shown = &text[..cut.unwrap_or(text.len())];
-    let escaped = |c: char| c.is_control() || is_hidden(c);
-    let shown: std::borrow::Cow<'_, str> = if shown.chars().any(escaped) {
-        shown
-            .chars()
-            .map(|c| if escaped(c) { c.escape_unicode().to_string() } else { c.to_string() })
-            .collect()
-    } else {
-        shown.into()
-    };
+    let shown = escaped(&text[..cut.unwrap_or(text.len())]);
     match cut {
         None => shown,
         Some(_) => std::borrow::Cow::Owned(format!("{shown}… ({} characters)", text.chars().count())),
@@ -449,6 +482,26 @@ mod tests {
         for hidden in ['\u{FEFF}', '\u{00AD}', '\u{202A}', '\u{2069}', '\u{061C}', '\u{2028}', '\u{3164}'] {
             assert!(name(&format!("gla{hidden}ss")).is_err(), "U+{:04X}", u32::from(hidden));
         }
+        // Default-ignorable and blank characters a name may not hide either.
+        for hidden in [
+            '\u{E0041}',
+            '\u{E0100}',
+            '\u{FE00}',
+            '\u{17B4}',
+            '\u{180B}',
+            '\u{1D173}',
+            '\u{2800}',
+            '\u{1BCA0}',
+        ] {
+            assert!(name(&format!("ball{hidden}")).is_err(), "U+{:04X}", u32::from(hidden));
+            assert!(shorten(&format!("ball{hidden}")).contains("\\u{"), "U+{:04X}", u32::from(hidden));
+        }
+        // The emoji selector changes nothing after a letter, but picks how an emoji or a
+        // keycap is drawn.
+        assert!(name("ball\u{FE0F}").unwrap_err().contains("character 5 is U+FE0F"));
+        assert!(name("\u{FE0F}ball").is_err());
+        assert!(name("\u{2764}\u{FE0F} ball").is_ok());
+        assert!(name("1\u{FE0F}\u{20E3} ball").is_ok());
         // Joiners are part of emoji and of several scripts.
         assert!(name("👩\u{200D}🔬 lab").is_ok());
         assert!(name("نامه\u{200C}ای").is_ok());

@@ -225,6 +225,9 @@ fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<(PathBuf, F
     }
     let dir = folder_of(path);
     let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
+    // A file name may be 255 bytes long; the temporary one adds about 30, so a long name is
+    // cut (at a character boundary) rather than make a legal output name fail.
+    let name = cut_to(&name, TEMP_NAME_KEEP);
     loop {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let temp = dir.join(format!(".{name}.rayscope-{}-{n}.tmp", std::process::id()));
@@ -237,6 +240,18 @@ fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<(PathBuf, F
             Err(e) => return Err(e),
         }
     }
+}
+
+/// How many bytes of an output's file name its temporary file's name keeps.
+const TEMP_NAME_KEEP: usize = 160;
+
+/// `name` cut to at most `max` bytes, at a character boundary.
+fn cut_to(name: &str, max: usize) -> &str {
+    let mut end = name.len().min(max);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    &name[..end]
 }
 
 /// [`create_temp_in`] the registry.
@@ -335,13 +350,22 @@ pub fn holds_png_or_nothing(path: &Path) -> bool {
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty
 /// or of the same kind: an image only by an image of its format, text only by what is not
 /// an image. So a render cannot land on a scene or a note, nor a trace on a PNG.
+///
+/// A read-only file is not replaced either (a shell redirect could not write it), and the
+/// file that replaces one keeps its permissions: a private image stays private.
 fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
     if !path.is_file() {
         return Ok(());
     }
+    let permissions = std::fs::metadata(path)?.permissions();
+    if permissions.readonly() {
+        return Err(io::Error::other(
+            "refusing to replace it: it is read-only; make it writable or choose another name",
+        ));
+    }
     let (old, new) = (Kind::of(path)?, Kind::of(temp)?);
     if old == Kind::Empty || old == new {
-        return Ok(());
+        return std::fs::set_permissions(temp, permissions);
     }
     Err(io::Error::other(format!(
         "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
@@ -543,6 +567,29 @@ impl Drop for StagedFiles {
             discard(&mut live, temp);
         }
     }
+}
+
+/// Removes the steps an earlier, longer run left after this run's last one: `step(first)`,
+/// `step(first + 1)`, … while each is a PNG file that is not one of the run's `inputs`.
+/// The first name that is missing, or holds anything else (a scene, a note, a link), ends
+/// the removal and is left as it is: only images of the kind the set is made of go.
+/// Returns how many were removed.
+pub fn remove_stale_steps(
+    step: impl Fn(usize) -> PathBuf,
+    first: usize,
+    inputs: &[(PathBuf, &str)],
+) -> usize {
+    let mut removed = 0;
+    for n in first.. {
+        let path = step(n);
+        let is_png_file = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file())
+            && matches!(Kind::of(&path), Ok(Kind::Png));
+        if !is_png_file || refuse_inputs(&path, inputs).is_err() || std::fs::remove_file(&path).is_err() {
+            break;
+        }
+        removed += 1;
+    }
+    removed
 }
 
 /// The canonical form of `path`, also for a file that does not exist yet (its folder's

@@ -260,7 +260,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
             for w in &scene.warnings {
                 note!("warning: {w}");
             }
-            outln!("{}: ok: {}", path.display(), scene.summary())?;
+            outln!("{}: ok: {}", rayscope::limits::shown_path(path), scene.summary())?;
             for d in scene.decisions() {
                 outln!("  {:<9} {} ({})", format!("{}:", d.topic), d.choice, d.why)?;
             }
@@ -271,7 +271,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
                 note!("error: {d}");
             }
             let count = rayscope::scene::problem_count(&diagnostics);
-            note!("{}: {count} problem{} found", path.display(), plural(count));
+            note!("{}: {count} problem{} found", rayscope::limits::shown_path(path), plural(count));
             Ok(ExitCode::FAILURE)
         }
         Err(e) => Err(e.into()),
@@ -346,9 +346,16 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         rayscope::output::check_destination(&gif_path)?;
     }
     let count = diagram::step_count(tree);
+    if req.gif && count > super::animation::MAX_GIF_FRAMES {
+        bail!(
+            "--gif: this tree has {count} steps, and a GIF animates at most {} (at 0.9 s a step); \
+             lower --max-depth, or leave out --gif to write the steps as PNG files only",
+            super::animation::MAX_GIF_FRAMES
+        );
+    }
     // Every file is staged first: a run that fails part way leaves the previous set.
     let mut staged = StagedFiles::new();
-    let mut frames = Vec::new();
+    let mut frames = super::animation::GifFrames::default();
     for step in 0..count {
         options.step = step;
         let pixmap = draw_one(&options)?;
@@ -356,20 +363,17 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         refuse_inputs(&path, &inputs.files)?;
         staged.stage(&path, |w| w.write_all(&png_bytes(&pixmap)?))?;
         if req.gif {
-            frames.push(pixmap);
+            frames.push(&pixmap).with_context(|| format!("cannot make the GIF {}", gif_path.display()))?;
         }
     }
     if req.gif {
         refuse_inputs(&gif_path, &inputs.files)?;
-        staged.stage(&gif_path, |w| super::animation::write_gif(w, &frames))?;
+        staged.stage(&gif_path, |w| frames.write(w))?;
     }
     staged.commit()?;
     made.keep();
     // Steps left over from an earlier, longer run are not part of this set.
-    let mut stale = count;
-    while std::fs::remove_file(step_path(stale)).is_ok() {
-        stale += 1;
-    }
+    rayscope::output::remove_stale_steps(step_path, count, &inputs.files);
     note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
     if req.gif {
         note!("wrote {}", gif_path.display());

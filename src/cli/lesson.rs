@@ -12,6 +12,8 @@ fn files_of(target: &Path) -> Result<Vec<PathBuf>> {
         Ok(lessons_in(target))
     } else if target.is_file() {
         Ok(vec![target.to_owned()])
+    } else if target.exists() {
+        anyhow::bail!("{}: not a lesson file or folder (it is a device, pipe or socket)", target.display())
     } else {
         anyhow::bail!("{}: no such lesson file or folder", target.display())
     }
@@ -25,7 +27,12 @@ pub fn list(target: &Path) -> Result<ExitCode> {
         match Lesson::from_file(file) {
             Ok(lesson) => {
                 let n = lesson.len();
-                outln!("{}  {}  ({n} step{})", file.display(), lesson.title, if n == 1 { "" } else { "s" })?;
+                outln!(
+                    "{}  {}  ({n} step{})",
+                    rayscope::limits::shown_path(file),
+                    lesson.title,
+                    if n == 1 { "" } else { "s" }
+                )?;
             }
             Err(e) => {
                 note!("error: {e}");
@@ -42,6 +49,12 @@ pub fn list(target: &Path) -> Result<ExitCode> {
 /// `rayscope lesson --check [DIR|FILE]`: traces every step of every lesson.
 pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
     let files = files_of(target)?;
+    if files.is_empty() {
+        // Checking nothing must not pass: a script that runs this in CI would never notice
+        // a mistyped folder.
+        note!("error: {}: no lessons to check (files named NN-topic.md)", target.display());
+        return Ok(ExitCode::FAILURE);
+    }
     let (mut steps, mut problems) = (0, 0);
     for file in &files {
         match Lesson::from_file(file) {
@@ -74,6 +87,9 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
 pub fn find(name: &Path) -> Result<PathBuf> {
     if name.is_file() {
         return Ok(name.to_owned());
+    }
+    if name.exists() && !name.is_dir() {
+        anyhow::bail!("{}: not a lesson file (it is a device, pipe or socket)", name.display());
     }
     let dir = Path::new("lessons");
     let text = name.to_string_lossy();
@@ -109,6 +125,12 @@ pub fn find(name: &Path) -> Result<PathBuf> {
 
 /// `rayscope lesson LESSON --export DIR`: the slides and the deck.
 pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> {
+    if dir == Path::new("-") {
+        // Elsewhere `-` is standard output, which cannot hold a folder of slides.
+        anyhow::bail!(
+            "--export -: a lesson exports to a folder (its slides and index.html), not to standard output; give a folder name"
+        );
+    }
     let lesson = Lesson::from_file(file)?;
     let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
     let started = std::time::Instant::now();

@@ -490,7 +490,9 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y (for example 320,240), got `{s}`"))?;
     let n = |v: &str| {
-        v.trim().parse::<u32>().map_err(|_| format!("`{v}` is not a pixel coordinate (a whole number ≥ 0)"))
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("`{v}` is not a pixel coordinate (a whole number from 0 to 4294967295)"))
     };
     Ok((n(x)?, n(y)?))
 }

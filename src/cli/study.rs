@@ -56,31 +56,29 @@ pub fn stability_writes(inside: &Path) -> bool {
     ) || inside.starts_with("images")
 }
 
-/// The output folder, made (with its `subfolders`) before any work, so that a path that
-/// cannot be a folder fails at once and names itself.
-pub fn make_folder(out: &Path, subfolders: &[&str]) -> Result<()> {
+/// The output folder and its `subfolder`, made before any work, so that a path that
+/// cannot be a folder fails at once and names itself. The folders made are removed again
+/// (each only while empty) if the run fails or is interrupted before it calls `keep()`:
+/// once the subfolder holds a cached result, both stay.
+pub fn make_folder(out: &Path, subfolder: &str) -> Result<rayscope::output::MadeFolders> {
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
         "-o {}: it is a file; study writes its results into a folder (give a folder's path)",
         out.display()
     );
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create the folder {}", out.display()))?;
-    for sub in subfolders {
-        let dir = out.join(sub);
-        anyhow::ensure!(
-            !dir.exists() || dir.is_dir(),
-            "cannot use {}: study keeps a folder of that name there, and it is a file",
-            dir.display()
-        );
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    }
-    Ok(())
+    let dir = out.join(subfolder);
+    anyhow::ensure!(
+        !dir.exists() || dir.is_dir(),
+        "cannot use {}: study keeps a folder of that name there, and it is a file",
+        dir.display()
+    );
+    rayscope::output::MadeFolders::make(&dir)
+        .with_context(|| format!("cannot create the folder {}", dir.display()))
 }
 
 /// Runs the study.
 pub fn run(req: &Request<'_>) -> Result<ExitCode> {
-    make_folder(req.out, &["cache"])?;
+    let made = make_folder(req.out, "cache")?;
     let reference = cached_reference(req)?;
     let regions = Regions::find(req.scene, &reference.image);
     let total = req.vary.values.len() * req.spp.len();
@@ -149,6 +147,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
         files.stage(&req.out.join(name), |w| w.write_all(&png))?;
     }
     files.commit()?;
+    made.keep();
     print_summary(&fitted);
     print_comparisons(&compared);
     note!(
@@ -263,7 +262,7 @@ fn print_summary(fitted: &[Fit]) {
         let slope = match (f.slope_spp, f.slope_spp_error) {
             (Some(s), Some(e)) => format!("RMSE ∝ spp^{s:.2} ± {e:.2}"),
             (Some(s), None) => format!("RMSE ∝ spp^{s:.2}"),
-            _ => "no slope (it needs two sample counts or more)".to_string(),
+            _ => "no slope (it needs two sample counts or more with an error above zero)".to_string(),
         };
         let efficiency = if f.efficiency.is_finite() {
             format!("{:.3e}", f.efficiency)
@@ -300,7 +299,7 @@ fn print_comparisons(compared: &[Comparison]) {
 pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     use super::study_chart::StabilityChart;
     use rayscope::study::stability::{grazing_angles, methods, scales, sweep, sweep_grazing};
-    make_folder(out, &["images"])?;
+    let made = make_folder(out, "images")?;
     let total = scales().len() * methods().len() + 9 + grazing_angles().len() * (methods().len() + 1);
     let count = std::sync::atomic::AtomicUsize::new(0);
     let mut result = sweep(scene, &|method, scale| {
@@ -361,6 +360,7 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
         }
     }
     files.commit()?;
+    made.keep();
     let names =
         methods().into_iter().map(|m| m.0).chain(["naive sphere".to_string(), "moller-trumbore".to_string()]);
     for m in names {

@@ -88,7 +88,12 @@ fn draw<DB: DrawingBackend>(root: Area<'_, DB>, rows: &[Row], fits: &[Fit], titl
             (Some(s), None) => format!("slope {s:.2}"),
             _ => "no slope".to_string(),
         };
-        let label = format!("{}: {slope}, efficiency {:.2e}", fit.method, fit.efficiency);
+        let efficiency = if fit.efficiency.is_finite() {
+            format!("{:.2e}", fit.efficiency)
+        } else {
+            "unbounded (no error)".to_string()
+        };
+        let label = format!("{}: {slope}, efficiency {efficiency}", fit.method);
         c.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
             .map_err(|e| fail(&e))?
             .label(label)

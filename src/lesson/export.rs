@@ -197,10 +197,8 @@ pub fn export(
     staged.stage(&index, |w| w.write_all(html.as_bytes()))?;
     staged.commit()?;
     made.keep();
-    let mut stale = slides.len();
-    while std::fs::remove_file(dir.join(slide_name(stale))).is_ok() {
-        stale += 1;
-    }
+    // Slides left over from an earlier, longer export (PNG files only).
+    crate::output::remove_stale_steps(|i| dir.join(slide_name(i)), slides.len(), &[]);
     Ok(Exported { slides: paths, index })
 }
 

@@ -155,7 +155,7 @@ pub struct Lesson {
 
 /// A problem with a lesson, naming its file and line.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{}:{line}: {what}", file.display())]
+#[error("{}:{line}: {what}", crate::limits::shown_path(file))]
 pub struct LessonError {
     /// The lesson file.
     pub file: PathBuf,
@@ -336,7 +336,7 @@ impl Lesson {
     /// ending in `.json` relative to `root`.
     fn scene_path(&self, name: &Spanned<String>, root: &Path) -> Result<PathBuf, Vec<LessonError>> {
         let n = &name.value;
-        let candidates = if n.ends_with(".json") {
+        let mut candidates = if n.ends_with(".json") {
             vec![root.join(n)]
         } else {
             vec![
@@ -344,6 +344,8 @@ impl Lesson {
                 root.join("lessons/scenes").join(format!("{n}.json")),
             ]
         };
+        // An absolute name is the same path under both folders: look for it once.
+        candidates.dedup();
         candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
             let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
             self.err(name.line, format!("scene `{n}`: no such file (looked for {})", tried.join(" and ")))

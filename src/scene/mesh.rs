@@ -297,6 +297,11 @@ impl ObjSource {
                                      defined before it"
                                 ),
                                 Some(0) => "a face refers to vertex 0 (vertices are numbered from 1)".into(),
+                                None => format!(
+                                    "a face corner `{}` does not start with a vertex number (corners are \
+                                     v, v/vt, v//vn or v/vt/vn)",
+                                    shorten(token)
+                                ),
                                 _ => format!(
                                     "a face refers to vertex {}, but the file has {total} vertices",
                                     shorten(token)

@@ -181,6 +181,10 @@ impl Scene {
     /// error at its second definition; serde alone would keep the last silently.
     pub fn from_json_str(src: &str, file: &str) -> Result<Scene, SceneError> {
         let src = src.strip_prefix('\u{feff}').unwrap_or(src);
+        // A file's name may hold what a name may not (an escape sequence, a direction
+        // override): shown as escapes, both as the scene's default name and in messages.
+        let raw_file = file;
+        let file = &*crate::limits::escaped(file);
         let name = Path::new(file).file_stem().map_or("scene".into(), |s| s.to_string_lossy());
         let spec = parse(src, file)?;
         // Locating a problem scans the source, so only the first ones are located and the
@@ -195,7 +199,7 @@ impl Scene {
             }
             located
         };
-        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        let base = Path::new(raw_file).parent().unwrap_or(Path::new(""));
         let mut diagnostics = duplicate_materials(src, file);
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) if diagnostics.is_empty() => {
@@ -508,9 +512,22 @@ fn plain_words(message: &str) -> String {
         ("expected a sequence", "expected an array"),
         ("invalid type: sequence", "invalid type: array"),
         ("invalid type: map", "invalid type: object"),
-        ("invalid type: floating point", "invalid type: number with a fraction or exponent"),
     ] {
         out = out.replace(from, to);
+    }
+    // serde_json reads a whole number too large for 64 bits as a float: say which it is.
+    const FLOAT: &str = "invalid type: floating point `";
+    if let Some(at) = out.find(FLOAT) {
+        let value = &out[at + FLOAT.len()..];
+        let value = &value[..value.find('`').unwrap_or(value.len())];
+        let words = if value == "-0" {
+            "invalid type: negative zero `"
+        } else if value.contains(['.', 'e', 'E']) {
+            "invalid type: number with a fraction or exponent `"
+        } else {
+            "invalid type: whole number out of range (shown rounded) `"
+        };
+        out.replace_range(at..at + FLOAT.len(), words);
     }
     out
 }

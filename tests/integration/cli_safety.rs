@@ -637,3 +637,111 @@ fn all_steps_makes_the_folder_of_its_set_as_the_readme_line_expects() {
     assert!(text(&o).contains("blocked is not a folder"), "{}", text(&o));
     assert_eq!(std::fs::read(&blocked).unwrap(), b"mine");
 }
+
+#[test]
+fn steps_left_from_a_longer_run_go_but_files_of_another_kind_under_their_names_stay() {
+    let dir = temp_dir("stale");
+    let out = dir.join("d.png");
+    assert_clean(&all_steps(&out, false), "first set");
+    let count = std::fs::read_dir(&dir).unwrap().count();
+    let step = |n: usize| dir.join(format!("d-{n:03}.png"));
+    let png = std::fs::read(step(0)).unwrap();
+    // A step of an earlier, longer run; after it, a note and a scene under step names.
+    std::fs::write(step(count), &png).unwrap();
+    std::fs::write(step(count + 1), b"my notes").unwrap();
+    std::fs::copy(scene_path("shadows"), step(count + 2)).unwrap();
+    std::fs::write(step(count + 3), &png).unwrap();
+    let o = all_steps(&out, false);
+    assert_clean(&o, "second set");
+    assert!(!step(count).exists(), "the stale step stays: {}", text(&o));
+    assert_eq!(std::fs::read(step(count + 1)).unwrap(), b"my notes", "a note was removed");
+    assert!(step(count + 2).is_file(), "a scene was removed");
+    assert!(step(count + 3).is_file(), "the removal went past a file it may not remove");
+    // The scene being read is never removed, even as a PNG-named stale step.
+    let scene = step(count);
+    std::fs::copy(scene_path("shadows"), &scene).unwrap();
+    let o = bin()
+        .args(["diagram", scene.to_str().unwrap(), "--pixel", "10,10", "--all-steps", "-o"])
+        .arg(dir.join("e.png"))
+        .output()
+        .unwrap();
+    assert_clean(&o, "scene named like a step");
+    assert!(scene.is_file(), "{}", text(&o));
+}
+
+#[cfg(unix)]
+#[test]
+fn a_read_only_output_is_not_replaced_and_a_replaced_one_keeps_its_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("modes");
+    let out = dir.join("r.png");
+    let render = || run(&["render", &shadows(), "--width", "24", "-o", out.to_str().unwrap()]);
+    assert_clean(&render(), "first render");
+    let before = std::fs::read(&out).unwrap();
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o444)).unwrap();
+    let o = render();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("read-only") && text(&o).contains("r.png"), "{}", text(&o));
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o600)).unwrap();
+    assert_clean(&render(), "private render");
+    let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600, "the replaced file is {mode:o}");
+    assert!(temp_files(&dir).is_empty());
+}
+
+#[test]
+fn an_output_name_as_long_as_the_file_system_allows_is_written() {
+    let dir = temp_dir("long-name");
+    let out = dir.join(format!("{}.png", "é".repeat(125))); // 254 bytes
+    let o = run(&["render", &shadows(), "--width", "24", "-o", out.to_str().unwrap()]);
+    assert_clean(&o, "long name");
+    assert!(out.is_file(), "{}", text(&o));
+    assert!(temp_files(&dir).is_empty());
+}
+
+#[test]
+fn a_gif_of_more_steps_than_it_can_animate_is_refused_before_any_work() {
+    let dir = temp_dir("gif-cap");
+    let scene = dir.join("deep.json");
+    // Nested glass at depth 64 without a cutoff: a tree of tens of thousands of events.
+    std::fs::write(
+        &scene,
+        r#"{"camera":{"position":[0,0,0],"look_at":[0,0,-1],"width":3,"height":3},
+         "settings":{"max_depth":64,"cutoff":0,"ray_budget":20000},
+         "lights":[{"position":[0,0,0]}],
+         "objects":[{"type":"sphere","center":[0,0,0],"radius":5,"material":{"reflective":1,"transparency":1,"ior":1.5}},
+                    {"type":"sphere","center":[0,0,0],"radius":3,"material":{"reflective":1,"transparency":1,"ior":1.2}}]}"#,
+    )
+    .unwrap();
+    let steps = dir.join("steps");
+    let o = bin()
+        .args(["diagram", scene.to_str().unwrap(), "--pixel", "1,1", "--all-steps", "--gif", "-o"])
+        .arg(steps.join("d.png"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("--gif") && text(&o).contains("at most 1000"), "{}", text(&o));
+    assert!(!steps.exists(), "the refused run left its folder");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_scene_file_whose_name_holds_an_escape_sequence_is_shown_escaped() {
+    let dir = temp_dir("escape-name");
+    let scene = dir.join("evil\u{1b}[2J\u{202e}.json");
+    std::fs::write(&scene, r#"{"camera":{"width":3,"height":3}}"#).unwrap();
+    let broken = dir.join("bad\u{1b}[31m.json");
+    std::fs::write(&broken, r#"{"camera":{"width":"x"}}"#).unwrap();
+    for (args, code) in [
+        (vec!["trace", scene.to_str().unwrap(), "--pixel", "0,0"], 0),
+        (vec!["check", scene.to_str().unwrap()], 0),
+        (vec!["check", broken.to_str().unwrap()], 1),
+    ] {
+        let o = run(&args);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {t}");
+        assert!(!t.contains('\u{1b}') && !t.contains('\u{202e}'), "{args:?} printed it raw: {t:?}");
+        assert!(t.contains("\\u{1b}["), "{args:?}: {t}");
+    }
+}

@@ -366,6 +366,28 @@ mod cli {
         assert!(err.contains("1 problem in 1 lesson"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
+
+    #[test]
+    fn checking_a_folder_without_lessons_fails_and_dash_is_no_export_folder() {
+        let run = |args: &[&str]| {
+            Command::new(env!("CARGO_BIN_EXE_rayscope")).args(args).current_dir(root()).output().unwrap()
+        };
+        let dir = std::env::temp_dir().join(format!("rayscope-no-lessons-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("notes.md"), "not a lesson name").unwrap();
+        let o = run(&["lesson", "--check", dir.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("no lessons to check"), "{err}");
+        assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+        std::fs::remove_dir_all(&dir).unwrap();
+
+        let o = run(&["lesson", "01-ray-casting", "--export", "-"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("--export -: a lesson exports to a folder"), "{err}");
+        assert!(!root().join("-").exists(), "a folder named - was made");
+    }
 }
 
 #[cfg(feature = "cli")]

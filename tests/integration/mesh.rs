@@ -383,6 +383,11 @@ fn obj_parse_errors_name_the_file_and_the_line() {
             "line 4: a face refers to vertex 0 (vertices are numbered from 1): `f 0 1 2`",
         ),
         (
+            "no-vertex",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n",
+            "line 4: a face corner `/1` does not start with a vertex number (corners are v, v/vt, v//vn or v/vt/vn): `f /1 2 3`",
+        ),
+        (
             "relative",
             "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n",
             "line 3: a face refers to vertex -3, counted back from the 2 vertices defined before it: `f -1 -2 -3`",

@@ -237,6 +237,11 @@ fn echoed_values_are_short() {
         "{}",
         e[0]
     );
+    // A whole number too large for 64 bits is read as a float; it has no fraction to blame.
+    let e = errors(r#"{ "camera": { "width": 18446744073709551617 } }"#);
+    assert!(e[0].contains("camera.width: invalid type: whole number out of range"), "{}", e[0]);
+    let e = errors(r#"{ "camera": { "width": -0 } }"#);
+    assert!(e[0].contains("camera.width: invalid type: negative zero `-0`"), "{}", e[0]);
     let long = "x".repeat(1_000_000);
     for src in [
         format!(
