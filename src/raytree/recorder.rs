@@ -10,7 +10,7 @@ use crate::{Color, Scene};
 /// Default cap on the rays recorded for one pixel, over all its samples. A Whitted tree of
 /// depth 5 with a few lights has a few hundred rays, and the busiest pixel of the shipped
 /// scenes about 1,200 (32 samples); the cap bounds memory and `trace --format json`
-/// (about 3 kB a ray, so some 30 MB at the cap) for pathological scenes, whose rays are
+/// (about 3.3 kB a ray, so some 35 MB at the cap) for pathological scenes, whose rays are
 /// still traced (up to the ray budget) but not kept.
 pub const DEFAULT_RAY_CAP: usize = 10_000;
 
