@@ -15,6 +15,11 @@ fn light_name(scene: &Scene, i: usize) -> String {
     }
 }
 
+fn capitalised(s: &str) -> String {
+    let mut chars = s.chars();
+    chars.next().map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
+}
+
 /// What happens at `step` (1-based: the step-th event), or the scene set-up for step 0.
 #[must_use]
 pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
@@ -68,6 +73,10 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
             ),
             None => format!("Shadow ray #{id} reaches {}: it lights the point.", light_name(scene, light)),
         },
+        Event::LightBehind { ray: id, light, n_dot_l } => format!(
+            "{} is behind the surface ray #{id} hit (n·l = {n_dot_l:.3}): it cannot light that point, so no shadow ray is cast to it.",
+            capitalised(&light_name(scene, light))
+        ),
         Event::FresnelSplit { ray: id, reflectance, transmittance, total_internal_reflection } => {
             let f = ray(id).fresnel;
             let (n1, n2) = f.map_or((1.0, 1.0), |f| (f.n1, f.n2));

@@ -76,6 +76,9 @@ impl Progress {
                 Event::Spawn { .. } => p.spawned[r] = true,
                 Event::Hit { .. } | Event::Miss { .. } => p.resolved[r] = true,
                 Event::ShadowTest { .. } => p.tested[r] = true,
+                // Nothing is drawn for a light behind the surface: the caption says why no
+                // shadow ray leaves towards it.
+                Event::LightBehind { .. } => {}
                 Event::FresnelSplit { .. } => p.split[r] = true,
                 Event::LocalShade { .. } => p.shaded[r] = true,
                 Event::Return { .. } => p.returned[r] = true,

@@ -37,7 +37,11 @@ pub enum Anchor {
     FirstRefraction,
     /// `first total internal reflection`.
     FirstTir,
-    /// `after the shadow rays of ray N`: the step after the last shadow test of ray N's hit.
+    /// `first light behind`: the first light behind the surface a ray hit (it gets no
+    /// shadow ray).
+    FirstLightBehind,
+    /// `after the shadow rays of ray N`: the step after the last shadow test of ray N's hit
+    /// (or its last light behind the surface).
     AfterShadows(RayId),
 }
 
@@ -64,12 +68,14 @@ impl FromStr for Anchor {
             ["first", "blocked"] => Anchor::FirstBlocked,
             ["first", "refraction"] => Anchor::FirstRefraction,
             ["first", "total", "internal", "reflection"] => Anchor::FirstTir,
+            ["first", "light", "behind"] => Anchor::FirstLightBehind,
             ["after", "the", "shadow", "rays", "of", "ray", n] => Anchor::AfterShadows(ray(n)?),
             _ => {
                 return Err(format!(
                     "unknown anchor `{s}` (anchors: start, last, ray N spawn|hit|miss|return, \
                      first primary|shadow|reflected|refracted|hit|miss|blocked|refraction, \
-                     first total internal reflection, after the shadow rays of ray N)"
+                     first total internal reflection, first light behind, after the shadow rays \
+                     of ray N)"
                 ));
             }
         })
@@ -91,6 +97,7 @@ impl fmt::Display for Anchor {
             Anchor::FirstBlocked => write!(f, "first blocked"),
             Anchor::FirstRefraction => write!(f, "first refraction"),
             Anchor::FirstTir => write!(f, "first total internal reflection"),
+            Anchor::FirstLightBehind => write!(f, "first light behind"),
             Anchor::AfterShadows(n) => write!(f, "after the shadow rays of ray {n}"),
         }
     }
@@ -150,18 +157,22 @@ impl Anchor {
             Anchor::FirstTir => {
                 after(&|e| matches!(e, Event::FresnelSplit { total_internal_reflection: true, .. }))
             }
+            Anchor::FirstLightBehind => after(&|e| matches!(e, Event::LightBehind { .. })),
             Anchor::AfterShadows(n) => {
                 ray_exists(n)?;
                 events
                     .iter()
-                    .rposition(|e| {
-                        matches!(e, Event::ShadowTest { ray, .. } if tree.rays.get(*ray).and_then(|r| r.parent) == Some(n))
+                    .rposition(|e| match *e {
+                        Event::ShadowTest { ray, .. } => tree.rays.get(ray).and_then(|r| r.parent) == Some(n),
+                        // A light behind the surface is decided without a ray.
+                        Event::LightBehind { ray, .. } => ray == n,
+                        _ => false,
                     })
                     .map(|i| i + 1)
             }
         };
         found.ok_or_else(|| match self {
-            Anchor::AfterShadows(n) => format!("ray {n} has no shadow rays"),
+            Anchor::AfterShadows(n) => format!("ray {n} has no shadow rays and no light behind its surface"),
             Anchor::Spawn(n) | Anchor::Return(n) => format!("ray {n} has no such event"),
             _ => format!("no event matches (the log has {} events)", events.len()),
         })
@@ -190,6 +201,7 @@ mod tests {
             "first blocked",
             "first refraction",
             "first total internal reflection",
+            "first light behind",
             "after the shadow rays of ray 0",
         ] {
             let anchor: Anchor = text.parse().unwrap();

@@ -140,6 +140,17 @@ pub enum Event {
         /// What blocks it, if anything.
         blocked_by: Option<usize>,
     },
+    /// A light is behind the surface a ray hit (the cosine between the surface's facing
+    /// normal and the direction to the light is at most 0): it cannot light that point,
+    /// so no shadow ray is cast to it.
+    LightBehind {
+        /// The ray whose hit faces away from the light.
+        ray: RayId,
+        /// The light.
+        light: usize,
+        /// The cosine, `n·l`.
+        n_dot_l: f64,
+    },
     /// Light splits into reflected and transmitted parts.
     FresnelSplit {
         /// The ray whose hit splits.
@@ -178,6 +189,7 @@ impl Event {
             | Event::Hit { ray, .. }
             | Event::Miss { ray }
             | Event::ShadowTest { ray, .. }
+            | Event::LightBehind { ray, .. }
             | Event::FresnelSplit { ray, .. }
             | Event::LocalShade { ray, .. }
             | Event::Return { ray, .. } => ray,

@@ -214,6 +214,11 @@ impl Observer for Recorder<'_> {
         self.events.push(Event::ShadowTest { ray: id, light, blocked_by: blocker.map(|(i, _)| i) });
     }
 
+    fn light_behind(&mut self, light: usize, n_dot_l: f64) {
+        let Some(id) = self.current_id() else { return };
+        self.events.push(Event::LightBehind { ray: id, light, n_dot_l });
+    }
+
     fn fresnel_split(&mut self, fresnel: &Fresnel) {
         let Some(id) = self.current_id() else { return };
         self.rays[id].fresnel = Some(*fresnel);

@@ -1,6 +1,6 @@
 //! The indented, human-readable form of a ray tree (`rayscope trace --format text`).
 
-use super::{RayRecord, RayTree};
+use super::{Event, RayRecord, RayTree};
 use crate::Color;
 use crate::geometry::RayKind;
 use std::fmt::Write;
@@ -21,7 +21,8 @@ fn object_name(r: &RayRecord) -> String {
 
 impl RayTree {
     /// The tree as indented text: one line per ray with its kind, t, object, weight and
-    /// returned colour, and a line for each Fresnel split.
+    /// returned colour, a line for each Fresnel split and one for each light its hit faces
+    /// away from.
     #[must_use]
     pub fn to_text(&self) -> String {
         let mut out = String::new();
@@ -35,8 +36,17 @@ impl RayTree {
             self.rays.len(),
             self.events.len()
         );
+        // The lights each ray's hit faces away from, which get no shadow ray.
+        let mut behind = vec![Vec::new(); self.rays.len()];
+        for e in &self.events {
+            if let Event::LightBehind { ray, light, n_dot_l } = *e {
+                if let Some(list) = behind.get_mut(ray) {
+                    list.push((light, n_dot_l));
+                }
+            }
+        }
         if let Some(root) = self.rays.first() {
-            self.write_ray(&mut out, root, "", "");
+            self.write_ray(&mut out, root, "", "", &behind);
         }
         if self.truncated {
             let _ = writeln!(
@@ -48,7 +58,14 @@ impl RayTree {
         out
     }
 
-    fn write_ray(&self, out: &mut String, r: &RayRecord, lead: &str, child_lead: &str) {
+    fn write_ray(
+        &self,
+        out: &mut String,
+        r: &RayRecord,
+        lead: &str,
+        child_lead: &str,
+        behind: &[Vec<(usize, f64)>],
+    ) {
         let _ = write!(out, "{lead}#{} {}", r.id, r.kind.name());
         if r.kind == RayKind::Shadow {
             let light = r.light.map_or("?".into(), |l| l.to_string());
@@ -89,11 +106,17 @@ impl RayTree {
                 f.n1, f.n2, f.cos_i, f.reflectance, f.transmittance
             );
         }
+        for (light, n_dot_l) in behind.get(r.id).into_iter().flatten() {
+            let _ = writeln!(
+                out,
+                "{child_lead}   light {light}: behind the surface (n·l={n_dot_l:.4}), no shadow ray"
+            );
+        }
         let children: Vec<_> = self.children(r.id).collect();
         for (i, child) in children.iter().enumerate() {
             let last = i + 1 == children.len();
             let (l, c) = if last { ("└─ ", "   ") } else { ("├─ ", "│  ") };
-            self.write_ray(out, child, &format!("{child_lead}{l}"), &format!("{child_lead}{c}"));
+            self.write_ray(out, child, &format!("{child_lead}{l}"), &format!("{child_lead}{c}"), behind);
         }
     }
 }

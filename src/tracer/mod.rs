@@ -1,9 +1,12 @@
 //! The recursive (Whitted) tracer: the lecture's `Shade()`.
 //!
 //! For each hit, in this order:
-//! 1. a shadow ray to every light; the local colour is the Phong sum over the lights,
+//! 1. a shadow ray to every light in front of the surface; the local colour is the Phong
+//!    sum over the lights,
 //!    `Σ (ka·C + [visible] (kd·C·max(0, N·L) + ks·max(0, R·V)^n)) × light colour × intensity`,
-//!    so a blocked light still gives its ambient share;
+//!    so a blocked light still gives its ambient share. A light behind the surface
+//!    (`N·L ≤ 0`) adds only its ambient share whether or not it is visible, so it gets no
+//!    shadow ray: the observer hears `light_behind` instead;
 //! 2. if the surface is reflective, a reflected ray `R = u − 2(u·N)N`;
 //! 3. if it is transparent, a refracted ray by Snell's law, with the Fresnel split.
 //!
@@ -214,35 +217,41 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 if light.is_area() { (light_samples, 1.0 / f64::from(light_samples)) } else { (1, 1.0) };
             let d = if light.is_area() { self.dims.reserve_2d() } else { 0 };
             for k in 0..rays {
-                if self.rays_left == 0 {
-                    // The budget is spent: the remaining shadow rays would each be refused
-                    // (and add nothing), so they are not even sampled. Only the cheap ambient
-                    // terms of the remaining lights are still added.
-                    self.budget_exhausted = true;
-                    break;
-                }
                 let target = if light.is_area() {
                     light.sample_point(self.dims.split_2d(d, k, rays))
                 } else {
                     light.position
                 };
                 let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
+                let l = to_light.direction;
+                let n_dot_l = n.dot(l);
+                let facing_light = n_dot_l > 0.0; // false for NaN too
+                if !facing_light {
+                    // The light is behind the surface (or in its plane): it adds neither
+                    // diffuse nor specular light whatever lies between, so no shadow ray
+                    // is needed to know that.
+                    self.observer.light_behind(index, n_dot_l);
+                    continue;
+                }
+                if self.rays_left == 0 {
+                    // The budget is spent: this shadow ray and the remaining ones would each
+                    // be refused (and add nothing). Only the cheap ambient terms of the
+                    // remaining lights are still added.
+                    self.budget_exhausted = true;
+                    break;
+                }
                 if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
-                    let l = to_light.direction;
-                    let n_dot_l = n.dot(l);
-                    if n_dot_l > 0.0 {
-                        let r = reflect(-l, n);
-                        // No highlight when R points away from the eye, even for n = 0.
-                        let r_dot_v = r.dot(-u);
-                        let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
-                            material.specular * r_dot_v.powf(material.shininess)
-                        } else {
-                            0.0
-                        };
-                        local += (material.diffuse * n_dot_l * material.color + Color::splat(specular))
-                            * radiance
-                            * share;
-                    }
+                    let r = reflect(-l, n);
+                    // No highlight when R points away from the eye, even for n = 0.
+                    let r_dot_v = r.dot(-u);
+                    let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
+                        material.specular * r_dot_v.powf(material.shininess)
+                    } else {
+                        0.0
+                    };
+                    local += (material.diffuse * n_dot_l * material.color + Color::splat(specular))
+                        * radiance
+                        * share;
                 }
             }
         }

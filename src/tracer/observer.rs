@@ -118,6 +118,13 @@ pub trait Observer {
     fn shadow_tested(&mut self, light: usize, blocker: Option<(usize, f64)>) {
         let _ = (light, blocker);
     }
+    /// The current ray's hit faces away from light `light` (`n_dot_l`, the cosine between
+    /// the facing normal and the direction to the light, is at most 0), so no shadow ray is
+    /// cast to it.
+    #[inline(always)]
+    fn light_behind(&mut self, light: usize, n_dot_l: f64) {
+        let _ = (light, n_dot_l);
+    }
     /// Light splits at a dielectric hit by the current ray.
     #[inline(always)]
     fn fresnel_split(&mut self, fresnel: &Fresnel) {
@@ -169,6 +176,9 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     }
     fn shadow_tested(&mut self, light: usize, blocker: Option<(usize, f64)>) {
         (**self).shadow_tested(light, blocker);
+    }
+    fn light_behind(&mut self, light: usize, n_dot_l: f64) {
+        (**self).light_behind(light, n_dot_l);
     }
     fn fresnel_split(&mut self, fresnel: &Fresnel) {
         (**self).fresnel_split(fresnel);

@@ -83,7 +83,7 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
     ui.separator();
     egui::ScrollArea::vertical().id_salt("details-scroll").show(ui, |ui| {
         if let Some(r) = state.selected.and_then(|id| tree.rays.get(id)) {
-            details(&state.scene, r, ui);
+            details(&state.scene, tree, r, ui);
         }
     });
     command
@@ -122,7 +122,7 @@ fn vec(v: glam::DVec3) -> String {
     format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
 }
 
-fn details(scene: &Scene, r: &RayRecord, ui: &mut egui::Ui) {
+fn details(scene: &Scene, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui) {
     ui.strong(ray_title(scene, r));
     egui::Grid::new("ray-details").num_columns(2).striped(true).show(ui, |ui| {
         let mut row = |k: &str, v: String| {
@@ -160,6 +160,13 @@ fn details(scene: &Scene, r: &RayRecord, ui: &mut egui::Ui) {
             );
             row("R / T", format!("{:.5} / {:.5}", f.reflectance, f.transmittance));
             row("total internal refl.", f.total_internal_reflection.to_string());
+        }
+        for e in &tree.events {
+            if let crate::raytree::Event::LightBehind { ray, light, n_dot_l } = *e
+                && ray == r.id
+            {
+                row("light behind", format!("light {light} (n·l = {n_dot_l:.4}): no shadow ray"));
+            }
         }
         if let Some(local) = r.local {
             row("local colour", rgb(local));
