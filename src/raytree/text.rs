@@ -39,10 +39,10 @@ impl RayTree {
         // The lights each ray's hit faces away from, which get no shadow ray.
         let mut behind = vec![Vec::new(); self.rays.len()];
         for e in &self.events {
-            if let Event::LightBehind { ray, light, n_dot_l } = *e {
-                if let Some(list) = behind.get_mut(ray) {
-                    list.push((light, n_dot_l));
-                }
+            if let Event::LightBehind { ray, light, n_dot_l } = *e
+                && let Some(list) = behind.get_mut(ray)
+            {
+                list.push((light, n_dot_l));
             }
         }
         if let Some(root) = self.rays.first() {

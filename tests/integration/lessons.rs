@@ -18,8 +18,9 @@ fn resolve(scene: &str, settings: &str, narration: &str) -> Result<ResolvedStep,
     Lesson::from_str(&lesson(scene, settings, narration), "lessons/test.md")?.resolve_step(0, &root())
 }
 
-/// The lecture scene's centre pixel: glass entry, blocked shadow rays, a refracted ray
-/// inside the glass (ray 3), a reflected miss (ray 2).
+/// The lecture scene's centre pixel: glass entry with the light behind it (no shadow ray),
+/// a reflected miss (ray 1), a refracted ray inside the glass (ray 2) whose shadow ray 3 is
+/// blocked by the glass.
 fn centre(show: &str) -> ResolvedStep {
     resolve("lecture-2d", &format!("pixel: 320, 200\nshow: {show}"), "").unwrap()
 }
@@ -112,12 +113,12 @@ fn anchors_land_on_the_event_they_name() {
     assert_eq!(centre("start").step, 0);
     assert!(centre("start").event().is_none());
 
-    assert!(matches!(event(&centre("ray 3 spawn")), Event::Spawn { ray: 3, .. }));
-    assert!(matches!(event(&centre("ray 3 hit")), Event::Hit { ray: 3, .. }));
-    assert!(matches!(event(&centre("ray 2 miss")), Event::Miss { ray: 2 }));
-    // Shadow ray 1 is blocked by the glass: its hit is the blocker found.
-    assert!(matches!(event(&centre("ray 1 hit")), Event::Hit { ray: 1, object: 0, .. }));
-    assert!(matches!(event(&centre("ray 3 return")), Event::Return { ray: 3, .. }));
+    assert!(matches!(event(&centre("ray 2 spawn")), Event::Spawn { ray: 2, .. }));
+    assert!(matches!(event(&centre("ray 2 hit")), Event::Hit { ray: 2, .. }));
+    assert!(matches!(event(&centre("ray 1 miss")), Event::Miss { ray: 1 }));
+    // Shadow ray 3 is blocked by the glass: its hit is the blocker found.
+    assert!(matches!(event(&centre("ray 3 hit")), Event::Hit { ray: 3, object: 0, .. }));
+    assert!(matches!(event(&centre("ray 2 return")), Event::Return { ray: 2, .. }));
     assert_eq!(centre("ray 0 return").step, tree.events.len());
 
     assert!(matches!(event(&centre("first primary")), Event::Spawn { ray: 0, parent: None, .. }));
@@ -143,12 +144,18 @@ fn anchors_land_on_the_event_they_name() {
         e => panic!("first refraction shows {e:?}"),
     }
 
-    // After the shadow rays of ray 3: the last shadow test of one of ray 3's children.
-    let after = centre("after the shadow rays of ray 3");
-    let child_of_3 =
-        |e: &Event| matches!(e, Event::ShadowTest { ray, .. } if tree.rays[*ray].parent == Some(3));
-    assert!(child_of_3(event(&after)));
-    assert!(!tree.events[after.step..].iter().any(child_of_3));
+    // After the shadow rays of ray 2: the last shadow test of one of ray 2's children.
+    let after = centre("after the shadow rays of ray 2");
+    let child_of_2 =
+        |e: &Event| matches!(e, Event::ShadowTest { ray, .. } if tree.rays[*ray].parent == Some(2));
+    assert!(child_of_2(event(&after)));
+    assert!(!tree.events[after.step..].iter().any(child_of_2));
+    // The light is behind the glass where the primary ray enters: no shadow ray, an event.
+    let is_behind_0 =
+        |e: &Event| matches!(e, Event::LightBehind { ray: 0, light: 0, n_dot_l } if *n_dot_l <= 0.0);
+    assert!(is_behind_0(event(&centre("after the shadow rays of ray 0"))));
+    assert!(is_behind_0(event(&centre("first light behind"))));
+    assert!(!tree.rays.iter().any(|r| r.parent == Some(0) && r.kind == rayscope::geometry::RayKind::Shadow));
 
     let tir = resolve("mirror-glass", "pixel: 540, 290\nshow: first total internal reflection", "").unwrap();
     assert!(matches!(event(&tir), Event::FresnelSplit { total_internal_reflection: true, .. }));
@@ -158,11 +165,11 @@ fn anchors_land_on_the_event_they_name() {
 fn anchors_that_match_nothing_are_errors_with_file_and_line() {
     let settings = |show: &str| format!("pixel: 320, 200\nshow: {show}");
     for (show, what) in [
-        ("ray 99 hit", "the tree has 14 rays"),
-        ("ray 2 hit", "ray 2 misses; write `ray 2 miss`"),
-        ("ray 3 miss", "ray 3 hits; write `ray 3 hit`"),
-        ("first total internal reflection", "no event matches (the log has 58 events)"),
-        ("after the shadow rays of ray 2", "ray 2 has no shadow rays"),
+        ("ray 99 hit", "the tree has 12 rays"),
+        ("ray 1 hit", "ray 1 misses; write `ray 1 miss`"),
+        ("ray 2 miss", "ray 2 hits; write `ray 2 hit`"),
+        ("first total internal reflection", "no event matches (the log has 52 events)"),
+        ("after the shadow rays of ray 1", "ray 1 has no shadow rays and no light behind its surface"),
     ] {
         let e = resolve("lecture-2d", &settings(show), "").unwrap_err();
         assert_eq!(e.to_string(), format!("lessons/test.md:8: anchor `{show}`: {what}"));
@@ -171,12 +178,12 @@ fn anchors_that_match_nothing_are_errors_with_file_and_line() {
 
 #[test]
 fn placeholders_match_the_tree() {
-    let narration = "{ray 0 t}|{ray 3 fresnel R}|{ray 3 fresnel T}|{pixel color}|{rays}|{ray 0 theta_i}|\
-                     {ray 0 object}|{ray 3 kind}|{ray 3 depth}|{ray 3 weight}|{ray 0 point}|{ray 2 stop}|\
+    let narration = "{ray 0 t}|{ray 2 fresnel R}|{ray 2 fresnel T}|{pixel color}|{rays}|{ray 0 theta_i}|\
+                     {ray 0 object}|{ray 2 kind}|{ray 2 depth}|{ray 2 weight}|{ray 0 point}|{ray 1 stop}|\
                      {samples}|{{literal}}";
     let s = resolve("lecture-2d", "pixel: 320, 200", narration).unwrap();
     let tree = s.tree();
-    let (r0, r3) = (&tree.rays[0], &tree.rays[3]);
+    let (r0, r3) = (&tree.rays[0], &tree.rays[2]);
     let h0 = r0.hit.as_ref().unwrap();
     let f3 = r3.fresnel.unwrap();
     let f0 = r0.fresnel.unwrap();
@@ -243,7 +250,7 @@ fn scene_pixel_sample_lights_and_highlight_errors() {
     assert_eq!((e.line, e.what.contains("no light 4")), (8, true), "{e}");
 
     let e = resolve("lecture-2d", "pixel: 320, 200\nhighlight: ray 40", "").unwrap_err();
-    assert_eq!(e.to_string(), "lessons/test.md:8: highlight `ray 40`: the tree has 14 rays");
+    assert_eq!(e.to_string(), "lessons/test.md:8: highlight `ray 40`: the tree has 12 rays");
 }
 
 #[test]
@@ -362,7 +369,7 @@ mod cli {
         let o = run(&["lesson", "--check", dir.to_str().unwrap(), "--root", root().to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(1));
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains("01-bad.md:7: anchor `ray 99 hit`: the tree has 14 rays"), "{err}");
+        assert!(err.contains("01-bad.md:7: anchor `ray 99 hit`: the tree has 12 rays"), "{err}");
         assert!(err.contains("1 problem in 1 lesson"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -167,3 +167,38 @@ fn branches_below_the_cutoff_are_not_traced() {
     assert!(!after.children(0).any(|c| c.kind == RayKind::Reflected), "R = 0.04 < 0.05 is cut");
     assert!(after.rays.iter().all(|r| r.weight >= 0.05));
 }
+
+#[test]
+fn a_light_behind_the_surface_gets_no_shadow_ray_and_leaves_its_ambient_share() {
+    // The camera looks down at the floor; one light above it, one below it.
+    let scene = scene(
+        r#"{ "camera": { "position": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "width": 1, "height": 1 },
+             "lights": [ { "position": [2, 4, 0], "name": "above" }, { "position": [1, -3, 0], "name": "below" } ],
+             "objects": [ { "type": "plane", "normal": [0, 1, 0], "name": "floor" } ] }"#,
+    );
+    let trace = trace_pixel(&scene, 0, 0).unwrap();
+    let tree = trace.clone().into_tree();
+    let shadows = shadow_rays(&tree);
+    assert_eq!(shadows.len(), 1, "one shadow ray, to the light above");
+    assert_eq!(shadows[0].light, Some(0));
+    let behind: Vec<_> = tree
+        .events
+        .iter()
+        .filter_map(|e| match *e {
+            rayscope::Event::LightBehind { ray, light, n_dot_l } => Some((ray, light, n_dot_l)),
+            _ => None,
+        })
+        .collect();
+    // n·l for the light below, from the floor's origin: −3/√10.
+    assert_eq!(behind.len(), 1, "{:?}", tree.events);
+    let (ray, light, n_dot_l) = behind[0];
+    assert_eq!((ray, light), (0, 1));
+    assert!((n_dot_l + 3.0 / 10f64.sqrt()).abs() < 1e-9, "{n_dot_l}");
+    // Both ambient shares, and Lambert from the light above only (default material:
+    // colour 0.8, ambient 0.1, diffuse 0.9, no specular).
+    let expected = 0.8 * (0.1 + 0.1 + 0.9 * 4.0 / 20f64.sqrt());
+    assert!((tree.color - DVec3::splat(expected)).abs().max_element() < 1e-12, "{:?}", tree.color);
+    // The render, which records nothing, stores the same colour (as f32) bit for bit.
+    let image = rayscope::render::render(&scene);
+    assert_eq!(image.get(0, 0).unwrap(), trace.color.as_vec3().as_dvec3());
+}
