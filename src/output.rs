@@ -365,13 +365,27 @@ fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
     }
     let (old, new) = (Kind::of(path)?, Kind::of(temp)?);
     if old == Kind::Empty || old == new {
-        return std::fs::set_permissions(temp, permissions);
+        return std::fs::set_permissions(temp, plain(permissions));
     }
     Err(io::Error::other(format!(
         "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
         old.words(),
         new.words()
     )))
+}
+
+/// `permissions` without the set-user, set-group and sticky bits, which an image or a
+/// trace has no use for.
+fn plain(permissions: std::fs::Permissions) -> std::fs::Permissions {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::Permissions::from_mode(permissions.mode() & 0o777)
+    }
+    #[cfg(not(unix))]
+    {
+        permissions
+    }
 }
 
 /// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so
