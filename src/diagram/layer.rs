@@ -9,12 +9,15 @@
 //! 3. [`Eye`]: the eye, the image plane and the pixel;
 //! 4. [`Lights`]: the lights, with their areas and how far off the plane they are;
 //! 5. [`OtherSamples`]: the rays of the pixel's other samples, faint;
-//! 6. [`Rays`]: the rays, in spawn order, as far as the step has revealed them, with their
+//! 6. [`Behind`]: a dotted, crossed-out line from a hit to each light behind its surface
+//!    (no shadow ray is cast to it), once the step has reached that decision;
+//! 7. [`Rays`]: the rays, in spawn order, as far as the step has revealed them, with their
 //!    labels; it records where each went in [`Context::drawn`].
 //!
 //! The legend, the sample insets, the scale bar, the labels and the caption come after,
 //! in `draw.rs`: they are placed around what the layers drew.
 
+use super::behind::Behind;
 use super::canvas::Canvas;
 use super::draw::Progress;
 use super::eye::Eye;
@@ -73,4 +76,5 @@ pub(super) trait Layer {
 }
 
 /// The layers, bottom to top.
-pub(super) const LAYERS: [&dyn Layer; 6] = [&Objects, &Structure, &Eye, &Lights, &OtherSamples, &Rays];
+pub(super) const LAYERS: [&dyn Layer; 7] =
+    [&Objects, &Structure, &Eye, &Lights, &OtherSamples, &Behind, &Rays];

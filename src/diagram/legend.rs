@@ -2,12 +2,13 @@
 //! where they hide least of the drawing.
 
 use super::LegendMode;
+use super::behind::NOT_CAST;
 use super::canvas::{Canvas, Rgba, TextBox};
 use super::draw::{BLOCKED, FAINT, INK, kind_color};
 use super::frame::Frame;
 use super::plane::CrossSection;
 use crate::geometry::RayKind;
-use crate::raytree::RayTree;
+use crate::raytree::{Event, RayTree};
 use glam::DVec2;
 
 /// A pixel rectangle: left, top, width, height.
@@ -96,8 +97,14 @@ impl Legend {
                     (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
                     (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
                     (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
-                    (None, format!("plane: {}", plane.reason)),
                 ];
+                if tree.events.iter().any(|e| matches!(e, Event::LightBehind { .. })) {
+                    lines.push((
+                        Some(NOT_CAST),
+                        "dotted, crossed: light behind the surface, no shadow ray".into(),
+                    ));
+                }
+                lines.push((None, format!("plane: {}", plane.reason)));
                 if !missed.is_empty() {
                     let mut names: Vec<String> =
                         missed.iter().take(4).map(|(n, d)| format!("{n} ({d:.2} away)")).collect();
@@ -116,6 +123,9 @@ impl Legend {
                 let blocked = tree.rays.iter().any(|r| {
                     r.kind == RayKind::Shadow && r.hit.is_some() && spawned.get(r.id) == Some(&true)
                 });
+                let behind = tree.events[..step.min(tree.events.len())]
+                    .iter()
+                    .any(|e| matches!(e, Event::LightBehind { .. }));
                 let mut items: Vec<Item> = vec![(None, format!("step {step}/{}", tree.events.len()))];
                 for (kind, word) in [
                     (RayKind::Primary, "primary"),
@@ -129,6 +139,9 @@ impl Legend {
                     if kind == RayKind::Shadow && blocked {
                         items.push((Some(BLOCKED), "blocked".into()));
                     }
+                }
+                if behind {
+                    items.push((Some(NOT_CAST), "light behind".into()));
                 }
                 // Packed into rows no wider than the view.
                 let mut rows: Vec<Vec<Item>> = vec![Vec::new()];

@@ -6,6 +6,7 @@
 //! of the tree's log (step 0: the scene and the eye only; the last step, `events.len()`:
 //! the whole tree with returned colours), with the `k`-th event highlighted and described.
 
+mod behind;
 pub(crate) mod canvas;
 mod caption;
 mod clip;
