@@ -101,6 +101,17 @@ impl Inputs {
                 path.display()
             );
         }
+        if let Target::File(path) = &target {
+            let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            // A device or pipe (`/dev/null`, a FIFO) has no use for an extension.
+            let file_or_new = path.is_file() || !path.exists();
+            if !png && file_or_new {
+                note!(
+                    "note: {} does not end in .png; it is written as a PNG image all the same",
+                    rayscope::limits::shown_path(path)
+                );
+            }
+        }
         Ok(target)
     }
 

@@ -745,3 +745,18 @@ fn a_scene_file_whose_name_holds_an_escape_sequence_is_shown_escaped() {
         assert!(t.contains("\\u{1b}["), "{args:?}: {t}");
     }
 }
+
+#[test]
+fn a_png_written_under_another_extension_is_pointed_out() {
+    let dir = temp_dir("extension");
+    let note = "does not end in .png";
+    let o = run(&["render", &shadows(), "--width", "16", "-o", dir.join("r.txt").to_str().unwrap()]);
+    assert_clean(&o, "r.txt");
+    assert!(text(&o).contains(note), "{}", text(&o));
+    for name in ["r.png", "R.PNG"] {
+        let o = run(&["render", &shadows(), "--width", "16", "-o", dir.join(name).to_str().unwrap()]);
+        assert!(!text(&o).contains(note), "{name}: {}", text(&o));
+    }
+    let o = run(&["render", &shadows(), "--width", "16", "-o", "/dev/null"]);
+    assert!(!text(&o).contains(note), "/dev/null: {}", text(&o));
+}
