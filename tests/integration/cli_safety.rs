@@ -281,6 +281,10 @@ fn out_of_range_arguments_are_named_before_any_work() {
         (&["render", "--threads", "100000", "-o", "/dev/null"], "--threads 100000: must be between 1 and"),
         (&["render", "--threads", "0", "-o", "/dev/null"], "--threads 0"),
         (&["render", "--width", "0", "-o", "/dev/null"], "--width 0"),
+        (
+            &["render", "--height", "16384", "-o", "/dev/null"],
+            "--height 16384: the scene's aspect ratio (640x480) makes the width 21845, more than the limit of 16384; give --width too",
+        ),
         (&["render", "--spp", "0", "-o", "/dev/null"], "--spp 0"),
         (&["render", "--max-depth", "65", "-o", "/dev/null"], "--max-depth 65: must be between 0 and 64"),
         (&["trace", "--pixel", "5000,1"], "--pixel 5000,1: pixel (5000, 1) is outside the 640x480 image"),
