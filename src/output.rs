@@ -388,6 +388,32 @@ fn plain(permissions: std::fs::Permissions) -> std::fs::Permissions {
     }
 }
 
+/// Refuses, before any work, an existing file at `path` that the output the name stands
+/// for could not replace (see [`check_replace`]): the output's kind is taken from the
+/// extension, `.png` a PNG image, `.gif` a GIF, anything else text. So a run that would
+/// end by refusing to write over a note says so at its start.
+pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
+    if !path.is_file() {
+        return Ok(());
+    }
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let new = match ext.as_deref() {
+        Some("png") => Kind::Png,
+        Some("gif") => Kind::Gif,
+        _ => Kind::Other,
+    };
+    let fail = |cause| OutputError::Write { path: path.to_owned(), cause };
+    let old = Kind::of(path).map_err(fail)?;
+    if old == Kind::Empty || old == new {
+        return Ok(());
+    }
+    Err(fail(io::Error::other(format!(
+        "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
+        old.words(),
+        new.words()
+    ))))
+}
+
 /// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so
 /// that a command can say so before any work.
 pub fn check_destination(path: &Path) -> Result<(), OutputError> {

@@ -130,6 +130,7 @@ impl Inputs {
             let own = name == Path::new("cache") || name == Path::new("images");
             if writes(&name) && !own {
                 rayscope::output::check_destination(&entry.path())?;
+                rayscope::output::check_replaceable(&entry.path())?;
             }
         }
         let Ok(folder) = folder.canonicalize() else { return Ok(()) };

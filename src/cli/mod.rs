@@ -167,7 +167,7 @@ enum Command {
         /// with the robust ray offset and the naive ones (none, epsilon, normal-epsilon) and
         /// the naive sphere roots, counting wrong pixels and self-intersections; writes
         /// stability.csv, stability.json, stability.png and stability.svg.
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["vary", "spp", "runs", "reference_spp"])]
         stability: bool,
         /// The output folder.
         #[arg(short, long, default_value = "study")]
@@ -559,6 +559,13 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
     );
     anyhow::ensure!(!path.is_dir(), "--chart {}: it is a folder; give the name of a file", path.display());
     rayscope::output::check_destination(path)?;
+    rayscope::output::check_replaceable(path)?;
+    // Each scene's own inputs too (its environment image, its meshes), so the scenes are
+    // read here; a scene that cannot be read is named now rather than after the benchmark.
+    for scene_path in scenes {
+        let scene = Scene::from_json_file(scene_path)?;
+        commands::Inputs::of(Some(scene_path), &scene).refuse(path)?;
+    }
     commands::Inputs::of_files(scenes).refuse(path)
 }
 
@@ -714,6 +721,11 @@ pub fn run() -> Result<ExitCode> {
                 if let Some(path) = &chart {
                     check_chart_path(path, &scenes)?;
                 }
+                anyhow::ensure!(
+                    spp.is_none(),
+                    "--spp: bench --accel measures each scene at its own samples per pixel; leave out \
+                     --spp (it is for the sampling benchmark, bench without --accel)"
+                );
                 let code = bench::accel(&scenes, width, height, runs, &kinds)?;
                 if let Some(max) = clouds {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
@@ -739,6 +751,11 @@ pub fn run() -> Result<ExitCode> {
             stability,
             output,
         }) => {
+            anyhow::ensure!(
+                output != Path::new("-"),
+                "-o -: study writes a folder of results (tables, charts, images), not to standard \
+                 output; give a folder name"
+            );
             if stability {
                 let pool = thread_pool(threads)?;
                 let path = scene;

@@ -237,6 +237,9 @@ impl Meshes {
             return;
         }
         let Some(file) = &o.file else { return };
+        if file.trim().is_empty() {
+            return ck.error(&p.key("file"), "must name an OBJ file (it is empty)");
+        }
         let transform = transform(ck, o, p);
         let path = base.join(file);
         if !self.files.contains(&path) {
@@ -397,6 +400,10 @@ fn settings(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Settings {
 
 fn environment(ck: &mut Checker, spec: &SceneSpec, base: &Path, p: &JsonPath) -> Option<Environment> {
     let e = spec.environment.as_ref()?;
+    if e.image.trim().is_empty() {
+        ck.error(&p.key("image"), "must name a PNG, HDR or EXR file (it is empty)");
+        return None;
+    }
     let intensity = ck.number(&p.key("intensity"), e.intensity, limits::intensity);
     let rotation = ck.number(&p.key("rotation"), e.rotation, limits::rotation);
     Environment::load(&base.join(&e.image), intensity, rotation)

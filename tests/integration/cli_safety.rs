@@ -764,3 +764,72 @@ fn a_png_written_under_another_extension_is_pointed_out() {
     let o = run(&["render", &shadows(), "--width", "16", "-o", "/dev/null"]);
     assert!(!text(&o).contains(note), "/dev/null: {}", text(&o));
 }
+
+#[test]
+fn bench_and_study_refuse_what_they_would_refuse_at_the_end_before_any_work() {
+    let dir = temp_dir("bench-study-early");
+    // A scene whose environment image lies beside it: --chart may not name the image.
+    std::fs::copy(scene_path("environment"), dir.join("environment.json")).unwrap();
+    let image = scene_path("environment").with_extension("png");
+    std::fs::copy(&image, dir.join("environment.png")).unwrap();
+    let before = std::fs::read(dir.join("environment.png")).unwrap();
+    let bench = |chart: &str| {
+        bin()
+            .current_dir(&dir)
+            .args(["bench", "environment.json", "--accel", "bvh", "--clouds", "10", "--runs", "1"])
+            .args(["--width", "8", "--height", "8", "--chart", chart])
+            .output()
+            .unwrap()
+    };
+    let o = bench("environment.png");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it is the environment image this run reads"), "{}", text(&o));
+    assert_eq!(std::fs::read(dir.join("environment.png")).unwrap(), before);
+    // A note under the chart's name is named before the benchmark, not after it.
+    std::fs::write(dir.join("notes.png"), b"my notes").unwrap();
+    let o = bench("notes.png");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it holds text or other data"), "{}", text(&o));
+    assert!(!text(&o).contains("| rtiow") && !text(&o).contains("Mrays/s"), "ran first: {}", text(&o));
+    assert_eq!(std::fs::read(dir.join("notes.png")).unwrap(), b"my notes");
+
+    // Flags that would be ignored are refused.
+    let o = run(&["bench", &shadows(), "--accel", "bvh", "--spp", "4", "--runs", "1"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("--spp: bench --accel measures each scene at its own"), "{}", text(&o));
+    let o = run(&["study", &shadows(), "--stability", "--spp", "4", "-o", dir.join("s").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("'--stability' cannot be used with '--spp"), "{}", text(&o));
+
+    // Study: `-o -` is no folder, and a note under a chart's name is refused at once.
+    let o = bin().current_dir(&dir).args(["study", &shadows(), "-o", "-"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("-o -: study writes a folder"), "{}", text(&o));
+    assert!(!dir.join("-").exists());
+    let user = dir.join("user");
+    std::fs::create_dir_all(&user).unwrap();
+    std::fs::write(user.join("chart.png"), b"my chart notes").unwrap();
+    let o = bin()
+        .arg("study")
+        .arg(scene_path("shadows"))
+        .args([
+            "--spp",
+            "1,2",
+            "--runs",
+            "1",
+            "--reference-spp",
+            "4",
+            "--width",
+            "16",
+            "--height",
+            "12",
+            "-o",
+        ])
+        .arg(&user)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("chart.png") && text(&o).contains("it holds text"), "{}", text(&o));
+    assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
+    assert_eq!(std::fs::read(user.join("chart.png")).unwrap(), b"my chart notes");
+}

@@ -434,3 +434,11 @@ fn a_scene_with_thousands_of_problems_counts_them_all() {
     assert_eq!(d.len(), rayscope::limits::MAX_DIAGNOSTICS + 1, "the first ones located, the rest counted");
     assert_eq!(rayscope::scene::problem_count(d), 250);
 }
+
+#[test]
+fn an_empty_file_name_is_named_as_empty() {
+    let e = errors(r#"{ "environment": { "image": "" }, "objects": [ { "type": "mesh", "file": " " } ] }"#);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].ends_with("environment.image: must name a PNG, HDR or EXR file (it is empty)"), "{}", e[0]);
+    assert!(e[1].ends_with("objects[0].file: must name an OBJ file (it is empty)"), "{}", e[1]);
+}
