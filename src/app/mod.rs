@@ -31,7 +31,7 @@ pub enum AppError {
     NoDisplay,
     /// The windowing system refused.
     #[error(
-        "cannot open the debugger window: {0}\n(rayscope render, trace and diagram work without a display)"
+        "cannot open the debugger window {0}\n(rayscope render, trace and diagram work without a display)"
     )]
     Window(String),
 }
@@ -95,5 +95,43 @@ pub fn run(start: Start, scenes_dir: &std::path::Path) -> Result<(), AppError> {
             Ok(Box::new(DesktopApp { ui }))
         }),
     )
-    .map_err(|e| AppError::Window(e.to_string()))
+    .map_err(|e| {
+        // Name the display that was tried: the windowing library's own words name only
+        // its source file.
+        let display = ["WAYLAND_DISPLAY", "DISPLAY"]
+            .iter()
+            .filter_map(|var| std::env::var(var).ok().filter(|v| !v.is_empty()).map(|v| format!("{var}={v}")))
+            .collect::<Vec<_>>()
+            .join(", ");
+        AppError::Window(format!("on {display}: {}", without_source_location(&e.to_string())))
+    })
+}
+
+/// A windowing error without the library's source location (`os error at
+/// /…/winit-0.30.13/src/platform_impl/linux/mod.rs:788: Failed to open …` becomes
+/// `os error: Failed to open …`), which says nothing to a user.
+fn without_source_location(message: &str) -> String {
+    let Some(at) = message.find(" at /") else { return message.to_owned() };
+    let rest = &message[at..];
+    let Some(rs) = rest.find(".rs:") else { return message.to_owned() };
+    let after = &rest[rs + 4..];
+    let digits = after.chars().take_while(char::is_ascii_digit).count();
+    match after[digits..].strip_prefix(": ") {
+        Some(tail) if digits > 0 => format!("{}: {tail}", &message[..at]),
+        _ => message.to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn windowing_errors_lose_the_library_source_location() {
+        let raw = "winit EventLoopError: os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:788: Failed to open connection to X server";
+        assert_eq!(
+            super::without_source_location(raw),
+            "winit EventLoopError: os error: Failed to open connection to X server"
+        );
+        assert_eq!(super::without_source_location("no location here"), "no location here");
+        assert_eq!(super::without_source_location("at /a.rs:x: y"), "at /a.rs:x: y");
+    }
 }

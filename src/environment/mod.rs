@@ -91,6 +91,9 @@ impl Environment {
         let fail = |problem: String| format!("cannot read {what} {name}: {problem}");
         let bytes =
             crate::scene::read_regular_file(path, MAX_ENVIRONMENT_BYTES).map_err(|e| fail(e.to_string()))?;
+        if bytes.is_empty() {
+            return Err(fail("the file is empty".into()));
+        }
         let (width, height, texels) = match format {
             Some(format) => linear::decode(&bytes, format).map_err(fail)?,
             None => decode_png(&bytes).map_err(fail)?,

@@ -157,6 +157,10 @@ fn truncated_and_corrupt_maps_are_errors_naming_the_file_and_the_path() {
         assert!(e[0].contains(&format!("environment.image: cannot read {what} ")), "{name}: {}", e[0]);
         assert!(e[0].contains(name), "{name}: {}", e[0]);
     }
+    for name in ["empty.exr", "empty.hdr", "empty.png"] {
+        let e = errors_of(name, &[]);
+        assert!(e[0].ends_with(&format!("{name}: the file is empty")), "{}", e[0]);
+    }
 }
 
 #[test]
