@@ -240,12 +240,20 @@ pub const MAX_LISTED_NAMES: usize = 12;
 /// in exponent form when that is much shorter (`1e308`, `1.5e-12`, but `200` and `0.001`).
 #[must_use]
 pub fn fmt_number(x: f64) -> String {
-    let plain = format!("{x}");
-    if !x.is_finite() || x == 0.0 {
-        return plain;
-    }
-    let exponent = format!("{x:e}");
-    if exponent.len() + 3 <= plain.len() { exponent } else { plain }
+    shorter(format!("{x}"), format!("{x:e}"), x.is_finite() && x != 0.0)
+}
+
+/// [`fmt_number`] for a stored `f32` (a texel of a map): the shortest text that reads back
+/// as the same `f32` (`1.6947657e38`, not the 39 digits of its `f64` value).
+#[must_use]
+pub fn fmt_f32(x: f32) -> String {
+    shorter(format!("{x}"), format!("{x:e}"), x.is_finite() && x != 0.0)
+}
+
+/// The plain form, or the exponent form when that is much shorter and the number is finite
+/// and not zero.
+fn shorter(plain: String, exponent: String, finite_non_zero: bool) -> String {
+    if finite_non_zero && exponent.len() + 3 <= plain.len() { exponent } else { plain }
 }
 
 /// Three numbers as messages print them: `[x, y, z]`.
@@ -507,6 +515,16 @@ mod tests {
         assert!(name("نامه\u{200C}ای").is_ok());
         assert_eq!(shorten("a\u{202E}b"), "a\\u{202e}b");
         assert_eq!(shorten("a\u{1b}[31mb"), "a\\u{1b}[31mb");
+    }
+
+    #[test]
+    fn texel_values_in_messages_are_short_and_exact() {
+        let huge = f32::from_bits(0x7eff_0000);
+        assert_eq!(fmt_f32(huge), "1.6947657e38");
+        assert_eq!(fmt_f32(huge).parse::<f32>(), Ok(huge));
+        assert_eq!(fmt_f32(2.5), "2.5");
+        assert_eq!(fmt_f32(f32::NAN), "NaN");
+        assert_eq!(fmt_f32(1e-7), "1e-7");
     }
 
     #[test]

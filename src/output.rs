@@ -331,6 +331,19 @@ impl Kind {
         })
     }
 
+    /// Whether a file holding `old` may be replaced by an output of kind `new`: when it is
+    /// empty or of the same kind; else the error that says so.
+    fn may_replace(old: Kind, new: Kind) -> io::Result<()> {
+        if old == Kind::Empty || old == new {
+            return Ok(());
+        }
+        Err(io::Error::other(format!(
+            "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
+            old.words(),
+            new.words()
+        )))
+    }
+
     fn words(self) -> &'static str {
         match self {
             Kind::Empty => "nothing",
@@ -363,15 +376,8 @@ fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
             "refusing to replace it: it is read-only; make it writable or choose another name",
         ));
     }
-    let (old, new) = (Kind::of(path)?, Kind::of(temp)?);
-    if old == Kind::Empty || old == new {
-        return std::fs::set_permissions(temp, plain(permissions));
-    }
-    Err(io::Error::other(format!(
-        "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
-        old.words(),
-        new.words()
-    )))
+    Kind::may_replace(Kind::of(path)?, Kind::of(temp)?)?;
+    std::fs::set_permissions(temp, plain(permissions))
 }
 
 /// `permissions` without the set-user, set-group and sticky bits, which an image or a
@@ -402,16 +408,9 @@ pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
         Some("gif") => Kind::Gif,
         _ => Kind::Other,
     };
-    let fail = |cause| OutputError::Write { path: path.to_owned(), cause };
-    let old = Kind::of(path).map_err(fail)?;
-    if old == Kind::Empty || old == new {
-        return Ok(());
-    }
-    Err(fail(io::Error::other(format!(
-        "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
-        old.words(),
-        new.words()
-    ))))
+    Kind::of(path)
+        .and_then(|old| Kind::may_replace(old, new))
+        .map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
 }
 
 /// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so

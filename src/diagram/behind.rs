@@ -14,13 +14,8 @@ pub(super) struct Behind;
 impl Layer for Behind {
     fn draw(&self, ctx: &mut Context<'_>) {
         let shown = ctx.options.step.min(ctx.tree.events.len());
-        let decisions: Vec<(usize, usize)> = ctx.tree.events[..shown]
-            .iter()
-            .filter_map(|e| match *e {
-                Event::LightBehind { ray, light, .. } => Some((ray, light)),
-                _ => None,
-            })
-            .collect();
+        let decisions: Vec<(usize, usize)> =
+            ctx.tree.events[..shown].iter().filter_map(Event::light_behind).map(|(r, l, _)| (r, l)).collect();
         let last = decisions.len().saturating_sub(1);
         for (i, (ray, light)) in decisions.into_iter().enumerate() {
             let (Some(hit), Some(light)) =

@@ -8,7 +8,7 @@ use super::draw::{BLOCKED, FAINT, INK, kind_color};
 use super::frame::Frame;
 use super::plane::CrossSection;
 use crate::geometry::RayKind;
-use crate::raytree::{Event, RayTree};
+use crate::raytree::RayTree;
 use glam::DVec2;
 
 /// A pixel rectangle: left, top, width, height.
@@ -98,7 +98,7 @@ impl Legend {
                     (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
                     (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
                 ];
-                if tree.events.iter().any(|e| matches!(e, Event::LightBehind { .. })) {
+                if tree.events.iter().any(|e| e.light_behind().is_some()) {
                     lines.push((
                         Some(NOT_CAST),
                         "dotted, crossed: light behind the surface, no shadow ray".into(),
@@ -123,9 +123,8 @@ impl Legend {
                 let blocked = tree.rays.iter().any(|r| {
                     r.kind == RayKind::Shadow && r.hit.is_some() && spawned.get(r.id) == Some(&true)
                 });
-                let behind = tree.events[..step.min(tree.events.len())]
-                    .iter()
-                    .any(|e| matches!(e, Event::LightBehind { .. }));
+                let behind =
+                    tree.events[..step.min(tree.events.len())].iter().any(|e| e.light_behind().is_some());
                 let mut items: Vec<Item> = vec![(None, format!("step {step}/{}", tree.events.len()))];
                 for (kind, word) in [
                     (RayKind::Primary, "primary"),

@@ -81,9 +81,9 @@ pub(super) fn decode(bytes: &[u8], format: Format) -> Result<(u32, u32, Vec<Colo
             let (x, y) = (i % width as usize, i / width as usize);
             return Err(format!(
                 "texel ({x}, {y}) is ({}, {}, {}): components must be finite and at most {}",
-                short(rgb[0]),
-                short(rgb[1]),
-                short(rgb[2]),
+                limits::fmt_f32(rgb[0]),
+                limits::fmt_f32(rgb[1]),
+                limits::fmt_f32(rgb[2]),
                 limits::fmt_number(MAX_RADIANCE)
             ));
         }
@@ -102,29 +102,5 @@ fn describe(e: &image::ImageError) -> String {
             format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels, 8192 × 4096)")
         }
         _ => e.to_string(),
-    }
-}
-
-/// A stored `f32` as messages print numbers: the shortest text that reads back as it, in
-/// exponent form when that is much shorter (`1.6947657e38`, not 39 digits).
-fn short(v: f32) -> String {
-    let plain = format!("{v}");
-    if !v.is_finite() || v == 0.0 {
-        return plain;
-    }
-    let exponent = format!("{v:e}");
-    if exponent.len() + 3 <= plain.len() { exponent } else { plain }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn texel_values_in_messages_are_short_and_exact() {
-        let huge = f32::from_bits(0x7eff_0000);
-        assert_eq!(super::short(huge), "1.6947657e38");
-        assert_eq!(super::short(huge).parse::<f32>(), Ok(huge));
-        assert_eq!(super::short(2.5), "2.5");
-        assert_eq!(super::short(f32::NAN), "NaN");
-        assert_eq!(super::short(1e-7), "1e-7");
     }
 }

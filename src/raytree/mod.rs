@@ -181,6 +181,15 @@ pub enum Event {
 }
 
 impl Event {
+    /// For a [`Event::LightBehind`]: the ray whose hit faces away, the light and `n·l`.
+    #[must_use]
+    pub fn light_behind(&self) -> Option<(RayId, usize, f64)> {
+        match *self {
+            Event::LightBehind { ray, light, n_dot_l } => Some((ray, light, n_dot_l)),
+            _ => None,
+        }
+    }
+
     /// The ray the event is about.
     #[must_use]
     pub fn ray(&self) -> RayId {

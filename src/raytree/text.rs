@@ -38,10 +38,8 @@ impl RayTree {
         );
         // The lights each ray's hit faces away from, which get no shadow ray.
         let mut behind = vec![Vec::new(); self.rays.len()];
-        for e in &self.events {
-            if let Event::LightBehind { ray, light, n_dot_l } = *e
-                && let Some(list) = behind.get_mut(ray)
-            {
+        for (ray, light, n_dot_l) in self.events.iter().filter_map(Event::light_behind) {
+            if let Some(list) = behind.get_mut(ray) {
                 list.push((light, n_dot_l));
             }
         }

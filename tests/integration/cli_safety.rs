@@ -42,6 +42,25 @@ fn all_steps(out: &Path, gif: bool) -> Output {
         .unwrap()
 }
 
+/// `deep.json` in `dir`: glass between two mirrors at depth 64 without a cutoff, whose
+/// centre pixel (8, 8) has a tree of thousands of steps.
+fn deep_scene(dir: &Path) -> PathBuf {
+    let scene = dir.join("deep.json");
+    std::fs::write(
+        &scene,
+        r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
+             "settings": { "max_depth": 64, "cutoff": 0 },
+             "lights": [ { "position": [0, 3, 0] } ],
+             "objects": [
+               { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
+               { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
+               { "type": "sphere", "center": [0, 0, -2], "radius": 1, "material": { "transparency": 1, "reflective": 1, "ior": 1.5 } }
+             ] }"#,
+    )
+    .unwrap();
+    scene
+}
+
 /// No panic message, no abort, and an exit code a shell script can read (0 or 1).
 fn assert_clean(o: &Output, what: &str) {
     let t = text(o);
@@ -396,19 +415,7 @@ fn a_link_is_refused_and_a_pipe_is_written_in_place() {
 fn an_interrupted_run_removes_its_temporary_files() {
     // Every step of a deep tree is staged before any is put in place: thousands of files.
     let dir = temp_dir("interrupt");
-    let scene = dir.join("deep.json");
-    std::fs::write(
-        &scene,
-        r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
-             "settings": { "max_depth": 64, "cutoff": 0 },
-             "lights": [ { "position": [0, 3, 0] } ],
-             "objects": [
-               { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
-               { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
-               { "type": "sphere", "center": [0, 0, -2], "radius": 1, "material": { "transparency": 1, "reflective": 1, "ior": 1.5 } }
-             ] }"#,
-    )
-    .unwrap();
+    let scene = deep_scene(&dir);
     // The run makes the folder of its set (two levels), and removes it when interrupted.
     let steps = dir.join("new").join("steps");
     let mut child = bin()
@@ -707,20 +714,10 @@ fn an_output_name_as_long_as_the_file_system_allows_is_written() {
 #[test]
 fn a_gif_of_more_steps_than_it_can_animate_is_refused_before_any_work() {
     let dir = temp_dir("gif-cap");
-    let scene = dir.join("deep.json");
-    // Nested glass at depth 64 without a cutoff: a tree of tens of thousands of events.
-    std::fs::write(
-        &scene,
-        r#"{"camera":{"position":[0,0,0],"look_at":[0,0,-1],"width":3,"height":3},
-         "settings":{"max_depth":64,"cutoff":0,"ray_budget":20000},
-         "lights":[{"position":[0,0,0]}],
-         "objects":[{"type":"sphere","center":[0,0,0],"radius":5,"material":{"reflective":1,"transparency":1,"ior":1.5}},
-                    {"type":"sphere","center":[0,0,0],"radius":3,"material":{"reflective":1,"transparency":1,"ior":1.2}}]}"#,
-    )
-    .unwrap();
+    let scene = deep_scene(&dir);
     let steps = dir.join("steps");
     let o = bin()
-        .args(["diagram", scene.to_str().unwrap(), "--pixel", "1,1", "--all-steps", "--gif", "-o"])
+        .args(["diagram", scene.to_str().unwrap(), "--pixel", "8,8", "--all-steps", "--gif", "-o"])
         .arg(steps.join("d.png"))
         .output()
         .unwrap();

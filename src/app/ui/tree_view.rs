@@ -161,12 +161,10 @@ fn details(scene: &Scene, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui) {
             row("R / T", format!("{:.5} / {:.5}", f.reflectance, f.transmittance));
             row("total internal refl.", f.total_internal_reflection.to_string());
         }
-        for e in &tree.events {
-            if let crate::raytree::Event::LightBehind { ray, light, n_dot_l } = *e
-                && ray == r.id
-            {
-                row("light behind", format!("light {light} (n·l = {n_dot_l:.4}): no shadow ray"));
-            }
+        for (_, light, n_dot_l) in
+            tree.events.iter().filter_map(crate::raytree::Event::light_behind).filter(|b| b.0 == r.id)
+        {
+            row("light behind", format!("light {light} (n·l = {n_dot_l:.4}): no shadow ray"));
         }
         if let Some(local) = r.local {
             row("local colour", rgb(local));
