@@ -17,6 +17,7 @@ use std::time::Instant;
 #[cfg(feature = "app")]
 pub fn app(scene: Option<PathBuf>, lesson: Option<PathBuf>, present: bool) -> Result<ExitCode> {
     use rayscope::app::{self, SceneSource, Start};
+    let file = scene.clone();
     let source = scene.map_or(SceneSource::Builtin, SceneSource::File);
     let local = Path::new("scenes");
     let scenes_dir =
@@ -25,6 +26,13 @@ pub fn app(scene: Option<PathBuf>, lesson: Option<PathBuf>, present: bool) -> Re
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(e) => {
             note!("rayscope: {e}");
+            // The window would have shown a broken scene's error; without one, say it here
+            // too, so that the commands suggested above are not tried on it blind.
+            if let (app::AppError::NoDisplay, Some(path)) = (&e, file)
+                && let Err(scene_error) = Scene::from_json_file(&path)
+            {
+                note!("\nThe scene does not load either:\n{scene_error}");
+            }
             Ok(ExitCode::FAILURE)
         }
     }

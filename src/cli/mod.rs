@@ -121,8 +121,8 @@ enum Command {
         /// Mrays/s on 1 and all threads, build time, memory and tests per ray for each, with
         /// the speed relative to `bvh` measured in the same run (default scenes: rtiow-final
         /// and bunny).
-        #[arg(long, value_delimiter = ',', value_name = "LIST")]
-        accel: Option<Vec<AccelListArg>>,
+        #[arg(long, value_name = "LIST", value_parser = parse_accel_list)]
+        accel: Option<AccelList>,
         /// With --accel: also sphere clouds of 10, 100, … up to MAX spheres at a fixed
         /// density (the plain loop and boxes stop at 1000).
         #[arg(long, value_name = "MAX", requires = "accel")]
@@ -383,6 +383,45 @@ pub enum AccelListArg {
     Wide,
     /// What the scene needs.
     Auto,
+}
+
+/// The whole list given to `bench --accel`, parsed at once so that an empty item (`bvh,`)
+/// is named as such rather than as a missing value.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AccelList(Vec<AccelListArg>);
+
+fn parse_accel_list(text: &str) -> Result<AccelList, String> {
+    let names = || {
+        AccelListArg::value_variants()
+            .iter()
+            .filter_map(|v| v.to_possible_value().map(|p| p.get_name().to_owned()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let items: Vec<&str> = text.split(',').collect();
+    let mut list = Vec::new();
+    for (n, item) in items.iter().enumerate() {
+        let item = item.trim();
+        if item.is_empty() {
+            return Err(format!(
+                "item {} of {} is empty; give structures separated by commas, such as bvh,wide (one of: {})",
+                n + 1,
+                items.len(),
+                names()
+            ));
+        }
+        match AccelListArg::from_str(item, true) {
+            Ok(a) => list.push(a),
+            Err(_) => {
+                return Err(format!(
+                    "'{}' is not a structure (one of: {})",
+                    rayscope::limits::escaped(item),
+                    names()
+                ));
+            }
+        }
+    }
+    Ok(AccelList(list))
 }
 
 /// `--heatmap`.
@@ -693,7 +732,7 @@ pub fn run() -> Result<ExitCode> {
             if let Some(n) = spp {
                 checked("--spp", n, limits::samples)?;
             }
-            if let Some(list) = accel {
+            if let Some(AccelList(list)) = accel {
                 use rayscope::accel::AccelKind;
                 let mut kinds: Vec<AccelKind> = Vec::new();
                 for a in list {

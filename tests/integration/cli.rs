@@ -223,6 +223,44 @@ fn without_a_display_the_app_says_so_and_points_to_the_subcommands() {
         "{t}"
     );
     assert!(!t.contains("panicked"), "{t}");
+    assert!(!t.contains("does not load"), "the built-in scene always loads: {t}");
+}
+
+#[test]
+fn without_a_display_a_broken_scene_given_to_the_app_is_named_too() {
+    let dir = temp_dir("app-broken");
+    let scene = dir.join("typo.json");
+    std::fs::write(&scene, "{\"camera\": {\"fov\": 40,}}").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .args(["app", scene.to_str().unwrap()])
+        .output()
+        .expect("the binary runs");
+    assert!(!o.status.success());
+    let t = text(&o);
+    assert!(t.contains("no display found") && t.contains("The scene does not load either"), "{t}");
+    assert!(t.contains("typo.json: line 1, column"), "the error names the file and place: {t}");
+    // A good scene gets only the display message.
+    let good = scene_path("lecture-2d");
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .args(["app", good.to_str().unwrap()])
+        .output()
+        .expect("the binary runs");
+    assert!(!o.status.success() && !text(&o).contains("does not load"), "{}", text(&o));
+}
+
+#[test]
+fn a_structure_list_with_an_empty_or_unknown_item_names_it() {
+    let scene = scene_path("lecture-2d");
+    let o = rayscope(&["bench", scene.to_str().unwrap(), "--accel", "bvh,", "--runs", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("item 2 of 2 is empty"), "{}", text(&o));
+    let o = rayscope(&["bench", scene.to_str().unwrap(), "--accel", "bvh,bhv", "--runs", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("'bhv' is not a structure (one of: all, none, boxes, bvh"), "{}", text(&o));
 }
 
 #[test]
