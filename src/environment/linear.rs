@@ -35,6 +35,14 @@ impl Format {
         }
     }
 
+    /// What every file of the format starts with, and how messages show it.
+    fn signature(self) -> (&'static [u8], &'static str) {
+        match self {
+            Format::Hdr => (b"#?", "#?RADIANCE"),
+            Format::Exr => (&[0x76, 0x2f, 0x31, 0x01], "the bytes 76 2f 31 01"),
+        }
+    }
+
     fn image_format(self) -> ImageFormat {
         match self {
             Format::Hdr => ImageFormat::Hdr,
@@ -54,6 +62,13 @@ const MAX_DECODER_BYTES: u64 = 32 * MAX_ENVIRONMENT_TEXELS;
 /// filters leave behind) are read as 0. A decoder that panics on a corrupt file is reported
 /// as an error, not a crash.
 pub(super) fn decode(bytes: &[u8], format: Format) -> Result<(u32, u32, Vec<Color>), String> {
+    let (magic, shown) = format.signature();
+    if !bytes.starts_with(magic) {
+        return Err(format!(
+            "it is not in {} format: it does not start with {shown} (is the extension right?)",
+            format.name()
+        ));
+    }
     let reader = || {
         let mut reader = ImageReader::with_format(Cursor::new(bytes), format.image_format());
         let mut limits = Limits::default();
@@ -101,6 +116,20 @@ fn describe(e: &image::ImageError) -> String {
         image::ImageError::Limits(_) => {
             format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels, 8192 × 4096)")
         }
+        image::ImageError::Decoding(_) => decoding_words(&e.to_string()),
         _ => e.to_string(),
+    }
+}
+
+/// A decoding error without the `image` crate's framing (`Format error decoding OpenExr:
+/// invalid: …`), with the decoders' terse phrases for a damaged file put in words.
+fn decoding_words(message: &str) -> String {
+    let detail = message.split_once(": ").map_or(message, |(_, rest)| rest);
+    let detail = detail.strip_prefix("invalid: ").unwrap_or(detail);
+    match detail {
+        "reference to missing bytes" => {
+            "the file is cut short or damaged (it points to data past its end)".into()
+        }
+        other => format!("it is damaged or not in this format ({other})"),
     }
 }

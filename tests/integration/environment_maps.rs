@@ -156,7 +156,15 @@ fn truncated_and_corrupt_maps_are_errors_naming_the_file_and_the_path() {
         assert_eq!(e.len(), 1, "{name}: {e:?}");
         assert!(e[0].contains(&format!("environment.image: cannot read {what} ")), "{name}: {}", e[0]);
         assert!(e[0].contains(name), "{name}: {}", e[0]);
+        // In words, without the decoder's framing.
+        assert!(!e[0].contains("Format error") && !e[0].contains("invalid:"), "{name}: {}", e[0]);
     }
+    let e = errors_of("png-bytes.exr", &include_bytes!("../../scenes/environment.png")[..200]);
+    assert!(e[0].ends_with("png-bytes.exr: it is not in OpenEXR format: it does not start with the bytes 76 2f 31 01 (is the extension right?)"), "{}", e[0]);
+    let e = errors_of("text.hdr", b"P3 4 4 255");
+    assert!(e[0].ends_with("text.hdr: it is not in Radiance HDR format: it does not start with #?RADIANCE (is the extension right?)"), "{}", e[0]);
+    let e = errors_of("cut.exr", &exr[..exr.len() / 2]);
+    assert!(e[0].contains("cut.exr: the file is cut short"), "{}", e[0]);
     for name in ["empty.exr", "empty.hdr", "empty.png"] {
         let e = errors_of(name, &[]);
         assert!(e[0].ends_with(&format!("{name}: the file is empty")), "{}", e[0]);
