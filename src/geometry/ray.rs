@@ -100,6 +100,7 @@ const OFFSET_SAFETY: f64 = 4.0;
 
 /// Moves `p` off its surface to the side that `w` points to, by the error bound, then one
 /// ULP further away from the surface on every axis.
+#[inline]
 #[must_use]
 pub fn offset_origin(surface: &SurfacePoint, w: DVec3) -> DVec3 {
     let n = if w.dot(surface.normal) < 0.0 { -surface.normal } else { surface.normal };
@@ -120,6 +121,7 @@ pub fn offset_origin(surface: &SurfacePoint, w: DVec3) -> DVec3 {
 /// Spawns a ray leaving `surface` along the unit vector `direction`.
 ///
 /// This and [`spawn_ray_to`] are the only ways a secondary ray is made.
+#[inline]
 #[must_use]
 pub fn spawn_ray(surface: &SurfacePoint, direction: DVec3) -> Ray {
     Ray::new(offset_origin(surface, direction), direction)
@@ -127,6 +129,7 @@ pub fn spawn_ray(surface: &SurfacePoint, direction: DVec3) -> Ray {
 
 /// Spawns a shadow ray from `surface` towards `target` (a light), with `t_max` set to the
 /// distance to the target, so that objects beyond the light do not block it.
+#[inline]
 #[must_use]
 pub fn spawn_ray_to(surface: &SurfacePoint, target: DVec3) -> Ray {
     let origin = offset_origin(surface, target - surface.point);
