@@ -188,21 +188,9 @@ impl WideBvh {
         if !root.hit(ray, inv, limit) {
             return;
         }
-        let leaf = |first: u32,
-                    count: u32,
-                    limit: &mut f64,
-                    cost: &mut C,
-                    visit: &mut dyn FnMut(u32, &mut C) -> Option<f64>| {
-            for k in first..first + count {
-                match visit(self.order[k as usize], cost) {
-                    Some(l) => *limit = l,
-                    None => return false,
-                }
-            }
-            true
-        };
+        let entries = &self.order[..];
         if self.single_leaf {
-            leaf(0, self.order.len() as u32, &mut limit, cost, &mut visit);
+            leaf(entries, 0, entries.len() as u32, &mut limit, cost, &mut visit);
             return;
         }
         let rc = RayConsts::new(ray.origin, inv);
@@ -256,7 +244,7 @@ impl WideBvh {
                     }
                     break;
                 }
-                if !leaf(child, count, &mut limit, cost, &mut visit) {
+                if !leaf(entries, child, count, &mut limit, cost, &mut visit) {
                     return;
                 }
             }
@@ -313,6 +301,27 @@ impl WideBvh {
         }
         Some(b)
     }
+}
+
+/// Offers the primitives of a leaf (entries `first..first + count` of `order`) to `visit`,
+/// keeping the limit it returns; `false` once it says stop. Generic rather than through a
+/// `dyn` closure, so that the primitive test is compiled into the walk.
+#[inline(always)]
+fn leaf<C>(
+    order: &[u32],
+    first: u32,
+    count: u32,
+    limit: &mut f64,
+    cost: &mut C,
+    visit: &mut impl FnMut(u32, &mut C) -> Option<f64>,
+) -> bool {
+    for k in first..first + count {
+        match visit(order[k as usize], cost) {
+            Some(l) => *limit = l,
+            None => return false,
+        }
+    }
+    true
 }
 
 /// A ray's origin and reciprocal direction, as the slab tests take them.
