@@ -455,8 +455,34 @@ pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     }
 }
 
+/// `n` and the noun, plural unless `n` is 1: `1 ray`, `2 rays`.
+#[must_use]
+pub fn counted(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+}
+
+/// Which samples a pixel of `count` samples has, for an error about one it lacks.
+#[must_use]
+pub fn sample_range(count: usize) -> String {
+    match count {
+        0 => "this pixel has no samples".into(),
+        1 => "this pixel has only sample 0 (1 sample per pixel)".into(),
+        n => format!("this pixel has samples 0 to {} ({n} per pixel)", n - 1),
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn counts_and_sample_ranges_read_as_english() {
+        assert_eq!(counted(1u32, "ray"), "1 ray");
+        assert_eq!(counted(0u32, "ray"), "0 rays");
+        assert_eq!(counted(14u64, "event"), "14 events");
+        assert_eq!(sample_range(1), "this pixel has only sample 0 (1 sample per pixel)");
+        assert_eq!(sample_range(4), "this pixel has samples 0 to 3 (4 per pixel)");
+    }
+
     use super::*;
 
     #[test]

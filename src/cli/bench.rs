@@ -132,9 +132,12 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
         }
         loaded.push(scene);
     }
-    let per_pixel = spp.map_or("the scene's samples per pixel".into(), |n| format!("{n} samples per pixel"));
+    let per_pixel = spp.map_or("the scene's samples per pixel".into(), |n| {
+        rayscope::limits::counted(n, "sample") + " per pixel"
+    });
     outln!(
-        "rayscope bench: {width}x{height}, {per_pixel}, median of {runs} runs, 1 thread and {all} threads"
+        "rayscope bench: {width}x{height}, {per_pixel}, median of {}, 1 thread and {all} threads",
+        rayscope::limits::counted(runs as u64, "run")
     )?;
     outln!("")?;
     outln!(
@@ -144,7 +147,9 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
     if loaded.is_empty() {
         loaded.push(Scene::builtin_default().with_image_size(width, height));
     }
+    let status = Status::new();
     for scene in &loaded {
+        status.set(scene.name.clone());
         let (t1, r) = one.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
         let (tn, _) = many.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
         let (td, rd) =
@@ -161,25 +166,28 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
             std::hint::black_box(trace_pixel(scene, width / 2, height / 2)?);
         }
         let trace_us = start.elapsed().as_secs_f64() / f64::from(trace_runs) * 1e6;
-        outln!(
-            "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
-            scene.name,
-            r.stats.total(),
-            rays / t1 / 1e6,
-            rays / tn / 1e6,
-            t1 / tn,
-            td / t1,
-            trace_us
-        )?;
+        status.suspend(|| {
+            outln!(
+                "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
+                scene.name,
+                r.stats.total(),
+                rays / t1 / 1e6,
+                rays / tn / 1e6,
+                t1 / tn,
+                td / t1,
+                trace_us
+            )
+        })?;
     }
-    acceleration(&loaded, runs, &many)?;
+    acceleration(&loaded, runs, &many, &status)?;
     match spp {
         None => {
-            diagram_figures(&loaded, width, height)?;
-            app_figures(&loaded)?;
+            diagram_figures(&loaded, width, height, &status)?;
+            app_figures(&loaded, &status)?;
         }
-        Some(_) => linearity(&loaded, runs, &many)?,
+        Some(_) => linearity(&loaded, runs, &many, &status)?,
     }
+    drop(status);
     outln!("")?;
     outln!("rays = primary + shadow + reflected + refracted, counted by the tracer.")?;
     outln!("dyn no-op / no-op: time with every observer hook made a dynamic call, over time with the")?;
@@ -190,12 +198,16 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
 /// What the app's responsiveness rests on: a click (trace the pixel with the recorder, then
 /// draw its last step at a typical panel size) and a full progressive render (every pass,
 /// coarse to fine) of each scene at 800x600.
-fn app_figures(scenes: &[Scene]) -> Result<()> {
-    outln!(
-        "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |"
-    )?;
-    outln!("|---|---:|---:|")?;
+fn app_figures(scenes: &[Scene], status: &Status) -> Result<()> {
+    status.suspend(|| -> Result<()> {
+        outln!(
+            "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |"
+        )?;
+        outln!("|---|---:|---:|")?;
+        Ok(())
+    })?;
     for scene in scenes {
+        status.set(format!("{}: a click and a progressive render in the app", scene.name));
         let full = scene.clone().with_image_size(800, 600);
         let options = rayscope::diagram::DiagramOptions { width: 700, height: 700, ..Default::default() };
         let click: Vec<f64> = (0..21)
@@ -221,17 +233,23 @@ fn app_figures(scenes: &[Scene]) -> Result<()> {
             })
             .skip(1)
             .collect();
-        outln!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3)?;
+        status.suspend(|| {
+            outln!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3)
+        })?;
     }
     Ok(())
 }
 
 /// Drawing the last step of the centre pixel's diagram at 1280x800 on one thread.
-fn diagram_figures(scenes: &[Scene], width: u32, height: u32) -> Result<()> {
-    outln!("")?;
-    outln!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |")?;
-    outln!("|---|---:|")?;
+fn diagram_figures(scenes: &[Scene], width: u32, height: u32, status: &Status) -> Result<()> {
+    status.suspend(|| -> Result<()> {
+        outln!("")?;
+        outln!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |")?;
+        outln!("|---|---:|")?;
+        Ok(())
+    })?;
     for scene in scenes {
+        status.set(format!("{}: drawing a diagram step", scene.name));
         let trace = trace_pixel(scene, width / 2, height / 2)?;
         let options = rayscope::diagram::DiagramOptions::default();
         let samples: Vec<f64> = (0..21)
@@ -242,32 +260,38 @@ fn diagram_figures(scenes: &[Scene], width: u32, height: u32) -> Result<()> {
             })
             .skip(1)
             .collect();
-        outln!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3)?;
+        status.suspend(|| outln!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3))?;
     }
-    outln!("")?;
+    status.suspend(|| outln!(""))?;
     Ok(())
 }
 
 /// How render time grows with samples per pixel: the time at N samples over N times the
 /// time at one (1.00 is exactly linear), all threads.
-fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
-    outln!("")?;
-    outln!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |")?;
-    outln!("|---|---:|---:|---:|")?;
+fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status: &Status) -> Result<()> {
+    status.suspend(|| -> Result<()> {
+        outln!("")?;
+        outln!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |")?;
+        outln!("|---|---:|---:|---:|")?;
+        Ok(())
+    })?;
     for scene in scenes {
         let at = |n: u32| {
             let mut s = scene.clone();
             s.settings.samples_per_pixel = n;
             pool.install(|| time(runs, || render_with(&s, || NoObserver, &|| {}))).0
         };
+        status.set(format!("{}: 1, 4 and 16 samples per pixel", scene.name));
         let (t1, t4, t16) = (at(1), at(4), at(16));
-        outln!(
-            "| {} | {:.0} ms | {:.2} | {:.2} |",
-            scene.name,
-            t1 * 1e3,
-            t4 / (4.0 * t1),
-            t16 / (16.0 * t1)
-        )?;
+        status.suspend(|| {
+            outln!(
+                "| {} | {:.0} ms | {:.2} | {:.2} |",
+                scene.name,
+                t1 * 1e3,
+                t4 / (4.0 * t1),
+                t16 / (16.0 * t1)
+            )
+        })?;
     }
     Ok(())
 }
@@ -292,18 +316,23 @@ pub fn accel(
     } else {
         scenes.to_vec()
     };
-    outln!("rayscope bench --accel: {width}x{height}, median of {runs} runs, 1 thread and {all} threads")?;
+    outln!(
+        "rayscope bench --accel: {width}x{height}, median of {}, 1 thread and {all} threads",
+        rayscope::limits::counted(runs as u64, "run")
+    )?;
     outln!("")?;
     outln!(
         "| scene | objects | accel | build | memory | tests/ray | Mrays/s, 1 thread | Mrays/s, {all} threads | vs bvh, 1 thread | vs bvh, {all} threads |"
     )?;
     outln!("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")?;
+    let status = Status::new();
     for file in files {
         let loaded = Scene::from_json_file(&file)?.with_image_size(width, height);
         // The baseline of the ratios, measured in this run whether or not it is listed.
         let bvh = loaded.clone().with_accel(AccelKind::Bvh);
         let reference = one.install(|| render_with(&bvh, || NoObserver, &|| {}));
         for &kind in kinds {
+            status.set(format!("{}: {}", loaded.name, kind.name()));
             let started = Instant::now();
             let scene = loaded.clone().with_accel(kind);
             let build = started.elapsed().as_secs_f64();
@@ -331,20 +360,27 @@ pub fn accel(
                 AccelKind::Auto => format!("auto ({})", scene.acceleration.kind().name()),
                 k => k.name().to_owned(),
             };
-            outln!(
-                "| {} | {} | {name} | {:.1} ms | {:.0} KiB | {:.1} | {:.2} | {:.2} | {:.2}x | {:.2}x |",
-                scene.name,
-                scene.objects.len(),
-                build * 1e3,
-                scene.acceleration.memory() as f64 / 1024.0,
-                tests / rays.max(1.0),
-                rays / t1 / 1e6,
-                rays / tn / 1e6,
-                ratio_1,
-                ratio_n
-            )?;
+            // The baseline against itself would show only the noise between its runs.
+            let (vs_1, vs_n) = if kind == AccelKind::Bvh {
+                ("1 (baseline)".to_owned(), "1 (baseline)".to_owned())
+            } else {
+                (format!("{ratio_1:.2}x"), format!("{ratio_n:.2}x"))
+            };
+            status.suspend(|| {
+                outln!(
+                    "| {} | {} | {name} | {:.1} ms | {:.0} KiB | {:.1} | {:.2} | {:.2} | {vs_1} | {vs_n} |",
+                    scene.name,
+                    scene.objects.len(),
+                    build * 1e3,
+                    scene.acceleration.memory() as f64 / 1024.0,
+                    tests / rays.max(1.0),
+                    rays / t1 / 1e6,
+                    rays / tn / 1e6,
+                )
+            })?;
         }
     }
+    drop(status);
     outln!("")?;
     outln!("tests/ray: box and primitive tests over all rays (shadow rays stop at their first blocker).")?;
     outln!(
@@ -355,31 +391,114 @@ pub fn accel(
 
 /// For the scenes that use an acceleration structure: rays per second with it and with
 /// every object tested, all threads, in the same run.
-fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool) -> Result<()> {
+fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status: &Status) -> Result<()> {
     let accelerated: Vec<&Scene> =
         scenes.iter().filter(|s| s.acceleration.kind() != rayscope::accel::AccelKind::None).collect();
     if accelerated.is_empty() {
         return Ok(());
     }
-    outln!("")?;
-    outln!("| scene | objects | accel | Mrays/s, with it | Mrays/s, every object | speed-up |")?;
-    outln!("|---|---:|---|---:|---:|---:|")?;
+    status.suspend(|| -> Result<()> {
+        outln!("")?;
+        outln!("| scene | objects | accel | Mrays/s, with it | Mrays/s, every object | speed-up |")?;
+        outln!("|---|---:|---|---:|---:|---:|")?;
+        Ok(())
+    })?;
+    let mut smaller = false;
     for scene in accelerated {
-        let plain = scene.clone().without_acceleration();
+        status.set(format!("{}: with {}", scene.name, scene.acceleration.kind().name()));
         let (tb, r) = pool.install(|| time(runs, || render_with(scene, || NoObserver, &|| {})));
-        let (tp, _) = pool.install(|| time(runs.min(3), || render_with(&plain, || NoObserver, &|| {})));
-        let rays = r.stats.total() as f64;
+        let (w, h) = plain_size(scene);
+        let plain = scene.clone().without_acceleration().with_image_size(w, h);
+        status.set(format!("{}: every object, at {w}x{h}", scene.name));
+        let (tp, rp) = pool.install(|| time(runs.min(3), || render_with(&plain, || NoObserver, &|| {})));
+        let with_it = r.stats.total() as f64 / tb / 1e6;
+        let every = rp.stats.total() as f64 / tp / 1e6;
+        let at = if (w, h) == (scene.camera.width, scene.camera.height) {
+            String::new()
+        } else {
+            smaller = true;
+            format!(" (at {w}x{h})")
+        };
+        status.suspend(|| {
+            outln!(
+                "| {} | {} | {} | {:.2} | {:.3}{at} | {:.1}x |",
+                scene.name,
+                scene.objects.len(),
+                scene.acceleration.kind().name(),
+                with_it,
+                every,
+                with_it / every.max(f64::MIN_POSITIVE)
+            )
+        })?;
+    }
+    if smaller {
+        status.bar.finish_and_clear();
+        outln!("")?;
         outln!(
-            "| {} | {} | {} | {:.2} | {:.2} | {:.1}x |",
-            scene.name,
-            scene.objects.len(),
-            scene.acceleration.kind().name(),
-            rays / tb / 1e6,
-            rays / tp / 1e6,
-            tp / tb
+            "every object (at WxH): the plain loop is timed on a smaller image of the same view, so that it"
         )?;
+        outln!("takes seconds, not minutes; its rays per second barely depend on the image size.")?;
     }
     Ok(())
+}
+
+/// The object tests one timed run of the plain loop may take: a few seconds.
+const PLAIN_LOOP_TESTS: f64 = 4e8;
+
+/// The image size at which a scene's plain loop is timed: its own, or a smaller one of the
+/// same aspect when pixels × samples × objects would pass [`PLAIN_LOOP_TESTS`].
+fn plain_size(scene: &Scene) -> (u32, u32) {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let tests = f64::from(w)
+        * f64::from(h)
+        * f64::from(scene.settings.samples_per_pixel.max(1))
+        * scene.objects.len().max(1) as f64;
+    if tests <= PLAIN_LOOP_TESTS {
+        return (w, h);
+    }
+    let scale = (PLAIN_LOOP_TESTS / tests).sqrt();
+    let side = |x: u32| ((f64::from(x) * scale).round() as u32).clamp(16, x);
+    (side(w), side(h))
+}
+
+/// What the benchmark is measuring, as a spinner line on a terminal (nothing otherwise), so
+/// that a long run is seen to be working.
+struct Status {
+    bar: indicatif::ProgressBar,
+}
+
+impl Status {
+    fn new() -> Status {
+        use std::io::IsTerminal;
+        let bar = if std::io::stderr().is_terminal() {
+            let bar = indicatif::ProgressBar::new_spinner();
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{spinner} measuring {msg} ({elapsed})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+            );
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        Status { bar }
+    }
+
+    fn set(&self, what: String) {
+        self.bar.set_message(what);
+        self.bar.reset_elapsed();
+    }
+
+    /// Runs `f` (which prints a table row) with the spinner line cleared.
+    fn suspend<R>(&self, f: impl FnOnce() -> R) -> R {
+        self.bar.suspend(f)
+    }
+}
+
+impl Drop for Status {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
 }
 
 #[cfg(test)]

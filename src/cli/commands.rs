@@ -234,13 +234,9 @@ pub fn heatmap(
 
 /// The tree of sample `k`, or an error naming how many samples there are.
 fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscope::RayTree> {
-    trace.sample(k).with_context(|| {
-        format!(
-            "--sample {k}: this pixel has samples 0 to {} ({} per pixel)",
-            trace.samples.len().saturating_sub(1),
-            trace.samples.len()
-        )
-    })
+    trace
+        .sample(k)
+        .with_context(|| format!("--sample {k}: {}", rayscope::limits::sample_range(trace.samples.len())))
 }
 
 /// Traces `--pixel`, naming the argument when it is outside the image.

@@ -158,7 +158,7 @@ pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
         }
         let tree = step.tree();
         outln!(
-            "\n## {}\n[{}, pixel {},{}, sample {}, step {} of {}, {} rays; {}]",
+            "\n## {}\n[{}, pixel {},{}, sample {}, step {} of {}, {}; {}]",
             step.title,
             step.scene_path.display(),
             step.pixel.0,
@@ -166,7 +166,7 @@ pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
             step.sample,
             step.step,
             tree.events.len(),
-            tree.rays.len(),
+            rayscope::limits::counted(tree.rays.len() as u64, "ray"),
             rayscope::diagram::caption(&step.scene, tree, step.step)
         )?;
         if let Some(h) = step.highlight {

@@ -171,7 +171,7 @@ fn cached_reference(req: &Request<'_>) -> Result<Reference> {
         note!("reference: {} spp, from {}", req.reference_spp, path.display());
         return Ok(Reference { image, spp: req.reference_spp, sampler });
     }
-    note!("reference: rendering {} spp ({sampler:?}) at {w}x{h}", req.reference_spp);
+    note!("reference: rendering {} spp ({}) at {w}x{h}", req.reference_spp, sampler.name());
     let bar = RowProgress::new(h);
     let reference = render_reference(req.scene, req.reference_spp, &|| bar.row_done())?;
     bar.finish();

@@ -96,6 +96,10 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
             format!("Local colour at the hit of ray #{id} (ambient + diffuse + specular): {}.", rgb(color))
         }
         Event::Return { ray: id, color } => match ray(id).parent {
+            None if scene.settings.samples_per_pixel > 1 || scene.settings.tolerance.is_some() => format!(
+                "The primary ray returns this sample's colour {}; the pixel is the mean of its samples.",
+                rgb(color)
+            ),
             None => format!("The primary ray returns the pixel colour {}.", rgb(color)),
             Some(p) => format!("Ray #{id} returns {} to ray #{p}.", rgb(color)),
         },

@@ -122,7 +122,7 @@ pub enum DiagramError {
         last: usize,
     },
     /// The requested sample does not exist.
-    #[error("sample {sample} does not exist: this pixel has samples 0 to {}", count - 1)]
+    #[error("sample {sample} does not exist: {}", crate::limits::sample_range(*count))]
     NoSuchSample {
         /// Requested.
         sample: usize,

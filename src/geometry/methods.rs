@@ -129,6 +129,17 @@ pub enum SphereRoots {
     Naive,
 }
 
+impl SphereRoots {
+    /// The name scene files and the command line use.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            SphereRoots::Stable => "stable",
+            SphereRoots::Naive => "naive",
+        }
+    }
+}
+
 /// Which ray–triangle test is used (`settings.triangle`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -138,6 +149,17 @@ pub enum TriangleTest {
     Watertight,
     /// Möller and Trumbore's test, with its determinant epsilon.
     MollerTrumbore,
+}
+
+impl TriangleTest {
+    /// The name scene files and the command line use.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            TriangleTest::Watertight => "watertight",
+            TriangleTest::MollerTrumbore => "moller-trumbore",
+        }
+    }
 }
 
 /// The methods a scene uses.
@@ -168,6 +190,17 @@ impl Methods {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn method_names_are_the_ones_scene_files_use() {
+        use super::{SphereRoots, TriangleTest};
+        for m in [SphereRoots::Stable, SphereRoots::Naive] {
+            assert_eq!(serde_json::to_value(m).unwrap(), m.name());
+        }
+        for m in [TriangleTest::Watertight, TriangleTest::MollerTrumbore] {
+            assert_eq!(serde_json::to_value(m).unwrap(), m.name());
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -420,10 +420,7 @@ impl Lesson {
         let Some(tree) = trace.sample(sample) else {
             return Err(self.err(
                 s.sample.line,
-                format!(
-                    "sample {sample}: this pixel has samples 0 to {}",
-                    trace.samples.len().saturating_sub(1)
-                ),
+                format!("sample {sample}: {}", crate::limits::sample_range(trace.samples.len())),
             ));
         };
         let mut errors = Vec::new();

@@ -133,25 +133,25 @@ impl PixelTrace {
                     )
                 };
                 out.push_str(&format!(
-                    "  sample {:>3} at ({:.3}, {:.3}){lens}{time}{lights}: color ({:.4}, {:.4}, {:.4}), {} rays\n",
+                    "  sample {:>3} at ({:.3}, {:.3}){lens}{time}{lights}: color ({:.4}, {:.4}, {:.4}), {}\n",
                     v.index,
                     v.position[0],
                     v.position[1],
                     s.color.x,
                     s.color.y,
                     s.color.z,
-                    s.rays.len()
+                    crate::limits::counted(s.rays.len() as u64, "ray")
                 ));
             }
-            out.push_str(&format!("\nsample {shown}:\n"));
+            out.push('\n');
         }
         if !self.methods.is_default() {
             let m = &self.methods;
             out.push_str(&format!(
-                "methods (for teaching, not the robust defaults): offset {}, sphere {:?}, triangle {:?}\n",
+                "methods (for teaching, not the robust defaults): offset {}, sphere {}, triangle {}\n",
                 m.offset.name(),
-                m.sphere,
-                m.triangle
+                m.sphere.name(),
+                m.triangle.name()
             ));
         }
         if let Some(a) = &self.sampling {
@@ -174,7 +174,11 @@ impl PixelTrace {
             ));
         }
         if let Some(tree) = self.samples.get(shown) {
-            out.push_str(&tree.to_text());
+            if self.samples.len() > 1 {
+                out.push_str(&tree.to_text_headed(&format!("sample {shown} of ")));
+            } else {
+                out.push_str(&tree.to_text());
+            }
         }
         if self.budget_exhausted {
             out.push_str(&format!(

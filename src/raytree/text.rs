@@ -25,16 +25,24 @@ impl RayTree {
     /// away from.
     #[must_use]
     pub fn to_text(&self) -> String {
+        self.to_text_headed("")
+    }
+
+    /// [`RayTree::to_text`] with `prefix` before its first line's `pixel (x, y)`: a tree of
+    /// one sample of several is headed `sample k of pixel (x, y)`, since its colour is the
+    /// sample's, not the pixel's.
+    #[must_use]
+    pub fn to_text_headed(&self, prefix: &str) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "pixel ({}, {}) of '{}': color {}   [{} rays, {} events]",
+            "{prefix}pixel ({}, {}) of '{}': color {}   [{}, {}]",
             self.pixel[0],
             self.pixel[1],
             self.scene,
             rgb(self.color),
-            self.rays.len(),
-            self.events.len()
+            crate::limits::counted(self.rays.len() as u64, "ray"),
+            crate::limits::counted(self.events.len() as u64, "event")
         );
         // The lights each ray's hit faces away from, which get no shadow ray.
         let mut behind = vec![Vec::new(); self.rays.len()];

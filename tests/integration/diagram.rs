@@ -196,7 +196,7 @@ fn the_sample_positions_of_different_samplers_draw_differently() {
     let s = shipped("soft-shadows", 64, 48);
     let trace = trace_pixel(&s, 10, 10).unwrap();
     let e = rayscope::diagram::draw_pixel(&s, &trace, 16, &DiagramOptions::default()).err().unwrap();
-    assert_eq!(e.to_string(), "sample 16 does not exist: this pixel has samples 0 to 15");
+    assert_eq!(e.to_string(), "sample 16 does not exist: this pixel has samples 0 to 15 (16 per pixel)");
 }
 
 #[test]

@@ -278,7 +278,7 @@ mod chosen_methods {
         assert_eq!(json["methods"]["offset"], "epsilon:0.001");
         assert_eq!(json["methods"]["sphere"], "naive");
         assert_eq!(json["methods"]["triangle"], "moller-trumbore");
-        assert!(trace.to_text(0).contains("offset epsilon:0.001, sphere Naive, triangle MollerTrumbore"));
+        assert!(trace.to_text(0).contains("offset epsilon:0.001, sphere naive, triangle moller-trumbore"));
         // The robust defaults are not written out.
         let plain = trace_pixel(&shipped("shadows", 8, 6), 4, 3).unwrap().to_json(0);
         assert!(plain.get("methods").is_none());
