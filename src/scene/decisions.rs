@@ -91,10 +91,19 @@ impl Scene {
                 "one sample per pixel and nothing to sample: one primary ray through each pixel's centre"
                     .to_string(),
             )
+        } else if spp <= 1 && sampler == crate::sampling::Sampler::Regular {
+            (
+                "sampled, 1 regular sample per pixel".to_string(),
+                "a single regular sample takes each sampled effect at one fixed point (the lens centre, \
+                 the middle of the shutter, the centre of each area light): no noise, but no blur or \
+                 soft shadow either; raise samples_per_pixel to see them"
+                    .to_string(),
+            )
         } else if spp <= 1 {
             (
                 format!("sampled, 1 {} sample per pixel", sampler.name()),
-                "the scene has sampled effects but takes one sample: expect noise (raise samples_per_pixel)"
+                "the scene has sampled effects but takes one sample of them: expect noise; raise \
+                 samples_per_pixel"
                     .to_string(),
             )
         } else {

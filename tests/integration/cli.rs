@@ -144,6 +144,27 @@ fn check_says_what_rayscope_decided_and_why() {
     assert!(t.contains("samples:  uniform, 4 per pixel"), "{t}");
     let o = rayscope(&["check", scene_path("soft-shadows").to_str().unwrap()]);
     assert!(text(&o).contains("points on area light 'panel' (soft shadows)"), "{}", text(&o));
+    // One regular sample: the summary agrees with the warning that the lens does nothing.
+    let dir = temp_dir("one-sample");
+    let scene = |settings: &str| {
+        let path = dir.join(format!("lens{}.json", settings.len()));
+        std::fs::write(
+            &path,
+            format!(
+                r#"{{"camera": {{"position": [0, 0, 5], "look_at": [0, 0, 0], "aperture": 0.5, "width": 8, "height": 6}},
+                    "settings": {{{settings}}}, "lights": [{{"position": [5, 5, 5]}}],
+                    "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1}}]}}"#
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let o = rayscope(&["check", scene("").to_str().unwrap()]);
+    let t = text(&o);
+    assert!(t.contains("path:     sampled, 1 regular sample per pixel (a single regular sample"), "{t}");
+    assert!(t.contains("no blur or soft shadow either") && !t.contains("expect noise"), "{t}");
+    let o = rayscope(&["check", scene(r#""sampler": "random""#).to_str().unwrap()]);
+    assert!(text(&o).contains("takes one sample of them: expect noise"), "{}", text(&o));
 }
 
 #[test]
