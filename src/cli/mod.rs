@@ -50,7 +50,7 @@ enum Command {
         #[command(flatten)]
         overrides: Overrides,
         /// Worker threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>)]
         threads: Option<usize>,
         /// Instead of the image, what each pixel's rays cost in the acceleration structure,
         /// in false colour with a colour bar.
@@ -62,13 +62,13 @@ enum Command {
         /// Scene file (JSON); the built-in default scene if omitted.
         scene: Option<PathBuf>,
         /// The pixel, as X,Y from the top-left corner.
-        #[arg(long, value_parser = parse_pixel)]
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_pixel)]
         pixel: (u32, u32),
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// The sample whose tree is shown in full (all samples are summarised).
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, default_value_t = 0)]
         sample: usize,
         /// Write to this file instead of standard output (`-`: standard output).
         #[arg(short, long, default_value = "-")]
@@ -106,16 +106,16 @@ enum Command {
         /// sampled ones).
         scenes: Vec<PathBuf>,
         /// Image width.
-        #[arg(long, default_value_t = 1024)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, default_value_t = 1024)]
         width: u32,
         /// Image height.
-        #[arg(long, default_value_t = 768)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, default_value_t = 768)]
         height: u32,
         /// Timed runs per measurement (the median is reported).
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, default_value_t = 5)]
         runs: usize,
         /// Samples per pixel for every scene; also reports how time grows with it.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
         spp: Option<u32>,
         /// Compare acceleration structures instead (`all`, or a list such as `none,bvh,grid`):
         /// Mrays/s on 1 and all threads, build time, memory and tests per ray for each, with
@@ -125,7 +125,7 @@ enum Command {
         accel: Option<AccelList>,
         /// With --accel: also sphere clouds of 10, 100, … up to MAX spheres at a fixed
         /// density (the plain loop and boxes stop at 1000).
-        #[arg(long, value_name = "MAX", requires = "accel")]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, value_name = "MAX", requires = "accel")]
         clouds: Option<usize>,
         /// With --clouds: draw time per ray against object count to this PNG or SVG.
         #[arg(long, value_name = "FILE", requires = "clouds")]
@@ -145,23 +145,23 @@ enum Command {
         #[arg(long, default_value = "sampler=random,stratified,sobol")]
         vary: String,
         /// Samples per pixel to measure each method at.
-        #[arg(long, value_delimiter = ',', default_value = "1,4,16,64")]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = whole::<u32>, default_value = "1,4,16,64")]
         spp: Vec<u32>,
         /// Timed renders per configuration (the median is kept).
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, default_value_t = 3)]
         runs: u32,
         /// Samples per pixel of the reference (default: 16 times the largest --spp, at
         /// least 1024); it is cached in the output folder by scene content.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
         reference_spp: Option<u32>,
         /// Image width (the height follows the aspect ratio unless given too).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
         width: Option<u32>,
         /// Image height.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
         height: Option<u32>,
         /// Worker threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>)]
         threads: Option<usize>,
         /// Instead: the stability sweep. The scene is rendered at scales from 1e-6 to 1e6
         /// with the robust ray offset and the naive ones (none, epsilon, normal-epsilon) and
@@ -201,13 +201,13 @@ enum Command {
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct DiagramArgs {
     /// The pixel, as X,Y from the top-left corner.
-    #[arg(long, value_parser = parse_pixel)]
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_pixel)]
     pub pixel: (u32, u32),
     /// Draw the state after this many events (default: the last step, the whole tree).
-    #[arg(long, conflicts_with = "all_steps")]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, conflicts_with = "all_steps")]
     pub step: Option<usize>,
     /// The sample of the pixel to draw.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, default_value_t = 0)]
     pub sample: usize,
     /// Write every step: OUT-000.png, OUT-001.png, ...
     #[arg(long)]
@@ -236,7 +236,7 @@ pub struct DiagramArgs {
     pub legend: LegendArg,
     /// Draw the boxes (or grid cells) the query of this ray visited, in order, cut by the
     /// plane: the acceleration structure as the ray met it.
-    #[arg(long, value_name = "RAY")]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<usize>, value_name = "RAY")]
     pub structure: Option<usize>,
 }
 
@@ -292,16 +292,16 @@ impl From<LegendArg> for rayscope::diagram::LegendMode {
 #[derive(clap::Args, Debug, Clone, Copy, Default)]
 struct Overrides {
     /// Image width (the height follows the aspect ratio unless given too).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
     width: Option<u32>,
     /// Image height.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
     height: Option<u32>,
     /// Maximum recursion depth (0: ray casting).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
     max_depth: Option<u32>,
     /// Samples per pixel (anti-aliasing and the distributed effects).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>)]
     spp: Option<u32>,
     /// Where the samples go in the pixel.
     #[arg(long, value_enum)]
@@ -324,10 +324,10 @@ struct Overrides {
     #[arg(long, value_parser = parse_tolerance, value_name = "T|off")]
     tolerance: Option<Tolerance>,
     /// Shadow rays to each area light from every hit (default: the scene's, else 1).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, value_name = "N")]
     light_samples: Option<u32>,
     /// Reflected rays from every glossy hit (default: the scene's, else 1).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, value_name = "N")]
     glossy_samples: Option<u32>,
 }
 
@@ -522,17 +522,36 @@ impl From<PlaneArg> for rayscope::diagram::PlaneChoice {
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) =
         s.split_once(['x', 'X']).ok_or_else(|| format!("expected WxH (for example 1280x800), got `{s}`"))?;
-    let n = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("`{v}` is not a size in pixels"));
+    let n = |v: &str| whole::<u32>(v).map_err(|why| format!("{why} (a size in pixels)"));
     Ok((n(w)?, n(h)?))
+}
+
+/// A whole number given to a flag. Rust's own parse errors ("invalid digit found in
+/// string") say nothing to a user; this names what is wrong with the text.
+fn whole<T>(text: &str) -> Result<T, String>
+where
+    T: std::str::FromStr,
+{
+    let t = text.trim();
+    if let Ok(n) = t.parse::<T>() {
+        return Ok(n);
+    }
+    let number = t.parse::<f64>().ok().filter(|x| x.is_finite());
+    Err(match number {
+        _ if t.is_empty() => "expected a whole number, got nothing".to_string(),
+        Some(x) if x < 0.0 => format!("`{t}` is negative: expected a whole number, 0 or more"),
+        Some(x) if x.fract() != 0.0 => format!("`{t}` has a fraction: expected a whole number"),
+        Some(_) if t.bytes().all(|b| b.is_ascii_digit()) => {
+            format!("`{t}` is too large for a whole number here")
+        }
+        Some(_) => format!("`{t}` is not written as a whole number (digits only, such as 4)"),
+        None => format!("`{}` is not a number: expected a whole number", rayscope::limits::escaped(t)),
+    })
 }
 
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y (for example 320,240), got `{s}`"))?;
-    let n = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .map_err(|_| format!("`{v}` is not a pixel coordinate (a whole number from 0 to 4294967295)"))
-    };
+    let n = |v: &str| whole::<u32>(v).map_err(|why| format!("{why} (pixel coordinates count from 0)"));
     Ok((n(x)?, n(y)?))
 }
 

@@ -274,6 +274,27 @@ fn without_a_display_a_broken_scene_given_to_the_app_is_named_too() {
 }
 
 #[test]
+fn a_number_flag_names_what_is_wrong_with_its_value() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["render", "--width", "-5"], "`-5` is negative: expected a whole number"),
+        (&["render", "--width", "abc"], "`abc` is not a number"),
+        (&["render", "--spp", "1.5"], "`1.5` has a fraction"),
+        (&["render", "--width", "99999999999"], "is too large"),
+        (&["trace", "--pixel", "-1,5"], "`-1` is negative"),
+        (&["trace", "--pixel", "3,4", "--sample", "-2"], "`-2` is negative"),
+        (&["diagram", "--pixel", "3,4", "--size", "800x-3"], "`-3` is negative"),
+    ];
+    for (args, expected) in cases {
+        let o = rayscope(args);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {t}");
+        assert!(t.contains(expected), "{args:?}: {t}");
+        // Not Rust's parse wording, nor clap's advice to write `-- -5`.
+        assert!(!t.contains("invalid digit") && !t.contains("use '--"), "{args:?}: {t}");
+    }
+}
+
+#[test]
 fn a_structure_list_with_an_empty_or_unknown_item_names_it() {
     let scene = scene_path("lecture-2d");
     let o = rayscope(&["bench", scene.to_str().unwrap(), "--accel", "bvh,", "--runs", "1"]);
