@@ -472,8 +472,48 @@ pub fn sample_range(count: usize) -> String {
     }
 }
 
+/// What the system said about a file, in words: `no such file` rather than `No such file
+/// or directory (os error 2)`. Errors made by rayscope itself keep their message.
+#[must_use]
+pub fn io_words(e: &std::io::Error) -> String {
+    use std::io::ErrorKind;
+    match e.kind() {
+        ErrorKind::NotFound => return "no such file or folder".into(),
+        ErrorKind::PermissionDenied => return "permission denied".into(),
+        ErrorKind::IsADirectory => return "it is a folder".into(),
+        ErrorKind::NotADirectory => return "a part of its path is not a folder".into(),
+        ErrorKind::StorageFull => return "the disk is full".into(),
+        ErrorKind::ReadOnlyFilesystem => return "the file system is read-only".into(),
+        _ => {}
+    }
+    let text = e.to_string();
+    let text = match (e.raw_os_error(), text.rfind(" (os error ")) {
+        (Some(_), Some(at)) => &text[..at],
+        _ => &text,
+    };
+    let mut chars = text.chars();
+    match chars.next() {
+        // The system's sentence-case message, lower-cased to follow a colon.
+        Some(first) if e.raw_os_error().is_some() => first.to_lowercase().chain(chars).collect(),
+        _ => text.to_owned(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn system_errors_are_put_in_words() {
+        use std::io::{Error, ErrorKind};
+        assert_eq!(io_words(&Error::from_raw_os_error(2)), "no such file or folder");
+        assert_eq!(io_words(&Error::from(ErrorKind::PermissionDenied)), "permission denied");
+        // EIO: the system's words, without the error number, lower-cased.
+        assert_eq!(io_words(&Error::from_raw_os_error(5)), "input/output error");
+        assert_eq!(
+            io_words(&Error::other("not a regular file (a directory)")),
+            "not a regular file (a directory)"
+        );
+    }
+
     #[test]
     fn counts_and_sample_ranges_read_as_english() {
         assert_eq!(counted(1u32, "ray"), "1 ray");

@@ -26,7 +26,7 @@ use std::sync::{LazyLock, Mutex, MutexGuard};
 pub enum OutputError {
     /// Creating, writing or renaming the file failed. (The cause is part of the message,
     /// not a separate `source`, so that error chains do not print it twice.)
-    #[error("cannot write {}: {cause}", path.display())]
+    #[error("cannot write {}: {}", path.display(), crate::limits::io_words(cause))]
     Write {
         /// The file asked for.
         path: PathBuf,

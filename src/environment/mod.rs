@@ -89,8 +89,8 @@ impl Environment {
         let format = linear::Format::of(path);
         let what = format.map_or("PNG", linear::Format::name);
         let fail = |problem: String| format!("cannot read {what} {name}: {problem}");
-        let bytes =
-            crate::scene::read_regular_file(path, MAX_ENVIRONMENT_BYTES).map_err(|e| fail(e.to_string()))?;
+        let bytes = crate::scene::read_regular_file(path, MAX_ENVIRONMENT_BYTES)
+            .map_err(|e| fail(crate::limits::io_words(&e)))?;
         if bytes.is_empty() {
             return Err(fail("the file is empty".into()));
         }

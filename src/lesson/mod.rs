@@ -282,8 +282,9 @@ impl Lesson {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Lesson, LessonError> {
         let path = path.as_ref();
         // A regular file of bounded size, so that a FIFO or a device cannot hang the run.
-        let bytes = crate::scene::read_regular_file(path, crate::limits::MAX_LESSON_BYTES)
-            .map_err(|e| LessonError::new(path, 1, format!("cannot read the lesson: {e}")))?;
+        let bytes = crate::scene::read_regular_file(path, crate::limits::MAX_LESSON_BYTES).map_err(|e| {
+            LessonError::new(path, 1, format!("cannot read the lesson: {}", crate::limits::io_words(&e)))
+        })?;
         let src = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let line = e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count() + 1;

@@ -112,7 +112,7 @@ impl ObjSource {
     pub fn read(path: &Path) -> Result<ObjSource, String> {
         let name = shorten(&path.to_string_lossy()).into_owned();
         let bytes = crate::scene::read_regular_file(path, MAX_MESH_BYTES)
-            .map_err(|e| format!("cannot read OBJ file {name}: {e}"))?;
+            .map_err(|e| format!("cannot read OBJ file {name}: {}", crate::limits::io_words(&e)))?;
         let raw = String::from_utf8_lossy(&bytes);
         let mut text = String::with_capacity(raw.len());
         let mut triangles = 0usize;

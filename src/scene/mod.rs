@@ -515,6 +515,16 @@ fn plain_words(message: &str) -> String {
     ] {
         out = out.replace(from, to);
     }
+    // The end of the file, met inside something still open.
+    for (from, to) in [
+        ("EOF while parsing an object", "the file ends before this object is closed (a `}` is missing)"),
+        ("EOF while parsing a list", "the file ends before this array is closed (a `]` is missing)"),
+        ("EOF while parsing a string", "the file ends inside a string (its closing `\"` is missing)"),
+        ("EOF while parsing a value", "the file ends where a value should be"),
+    ] {
+        out = out.replace(from, to);
+    }
+    out = with_suggestion(&out.replace("unknown variant `", "unknown value `"));
     // serde_json reads a whole number too large for 64 bits as a float: say which it is.
     const FLOAT: &str = "invalid type: floating point `";
     if let Some(at) = out.find(FLOAT) {
@@ -530,6 +540,27 @@ fn plain_words(message: &str) -> String {
         out.replace_range(at..at + FLOAT.len(), words);
     }
     out
+}
+
+/// `unknown field `radiuss`, expected one of `type`, …, `radius`, …` with `(did you mean
+/// `radius`?)` after the unknown name when one of the expected ones is a likely typo of it.
+fn with_suggestion(message: &str) -> String {
+    for lead in ["unknown field `", "unknown value `"] {
+        let Some(at) = message.find(lead) else { continue };
+        let after = &message[at + lead.len()..];
+        let Some(end) = after.find('`') else { continue };
+        let (unknown, rest) = (&after[..end], &after[end + 1..]);
+        let candidates = rest.split('`').skip(1).step_by(2);
+        let best = candidates
+            .map(|c| (strsim::damerau_levenshtein(&unknown.to_lowercase(), &c.to_lowercase()), c))
+            .min_by_key(|(d, _)| *d);
+        // At most two edits, and fewer than the name has letters (`x` is no typo of `y`).
+        if let Some((d, c)) = best.filter(|(d, _)| *d <= 2 && *d < unknown.chars().count()) {
+            let hint = if d == 0 { format!(" (write it `{c}`)") } else { format!(" (did you mean `{c}`?)") };
+            return format!("{}{lead}{unknown}`{hint}{rest}", &message[..at]);
+        }
+    }
+    message.to_owned()
 }
 
 /// The byte offset of the `"` that closes a Debug-escaped string whose body is `s`.

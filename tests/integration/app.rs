@@ -139,7 +139,7 @@ fn reloading_a_changed_file_picks_up_the_change() {
     std::fs::write(&path, r#"{ "name": "three", "objects": [ "#).unwrap();
     s.apply(Command::ReloadScene);
     assert_eq!(s.scene.name, "two", "a broken save keeps the last good scene");
-    assert!(s.error.as_deref().unwrap().contains("EOF while parsing"));
+    assert!(s.error.as_deref().unwrap().contains("the file ends"));
 }
 
 // ---- The real UI, driven with egui_kittest ----

@@ -325,7 +325,7 @@ fn a_missing_scene_names_its_cause_once() {
     let o = run(&["check", "nope.json"]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1));
-    assert_eq!(t.matches("No such file or directory").count(), 1, "{t}");
+    assert_eq!(t.matches("no such file or folder").count(), 1, "{t}");
 }
 
 #[test]

@@ -313,7 +313,7 @@ fn area_light_fields_are_checked_by_type() {
     let e = Scene::from_json_str(r#"{ "settings": { "samples_per_pixel": 0 } }"#, "l.json").unwrap_err();
     assert!(e.to_string().contains("settings.samples_per_pixel: must be between 1 and 16384, got 0"), "{e}");
     let e = Scene::from_json_str(r#"{ "settings": { "sampler": "halton" } }"#, "l.json").unwrap_err();
-    assert!(e.to_string().contains("unknown variant `halton`"), "{e}");
+    assert!(e.to_string().contains("unknown value `halton`"), "{e}");
 }
 
 #[test]

@@ -302,7 +302,7 @@ fn a_missing_obj_file_is_named_with_the_json_path() {
     let e = errors(&path);
     let obj = dir.join("nowhere.obj");
     let expected = format!(
-        "{}: line 9, column 27: objects[0].file: cannot read OBJ file {}: No such file",
+        "{}: line 9, column 27: objects[0].file: cannot read OBJ file {}: no such file or folder",
         path.display(),
         obj.display()
     );

@@ -294,6 +294,6 @@ mod chosen_methods {
         );
         let e =
             rayscope::Scene::from_json_str(r#"{ "settings": { "sphere": "fast" } }"#, "m.json").unwrap_err();
-        assert!(e.to_string().contains("unknown variant `fast`"), "{e}");
+        assert!(e.to_string().contains("unknown value `fast`"), "{e}");
     }
 }

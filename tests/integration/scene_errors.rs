@@ -36,7 +36,7 @@ fn negative_radius_names_the_path_the_line_and_the_value() {
 fn an_unknown_field_is_an_error_not_a_silent_default() {
     let src = SPHERES.replace("\"radius\": -1", "\"radiuss\": 1");
     let e = errors(&src);
-    assert!(e[0].contains("unknown field `radiuss`"), "{}", e[0]);
+    assert!(e[0].contains("unknown field `radiuss` (did you mean `radius`?)"), "{}", e[0]);
     assert!(e[0].contains(&format!("line {}", line_of(&src, "radiuss"))), "{}", e[0]);
     assert!(e[0].contains("objects[2]"), "{}", e[0]);
 }
@@ -45,7 +45,7 @@ fn an_unknown_field_is_an_error_not_a_silent_default() {
 fn truncated_json_names_the_line_where_it_ends() {
     let src = &SPHERES[..SPHERES.len() - 20];
     let e = errors(src);
-    assert!(e[0].contains("EOF while parsing"), "{}", e[0]);
+    assert!(e[0].contains("the file ends"), "{}", e[0]);
     assert!(e[0].contains(&format!("line {}", src.lines().count())), "{}", e[0]);
 }
 
@@ -96,7 +96,7 @@ fn fields_of_another_shape_and_missing_fields_are_named() {
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0] } ] }"#);
     assert!(e[0].contains("objects[0]: a sphere needs `radius`"), "{}", e[0]);
     let e = errors(r#"{ "objects": [ { "type": "cube" } ] }"#);
-    assert!(e[0].contains("unknown variant `cube`"), "{}", e[0]);
+    assert!(e[0].contains("unknown value `cube`"), "{}", e[0]);
 }
 
 #[test]
@@ -207,7 +207,8 @@ fn an_unreadable_file_names_its_cause_once() {
     let e = Scene::from_json_file("nope.json").unwrap_err();
     let message = e.to_string();
     assert!(message.starts_with("cannot read scene file nope.json: "), "{message}");
-    assert_eq!(message.matches("os error 2").count(), 1, "{message}");
+    assert_eq!(message.matches("no such file or folder").count(), 1, "{message}");
+    assert!(!message.contains("os error"), "{message}");
     // The cause is in the message, so it is not given again as the source (anyhow's `{:#}`
     // and other reports print the whole chain).
     assert!(std::error::Error::source(&e).is_none());
@@ -441,4 +442,18 @@ fn an_empty_file_name_is_named_as_empty() {
     assert_eq!(e.len(), 2, "{e:?}");
     assert!(e[0].ends_with("environment.image: must name a PNG, HDR or EXR file (it is empty)"), "{}", e[0]);
     assert!(e[1].ends_with("objects[0].file: must name an OBJ file (it is empty)"), "{}", e[1]);
+}
+
+#[test]
+fn a_misspelt_name_gets_a_suggestion_and_a_strange_one_does_not() {
+    let e = errors(r#"{ "settings": { "sampler": "sobel" } }"#);
+    assert!(e[0].contains("unknown value `sobel` (did you mean `sobol`?), expected one of"), "{}", e[0]);
+    let e = errors(r#"{ "settings": { "sampler": "Stratified" } }"#);
+    assert!(e[0].contains("unknown value `Stratified` (write it `stratified`)"), "{}", e[0]);
+    let e = errors(r#"{ "settings": { "sampler": "xyz" } }"#);
+    assert!(e[0].contains("unknown value `xyz`, expected one of") && !e[0].contains("mean"), "{}", e[0]);
+    let e = errors(r#"{ "camera": { "fovv": 40 } }"#);
+    assert!(e[0].contains("unknown field `fovv` (did you mean `fov`?)"), "{}", e[0]);
+    let e = errors(r#"{ "name": "open"#);
+    assert!(e[0].ends_with("name: the file ends inside a string (its closing `\"` is missing)"), "{}", e[0]);
 }
