@@ -431,13 +431,11 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             }
             _ => tidy(&message),
         };
-        SceneError::Invalid(vec![Diagnostic {
-            file: file.into(),
-            line,
-            column,
-            path: path.to_string(),
-            message,
-        }])
+        let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
+        let mut all = other_type_errors(src, file, &first);
+        all.push(first);
+        all.sort_by_key(|d| (d.line, d.column));
+        SceneError::Invalid(all)
     })?;
     // Trailing garbage after the document is an error too.
     de.end().map_err(|e| {
@@ -450,6 +448,54 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
         }])
     })?;
     Ok(spec)
+}
+
+/// After the first error of type or shape, the others: each top-level entry, each light,
+/// material and object deserialised on its own, so that `check` lists every part that is
+/// wrong rather than stopping at the first. Empty when the text is not valid JSON (there is
+/// then no telling where one part ends). The checks of values (ranges, names) need the
+/// whole scene, so they run once these are fixed.
+fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> Vec<Diagnostic> {
+    use serde_json::{Map, Value};
+    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return Vec::new() };
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut probe = |value: Value, index: Option<usize>| {
+        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return };
+        let mut path = convert_path(e.path());
+        // The probe held one element: its index in the file is `index`.
+        if let (Some(i), Some(Segment::Index(_))) = (index, path.0.get(1)) {
+            path.0[1] = Segment::Index(i);
+        }
+        let shown = path.to_string();
+        if shown == first.path || out.iter().any(|d| d.path == shown) {
+            return;
+        }
+        let (line, column) = line_column(src, locate(src, &path));
+        out.push(Diagnostic {
+            file: file.into(),
+            line,
+            column,
+            path: shown,
+            message: tidy(&e.into_inner().to_string()),
+        });
+    };
+    let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
+    for (key, value) in root {
+        match (key.as_str(), value) {
+            ("objects" | "lights", Value::Array(items)) => {
+                for (i, item) in items.into_iter().enumerate() {
+                    probe(one(&key, Value::Array(vec![item])), Some(i));
+                }
+            }
+            ("materials", Value::Object(materials)) => {
+                for (name, material) in materials {
+                    probe(one(&key, one(&name, material)), None);
+                }
+            }
+            (_, value) => probe(one(&key, value), None),
+        }
+    }
+    out
 }
 
 /// A serde message with what it echoes from the file made short: numbers between

@@ -457,3 +457,35 @@ fn a_misspelt_name_gets_a_suggestion_and_a_strange_one_does_not() {
     let e = errors(r#"{ "name": "open"#);
     assert!(e[0].ends_with("name: the file ends inside a string (its closing `\"` is missing)"), "{}", e[0]);
 }
+
+#[test]
+fn every_part_of_the_wrong_type_or_shape_is_listed_not_just_the_first() {
+    let src = r#"{
+  "camera": {"fov": "wide"},
+  "lights": [{"position": [1, 2, 3]}, {"position": [1, 2]}],
+  "materials": {"a": {"diffuse": "x"}, "b": {"color": [1, 1, 1]}},
+  "objects": [
+    {"type": "sphere", "center": [0, 0, 0, 4]},
+    {"type": "sfere", "center": [0, 0, 0]},
+    {"type": "sphere", "center": [0, 0, 0], "radius": 1}
+  ],
+  "bogus": 1
+}"#;
+    let e = errors(src);
+    let expected = [
+        "bad.json: line 2, column 26: camera.fov: invalid type: string \"wide\"",
+        "bad.json: line 3, column 52: lights[1].position: expected 3 numbers",
+        "bad.json: line 4, column 34: materials.a.diffuse: invalid type: string \"x\"",
+        "bad.json: line 6, column 34: objects[0].center: expected 3 numbers",
+        "bad.json: line 7, column 14: objects[1].type: unknown value `sfere`",
+        "bad.json: line 10, column 12: bogus: unknown field `bogus`",
+    ];
+    assert_eq!(e.len(), expected.len(), "{e:#?}");
+    for (got, want) in e.iter().zip(expected) {
+        assert!(got.starts_with(want), "{got}\n  expected to start with\n{want}");
+    }
+    // The good parts (light 0, material b, object 2) are not blamed.
+    assert!(
+        !e.iter().any(|d| d.contains("lights[0]") || d.contains("materials.b") || d.contains("objects[2]"))
+    );
+}
