@@ -12,7 +12,20 @@ fn main() -> ExitCode {
         // The reader of standard output went away (`| head`): that is not a failure.
         Err(err) if err.downcast_ref::<cli::io::StdoutClosed>().is_some() => ExitCode::SUCCESS,
         Err(err) => {
-            cli::io::err_line(format_args!("error: {err:#}"));
+            match err.downcast_ref::<rayscope::SceneError>() {
+                // Several problems: one `error:` line each and their count, as `check` says
+                // them.
+                Some(rayscope::SceneError::Invalid(problems))
+                    if problems.len() > 1 && err.chain().count() == 1 =>
+                {
+                    for problem in problems {
+                        cli::io::err_line(format_args!("error: {problem}"));
+                    }
+                    let count = rayscope::scene::problem_count(problems);
+                    cli::io::err_line(format_args!("{}: {count} problems found", problems[0].file));
+                }
+                _ => cli::io::err_line(format_args!("error: {err:#}")),
+            }
             ExitCode::FAILURE
         }
     }

@@ -194,6 +194,8 @@ impl Scene {
             let max = crate::limits::MAX_DIAGNOSTICS;
             let mut located: Vec<Diagnostic> =
                 problems.iter().take(max).map(|p| diagnostic(src, file, p)).collect();
+            // In the order of the file, as a reader goes through it.
+            located.sort_by_key(|d| (d.line, d.column));
             if total > max {
                 located.push(Diagnostic::not_shown(file, total - max));
             }
@@ -432,9 +434,12 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             _ => tidy(&message),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
-        let mut all = other_type_errors(src, file, &first);
+        let (mut all, hidden) = other_type_errors(src, file, &first);
         all.push(first);
         all.sort_by_key(|d| (d.line, d.column));
+        if hidden > 0 {
+            all.push(Diagnostic::not_shown(file, hidden));
+        }
         SceneError::Invalid(all)
     })?;
     // Trailing garbage after the document is an error too.
@@ -455,10 +460,14 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
 /// wrong rather than stopping at the first. Empty when the text is not valid JSON (there is
 /// then no telling where one part ends). The checks of values (ranges, names) need the
 /// whole scene, so they run once these are fixed.
-fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> Vec<Diagnostic> {
+///
+/// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
+/// (locating scans the source); the second value is how many more there are.
+fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnostic>, usize) {
     use serde_json::{Map, Value};
-    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return Vec::new() };
+    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return (Vec::new(), 0) };
     let mut out: Vec<Diagnostic> = Vec::new();
+    let mut hidden = 0;
     let mut probe = |value: Value, index: Option<usize>| {
         let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return };
         let mut path = convert_path(e.path());
@@ -468,6 +477,10 @@ fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> Vec<Diagnosti
         }
         let shown = path.to_string();
         if shown == first.path || out.iter().any(|d| d.path == shown) {
+            return;
+        }
+        if out.len() + 1 >= limits::MAX_DIAGNOSTICS {
+            hidden += 1;
             return;
         }
         let (line, column) = line_column(src, locate(src, &path));
@@ -495,7 +508,7 @@ fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> Vec<Diagnosti
             (_, value) => probe(one(&key, value), None),
         }
     }
-    out
+    (out, hidden)
 }
 
 /// A serde message with what it echoes from the file made short: numbers between

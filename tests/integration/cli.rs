@@ -274,6 +274,29 @@ fn without_a_display_a_broken_scene_given_to_the_app_is_named_too() {
 }
 
 #[test]
+fn render_lists_several_scene_problems_as_check_does_in_the_files_order() {
+    let dir = temp_dir("several");
+    let scene = dir.join("two.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera": {"width": 0, "fov": 500}, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": -1}]}"#,
+    )
+    .unwrap();
+    let out = dir.join("x.png");
+    let o = rayscope(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let t = text(&o);
+    let lines: Vec<&str> = t.lines().collect();
+    assert_eq!(lines.len(), 4, "{t}");
+    assert!(lines[..3].iter().all(|l| l.starts_with("error: ")), "{t}");
+    // The order of the file: width (column 22) before fov (column 34).
+    assert!(lines[0].contains("camera.width") && lines[1].contains("camera.fov"), "{t}");
+    assert!(lines[2].contains("objects[0].radius"), "{t}");
+    assert!(lines[3].ends_with("two.json: 3 problems found"), "{t}");
+    assert!(!out.exists());
+}
+
+#[test]
 fn a_number_flag_names_what_is_wrong_with_its_value() {
     let cases: [(&[&str], &str); 7] = [
         (&["render", "--width", "-5"], "`-5` is negative: expected a whole number"),

@@ -338,8 +338,9 @@ fn magnitudes_are_limited_so_nothing_overflows() {
     let e = errors(
         r#"{ "lights": [ { "position": [0, 1, 0], "intensity": 1e7 } ], "settings": { "max_depth": 65 } }"#,
     );
-    assert!(e[0].ends_with("settings.max_depth: must be between 0 and 64, got 65"), "{}", e[0]);
-    assert!(e[1].ends_with("lights[0].intensity: must be at most 1e6, got 1e7"), "{}", e[1]);
+    // In the order of the file.
+    assert!(e[0].ends_with("lights[0].intensity: must be at most 1e6, got 1e7"), "{}", e[0]);
+    assert!(e[1].ends_with("settings.max_depth: must be between 0 and 64, got 65"), "{}", e[1]);
 }
 
 #[test]
