@@ -61,13 +61,20 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
             Ok(lesson) => {
                 let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
                 steps += lesson.len();
+                // A scene that is missing fails every step that shows it, with the same
+                // words: say it once, and count it once.
+                let mut said: Vec<String> = Vec::new();
                 for e in lesson.check(&root) {
-                    note!("{e}");
-                    problems += 1;
+                    let line = e.to_string();
+                    if !said.contains(&line) {
+                        note!("error: {line}");
+                        said.push(line);
+                        problems += 1;
+                    }
                 }
             }
             Err(e) => {
-                note!("{e}");
+                note!("error: {e}");
                 problems += 1;
             }
         }

@@ -173,7 +173,8 @@ enum Command {
         #[arg(short, long, default_value = "study")]
         output: PathBuf,
     },
-    /// List lessons (lessons/NN-topic.md) or check that every step still resolves.
+    /// Lessons (lessons/NN-topic.md): print one step by step, list them, check that every step
+    /// still resolves, or export one as slides.
     Lesson {
         /// A lesson (a file, or a name such as `05-refraction` or `refraction` found in
         /// lessons/): print every step resolved (its event, narration with the numbers

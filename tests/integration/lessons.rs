@@ -369,7 +369,21 @@ mod cli {
         let o = run(&["lesson", "--check", dir.to_str().unwrap(), "--root", root().to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(1));
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains("01-bad.md:7: anchor `ray 99 hit`: the tree has 12 rays"), "{err}");
+        assert!(
+            err.contains("error: ") && err.contains("01-bad.md:7: anchor `ray 99 hit`: the tree has 12 rays"),
+            "{err}"
+        );
+        assert!(err.contains("1 problem in 1 lesson"), "{err}");
+        // A missing scene shown by three steps is one problem, said once.
+        std::fs::write(
+            &bad,
+            "---\ntitle: Bad\nscene: nowhere\n---\n## A\npixel: 1, 1\n## B\npixel: 2, 2\n## C\npixel: 3, 3\n",
+        )
+        .unwrap();
+        let o = run(&["lesson", "--check", dir.to_str().unwrap(), "--root", root().to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert_eq!(err.matches("scene `nowhere`").count(), 1, "{err}");
         assert!(err.contains("1 problem in 1 lesson"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
