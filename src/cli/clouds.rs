@@ -135,6 +135,12 @@ pub fn chart(points: &[Point], path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// A tick label of a log axis: whole numbers in full (`10000`, not `1e4` beside `1000`),
+/// others as short as they read back.
+fn tick(v: &f64) -> String {
+    if *v >= 1.0 && v.fract() == 0.0 { format!("{v:.0}") } else { rayscope::limits::fmt_number(*v) }
+}
+
 fn plot<DB: plotters::prelude::DrawingBackend>(
     root: plotters::drawing::DrawingArea<DB, plotters::coord::Shift>,
     points: &[Point],
@@ -149,13 +155,21 @@ fn plot<DB: plotters::prelude::DrawingBackend>(
     let y_min = if y_min.is_finite() { (y_min * 0.5).max(1.0) } else { 1.0 };
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut c = ChartBuilder::on(&root)
-        .caption("Time per ray against object count (sphere clouds, 1 thread)", ("sans-serif", 22))
+        // (No `j` in chart text: plotters' glyph placement ignores a glyph's left bearing,
+        // which pushes a `j` into the space before it.)
+        .caption("Time per ray against the number of spheres (sphere clouds, 1 thread)", ("sans-serif", 22))
         .margin(16)
         .x_label_area_size(44)
         .y_label_area_size(64)
         .build_cartesian_2d((5.0f64..x_max * 2.0).log_scale(), (y_min..y_max * 2.0).log_scale())
         .map_err(|e| fail(&e))?;
-    c.configure_mesh().x_desc("spheres").y_desc("ns per ray").draw().map_err(|e| fail(&e))?;
+    c.configure_mesh()
+        .x_desc("spheres")
+        .y_desc("ns per ray")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()
+        .map_err(|e| fail(&e))?;
     for (i, kind) in kinds.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         let series: Vec<(f64, f64)> =

@@ -308,7 +308,7 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     })?;
     result.points.extend(sweep_grazing(&|method, angle| {
         let n = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        note!("[{n}/{total}] {method} at {angle}° above the floor");
+        note!("[{n}/{total}] {method} at {}° above the floor", rayscope::limits::fmt_number(angle));
     })?);
     let mut files = StagedFiles::new();
     let mut csv = String::from(

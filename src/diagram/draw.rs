@@ -257,6 +257,75 @@ pub(super) fn framing_points(
     pts
 }
 
+/// Points every 12 pixels along each drawn ray (at most 400 a ray), for the legend and the
+/// insets to hide as little of the rays as they can.
+fn points_along(drawn: &[super::DrawnRay]) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    for r in drawn {
+        let length = (r.end - r.start).length();
+        if !length.is_finite() {
+            continue;
+        }
+        let n = ((length / 12.0).ceil() as usize).clamp(1, 400);
+        out.extend((0..=n).map(|i| r.start.lerp(r.end, i as f64 / n as f64)));
+    }
+    out
+}
+
+/// Points every 12 pixels along the cut of each object (circles, segments and polygons; an
+/// infinite plane's line crosses every corner, so it is left out).
+fn outline_points(sections: &[Section], frame: &Frame) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    let edge = |out: &mut Vec<DVec2>, a: DVec2, b: DVec2| {
+        let (a, b) = (frame.pixel_of(a), frame.pixel_of(b));
+        let n = (((b - a).length() / 12.0).ceil() as usize).clamp(1, 400);
+        if (b - a).is_finite() {
+            out.extend((0..n).map(|i| a.lerp(b, i as f64 / n as f64)));
+        }
+    };
+    for s in sections {
+        match s {
+            Section::Circle { center, radius } => {
+                let r_px = radius * frame.scale;
+                let n = ((std::f64::consts::TAU * r_px / 12.0).ceil() as usize).clamp(8, 400);
+                let c = frame.pixel_of(*center);
+                if c.is_finite() && r_px.is_finite() {
+                    out.extend((0..n).map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / n as f64;
+                        c + DVec2::new(a.cos(), a.sin()) * r_px
+                    }));
+                }
+            }
+            Section::Segment(a, b) => edge(&mut out, *a, *b),
+            Section::Polygon(p) => {
+                for (i, a) in p.iter().enumerate() {
+                    edge(&mut out, *a, p[(i + 1) % p.len()]);
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// `text` as one line at most `max` pixels wide, or as two broken at a space (the second
+/// cut short with an ellipsis if it still does not fit).
+fn caption_lines(c: &Canvas, text: &str, size: f32, max: f32) -> Vec<String> {
+    if c.measure(text, size).0 <= max {
+        return vec![text.to_owned()];
+    }
+    // The last space whose prefix fits.
+    let split = text
+        .match_indices(' ')
+        .map(|(i, _)| i)
+        .take_while(|&i| c.measure(&text[..i], size).0 <= max)
+        .last();
+    match split {
+        Some(i) => vec![text[..i].to_owned(), c.fit(&text[i + 1..], size, max)],
+        None => vec![c.fit(text, size, max)],
+    }
+}
+
 /// Draws `options.step` (already checked) in `plane`.
 pub(super) fn draw(
     scene: &Scene,
@@ -270,7 +339,11 @@ pub(super) fn draw(
     let (w, h) = (f64::from(width), f64::from(height));
     let text_scale = if options.text_scale.is_finite() { options.text_scale.clamp(0.5, 4.0) } else { 1.0 };
     let font = ((h / 50.0).clamp(11.0, 18.0) * text_scale) as f32;
-    let caption_h = f64::from(font) * 2.6;
+    // The caption: one line, or two when it is too long for one (the second cut short with
+    // an ellipsis only if even two lines cannot hold it).
+    let words = format!("Step {step}/{}: {}", tree.events.len(), caption(scene, tree, step));
+    let lines = caption_lines(&c, &words, font * 1.1, w as f32 - 24.0);
+    let caption_h = f64::from(font) * (2.6 + 1.5 * (lines.len() as f64 - 1.0));
     let area = (0.0, 0.0, w, h - caption_h);
     let sections = sections_of(scene, tree, plane);
     let size = scene_size(scene, tree);
@@ -320,17 +393,22 @@ pub(super) fn draw(
     let mut keep = vec![px(plane.origin)];
     keep.extend(scene.lights.iter().map(|l| px(l.position)));
     keep.extend(tree.rays.iter().filter_map(|r| r.hit.as_ref().map(|h| px(h.point))));
-    let taken = legend.draw(&mut c, if banner { (0.0, 0.0, w, legend.height + 16.0) } else { area }, &keep);
+    let along = points_along(&drawn);
+    let outlines = outline_points(&sections, &frame);
+    let keep = super::legend::Keep { points: &keep, along: &along, outlines: &outlines };
+    let taken = legend.draw(&mut c, if banner { (0.0, 0.0, w, legend.height + 16.0) } else { area }, keep);
     let taken = match pixel.filter(|t| t.samples.len() > 1) {
-        Some(trace) => super::insets::sample_insets(&mut c, trace, tree, view, &keep, taken, font),
+        Some(trace) => super::insets::sample_insets(&mut c, trace, tree, view, keep, taken, font),
         None => taken,
     };
-    scale_bar(&mut c, &frame, view, &keep, taken, font);
+    scale_bar(&mut c, &frame, view, keep, taken, font);
     c.place_labels();
     // Caption strip.
     c.rect(0.0, (h - caption_h) as f32, w as f32, caption_h as f32, [236, 238, 244, 255]);
-    let words = caption(scene, tree, step);
-    let words = c.fit(&format!("Step {step}/{}: {words}", tree.events.len()), font * 1.1, w as f32 - 24.0);
-    c.text(12.0, (h - caption_h * 0.72) as f32, &words, font * 1.1, INK);
+    let line_h = f64::from(font) * 1.5;
+    let first = h - caption_h + f64::from(font) * 0.73;
+    for (i, line) in lines.iter().enumerate() {
+        c.text(12.0, (first + line_h * i as f64) as f32, line, font * 1.1, INK);
+    }
     Some(Drawing { pixmap: c.pixmap, rays: drawn, content, scale: frame.scale, frame })
 }

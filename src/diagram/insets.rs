@@ -59,7 +59,7 @@ pub(super) fn sample_insets(
     trace: &PixelTrace,
     shown: &RayTree,
     view: Area,
-    keep: &[DVec2],
+    keep: super::legend::Keep<'_>,
     taken: Area,
     font: f32,
 ) -> Area {

@@ -25,7 +25,7 @@ pub(super) fn corner(
     area: Area,
     w: f64,
     h: f64,
-    keep: &[DVec2],
+    keep: Keep<'_>,
     taken: Option<Area>,
     order: [usize; 4],
 ) -> Area {
@@ -44,9 +44,24 @@ pub(super) fn corner(
         .map(|&i| (corners[i].0, corners[i].1, w, h))
         .filter(|r| taken.is_none_or(|t| !overlaps(*r, t)))
         .min_by_key(|r| {
-            keep.iter().filter(|p| p.x >= r.0 && p.x <= r.0 + r.2 && p.y >= r.1 && p.y <= r.1 + r.3).count()
+            let inside = |pts: &[DVec2]| {
+                pts.iter().filter(|p| p.x >= r.0 && p.x <= r.0 + r.2 && p.y >= r.1 && p.y <= r.1 + r.3).count()
+            };
+            // The eye, lights and hits first; then as little of the rays, and then of the
+            // objects' outlines, as can be.
+            (inside(keep.points), inside(keep.along), inside(keep.outlines))
         })
         .unwrap_or((x0 + m, y0 + m, w, h))
+}
+
+/// What a box placed in a corner should not hide: first `points` (the eye, the lights, the
+/// hits), then as few as it can of `along` (points spaced along the drawn rays), then of
+/// `outlines` (points spaced along the objects' cuts).
+#[derive(Clone, Copy)]
+pub(super) struct Keep<'a> {
+    pub points: &'a [DVec2],
+    pub along: &'a [DVec2],
+    pub outlines: &'a [DVec2],
 }
 
 /// One entry of the legend: a line swatch (if any) and its words.
@@ -182,7 +197,7 @@ impl Legend {
 
     /// Draws the legend in the corner of `area` that hides the fewest of `keep`; returns
     /// the rectangle it took (an empty one for a hidden legend).
-    pub(super) fn draw(&self, c: &mut Canvas, area: Area, keep: &[DVec2]) -> Area {
+    pub(super) fn draw(&self, c: &mut Canvas, area: Area, keep: Keep<'_>) -> Area {
         if self.rows.is_empty() {
             return (area.0, area.1, 0.0, 0.0);
         }
@@ -225,7 +240,7 @@ pub fn nice_length(x: f64) -> f64 {
 }
 
 /// A scale bar of a round length, in the free corner nearest the bottom right.
-pub(super) fn scale_bar(c: &mut Canvas, frame: &Frame, area: Area, keep: &[DVec2], legend: Area, font: f32) {
+pub(super) fn scale_bar(c: &mut Canvas, frame: &Frame, area: Area, keep: Keep<'_>, legend: Area, font: f32) {
     let length = nice_length(area.2 * 0.15 / frame.scale);
     let px = length * frame.scale;
     let text = format!("{} unit{}", trim(length), if (length - 1.0).abs() < 1e-12 { "" } else { "s" });
