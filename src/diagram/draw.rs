@@ -315,11 +315,8 @@ fn caption_lines(c: &Canvas, text: &str, size: f32, max: f32) -> Vec<String> {
         return vec![text.to_owned()];
     }
     // The last space whose prefix fits.
-    let split = text
-        .match_indices(' ')
-        .map(|(i, _)| i)
-        .take_while(|&i| c.measure(&text[..i], size).0 <= max)
-        .last();
+    let split =
+        text.match_indices(' ').map(|(i, _)| i).take_while(|&i| c.measure(&text[..i], size).0 <= max).last();
     match split {
         Some(i) => vec![text[..i].to_owned(), c.fit(&text[i + 1..], size, max)],
         None => vec![c.fit(text, size, max)],
@@ -363,7 +360,27 @@ pub(super) fn draw(
             _ => None,
         })
         .collect();
-    let legend = Legend::new(&c, w, tree, plane, step, font, &missed, options.legend, &progress.spawned);
+    let structure = options.selected.filter(|_| options.structure).map(|id| {
+        use crate::accel::AccelKind;
+        match scene.acceleration.kind() {
+            AccelKind::None => format!("no structure here (accel none): ray #{id} tests every object"),
+            AccelKind::Grid => format!("teal: the grid cells ray #{id} walked, numbered in order"),
+            AccelKind::Boxes => format!("teal: the object boxes ray #{id} tested, numbered in order"),
+            _ => format!("teal: the hierarchy's boxes ray #{id} entered, numbered in order"),
+        }
+    });
+    let legend = Legend::new(
+        &c,
+        w,
+        tree,
+        plane,
+        step,
+        font,
+        &missed,
+        options.legend,
+        &progress.spawned,
+        structure.as_deref(),
+    );
     // A legend too wide to sit in a corner gets a band of its own above the drawing.
     let banner = legend.width > 0.45 * w;
     let view = if banner { (0.0, legend.height + 16.0, w, area.3 - legend.height - 16.0) } else { area };

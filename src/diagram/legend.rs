@@ -7,6 +7,7 @@ use super::canvas::{Canvas, Rgba, TextBox};
 use super::draw::{BLOCKED, FAINT, INK, kind_color};
 use super::frame::Frame;
 use super::plane::CrossSection;
+use super::structure::STRUCTURE;
 use crate::geometry::RayKind;
 use crate::raytree::RayTree;
 use glam::DVec2;
@@ -45,7 +46,9 @@ pub(super) fn corner(
         .filter(|r| taken.is_none_or(|t| !overlaps(*r, t)))
         .min_by_key(|r| {
             let inside = |pts: &[DVec2]| {
-                pts.iter().filter(|p| p.x >= r.0 && p.x <= r.0 + r.2 && p.y >= r.1 && p.y <= r.1 + r.3).count()
+                pts.iter()
+                    .filter(|p| p.x >= r.0 && p.x <= r.0 + r.2 && p.y >= r.1 && p.y <= r.1 + r.3)
+                    .count()
             };
             // The eye, lights and hits first; then as little of the rays, and then of the
             // objects' outlines, as can be.
@@ -97,6 +100,7 @@ impl Legend {
         missed: &[(String, f64)],
         mode: LegendMode,
         spawned: &[bool],
+        structure: Option<&str>,
     ) -> Legend {
         let head =
             format!("pixel ({}, {})   step {step} of {}", tree.pixel[0], tree.pixel[1], tree.events.len());
@@ -118,6 +122,9 @@ impl Legend {
                         Some(NOT_CAST),
                         "dotted, crossed: light behind the surface, no shadow ray".into(),
                     ));
+                }
+                if let Some(words) = structure {
+                    lines.push((Some(STRUCTURE), words.to_owned()));
                 }
                 lines.push((None, format!("plane: {}", plane.reason)));
                 if !missed.is_empty() {
@@ -156,6 +163,9 @@ impl Legend {
                 }
                 if behind {
                     items.push((Some(NOT_CAST), "light behind".into()));
+                }
+                if structure.is_some() {
+                    items.push((Some(STRUCTURE), "boxes visited".into()));
                 }
                 // Packed into rows no wider than the view.
                 let mut rows: Vec<Vec<Item>> = vec![Vec::new()];

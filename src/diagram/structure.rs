@@ -17,6 +17,9 @@ const MAX_DRAWN: usize = 400;
 /// The first boxes get their visit number written beside them.
 const NUMBERED: usize = 24;
 
+/// The legend swatch of the visited boxes: their middle shade.
+pub(super) const STRUCTURE: [u8; 4] = [60, 145, 155, 255];
+
 impl Layer for Structure {
     fn draw(&self, ctx: &mut Context<'_>) {
         if !ctx.options.structure {
