@@ -219,10 +219,12 @@ pub struct DiagramArgs {
     /// The cross-section plane.
     #[arg(long, value_enum, default_value_t = PlaneArg::Incidence)]
     pub plane: PlaneArg,
-    /// Diagram size, WxH.
+    /// Diagram size, WxH (with --side-by-side, the diagram's part: the render is added at
+    /// the same height, so the image is wider).
     #[arg(long, value_parser = parse_size, default_value = "1280x800")]
     pub size: (u32, u32),
-    /// Put the 3D render, with the pixel marked, to the left of the diagram.
+    /// Put the 3D render, with the pixel marked, to the left of the diagram (at the
+    /// diagram's height, keeping the render's aspect ratio).
     #[arg(long)]
     pub side_by_side: bool,
     /// Frame the whole scene, not just what the rays meet.
