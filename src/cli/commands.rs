@@ -349,8 +349,17 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let Target::File(output) = target else {
         bail!("-o -: --all-steps writes one file per step; give a file name such as steps/diagram.png")
     };
-    let stem = output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned());
-    let dir = output.parent().unwrap_or(Path::new("")).to_owned();
+    // `-o steps/` or `-o steps` (a folder): the steps go inside it, as diagram-NNN.png.
+    let names_folder =
+        output.is_dir() || output.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR);
+    let (dir, stem) = if names_folder {
+        (output.clone(), "diagram".to_owned())
+    } else {
+        (
+            output.parent().unwrap_or(Path::new("")).to_owned(),
+            output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned()),
+        )
+    };
     let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
     let gif_path = dir.join(format!("{stem}.gif"));
     // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
@@ -369,10 +378,19 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
             super::animation::MAX_GIF_FRAMES
         );
     }
+    if count > LONG_STEP_SET {
+        note!(
+            "{count} steps: this writes {count} files and takes a while; --step N draws one, and \
+             --max-depth lowers the count"
+        );
+    }
     // Every file is staged first: a run that fails part way leaves the previous set.
     let mut staged = StagedFiles::new();
     let mut frames = super::animation::GifFrames::default();
+    let progress =
+        super::progress::RowProgress::counting(u32::try_from(count).unwrap_or(u32::MAX), "drawing", "steps");
     for step in 0..count {
+        progress.row_done();
         options.step = step;
         let pixmap = draw_one(&options)?;
         let path = step_path(step);
@@ -386,6 +404,7 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         refuse_inputs(&gif_path, &inputs.files)?;
         staged.stage(&gif_path, |w| frames.write(w))?;
     }
+    progress.finish();
     staged.commit()?;
     made.keep();
     // Steps left over from an earlier, longer run are not part of this set.
@@ -396,6 +415,9 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// More steps than this get a note before `--all-steps` starts on them.
+const LONG_STEP_SET: usize = 2000;
 
 /// "s" unless `n` is 1.
 fn plural(n: usize) -> &'static str {

@@ -144,8 +144,8 @@ pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> 
     let mut progress = |done: usize, total: usize| note!("slide {done} of {total}");
     let exported = rayscope::lesson::export::export(&lesson, &root, dir, &mut progress)?;
     note!(
-        "wrote {} slides ({}) and {} in {:.1} s",
-        exported.slides.len(),
+        "wrote {} ({}) and {} in {:.1} s",
+        rayscope::limits::counted(exported.slides.len() as u64, "slide"),
         dir.join("step-NN.png").display(),
         exported.index.display(),
         started.elapsed().as_secs_f64()

@@ -19,11 +19,16 @@ const SHOW_AFTER: Duration = Duration::from_millis(400);
 impl RowProgress {
     /// Progress over `rows` rows.
     pub fn new(rows: u32) -> Self {
-        let bar = ProgressBar::with_draw_target(Some(u64::from(rows)), ProgressDrawTarget::hidden());
+        Self::counting(rows, "rendering", "rows")
+    }
+
+    /// Progress over `total` things: `{verb} [====>   ] 12/40 {unit}`.
+    pub fn counting(total: u32, verb: &str, unit: &str) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(u64::from(total)), ProgressDrawTarget::hidden());
         bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} rendering [{bar:40}] {pos}/{len} rows, {elapsed} (eta {eta})",
-            )
+            ProgressStyle::with_template(&format!(
+                "{{spinner}} {verb} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}})"
+            ))
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
         );

@@ -25,7 +25,13 @@ const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n
 /// The image size a PNG's header (its first chunk, `IHDR`) claims, read without decoding.
 pub fn png_size(bytes: &[u8]) -> Result<(u32, u32), String> {
     if bytes.get(..8) != Some(&PNG_SIGNATURE[..]) {
-        return Err("not a PNG file (it does not start with the PNG signature)".into());
+        let looks_like = match bytes {
+            [0xff, 0xd8, 0xff, ..] => " (it looks like a JPEG: convert it to PNG)",
+            [b'#', b'?', ..] => " (it looks like a Radiance HDR file: name it .hdr)",
+            [0x76, 0x2f, 0x31, 0x01, ..] => " (it looks like an OpenEXR file: name it .exr)",
+            _ => " (is the extension right?)",
+        };
+        return Err(format!("not a PNG file (it does not start with the PNG signature){looks_like}"));
     }
     // Signature, then the IHDR chunk: length (4 bytes), "IHDR", width and height (big-endian).
     if bytes.get(12..16) != Some(&b"IHDR"[..]) {
@@ -150,6 +156,9 @@ mod tests {
         assert_eq!(png_size(&png), Ok((65535, 65535)));
         assert!(png_size(&png[..20]).unwrap_err().contains("cut short"));
         assert!(png_size(b"GIF89a........").unwrap_err().contains("not a PNG file"));
+        let jpeg = [0xff, 0xd8, 0xff, 0xe0, 0, 16, b'J', b'F', b'I', b'F', 0, 1];
+        assert!(png_size(&jpeg).unwrap_err().ends_with("(it looks like a JPEG: convert it to PNG)"));
+        assert!(png_size(b"#?RADIANCE\n").unwrap_err().ends_with("name it .hdr)"));
     }
 
     #[test]

@@ -201,7 +201,12 @@ impl ObjSource {
             }
         }
         if triangles.is_empty() {
-            return Err(fail(None, format!("all {number} of its triangles have zero area once placed")));
+            let which = if number == 1 {
+                "its one triangle has".to_owned()
+            } else {
+                format!("all {number} of its triangles have")
+            };
+            return Err(fail(None, format!("{which} zero area once placed")));
         }
         Ok(Mesh { triangles, degenerate })
     }

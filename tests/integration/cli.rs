@@ -329,6 +329,35 @@ fn a_structure_list_with_an_empty_or_unknown_item_names_it() {
 }
 
 #[test]
+fn diagram_all_steps_into_a_folder_writes_inside_it() {
+    let dir = temp_dir("steps-folder");
+    let scene = scene_path("lecture-2d");
+    let existing = dir.join("existing");
+    std::fs::create_dir_all(&existing).unwrap();
+    let new_folder = format!("{}/", dir.join("new").display());
+    for out in [existing.to_str().unwrap(), new_folder.as_str()] {
+        let o = rayscope(&[
+            "diagram",
+            scene.to_str().unwrap(),
+            "--pixel",
+            "320,200",
+            "--size",
+            "160x100",
+            "--all-steps",
+            "-o",
+            out,
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let inside = std::path::Path::new(out.trim_end_matches('/')).join("diagram-000.png");
+        assert!(inside.is_file(), "{out}: {}", text(&o));
+    }
+    // Nothing landed beside the folders.
+    let beside: Vec<_> =
+        std::fs::read_dir(&dir).unwrap().filter_map(Result::ok).filter(|e| e.path().is_file()).collect();
+    assert!(beside.is_empty(), "{beside:?}");
+}
+
+#[test]
 fn diagram_all_steps_writes_one_png_per_step_and_a_gif() {
     let dir = temp_dir("steps");
     let out = dir.join("d.png");

@@ -281,7 +281,7 @@ fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
         "v 0 0 0\nv 1 0 0\nf 1 2 2\n",
         r#"{ "type": "mesh", "file": "model.obj" }"#,
     );
-    assert!(e.ends_with("all 1 of its triangles have zero area once placed"), "{e}");
+    assert!(e.ends_with("its one triangle has zero area once placed"), "{e}");
 }
 
 #[test]

@@ -103,7 +103,7 @@ fn an_environment_that_is_not_a_png_or_not_a_file_is_named() {
     std::fs::write(&path, b"GIF89a, not a PNG at all").unwrap();
     let (e, _) = environment_errors(&path);
     std::fs::remove_file(&path).unwrap();
-    assert!(e[0].ends_with("not a PNG file (it does not start with the PNG signature)"), "{}", e[0]);
+    assert!(e[0].contains("not a PNG file (it does not start with the PNG signature)"), "{}", e[0]);
     let (e, _) = environment_errors(&std::env::temp_dir());
     assert!(e[0].ends_with("not a regular file (a directory)"), "{}", e[0]);
 }
