@@ -78,6 +78,13 @@ pub fn make_folder(out: &Path, subfolder: &str) -> Result<rayscope::output::Made
 
 /// Runs the study.
 pub fn run(req: &Request<'_>) -> Result<ExitCode> {
+    // Every configuration is checked before the reference is rendered: a study that could
+    // only fail at its fourth configuration is refused at once.
+    for value in &req.vary.values {
+        for &spp in req.spp {
+            rayscope::study::configured(req.scene, *value, spp)?;
+        }
+    }
     let made = make_folder(req.out, "cache")?;
     let reference = cached_reference(req)?;
     let regions = Regions::find(req.scene, &reference.image);

@@ -300,6 +300,17 @@ pub struct Measured {
     pub image: Image,
 }
 
+/// `scene` as configuration `value` at `spp` samples measures it, or why that cannot be
+/// run (checked for every configuration before a study renders anything).
+pub fn configured(scene: &Scene, value: Value, spp: u32) -> Result<Scene, StudyError> {
+    let mut s = value.apply(scene.clone());
+    s.settings.samples_per_pixel = spp;
+    if let Some(why) = s.settings.adaptive_conflict() {
+        return Err(StudyError::Configuration { method: value.label(), why });
+    }
+    Ok(s)
+}
+
 /// Renders `value` at `spp` `runs` times and compares it with `reference` over `regions`.
 pub fn measure(
     scene: &Scene,
@@ -310,11 +321,7 @@ pub fn measure(
     regions: &Regions,
     row_done: &(dyn Fn() + Sync),
 ) -> Result<Measured, StudyError> {
-    let mut s = value.apply(scene.clone());
-    s.settings.samples_per_pixel = spp;
-    if let Some(why) = s.settings.adaptive_conflict() {
-        return Err(StudyError::Configuration { method: value.label(), why });
-    }
+    let s = configured(scene, value, spp)?;
     let (w, h) = (s.camera.width, s.camera.height);
     if (reference.image.width, reference.image.height) != (w, h) {
         return Err(StudyError::ReferenceSize(reference.image.width, reference.image.height, w, h));

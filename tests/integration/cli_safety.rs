@@ -830,3 +830,31 @@ fn bench_and_study_refuse_what_they_would_refuse_at_the_end_before_any_work() {
     assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
     assert_eq!(std::fs::read(user.join("chart.png")).unwrap(), b"my chart notes");
 }
+
+#[test]
+fn a_study_configuration_that_cannot_run_is_refused_before_the_reference_is_rendered() {
+    let dir = temp_dir("study-refused");
+    let scene =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/scenes/soft-shadows-adaptive.json");
+    let out = dir.join("s");
+    let start = std::time::Instant::now();
+    let o = run(&[
+        "study",
+        scene.to_str().unwrap(),
+        "--vary",
+        "sampler=sobol,regular",
+        "--spp",
+        "1,64",
+        "--width",
+        "48",
+        "--runs",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("regular: adaptive sampling (a tolerance) needs the random"), "{}", text(&o));
+    assert!(!text(&o).contains("reference: rendering"), "it rendered first: {}", text(&o));
+    assert!(!out.exists(), "a folder was made");
+    assert!(start.elapsed() < std::time::Duration::from_secs(10));
+}
