@@ -843,13 +843,20 @@ pub fn run() -> Result<ExitCode> {
                     let n = checked("--reference-spp", n, limits::samples)?;
                     let most = spp.iter().copied().max().unwrap_or(1);
                     anyhow::ensure!(
-                        n >= most,
-                        "--reference-spp {n}: fewer samples than --spp {most}; the reference must be less noisy than what it measures"
+                        n > most,
+                        "--reference-spp {n}: not more samples than --spp {most}; the reference must be less noisy than what it measures"
                     );
                     n
                 }
                 None => study::default_reference_spp(&spp),
             };
+            let most = spp.iter().copied().max().unwrap_or(1);
+            if reference_spp < most.saturating_mul(4) {
+                io::note!(
+                    "note: the reference has {reference_spp} samples per pixel, less than 4 times --spp {most}: \
+                     its own noise is part of the error measured at {most}"
+                );
+            }
             let pool = thread_pool(threads)?;
             let overrides = Overrides { width, height, ..Overrides::default() };
             let path = scene;

@@ -492,7 +492,41 @@ fn study_and_bench_never_write_over_their_inputs() {
         .arg(dir.join("r"))
         .output()
         .unwrap();
-    assert!(text(&o).contains("--reference-spp 4: fewer samples than --spp 16"), "{}", text(&o));
+    assert!(text(&o).contains("--reference-spp 4: not more samples than --spp 16"), "{}", text(&o));
+    // An equal one too; one only a little larger is run with a note.
+    let o = bin()
+        .arg("study")
+        .arg(scene_path("shadows"))
+        .args(["--spp", "1,4", "--reference-spp", "4", "-o"])
+        .arg(dir.join("r"))
+        .output()
+        .unwrap();
+    assert!(text(&o).contains("--reference-spp 4: not more samples than --spp 4"), "{}", text(&o));
+    let o = bin()
+        .arg("study")
+        .arg(scene_path("shadows"))
+        .args([
+            "--spp",
+            "1,4",
+            "--reference-spp",
+            "8",
+            "--width",
+            "16",
+            "--runs",
+            "1",
+            "--vary",
+            "sampler=random",
+            "-o",
+        ])
+        .arg(dir.join("r8"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("note: the reference has 8 samples per pixel, less than 4 times --spp 4"),
+        "{}",
+        text(&o)
+    );
     // bench --chart: never a scene it reads, only .png or .svg, checked before it runs.
     let copy = dir.join("scene.json");
     std::fs::copy(scene_path("shadows"), &copy).unwrap();
