@@ -234,9 +234,27 @@ pub fn heatmap(
 
 /// The tree of sample `k`, or an error naming how many samples there are.
 fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscope::RayTree> {
-    trace
-        .sample(k)
-        .with_context(|| format!("--sample {k}: {}", rayscope::limits::sample_range(trace.samples.len())))
+    trace.sample(k).with_context(|| match stopped_early(trace) {
+        Some(why) => format!("--sample {k}: this pixel has samples 0 to {}; {why}", trace.samples.len() - 1),
+        None => format!("--sample {k}: {}", rayscope::limits::sample_range(trace.samples.len())),
+    })
+}
+
+/// For an adaptive pixel that took fewer samples than its limit, why: the range of samples
+/// is then this pixel's, not the scene's.
+fn stopped_early(trace: &rayscope::raytree::PixelTrace) -> Option<String> {
+    use rayscope::sampling::adaptive::SampleStop;
+    match &trace.sampling {
+        Some(a) if a.samples < a.limit && !trace.samples.is_empty() => {
+            let why = match a.stop {
+                SampleStop::Converged => "its error reached the tolerance",
+                SampleStop::RayBudget => "its ray budget ran out",
+                SampleStop::SampleLimit => "it reached its limit",
+            };
+            Some(format!("adaptive sampling stopped it after {} of up to {}: {why}", a.samples, a.limit))
+        }
+        _ => None,
+    }
 }
 
 /// Traces `--pixel`, naming the argument when it is outside the image.

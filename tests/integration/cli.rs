@@ -297,6 +297,17 @@ fn render_lists_several_scene_problems_as_check_does_in_the_files_order() {
 }
 
 #[test]
+fn a_sample_past_where_adaptive_sampling_stopped_says_why_there_are_fewer() {
+    let scene =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/scenes/soft-shadows-adaptive.json");
+    let o = rayscope(&["trace", scene.to_str().unwrap(), "--pixel", "10,10", "--sample", "30"]);
+    assert_eq!(o.status.code(), Some(1));
+    let t = text(&o);
+    assert!(t.contains("--sample 30: this pixel has samples 0 to "), "{t}");
+    assert!(t.contains("adaptive sampling stopped it after") && t.contains("of up to 256"), "{t}");
+}
+
+#[test]
 fn a_number_flag_names_what_is_wrong_with_its_value() {
     let cases: [(&[&str], &str); 7] = [
         (&["render", "--width", "-5"], "`-5` is negative: expected a whole number"),
