@@ -69,6 +69,16 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
         .ok_or_else(|| err(1, "the front matter has no `scene` (the default scene of every step)".into()))?;
 
     let body = &lines[close + 1..];
+    // A heading that is almost a step heading would silently become narration.
+    let mut fenced = false;
+    for &(n, line) in body {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+        }
+        if let Some(why) = (!fenced).then(|| near_heading(line)).flatten() {
+            return Err(err(n, why));
+        }
+    }
     let first_heading = body.iter().position(|(_, l)| is_heading(l)).unwrap_or(body.len());
     let intro = text_of(&body[..first_heading]);
     let mut steps: Vec<LessonStep> = Vec::new();
@@ -104,6 +114,30 @@ impl Given {
 
 fn is_heading(line: &str) -> bool {
     line.starts_with("## ")
+}
+
+/// Why `line` looks like a step heading that is not one (`##Step`, `  ## Step`, `# Step`),
+/// or `None`. `### ` and deeper headings are narration.
+fn near_heading(line: &str) -> Option<String> {
+    let trimmed = line.trim_start();
+    let shown = crate::limits::escaped(trimmed.trim_end());
+    if trimmed.starts_with("## ") && trimmed.len() < line.len() {
+        return Some(format!("`{shown}` is indented: a step heading starts the line with `## `"));
+    }
+    if line.starts_with("##")
+        && !line.starts_with("###")
+        && !line.starts_with("## ")
+        && line.trim_end() != "##"
+    {
+        let title = line[2..].trim();
+        return Some(format!("`{shown}` looks like a step heading: write `## {title}` (a space after `##`)"));
+    }
+    if line.starts_with("# ") {
+        return Some(format!(
+            "`{shown}` is a level-1 heading: steps start with `## ` (the lesson's title is `title:` in the front matter)"
+        ));
+    }
+    None
 }
 
 /// `key: value` with a lower-case key of letters and underscores.

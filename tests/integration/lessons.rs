@@ -96,6 +96,9 @@ fn parse_errors_name_the_line() {
             8,
             "`pixel` is given twice (first at line 6)",
         ),
+        ("---\ntitle: T\nscene: x\n---\n##S\npixel: 1, 1\n", 5, "write `## S` (a space after `##`)"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n  ## T\n", 7, "is indented"),
+        ("---\ntitle: T\nscene: x\n---\n# S\npixel: 1, 1\n", 5, "is a level-1 heading"),
     ];
     for (src, line, what) in cases {
         let e = Lesson::from_str(src, "lessons/bad.md").unwrap_err();
