@@ -55,8 +55,9 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
         note!("error: {}: no lessons to check (files named NN-topic.md)", target.display());
         return Ok(ExitCode::FAILURE);
     }
-    let (mut steps, mut problems) = (0, 0);
+    let (mut steps, mut problems, mut failing) = (0, 0, 0);
     for file in &files {
+        let before = problems;
         match Lesson::from_file(file) {
             Ok(lesson) => {
                 let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
@@ -78,10 +79,16 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
                 problems += 1;
             }
         }
+        failing += usize::from(problems > before);
     }
     let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
     if problems > 0 {
-        note!("{} in {}", plural(problems, "problem"), plural(files.len(), "lesson"));
+        let lessons = if failing == files.len() {
+            plural(files.len(), "lesson")
+        } else {
+            format!("{failing} of {}", plural(files.len(), "lesson"))
+        };
+        note!("{} in {lessons}", plural(problems, "problem"));
         return Ok(ExitCode::FAILURE);
     }
     outln!("ok: {}, {}", plural(files.len(), "lesson"), plural(steps, "step"))?;
@@ -97,6 +104,13 @@ pub fn find(name: &Path) -> Result<PathBuf> {
     }
     if name.exists() && !name.is_dir() {
         anyhow::bail!("{}: not a lesson file (it is a device, pipe or socket)", name.display());
+    }
+    if name.is_dir() && !lessons_in(name).is_empty() {
+        anyhow::bail!(
+            "{}: a folder of lessons, not one lesson; `rayscope lesson --list {0}` lists them and \
+             `rayscope lesson --check {0}` checks them",
+            name.display()
+        );
     }
     let dir = Path::new("lessons");
     let text = name.to_string_lossy();

@@ -51,7 +51,7 @@ pub enum ExportError {
         cause: SlideError,
     },
     /// The output folder cannot be made or is a file.
-    #[error("cannot export to {}: {cause}", path.display())]
+    #[error("cannot export to {}: {}", path.display(), crate::limits::io_words(cause))]
     Folder {
         /// The folder asked for.
         path: PathBuf,

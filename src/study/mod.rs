@@ -143,7 +143,11 @@ impl Vary {
             }
         };
         let mut values = Vec::new();
-        for v in list.split(',').map(str::trim).filter(|v| !v.is_empty()) {
+        let items: Vec<&str> = list.split(',').map(str::trim).collect();
+        if let Some(k) = items.iter().position(|v| v.is_empty()).filter(|_| items.len() > 1) {
+            return Err(format!("item {} of `{list}` is empty; separate the values by single commas", k + 1));
+        }
+        for v in items.into_iter().filter(|v| !v.is_empty()) {
             let value = match axis {
                 Axis::Sampler => Value::Sampler(Sampler::from_name(v).ok_or_else(|| {
                     format!("sampler `{v}`: expected regular, random, stratified or sobol")

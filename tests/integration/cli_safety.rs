@@ -892,3 +892,31 @@ fn a_study_configuration_that_cannot_run_is_refused_before_the_reference_is_rend
     assert!(!out.exists(), "a folder was made");
     assert!(start.elapsed() < std::time::Duration::from_secs(10));
 }
+
+#[test]
+fn a_lesson_folder_an_empty_vary_item_and_an_export_under_a_file_are_named() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let o = bin().current_dir(root).args(["lesson", "lessons"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o).contains("lessons: a folder of lessons, not one lesson; `rayscope lesson --list lessons`"),
+        "{}",
+        text(&o)
+    );
+    let dir = temp_dir("vary-empty");
+    let o =
+        run(&["study", &shadows(), "--vary", "sampler=random,,sobol", "-o", dir.join("s").to_str().unwrap()]);
+    assert!(text(&o).contains("item 2 of `random,,sobol` is empty"), "{}", text(&o));
+    assert!(!dir.join("s").exists());
+    let file = dir.join("notes.txt");
+    std::fs::write(&file, "mine").unwrap();
+    let under = file.join("sub");
+    let o = bin()
+        .current_dir(root)
+        .args(["lesson", "refraction", "--export", under.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).ends_with("a part of its path is not a folder\n"), "{}", text(&o));
+    assert_eq!(std::fs::read(&file).unwrap(), b"mine");
+}
