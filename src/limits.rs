@@ -448,7 +448,7 @@ pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     } else if texels > MAX_ENVIRONMENT_TEXELS {
         Err(format!(
             "the image is {width} × {height} = {texels} texels, more than the limit of \
-             {MAX_ENVIRONMENT_TEXELS} (8192 × 4096)"
+             {MAX_ENVIRONMENT_TEXELS} texels in all (as many as 8192 × 4096; either side may be longer)"
         ))
     } else {
         Ok(texels)

@@ -114,7 +114,7 @@ fn describe(e: &image::ImageError) -> String {
             "the file is cut short".into()
         }
         image::ImageError::Limits(_) => {
-            format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels, 8192 × 4096)")
+            format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels in all, as many as 8192 × 4096)")
         }
         image::ImageError::Decoding(_) => decoding_words(&e.to_string()),
         _ => e.to_string(),
@@ -129,6 +129,10 @@ fn decoding_words(message: &str) -> String {
     match detail {
         "reference to missing bytes" => {
             "the file is cut short or damaged (it points to data past its end)".into()
+        }
+        // The HDR decoder's words for a size in its header that does not parse.
+        other if other.contains("dimension value") => {
+            "a size in its header (the `-Y H +X W` line) is not a whole number".into()
         }
         other => format!("it is damaged or not in this format ({other})"),
     }

@@ -302,6 +302,20 @@ impl ObjSource {
                                      defined before it"
                                 ),
                                 Some(0) => "a face refers to vertex 0 (vertices are numbered from 1)".into(),
+                                // Digits too many for any index: a vertex far past the end.
+                                None if token
+                                    .split('/')
+                                    .next()
+                                    .map(|v| v.trim_start_matches('-'))
+                                    .is_some_and(|v| {
+                                        !v.is_empty() && v.bytes().all(|b| b.is_ascii_digit())
+                                    }) =>
+                                {
+                                    format!(
+                                        "a face refers to vertex {}, but the file has {total} vertices",
+                                        shorten(token.split('/').next().unwrap_or(token))
+                                    )
+                                }
                                 None => format!(
                                     "a face corner `{}` does not start with a vertex number (corners are \
                                      v, v/vt, v//vn or v/vt/vn)",

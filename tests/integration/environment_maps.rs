@@ -179,7 +179,7 @@ fn a_header_claiming_a_huge_map_is_refused_before_decoding() {
     assert!(start.elapsed() < std::time::Duration::from_secs(2));
     assert!(
         e[0].ends_with(
-            "the image is 30000 × 30000 = 900000000 texels, more than the limit of 33554432 (8192 × 4096)"
+            "the image is 30000 × 30000 = 900000000 texels, more than the limit of 33554432 texels in all (as many as 8192 × 4096; either side may be longer)"
         ),
         "{}",
         e[0]

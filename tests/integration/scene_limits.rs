@@ -88,7 +88,7 @@ fn an_environment_header_claiming_a_huge_image_is_refused_before_decoding() {
         assert!(e[0].contains("environment.image: cannot read PNG "), "{}", e[0]);
         assert!(
             e[0].ends_with(&format!(
-                "the image is {side} × {side} = {texels} texels, more than the limit of 33554432 (8192 × 4096)"
+                "the image is {side} × {side} = {texels} texels, more than the limit of 33554432 texels in all (as many as 8192 × 4096; either side may be longer)"
             )),
             "{}",
             e[0]
