@@ -256,6 +256,14 @@ impl ObjSource {
                 find("v", &|w| w.len() == 5 || w.len() > 6),
                 "a vertex must be `v x y z`, `v x y z w` or `v x y z r g b`",
             ),
+            // Indices written right but too long for any number: vertices past the end.
+            E::FaceParseError
+                if self
+                    .lines_starting("f")
+                    .any(|(_, _, w)| w.iter().any(|t| face_digits(t) && !face_vertex(t))) =>
+            {
+                return self.out_of_bounds();
+            }
             E::FaceParseError => (
                 find("f", &|w| w.iter().any(|token| !face_vertex(token))),
                 "a face must be `f a b c ...` with whole-number vertex indices (`v`, `v/vt`, `v/vt/vn` or `v//vn`)",
@@ -339,6 +347,17 @@ impl ObjSource {
 
 /// Whether `token` is a vertex of a face as `tobj` reads it: up to three `/`-separated
 /// parts, each empty or a whole number.
+/// Whether `token` is written as a face corner (digits, an optional minus, slashes),
+/// whatever the size of its numbers.
+fn face_digits(token: &str) -> bool {
+    let parts: Vec<&str> = token.split('/').collect();
+    parts.len() <= 3
+        && parts.iter().all(|p| {
+            let digits = p.strip_prefix('-').unwrap_or(p);
+            p.is_empty() || (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+        })
+}
+
 fn face_vertex(token: &str) -> bool {
     let parts: Vec<&str> = token.split('/').collect();
     parts.len() <= 3 && parts.iter().all(|p| p.is_empty() || p.parse::<isize>().is_ok())

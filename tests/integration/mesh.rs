@@ -667,5 +667,8 @@ fn a_face_index_with_too_many_digits_is_a_vertex_past_the_end() {
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999999\n",
         r#"{ "type": "mesh", "file": "model.obj" }"#,
     );
-    assert!(e.contains("a face refers to vertex 99999999999999999999999, but the file has 3 vertices"), "{e}");
+    assert!(
+        e.contains("a face refers to vertex 99999999999999999999999, but the file has 3 vertices"),
+        "{e}"
+    );
 }
