@@ -58,7 +58,7 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
     let (mut steps, mut problems, mut failing) = (0, 0, 0);
     for file in &files {
         let before = problems;
-        match Lesson::from_file(file) {
+        match Lesson::from_file_all(file) {
             Ok(lesson) => {
                 let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
                 steps += lesson.len();
@@ -74,9 +74,11 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
                     }
                 }
             }
-            Err(e) => {
-                note!("error: {e}");
-                problems += 1;
+            Err(all) => {
+                for e in all {
+                    note!("error: {e}");
+                    problems += 1;
+                }
             }
         }
         failing += usize::from(problems > before);

@@ -255,8 +255,14 @@ pub fn lessons_in(dir: &Path) -> Vec<PathBuf> {
 }
 
 impl Lesson {
-    /// Parses a lesson; `file` is the name errors use.
+    /// Parses a lesson; `file` is the name errors use. The error is the first problem (see
+    /// [`Lesson::from_str_all`] for every one).
     pub fn from_str(src: &str, file: impl AsRef<Path>) -> Result<Lesson, LessonError> {
+        Lesson::from_str_all(src, file).map_err(|mut all| all.swap_remove(0))
+    }
+
+    /// [`Lesson::from_str`] listing every problem found, in line order (never an empty list).
+    pub fn from_str_all(src: &str, file: impl AsRef<Path>) -> Result<Lesson, Vec<LessonError>> {
         // A lesson is printed to terminals and echoed in messages: a control character
         // (other than tab and the line ends) would be obeyed there, not shown.
         let control = src.lines().enumerate().find_map(|(i, line)| {
@@ -265,7 +271,7 @@ impl Lesson {
             line.chars().enumerate().find(|&(_, c)| c.is_control() && c != '\t').map(|(col, c)| (i, col, c))
         });
         if let Some((i, col, c)) = control {
-            return Err(LessonError::new(
+            return Err(vec![LessonError::new(
                 file.as_ref(),
                 i + 1,
                 format!(
@@ -273,25 +279,34 @@ impl Lesson {
                     u32::from(c),
                     col + 1
                 ),
-            ));
+            )]);
         }
-        parse::parse(src, file.as_ref())
+        parse::parse_all(src, file.as_ref())
     }
 
     /// Reads and parses a lesson file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Lesson, LessonError> {
+        Lesson::from_file_all(path).map_err(|mut all| all.swap_remove(0))
+    }
+
+    /// [`Lesson::from_file`] listing every problem found (never an empty list).
+    pub fn from_file_all(path: impl AsRef<Path>) -> Result<Lesson, Vec<LessonError>> {
         let path = path.as_ref();
         // A regular file of bounded size, so that a FIFO or a device cannot hang the run.
         let bytes = crate::scene::read_regular_file(path, crate::limits::MAX_LESSON_BYTES).map_err(|e| {
-            LessonError::new(path, 1, format!("cannot read the lesson: {}", crate::limits::io_words(&e)))
+            vec![LessonError::new(
+                path,
+                1,
+                format!("cannot read the lesson: {}", crate::limits::io_words(&e)),
+            )]
         })?;
         let src = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let line = e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count() + 1;
-            LessonError::new(path, line, format!("the lesson is not UTF-8 text (byte {at})"))
+            vec![LessonError::new(path, line, format!("the lesson is not UTF-8 text (byte {at})"))]
         })?;
         let src = src.strip_prefix('\u{feff}').unwrap_or(&src);
-        Lesson::from_str(src, path)
+        Lesson::from_str_all(src, path)
     }
 
     /// The folder scenes resolve from when none is given: the parent of the lesson's folder

@@ -25,48 +25,61 @@ const KEYS: &[&str] = &[
     "accel",
 ];
 
-/// Parses a whole lesson; the first problem found is the error.
-pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
+/// Parses a whole lesson, or lists every problem found: each front-matter line and each
+/// step is read even after an earlier one failed (a step that fails passes the settings
+/// it inherited on unchanged). Never an empty list.
+pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonError>> {
     let err = |line: usize, what: String| LessonError::new(file, line, what);
+    let mut errors: Vec<LessonError> = Vec::new();
     let lines: Vec<(usize, &str)> = src.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end())).collect();
     if lines.first().map(|(_, l)| *l) != Some("---") {
-        return Err(err(
+        return Err(vec![err(
             1,
             "a lesson starts with front matter: a `---` line, `title: …`, `scene: …`, `---`".into(),
-        ));
+        )]);
     }
     let close = lines
         .iter()
         .skip(1)
         .position(|(_, l)| *l == "---")
         .map(|p| p + 1)
-        .ok_or_else(|| err(1, "the front matter has no closing `---` line".into()))?;
+        .ok_or_else(|| vec![err(1, "the front matter has no closing `---` line".into())])?;
     let (mut title, mut lecture, mut scene) = (None, None, None);
     let mut given = Given::default();
     for &(n, line) in &lines[1..close] {
         if line.trim().is_empty() {
             continue;
         }
-        let (key, value) =
-            split_key(line).ok_or_else(|| err(n, format!("expected `key: value`, got `{line}`")))?;
-        given.once(key, n).map_err(|what| err(n, what))?;
+        let Some((key, value)) = split_key(line) else {
+            errors.push(err(n, format!("expected `key: value`, got `{line}`")));
+            continue;
+        };
+        if let Err(what) = given.once(key, n) {
+            errors.push(err(n, what));
+            continue;
+        }
         let value = value.to_owned();
         match key {
             "title" => title = Some(value),
             "lecture" => lecture = Some(value),
             "scene" => scene = Some(Spanned { value, line: n }),
             _ => {
-                return Err(err(
+                errors.push(err(
                     n,
                     format!("unknown front matter key `{key}` (the keys are title, lecture, scene)"),
                 ));
             }
         }
     }
-    let title =
-        title.filter(|t| !t.is_empty()).ok_or_else(|| err(1, "the front matter has no `title`".into()))?;
-    let scene = scene
-        .ok_or_else(|| err(1, "the front matter has no `scene` (the default scene of every step)".into()))?;
+    let title = title.filter(|t| !t.is_empty()).unwrap_or_else(|| {
+        errors.push(err(1, "the front matter has no `title`".into()));
+        String::new()
+    });
+    // Without a scene the steps are still read, for their own problems.
+    let scene = scene.unwrap_or_else(|| {
+        errors.push(err(1, "the front matter has no `scene` (the default scene of every step)".into()));
+        Spanned { value: String::new(), line: 1 }
+    });
 
     let body = &lines[close + 1..];
     // A heading that is almost a step heading would silently become narration.
@@ -76,7 +89,7 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
             fenced = !fenced;
         }
         if let Some(why) = (!fenced).then(|| near_heading(line)).flatten() {
-            return Err(err(n, why));
+            errors.push(err(n, why));
         }
     }
     let first_heading = body.iter().position(|(_, l)| is_heading(l)).unwrap_or(body.len());
@@ -84,15 +97,25 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
     let mut steps: Vec<LessonStep> = Vec::new();
     let mut inherited = StepSettings::defaults(scene);
     let mut rest = &body[first_heading..];
+    let mut headings = 0;
     while let Some((&(heading_line, heading), after)) = rest.split_first() {
         let end = after.iter().position(|(_, l)| is_heading(l)).unwrap_or(after.len());
-        let step = parse_step(file, heading_line, heading, &after[..end], &inherited, steps.is_empty())?;
-        inherited = step.settings.inherited();
-        steps.push(step);
+        match parse_step(file, heading_line, heading, &after[..end], &inherited, headings == 0) {
+            Ok(step) => {
+                inherited = step.settings.inherited();
+                steps.push(step);
+            }
+            Err(mut problems) => errors.append(&mut problems),
+        }
+        headings += 1;
         rest = &after[end..];
     }
-    if steps.is_empty() {
-        return Err(err(lines.len().max(1), "the lesson has no steps (each `## Heading` starts one)".into()));
+    if headings == 0 {
+        errors.push(err(lines.len().max(1), "the lesson has no steps (each `## Heading` starts one)".into()));
+    }
+    if !errors.is_empty() {
+        errors.sort_by_key(|e| e.line);
+        return Err(errors);
     }
     Ok(Lesson { file: file.to_owned(), title, lecture, intro, steps })
 }
@@ -103,6 +126,11 @@ pub(super) fn parse(src: &str, file: &Path) -> Result<Lesson, LessonError> {
 struct Given(Vec<(String, usize)>);
 
 impl Given {
+    /// Whether `key` was given (well formed or not).
+    fn has(&self, key: &str) -> bool {
+        self.0.iter().any(|(k, _)| k == key)
+    }
+
     fn once(&mut self, key: &str, line: usize) -> Result<(), String> {
         if let Some((_, first)) = self.0.iter().find(|(k, _)| k == key) {
             return Err(format!("`{key}` is given twice (first at line {first})"));
@@ -162,11 +190,12 @@ fn parse_step(
     lines: &[(usize, &str)],
     inherited: &StepSettings,
     first: bool,
-) -> Result<LessonStep, LessonError> {
+) -> Result<LessonStep, Vec<LessonError>> {
     let err = |line: usize, what: String| LessonError::new(file, line, what);
+    let mut errors = Vec::new();
     let title = heading.trim_start_matches("## ").trim().to_owned();
     if title.is_empty() {
-        return Err(err(heading_line, "a step heading needs a title".into()));
+        errors.push(err(heading_line, "a step heading needs a title".into()));
     }
     let mut settings = inherited.clone();
     settings.show = Spanned { value: Anchor::Last, line: heading_line };
@@ -175,21 +204,27 @@ fn parse_step(
     let mut given = Given::default();
     while let Some(&(n, line)) = lines.get(i) {
         let Some((key, value)) = split_key(line) else { break };
+        i += 1;
         if !KEYS.contains(&key) {
-            return Err(err(
+            errors.push(err(
                 n,
                 format!(
                     "unknown setting `{key}` (the settings are {}; leave a blank line before the narration)",
                     KEYS.join(", ")
                 ),
             ));
+            continue;
         }
-        given.once(key, n).map_err(|what| err(n, what))?;
-        apply_setting(&mut settings, key, value, n).map_err(|what| err(n, format!("{key}: {what}")))?;
-        i += 1;
+        if let Err(what) = given.once(key, n) {
+            errors.push(err(n, what));
+            continue;
+        }
+        if let Err(what) = apply_setting(&mut settings, key, value, n) {
+            errors.push(err(n, format!("{key}: {what}")));
+        }
     }
-    if first && settings.pixel.is_none() {
-        return Err(err(heading_line, "the first step needs a `pixel: X, Y`".into()));
+    if first && settings.pixel.is_none() && !given.has("pixel") {
+        errors.push(err(heading_line, "the first step needs a `pixel: X, Y`".into()));
     }
     let (mut narration, mut question, mut answer) = (Vec::new(), Vec::new(), Vec::new());
     for &(n, line) in &lines[i..] {
@@ -197,7 +232,8 @@ fn parse_step(
             question.push((n, q.trim().to_owned()));
         } else if let Some(a) = line.strip_prefix("! ") {
             if question.is_empty() {
-                return Err(err(n, "an answer (`! …`) needs a question (`? …`) before it".into()));
+                errors.push(err(n, "an answer (`! …`) needs a question (`? …`) before it".into()));
+                continue;
             }
             answer.push((n, a.trim().to_owned()));
         } else {
@@ -205,7 +241,10 @@ fn parse_step(
         }
     }
     if let (Some(&(n, _)), true) = (question.first(), answer.is_empty()) {
-        return Err(err(n, "the question has no answer (a `! …` line)".into()));
+        errors.push(err(n, "the question has no answer (a `! …` line)".into()));
+    }
+    if !errors.is_empty() {
+        return Err(errors);
     }
     Ok(LessonStep {
         title,

@@ -109,6 +109,22 @@ fn parse_errors_name_the_line() {
 }
 
 #[test]
+fn every_problem_of_a_lesson_file_is_listed_not_only_the_first() {
+    let src = "---\ntitle: T\nscene: x\nsceen: y\n---\n## One\npixel: 1, 1\nmax_depth: 65\nspp: 0\n\n## Two\naccel: kd\n\n##Three\n";
+    let all = Lesson::from_str_all(src, "lessons/bad.md").unwrap_err();
+    let lines: Vec<usize> = all.iter().map(|e| e.line).collect();
+    assert_eq!(lines, [4, 8, 9, 12, 14], "{all:?}");
+    assert!(all[0].what.contains("unknown front matter key `sceen`"), "{}", all[0]);
+    assert!(all[3].what.contains("accel: `kd`"), "{}", all[3]);
+    // The single-error form is the first of them.
+    assert_eq!(Lesson::from_str(src, "lessons/bad.md").unwrap_err(), all[0]);
+    // A step that fails does not make the next one the "first" that needs a pixel.
+    let src = "---\ntitle: T\nscene: x\n---\n## One\npixel: 1, 1\nspp: 0\n\n## Two\nshow: last\n";
+    let all = Lesson::from_str_all(src, "lessons/bad.md").unwrap_err();
+    assert_eq!(all.len(), 1, "{all:?}");
+}
+
+#[test]
 fn anchors_land_on_the_event_they_name() {
     let last = centre("last");
     let tree: &RayTree = last.tree();
