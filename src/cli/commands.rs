@@ -370,6 +370,14 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     // `-o steps/` or `-o steps` (a folder): the steps go inside it, as diagram-NNN.png.
     let names_folder =
         output.is_dir() || output.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR);
+    let png = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !names_folder && !png && output.extension().is_some() {
+        note!(
+            "note: {} does not end in .png; the steps are named after it, as {}-NNN.png",
+            output.display(),
+            output.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned())
+        );
+    }
     let (dir, stem) = if names_folder {
         (output.clone(), "diagram".to_owned())
     } else {

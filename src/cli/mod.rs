@@ -778,6 +778,12 @@ pub fn run() -> Result<ExitCode> {
                         (10..=1_000_000).contains(&max),
                         "--clouds {max}: expected 10 to 1000000 spheres"
                     );
+                    let largest = 10usize.pow(max.ilog10());
+                    if largest != max {
+                        io::note!(
+                            "note: --clouds {max}: the clouds are powers of ten, so the largest is {largest} spheres"
+                        );
+                    }
                 }
                 if let Some(path) = &chart {
                     check_chart_path(path, &scenes)?;
