@@ -51,7 +51,22 @@ pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonErro
             continue;
         }
         let Some((key, value)) = split_key(line) else {
-            errors.push(err(n, format!("expected `key: value`, got `{line}`")));
+            let (raw, value) = line.split_once(':').map_or((line, ""), |(k, v)| (k.trim(), v.trim()));
+            let lower = raw.to_ascii_lowercase();
+            match lower.as_str() {
+                // Reported, and then taken as meant, so that no second error says it is missing.
+                "title" | "lecture" | "scene" => {
+                    errors.push(err(n, format!("`{raw}`: keys are lower-case: write `{lower}:`")));
+                    let value = value.to_owned();
+                    match lower.as_str() {
+                        "title" => title = Some(value),
+                        "lecture" => lecture = Some(value),
+                        _ => scene = Some(Spanned { value, line: n }),
+                    }
+                }
+                _ => errors
+                    .push(err(n, format!("expected `key: value`, got `{}`", crate::limits::escaped(line)))),
+            }
             continue;
         };
         if let Err(what) = given.once(key, n) {
@@ -203,7 +218,20 @@ fn parse_step(
     let mut i = skip;
     let mut given = Given::default();
     while let Some(&(n, line)) = lines.get(i) {
-        let Some((key, value)) = split_key(line) else { break };
+        let Some((key, value)) = split_key(line) else {
+            // `Pixel: 1, 1` would silently be narration: keys are lower-case.
+            if let Some(key) = line.split_once(':').map(|(k, _)| k.trim())
+                && KEYS.contains(&key.to_ascii_lowercase().as_str())
+            {
+                errors.push(err(
+                    n,
+                    format!("`{key}`: setting keys are lower-case: write `{}:`", key.to_ascii_lowercase()),
+                ));
+                // Given, if misspelt: no second error that the step lacks it.
+                let _ = given.once(&key.to_ascii_lowercase(), n);
+            }
+            break;
+        };
         i += 1;
         if !KEYS.contains(&key) {
             errors.push(err(

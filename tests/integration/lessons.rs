@@ -99,6 +99,12 @@ fn parse_errors_name_the_line() {
         ("---\ntitle: T\nscene: x\n---\n##S\npixel: 1, 1\n", 5, "write `## S` (a space after `##`)"),
         ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n  ## T\n", 7, "is indented"),
         ("---\ntitle: T\nscene: x\n---\n# S\npixel: 1, 1\n", 5, "is a level-1 heading"),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\nPixel: 1, 1\n",
+            6,
+            "`Pixel`: setting keys are lower-case: write `pixel:`",
+        ),
+        ("---\nTitle: T\nscene: x\n---\n## S\npixel: 1, 1\n", 2, "keys are lower-case: write `title:`"),
     ];
     for (src, line, what) in cases {
         let e = Lesson::from_str(src, "lessons/bad.md").unwrap_err();
