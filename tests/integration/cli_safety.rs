@@ -484,43 +484,26 @@ fn study_and_bench_never_write_over_their_inputs() {
         assert!(!text(&o).contains("reference:"), "refused before any work: {}", text(&o));
         assert_eq!(std::fs::read(&file).unwrap(), b"mine");
     }
-    // A reference noisier than what it measures is refused.
-    let o = bin()
-        .arg("study")
-        .arg(scene_path("shadows"))
-        .args(["--spp", "1,16", "--reference-spp", "4", "-o"])
-        .arg(dir.join("r"))
-        .output()
-        .unwrap();
+    // A reference noisier than what it measures is refused, and an equal one too; one only
+    // a little larger is run with a note.
+    let study = |args: &[&str], out: &str| {
+        bin()
+            .arg("study")
+            .arg(scene_path("shadows"))
+            .args(args)
+            .arg("-o")
+            .arg(dir.join(out))
+            .output()
+            .unwrap()
+    };
+    let o = study(&["--spp", "1,16", "--reference-spp", "4"], "r");
     assert!(text(&o).contains("--reference-spp 4: not more samples than --spp 16"), "{}", text(&o));
-    // An equal one too; one only a little larger is run with a note.
-    let o = bin()
-        .arg("study")
-        .arg(scene_path("shadows"))
-        .args(["--spp", "1,4", "--reference-spp", "4", "-o"])
-        .arg(dir.join("r"))
-        .output()
-        .unwrap();
+    let o = study(&["--spp", "1,4", "--reference-spp", "4"], "r");
     assert!(text(&o).contains("--reference-spp 4: not more samples than --spp 4"), "{}", text(&o));
-    let o = bin()
-        .arg("study")
-        .arg(scene_path("shadows"))
-        .args([
-            "--spp",
-            "1,4",
-            "--reference-spp",
-            "8",
-            "--width",
-            "16",
-            "--runs",
-            "1",
-            "--vary",
-            "sampler=random",
-            "-o",
-        ])
-        .arg(dir.join("r8"))
-        .output()
-        .unwrap();
+    let o = study(
+        &["--spp", "1,4", "--reference-spp", "8", "--width", "16", "--runs", "1", "--vary", "sampler=random"],
+        "r8",
+    );
     assert!(o.status.success(), "{}", text(&o));
     assert!(
         text(&o).contains("note: the reference has 8 samples per pixel, less than 4 times --spp 4"),
