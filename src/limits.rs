@@ -455,11 +455,21 @@ pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     }
 }
 
-/// `n` and the noun, plural unless `n` is 1: `1 ray`, `2 rays`.
+/// `n` and the noun, plural unless `n` is 1: `1 ray`, `2 rays`, `3 boxes`.
 #[must_use]
 pub fn counted(n: impl Into<u64>, noun: &str) -> String {
     let n = n.into();
-    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+    format!("{n} {}", noun_for(n, noun))
+}
+
+/// The noun alone, plural unless `n` is 1: `ray`, `rays`, `boxes` (for a list after it).
+#[must_use]
+pub fn noun_for(n: impl Into<u64>, noun: &str) -> String {
+    match n.into() {
+        1 => noun.to_string(),
+        _ if noun.ends_with('x') || noun.ends_with('s') => format!("{noun}es"),
+        _ => format!("{noun}s"),
+    }
 }
 
 /// Which samples a pixel of `count` samples has, for an error about one it lacks.
@@ -519,6 +529,10 @@ mod tests {
         assert_eq!(counted(1u32, "ray"), "1 ray");
         assert_eq!(counted(0u32, "ray"), "0 rays");
         assert_eq!(counted(14u64, "event"), "14 events");
+        assert_eq!(counted(2u32, "box"), "2 boxes");
+        assert_eq!(counted(1u32, "box"), "1 box");
+        assert_eq!(noun_for(3u32, "area light"), "area lights");
+        assert_eq!(noun_for(1u32, "area light"), "area light");
         assert_eq!(sample_range(1), "this pixel has only sample 0 (1 sample per pixel)");
         assert_eq!(sample_range(4), "this pixel has samples 0 to 3 (4 per pixel)");
     }

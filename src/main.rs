@@ -21,8 +21,10 @@ fn main() -> ExitCode {
                     for problem in problems {
                         cli::io::err_line(format_args!("error: {problem}"));
                     }
-                    let count = rayscope::scene::problem_count(problems);
-                    cli::io::err_line(format_args!("{}: {count} problems found", problems[0].file));
+                    cli::io::err_line(format_args!(
+                        "{}",
+                        rayscope::scene::problems_found(&problems[0].file, problems)
+                    ));
                 }
                 _ => cli::io::err_line(format_args!("error: {err:#}")),
             }

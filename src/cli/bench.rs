@@ -166,18 +166,16 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
             std::hint::black_box(trace_pixel(scene, width / 2, height / 2)?);
         }
         let trace_us = start.elapsed().as_secs_f64() / f64::from(trace_runs) * 1e6;
-        status.suspend(|| {
-            outln!(
-                "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
-                scene.name,
-                r.stats.total(),
-                rays / t1 / 1e6,
-                rays / tn / 1e6,
-                t1 / tn,
-                td / t1,
-                trace_us
-            )
-        })?;
+        status.line(format_args!(
+            "| {} | {} | {:.2} | {:.2} | {:.2}x | {:.3} | {:.0} µs |",
+            scene.name,
+            r.stats.total(),
+            rays / t1 / 1e6,
+            rays / tn / 1e6,
+            t1 / tn,
+            td / t1,
+            trace_us
+        ))?;
     }
     acceleration(&loaded, runs, &many, &status)?;
     match spp {
@@ -199,13 +197,10 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
 /// draw its last step at a typical panel size) and a full progressive render (every pass,
 /// coarse to fine) of each scene at 800x600.
 fn app_figures(scenes: &[Scene], status: &Status) -> Result<()> {
-    status.suspend(|| -> Result<()> {
-        outln!(
-            "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |"
-        )?;
-        outln!("|---|---:|---:|")?;
-        Ok(())
-    })?;
+    status.lines(&[
+"| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |",
+"|---|---:|---:|",
+])?;
     for scene in scenes {
         status.set(format!("{}: a click and a progressive render in the app", scene.name));
         let full = scene.clone().with_image_size(800, 600);
@@ -233,21 +228,23 @@ fn app_figures(scenes: &[Scene], status: &Status) -> Result<()> {
             })
             .skip(1)
             .collect();
-        status.suspend(|| {
-            outln!("| {} | {:.2} ms | {:.0} ms |", scene.name, median(click) * 1e3, median(passes) * 1e3)
-        })?;
+        status.line(format_args!(
+            "| {} | {:.2} ms | {:.0} ms |",
+            scene.name,
+            median(click) * 1e3,
+            median(passes) * 1e3
+        ))?;
     }
     Ok(())
 }
 
 /// Drawing the last step of the centre pixel's diagram at 1280x800 on one thread.
 fn diagram_figures(scenes: &[Scene], width: u32, height: u32, status: &Status) -> Result<()> {
-    status.suspend(|| -> Result<()> {
-        outln!("")?;
-        outln!("| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |")?;
-        outln!("|---|---:|")?;
-        Ok(())
-    })?;
+    status.lines(&[
+        "",
+        "| scene | diagram step, 1280x800, labels (median of 20, 1 thread) |",
+        "|---|---:|",
+    ])?;
     for scene in scenes {
         status.set(format!("{}: drawing a diagram step", scene.name));
         let trace = trace_pixel(scene, width / 2, height / 2)?;
@@ -260,21 +257,16 @@ fn diagram_figures(scenes: &[Scene], width: u32, height: u32, status: &Status) -
             })
             .skip(1)
             .collect();
-        status.suspend(|| outln!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3))?;
+        status.line(format_args!("| {} | {:.2} ms |", scene.name, median(samples) * 1e3))?;
     }
-    status.suspend(|| outln!(""))?;
+    status.line(format_args!(""))?;
     Ok(())
 }
 
 /// How render time grows with samples per pixel: the time at N samples over N times the
 /// time at one (1.00 is exactly linear), all threads.
 fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status: &Status) -> Result<()> {
-    status.suspend(|| -> Result<()> {
-        outln!("")?;
-        outln!("| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |")?;
-        outln!("|---|---:|---:|---:|")?;
-        Ok(())
-    })?;
+    status.lines(&["", "| scene | t(1 spp) | t(4)/(4·t(1)) | t(16)/(16·t(1)) |", "|---|---:|---:|---:|"])?;
     for scene in scenes {
         let at = |n: u32| {
             let mut s = scene.clone();
@@ -283,15 +275,13 @@ fn linearity(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status: &S
         };
         status.set(format!("{}: 1, 4 and 16 samples per pixel", scene.name));
         let (t1, t4, t16) = (at(1), at(4), at(16));
-        status.suspend(|| {
-            outln!(
-                "| {} | {:.0} ms | {:.2} | {:.2} |",
-                scene.name,
-                t1 * 1e3,
-                t4 / (4.0 * t1),
-                t16 / (16.0 * t1)
-            )
-        })?;
+        status.line(format_args!(
+            "| {} | {:.0} ms | {:.2} | {:.2} |",
+            scene.name,
+            t1 * 1e3,
+            t4 / (4.0 * t1),
+            t16 / (16.0 * t1)
+        ))?;
     }
     Ok(())
 }
@@ -344,9 +334,18 @@ pub fn accel(
             };
             // Each structure alternates with the baseline, so that the ratio compares runs
             // made under the same load.
+            // The baseline itself is timed alone: against itself it would show only noise.
             let render = |s: &Scene| render_with(s, || NoObserver, &|| {});
-            let (t1, ratio_1, r) = one.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
-            let (tn, ratio_n, _) = many.install(|| paired(k_runs, || render(&bvh), || render(&scene)));
+            let measure = |pool: &rayon::ThreadPool| {
+                if kind == AccelKind::Bvh {
+                    let (t, r) = pool.install(|| time(k_runs, || render(&scene)));
+                    (t, 1.0, r)
+                } else {
+                    pool.install(|| paired(k_runs, || render(&bvh), || render(&scene)))
+                }
+            };
+            let (t1, ratio_1, r) = measure(&one);
+            let (tn, ratio_n, _) = measure(&many);
             anyhow::ensure!(
                 r.image == reference.image,
                 "{}: --accel {} gives another image than bvh (a bug: please report it)",
@@ -360,24 +359,21 @@ pub fn accel(
                 AccelKind::Auto => format!("auto ({})", scene.acceleration.kind().name()),
                 k => k.name().to_owned(),
             };
-            // The baseline against itself would show only the noise between its runs.
             let (vs_1, vs_n) = if kind == AccelKind::Bvh {
                 ("1 (baseline)".to_owned(), "1 (baseline)".to_owned())
             } else {
                 (format!("{ratio_1:.2}x"), format!("{ratio_n:.2}x"))
             };
-            status.suspend(|| {
-                outln!(
-                    "| {} | {} | {name} | {:.1} ms | {:.0} KiB | {:.1} | {:.2} | {:.2} | {vs_1} | {vs_n} |",
-                    scene.name,
-                    scene.objects.len(),
-                    build * 1e3,
-                    scene.acceleration.memory() as f64 / 1024.0,
-                    tests / rays.max(1.0),
-                    rays / t1 / 1e6,
-                    rays / tn / 1e6,
-                )
-            })?;
+            status.line(format_args!(
+                "| {} | {} | {name} | {:.1} ms | {:.0} KiB | {:.1} | {:.2} | {:.2} | {vs_1} | {vs_n} |",
+                scene.name,
+                scene.objects.len(),
+                build * 1e3,
+                scene.acceleration.memory() as f64 / 1024.0,
+                tests / rays.max(1.0),
+                rays / t1 / 1e6,
+                rays / tn / 1e6,
+            ))?;
         }
     }
     drop(status);
@@ -397,12 +393,11 @@ fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status:
     if accelerated.is_empty() {
         return Ok(());
     }
-    status.suspend(|| -> Result<()> {
-        outln!("")?;
-        outln!("| scene | objects | accel | Mrays/s, with it | Mrays/s, every object | speed-up |")?;
-        outln!("|---|---:|---|---:|---:|---:|")?;
-        Ok(())
-    })?;
+    status.lines(&[
+        "",
+        "| scene | objects | accel | Mrays/s, with it | Mrays/s, every object | speed-up |",
+        "|---|---:|---|---:|---:|---:|",
+    ])?;
     let mut smaller = false;
     for scene in accelerated {
         status.set(format!("{}: with {}", scene.name, scene.acceleration.kind().name()));
@@ -419,17 +414,15 @@ fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status:
             smaller = true;
             format!(" (at {w}x{h})")
         };
-        status.suspend(|| {
-            outln!(
-                "| {} | {} | {} | {:.2} | {:.3}{at} | {:.1}x |",
-                scene.name,
-                scene.objects.len(),
-                scene.acceleration.kind().name(),
-                with_it,
-                every,
-                with_it / every.max(f64::MIN_POSITIVE)
-            )
-        })?;
+        status.line(format_args!(
+            "| {} | {} | {} | {:.2} | {:.3}{at} | {:.1}x |",
+            scene.name,
+            scene.objects.len(),
+            scene.acceleration.kind().name(),
+            with_it,
+            every,
+            with_it / every.max(f64::MIN_POSITIVE)
+        ))?;
     }
     if smaller {
         status.bar.finish_and_clear();
@@ -489,9 +482,14 @@ impl Status {
         self.bar.reset_elapsed();
     }
 
-    /// Runs `f` (which prints a table row) with the spinner line cleared.
-    fn suspend<R>(&self, f: impl FnOnce() -> R) -> R {
-        self.bar.suspend(f)
+    /// Prints a line of the table to standard output, with the spinner cleared first.
+    fn line(&self, args: std::fmt::Arguments<'_>) -> Result<()> {
+        self.bar.suspend(|| super::io::out_line(args))
+    }
+
+    /// Prints several lines, as [`Status::line`].
+    fn lines(&self, lines: &[&str]) -> Result<()> {
+        self.bar.suspend(|| lines.iter().try_for_each(|l| super::io::out_line(format_args!("{l}"))))
     }
 }
 

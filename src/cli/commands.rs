@@ -243,16 +243,13 @@ fn sample_of(trace: &rayscope::raytree::PixelTrace, k: usize) -> Result<&rayscop
 /// For an adaptive pixel that took fewer samples than its limit, why: the range of samples
 /// is then this pixel's, not the scene's.
 fn stopped_early(trace: &rayscope::raytree::PixelTrace) -> Option<String> {
-    use rayscope::sampling::adaptive::SampleStop;
     match &trace.sampling {
-        Some(a) if a.samples < a.limit && !trace.samples.is_empty() => {
-            let why = match a.stop {
-                SampleStop::Converged => "its error reached the tolerance",
-                SampleStop::RayBudget => "its ray budget ran out",
-                SampleStop::SampleLimit => "it reached its limit",
-            };
-            Some(format!("adaptive sampling stopped it after {} of up to {}: {why}", a.samples, a.limit))
-        }
+        Some(a) if a.samples < a.limit && !trace.samples.is_empty() => Some(format!(
+            "adaptive sampling stopped it after {} of up to {}: {}",
+            a.samples,
+            a.limit,
+            a.why_stopped()
+        )),
         _ => None,
     }
 }
@@ -304,8 +301,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
             for d in &diagnostics {
                 note!("error: {d}");
             }
-            let count = rayscope::scene::problem_count(&diagnostics);
-            note!("{}: {count} problem{} found", rayscope::limits::shown_path(path), plural(count));
+            note!("{}", rayscope::scene::problems_found(&rayscope::limits::shown_path(path), &diagnostics));
             Ok(ExitCode::FAILURE)
         }
         Err(e) => Err(e.into()),
@@ -331,8 +327,8 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         let n = tree.rays.len();
         anyhow::ensure!(
             ray < n,
-            "--structure {ray}: the tree has {n} ray{}, 0 to {}",
-            plural(n),
+            "--structure {ray}: the tree has {}, 0 to {}",
+            rayscope::limits::counted(n as u64, "ray"),
             n.saturating_sub(1)
         );
     }
@@ -444,8 +440,3 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
 
 /// More steps than this get a note before `--all-steps` starts on them.
 const LONG_STEP_SET: usize = 2000;
-
-/// "s" unless `n` is 1.
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
-}

@@ -28,10 +28,10 @@ pub fn list(target: &Path) -> Result<ExitCode> {
             Ok(lesson) => {
                 let n = lesson.len();
                 outln!(
-                    "{}  {}  ({n} step{})",
+                    "{}  {}  ({})",
                     rayscope::limits::shown_path(file),
                     lesson.title,
-                    if n == 1 { "" } else { "s" }
+                    rayscope::limits::counted(n as u64, "step")
                 )?;
             }
             Err(e) => {
@@ -83,7 +83,7 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
         }
         failing += usize::from(problems > before);
     }
-    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    let plural = |n: usize, word: &str| rayscope::limits::counted(n as u64, word);
     if problems > 0 {
         let lessons = if failing == files.len() {
             plural(files.len(), "lesson")

@@ -429,3 +429,33 @@ pub(super) fn draw(
     }
     Some(Drawing { pixmap: c.pixmap, rays: drawn, content, scale: frame.scale, frame })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{BACKGROUND, Canvas, caption_lines};
+
+    #[test]
+    fn a_caption_takes_one_line_when_it_fits_and_breaks_at_a_space_when_not() {
+        let c = Canvas::new(200, 100, BACKGROUND).expect("a canvas");
+        let short = "Step 1/4: the primary ray";
+        let width = c.measure(short, 14.0).0;
+        assert_eq!(caption_lines(&c, short, 14.0, width + 1.0), vec![short.to_string()]);
+        // Too long for one line: the first line is the longest run of whole words that fits,
+        // and the rest is the second.
+        let long = "Step 1/4: the primary ray leaves the eye";
+        let max = c.measure(short, 14.0).0 + 1.0;
+        let lines = caption_lines(&c, long, 14.0, max);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert_eq!(lines[0], short);
+        assert!(lines.iter().all(|l| c.measure(l, 14.0).0 <= max), "{lines:?}");
+        assert_eq!(format!("{} {}", lines[0], lines[1]), long);
+        // Even two lines cannot hold it: the second is cut short with an ellipsis.
+        let lines = caption_lines(&c, &format!("{long} {long} {long}"), 14.0, max);
+        assert_eq!(lines.len(), 2);
+        assert!(lines[1].ends_with('…'), "{lines:?}");
+        // No space that fits: one line, cut short.
+        let lines = caption_lines(&c, "Supercalifragilisticexpialidocious-and-more", 14.0, 60.0);
+        assert_eq!(lines.len(), 1);
+        assert!(lines[0].ends_with('…') && c.measure(&lines[0], 14.0).0 <= 60.0, "{lines:?}");
+    }
+}

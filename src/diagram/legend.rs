@@ -276,7 +276,63 @@ fn trim(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::nice_length;
+    use super::{Keep, LEGEND_CORNERS, corner, nice_length};
+    use glam::DVec2;
+
+    /// A 400 × 300 area; a 100 × 80 box; the corners are then at x 8 or 292, y 8 or 212.
+    fn place(points: &[DVec2], along: &[DVec2], outlines: &[DVec2]) -> (f64, f64) {
+        let r = corner(
+            (0.0, 0.0, 400.0, 300.0),
+            100.0,
+            80.0,
+            Keep { points, along, outlines },
+            None,
+            LEGEND_CORNERS,
+        );
+        (r.0, r.1)
+    }
+
+    #[test]
+    fn the_legend_takes_the_first_corner_that_hides_nothing() {
+        assert_eq!(place(&[], &[], &[]), (8.0, 8.0));
+        // Something in the top-left: the top-right is next.
+        assert_eq!(place(&[DVec2::new(50.0, 50.0)], &[], &[]), (292.0, 8.0));
+    }
+
+    #[test]
+    fn the_legend_hides_rays_before_hits_and_outlines_before_rays() {
+        let top_left = DVec2::new(50.0, 50.0);
+        let top_right = DVec2::new(350.0, 50.0);
+        let bottom_left = DVec2::new(50.0, 250.0);
+        let bottom_right = DVec2::new(350.0, 250.0);
+        // A hit in every corner but the bottom-right, and a ray through the bottom-right:
+        // the ray is covered rather than a hit.
+        let hits = [top_left, top_right, bottom_left];
+        assert_eq!(place(&hits, &[bottom_right, bottom_right], &[]), (292.0, 212.0));
+        // Rays through the top corners, outlines in the bottom-left and ten of them in the
+        // bottom-right: the fewest outline points are covered, in the bottom-left.
+        let rays = [top_left, top_right];
+        assert_eq!(place(&[], &rays, &[bottom_left, bottom_right, bottom_right]), (8.0, 212.0));
+        // Outline points never outweigh a ray point: one ray point in the top-left and two
+        // in every other corner, so the top-left is taken, fifty outline points and all.
+        let along = [top_left, top_right, top_right, bottom_left, bottom_left, bottom_right, bottom_right];
+        let outlines = [top_left; 50];
+        assert_eq!(place(&[], &along, &outlines), (8.0, 8.0));
+    }
+
+    #[test]
+    fn a_taken_area_is_never_covered() {
+        let taken = Some((0.0, 0.0, 200.0, 150.0));
+        let r = corner(
+            (0.0, 0.0, 400.0, 300.0),
+            100.0,
+            80.0,
+            Keep { points: &[], along: &[], outlines: &[] },
+            taken,
+            LEGEND_CORNERS,
+        );
+        assert_eq!((r.0, r.1), (292.0, 8.0));
+    }
 
     #[test]
     fn scale_bar_lengths_are_round() {

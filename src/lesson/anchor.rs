@@ -112,11 +112,7 @@ impl Anchor {
             if n < tree.rays.len() {
                 Ok(())
             } else {
-                Err(format!(
-                    "the tree has {} ray{}",
-                    tree.rays.len(),
-                    if tree.rays.len() == 1 { "" } else { "s" }
-                ))
+                Err(format!("the tree has {}", crate::limits::counted(tree.rays.len() as u64, "ray")))
             }
         };
         let found = match self {

@@ -122,7 +122,7 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
         ["ray", n, field @ ..] => {
             let id = n.parse::<usize>().map_err(|_| format!("`{n}` is not a ray number"))?;
             let ray = tree.rays.get(id).ok_or_else(|| {
-                format!("the tree has {} ray{}", tree.rays.len(), if tree.rays.len() == 1 { "" } else { "s" })
+                format!("the tree has {}", crate::limits::counted(tree.rays.len() as u64, "ray"))
             })?;
             ray_value(ray, field, s.scene)?
         }

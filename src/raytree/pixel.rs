@@ -2,7 +2,7 @@
 
 use super::RayTree;
 use crate::Color;
-use crate::sampling::{SampleStop, Sampler};
+use crate::sampling::Sampler;
 use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
@@ -126,11 +126,7 @@ impl PixelTrace {
                 let lights = if s.sample.light_points.is_empty() {
                     String::new()
                 } else {
-                    format!(
-                        "  {} light point{}",
-                        s.sample.light_points.len(),
-                        if s.sample.light_points.len() == 1 { "" } else { "s" }
-                    )
+                    format!("  {}", crate::limits::counted(s.sample.light_points.len() as u64, "light point"))
                 };
                 out.push_str(&format!(
                     "  sample {:>3} at ({:.3}, {:.3}){lens}{time}{lights}: color ({:.4}, {:.4}, {:.4}), {}\n",
@@ -155,19 +151,7 @@ impl PixelTrace {
             ));
         }
         if let Some(a) = &self.sampling {
-            let error = a.std_error.map_or("not estimated".to_string(), |e| format!("{e:.5}"));
-            let why = match a.stop {
-                SampleStop::Converged => {
-                    format!("its standard error {error} reached the tolerance {}", a.tolerance)
-                }
-                SampleStop::SampleLimit => {
-                    format!(
-                        "it reached the sample limit with standard error {error} (tolerance {})",
-                        a.tolerance
-                    )
-                }
-                SampleStop::RayBudget => format!("its ray budget ran out (standard error {error})"),
-            };
+            let why = a.why_stopped();
             out.push_str(&format!(
                 "adaptive sampling: {} of at most {} samples (at least {}); stopped because {why}\n",
                 a.samples, a.limit, a.min_samples

@@ -147,6 +147,27 @@ pub struct PixelSampling {
     pub min_samples: u32,
 }
 
+impl PixelSampling {
+    /// Why the pixel stopped, in words: `its standard error 0.00412 reached the tolerance
+    /// 0.005`.
+    #[must_use]
+    pub fn why_stopped(&self) -> String {
+        let error = self.std_error.map_or("not estimated".to_string(), |e| format!("{e:.5}"));
+        match self.stop {
+            SampleStop::Converged => {
+                format!("its standard error {error} reached the tolerance {}", self.tolerance)
+            }
+            SampleStop::SampleLimit => {
+                format!(
+                    "it reached the sample limit with standard error {error} (tolerance {})",
+                    self.tolerance
+                )
+            }
+            SampleStop::RayBudget => format!("its ray budget ran out (standard error {error})"),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -268,6 +268,13 @@ impl Meshes {
             Ok(mesh) => mesh,
             Err(message) => return ck.error(&file_path, message),
         };
+        if let Some(unknown) = &source.unknown {
+            ck.warnings.push(Problem {
+                path: file_path.clone(),
+                message: unknown.warning(&shorten(file)),
+                first: None,
+            });
+        }
         if mesh.degenerate > 0 {
             let total = mesh.degenerate + mesh.triangles.len();
             ck.warnings.push(Problem {
@@ -490,7 +497,7 @@ fn rect(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> LightArea {
 }
 
 /// The fields each shape type takes; the others are refused, naming the type.
-fn fields_of(kind: ShapeKind) -> &'static [&'static str] {
+pub(super) fn fields_of(kind: ShapeKind) -> &'static [&'static str] {
     match kind {
         ShapeKind::Sphere => &["center", "radius", "center_end"],
         ShapeKind::Plane => &["point", "normal"],
@@ -500,7 +507,7 @@ fn fields_of(kind: ShapeKind) -> &'static [&'static str] {
     }
 }
 
-fn kind_name(kind: ShapeKind) -> &'static str {
+pub(super) fn kind_name(kind: ShapeKind) -> &'static str {
     match kind {
         ShapeKind::Sphere => "sphere",
         ShapeKind::Plane => "plane",

@@ -9,6 +9,7 @@
 use super::Scene;
 use crate::accel::{AccelKind, BVH_THRESHOLD};
 use crate::geometry::Shape;
+use crate::limits;
 
 /// One decision: what was chosen, and the reason.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -34,7 +35,10 @@ impl Scene {
         }
         let moving = self.objects.iter().filter(|o| matches!(o.shape, Shape::MovingSphere(_))).count();
         if self.camera.has_shutter() && moving > 0 {
-            dims.push(format!("shutter time (motion blur of {moving} moving sphere{})", plural(moving)));
+            dims.push(format!(
+                "shutter time (motion blur of {})",
+                limits::counted(moving as u64, "moving sphere")
+            ));
         }
         let area: Vec<String> = self
             .lights
@@ -45,14 +49,17 @@ impl Scene {
             .collect();
         if !area.is_empty() {
             dims.push(format!(
-                "points on area light{} {} (soft shadows)",
-                plural(area.len()),
+                "points on {} {} (soft shadows)",
+                limits::noun_for(area.len() as u64, "area light"),
                 area.join(", ")
             ));
         }
         let glossy = self.materials.iter().filter(|m| m.roughness > 0.0 && m.reflective > 0.0).count();
         if glossy > 0 && self.settings.max_depth > 0 {
-            dims.push(format!("glossy directions ({glossy} rough reflective material{})", plural(glossy)));
+            dims.push(format!(
+                "glossy directions ({})",
+                limits::counted(glossy as u64, "rough reflective material")
+            ));
         }
         dims
     }
@@ -67,9 +74,9 @@ impl Scene {
         let why = if asked == AccelKind::Auto {
             if used == AccelKind::None {
                 format!(
-                    "auto: {bounded} bounded object{} is under {BVH_THRESHOLD}, so testing each one costs \
+                    "auto: {} is under {BVH_THRESHOLD}, so testing each one costs \
                      less than walking a hierarchy",
-                    plural(bounded)
+                    limits::counted(bounded as u64, "bounded object")
                 )
             } else {
                 format!(
@@ -160,8 +167,4 @@ impl Scene {
 /// The name a value has in scene files.
 fn serde_name(v: &impl serde::Serialize) -> String {
     serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }

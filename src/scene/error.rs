@@ -48,6 +48,13 @@ pub fn problem_count(diagnostics: &[Diagnostic]) -> usize {
     }
 }
 
+/// The line after a list of problems: `scene.json: 3 problems found`, with the count of
+/// [`problem_count`] (`file` as it should be shown).
+#[must_use]
+pub fn problems_found(file: &str, diagnostics: &[Diagnostic]) -> String {
+    format!("{file}: {} found", crate::limits::counted(problem_count(diagnostics) as u64, "problem"))
+}
+
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

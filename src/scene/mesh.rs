@@ -82,6 +82,39 @@ pub(crate) struct ObjSource {
     text: String,
     /// The triangles its faces make.
     pub triangles: usize,
+    /// Lines that start with a word that is no OBJ statement rayscope knows (a typo such
+    /// as `vv`, or a free-form curve or surface): how many, and the first one's number and
+    /// word. `tobj` would skip them without a word.
+    pub unknown: Option<Unknown>,
+}
+
+/// Lines of an OBJ file that were skipped because their first word is not an OBJ statement
+/// rayscope reads or knowingly ignores.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Unknown {
+    /// How many such lines.
+    pub lines: usize,
+    /// The first one's number (from 1).
+    pub first_line: usize,
+    /// Its first word.
+    pub word: String,
+}
+
+impl Unknown {
+    /// The warning, naming the mesh file as `file`.
+    pub fn warning(&self, file: &str) -> String {
+        let skipped = match self.lines {
+            1 => "it was skipped".to_owned(),
+            n => format!("it and {} more like it were skipped", n - 1),
+        };
+        format!(
+            "line {} of {file} starts with `{}`, which is no OBJ statement rayscope reads; {skipped} \
+             (rayscope reads `v` and `f`, and knowingly skips `vt`, `vn`, `vp`, `l`, `p`, `o`, `g`, `s`, \
+             `mtllib` and `usemtl`)",
+            self.first_line,
+            crate::limits::escaped(&shorten(&self.word))
+        )
+    }
 }
 
 /// A mesh's triangles in scene coordinates.
@@ -97,6 +130,21 @@ pub(crate) struct Mesh {
 /// The lines `tobj` is given; the others are blanked.
 fn used(first_word: Option<&str>) -> bool {
     !matches!(first_word, Some("vt" | "vn" | "vp" | "l" | "p" | "mtllib" | "usemtl"))
+}
+
+/// Whether `tobj` reads, or knowingly skips, lines starting with `first_word` (a comment or a
+/// blank line included).
+fn known(first_word: Option<&str>) -> bool {
+    match first_word {
+        None => true,
+        Some(w) => {
+            w.starts_with('#')
+                || matches!(
+                    w,
+                    "v" | "vt" | "vn" | "vp" | "f" | "l" | "p" | "o" | "g" | "s" | "mtllib" | "usemtl"
+                )
+        }
+    }
 }
 
 /// Counts the words of a line after its first.
@@ -116,8 +164,18 @@ impl ObjSource {
         let raw = String::from_utf8_lossy(&bytes);
         let mut text = String::with_capacity(raw.len());
         let mut triangles = 0usize;
+        let mut unknown: Option<Unknown> = None;
         for (i, line) in raw.split('\n').enumerate() {
             let first = line.split_whitespace().next();
+            if !known(first) {
+                match &mut unknown {
+                    Some(u) => u.lines += 1,
+                    None => {
+                        let word = first.unwrap_or_default().to_owned();
+                        unknown = Some(Unknown { lines: 1, first_line: i + 1, word });
+                    }
+                }
+            }
             if used(first) {
                 text.push_str(line);
                 if first == Some("f") {
@@ -133,7 +191,7 @@ impl ObjSource {
             }
             text.push('\n');
         }
-        Ok(ObjSource { name, text, triangles })
+        Ok(ObjSource { name, text, triangles, unknown })
     }
 
     /// Loads the faces and places them with `transform`. Zero-area triangles are counted
@@ -381,6 +439,27 @@ mod tests {
         assert_eq!(x_then_y.apply(DVec3::Y), DVec3::X);
         assert_eq!(sin_cos_degrees(-90.0), (-1.0, 0.0));
         assert!(!t.mirrors() && Transform { scale: DVec3::new(1.0, -1.0, 1.0), ..t }.mirrors());
+    }
+
+    #[test]
+    fn lines_tobj_would_skip_without_a_word_are_counted() {
+        let dir = std::env::temp_dir().join(format!("rayscope-obj-unknown-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a temporary folder");
+        let file = dir.join("typo.obj");
+        let text = "# a comment\nv 0 0 0\nvv 1 0 0\nv 1 0 0\nv 0 1 0\n\no part\ng group\ns off\n\
+                    vt 0 0\nvn 0 0 1\ncurv 0 1 1 2\nf 1 2 3\n";
+        std::fs::write(&file, text).expect("written");
+        let source = ObjSource::read(&file).expect("read");
+        std::fs::remove_dir_all(&dir).ok();
+        let unknown = source.unknown.expect("two unknown lines");
+        assert_eq!(unknown, Unknown { lines: 2, first_line: 3, word: "vv".into() });
+        let warning = unknown.warning("typo.obj");
+        assert!(warning.starts_with("line 3 of typo.obj starts with `vv`"), "{warning}");
+        assert!(warning.contains("; it and 1 more like it were skipped"), "{warning}");
+        let one = Unknown { lines: 1, first_line: 7, word: "\u{feff}v".into() }.warning("bom.obj");
+        assert!(one.contains("; it was skipped") && !one.contains('\u{feff}'), "{one}");
+        assert!(known(Some("#no space")) && known(None) && known(Some("usemtl")));
+        assert!(!known(Some("V")) && !known(Some("cstype")));
     }
 
     #[test]

@@ -24,7 +24,7 @@ mod mesh;
 pub mod spec;
 mod unused;
 
-pub use error::{Diagnostic, SceneError, problem_count};
+pub use error::{Diagnostic, SceneError, problem_count, problems_found};
 pub use file::read_regular_file;
 pub use spec::SceneSpec;
 
@@ -365,23 +365,19 @@ impl Scene {
         for o in &self.objects {
             *counts.entry(o.shape.type_name()).or_default() += 1;
         }
-        let kinds: Vec<String> =
-            counts.iter().map(|(k, n)| format!("{n} {k}{}", if *n == 1 { "" } else { plural(k) })).collect();
+        let kinds: Vec<String> = counts.iter().map(|(k, n)| limits::counted(*n as u64, k)).collect();
         let (reflective, transparent) = self.materials.iter().fold((0, 0), |(r, t), m| {
             (r + usize::from(m.reflective > 0.0), t + usize::from(m.transparency > 0.0))
         });
         format!(
-            "'{}': {}x{} image, {} light{}, {} object{} ({}), {} material{} ({} reflective, {} transparent), max_depth {}",
+            "'{}': {}x{} image, {}, {} ({}), {} ({} reflective, {} transparent), max_depth {}",
             self.name,
             self.camera.width,
             self.camera.height,
-            self.lights.len(),
-            if self.lights.len() == 1 { "" } else { "s" },
-            self.objects.len(),
-            if self.objects.len() == 1 { "" } else { "s" },
+            limits::counted(self.lights.len() as u64, "light"),
+            limits::counted(self.objects.len() as u64, "object"),
             if kinds.is_empty() { "none".into() } else { kinds.join(", ") },
-            self.materials.len(),
-            if self.materials.len() == 1 { "" } else { "s" },
+            limits::counted(self.materials.len() as u64, "material"),
             reflective,
             transparent,
             self.settings.max_depth,
@@ -393,10 +389,6 @@ impl Scene {
 #[inline]
 fn within_reach(ray: &Ray) -> Ray {
     Ray { t_max: ray.t_max.min(limits::MAX_RAY_DISTANCE), ..*ray }
-}
-
-fn plural(kind: &str) -> &'static str {
-    if kind.ends_with('x') { "es" } else { "s" }
 }
 
 /// Deserialises, keeping the JSON path and position of the first error.
@@ -431,7 +423,7 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
-            _ => tidy(&message),
+            _ => tidy(&for_object_type(&message, &path, serde_json::from_str(src).ok().as_ref())),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
         let (mut all, hidden) = other_type_errors(src, file, &first);
@@ -465,7 +457,8 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
 /// (locating scans the source); the second value is how many more there are.
 fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnostic>, usize) {
     use serde_json::{Map, Value};
-    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return (Vec::new(), 0) };
+    let Ok(whole) = serde_json::from_str::<Value>(src) else { return (Vec::new(), 0) };
+    let Value::Object(root) = whole.clone() else { return (Vec::new(), 0) };
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut hidden = 0;
     let mut probe = |value: Value, index: Option<usize>| {
@@ -489,7 +482,7 @@ fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnost
             line,
             column,
             path: shown,
-            message: tidy(&e.into_inner().to_string()),
+            message: tidy(&for_object_type(&e.into_inner().to_string(), &path, Some(&whole))),
         });
     };
     let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
@@ -509,6 +502,30 @@ fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnost
         }
     }
     (out, hidden)
+}
+
+/// serde's `unknown field` of an object lists the fields of every object type, as one Rust
+/// type holds them all: this keeps those of the object's own `type` (with the fields every
+/// object has), so that the list, and the "did you mean" chosen from it, fit the object.
+/// Any other message, or an object whose type cannot be read, is left as it is.
+fn for_object_type(message: &str, path: &JsonPath, root: Option<&serde_json::Value>) -> String {
+    const EXPECTED: &str = ", expected one of ";
+    let (Some(root), [Segment::Key(list), Segment::Index(i), Segment::Key(_)]) = (root, path.0.as_slice())
+    else {
+        return message.to_owned();
+    };
+    let (Some(at), true, "objects") =
+        (message.find(EXPECTED), message.starts_with("unknown field `"), list.as_str())
+    else {
+        return message.to_owned();
+    };
+    let kind = root.get("objects").and_then(|o| o.get(*i)).and_then(|o| o.get("type")).cloned();
+    let Some(kind) = kind.and_then(|k| serde_json::from_value::<spec::ShapeKind>(k).ok()) else {
+        return message.to_owned();
+    };
+    let fields: Vec<String> =
+        ["type", "name", "material"].iter().chain(build::fields_of(kind)).map(|f| format!("`{f}`")).collect();
+    format!("{}{EXPECTED}{} (the fields of a {})", &message[..at], fields.join(", "), build::kind_name(kind))
 }
 
 /// A serde message with what it echoes from the file made short: numbers between

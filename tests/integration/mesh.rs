@@ -255,19 +255,29 @@ fn a_mesh_renders_the_same_image_as_its_triangles_written_out() {
     assert!(hit.object.name.as_deref().is_some_and(|n| n.starts_with("mesh[")), "{hit:?}");
 }
 
-#[test]
-fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
-    let dir = temp_dir("degenerate");
-    // One good triangle, a zero-area one (three points on a line) and one with a repeated vertex.
-    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 3 3 1\nf 2 3 1\n";
-    let path = write_scene(&dir, obj, r#"{ "type": "mesh", "name": "m", "file": "model.obj" }"#);
-    let scene = load(&path);
-    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
-    assert_eq!(names, ["m[0]", "m[3]"], "the triangles keep their numbers in the file");
-    // (The shared scene's unused "glass" material gets its own warning.)
+/// The shared scene with one mesh named `m` of the OBJ text `obj`, loaded.
+fn mesh_named_m(name: &str, obj: &str) -> Scene {
+    load(&write_scene(&temp_dir(name), obj, r#"{ "type": "mesh", "name": "m", "file": "model.obj" }"#))
+}
+
+/// The one warning about the scene's objects (the shared scene's unused "glass" material
+/// gets a warning of its own, which is left out).
+fn the_mesh_warning(scene: &Scene) -> String {
     let mesh: Vec<_> = scene.warnings.iter().filter(|w| w.path.starts_with("objects")).collect();
     assert_eq!(mesh.len(), 1, "{:?}", scene.warnings);
-    let w = mesh[0].to_string();
+    mesh[0].to_string()
+}
+
+#[test]
+fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
+    // One good triangle, a zero-area one (three points on a line) and one with a repeated vertex.
+    let scene = mesh_named_m(
+        "degenerate",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 3 3 1\nf 2 3 1\n",
+    );
+    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
+    assert_eq!(names, ["m[0]", "m[3]"], "the triangles keep their numbers in the file");
+    let w = the_mesh_warning(&scene);
     assert!(
         w.contains(
             "scene.json: line 9, column 1: objects[0]: 2 of the 4 triangles of model.obj are degenerate"
@@ -282,6 +292,23 @@ fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
         r#"{ "type": "mesh", "file": "model.obj" }"#,
     );
     assert!(e.ends_with("its one triangle has zero area once placed"), "{e}");
+}
+
+#[test]
+fn lines_that_are_no_obj_statement_are_skipped_with_one_warning_naming_the_first() {
+    let scene = mesh_named_m("unknown-statement", "v 0 0 0\nvv 1 0 0\nv 1 0 0\nv 0 1 0\nvx 9 9 9\nf 1 2 3\n");
+    assert_eq!(vertices(&scene, 0), [DVec3::ZERO, DVec3::X, DVec3::Y]);
+    let w = the_mesh_warning(&scene);
+    assert!(w.contains("objects[0].file: line 2 of model.obj starts with `vv`"), "{w}");
+    assert!(w.contains("it and 1 more like it were skipped"), "{w}");
+    // A file of nothing but known statements has no such warning.
+    let clean = write_scene(
+        &temp_dir("known-statements"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\ng x\nf 1 2 3\n",
+        r#"{ "type": "mesh", "file": "model.obj" }"#,
+    );
+    let scene = load(&clean);
+    assert!(scene.warnings.iter().all(|w| !w.path.starts_with("objects")), "{:?}", scene.warnings);
 }
 
 #[test]

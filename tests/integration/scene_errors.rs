@@ -42,6 +42,30 @@ fn an_unknown_field_is_an_error_not_a_silent_default() {
 }
 
 #[test]
+fn an_unknown_field_of_an_object_lists_the_fields_of_its_own_type() {
+    let src = SPHERES.replace("\"radius\": -1", "\"radiuss\": 1");
+    let e = errors(&src);
+    assert!(
+        e[0].contains(
+            "expected one of `type`, `name`, `material`, `center`, `radius`, `center_end` (the fields of a sphere)"
+        ),
+        "{}",
+        e[0]
+    );
+    // A plane's list has no radius, and so no "did you mean" either.
+    let plane = r#"{ "objects": [ { "type": "plane", "normal": [0, 1, 0], "radiuss": 1 } ] }"#;
+    let e = errors(plane);
+    assert!(
+        e[0].ends_with("unknown field `radiuss`, expected one of `type`, `name`, `material`, `point`, `normal` (the fields of a plane)"),
+        "{}",
+        e[0]
+    );
+    // An object whose type is not known keeps the whole list.
+    let odd = r#"{ "objects": [ { "type": "cone", "radiuss": 1 } ] }"#;
+    assert!(errors(odd).iter().all(|e| !e.contains("(the fields of")), "{:?}", errors(odd));
+}
+
+#[test]
 fn truncated_json_names_the_line_where_it_ends() {
     let src = &SPHERES[..SPHERES.len() - 20];
     let e = errors(src);

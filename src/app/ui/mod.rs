@@ -449,8 +449,8 @@ impl RayscopeUi {
         let written = staged.len();
         self.status = Some(match staged.commit() {
             Ok(()) => format!(
-                "saved {written} diagram step{} to {}",
-                if written == 1 { "" } else { "s" },
+                "saved {} to {}",
+                crate::limits::counted(written as u64, "diagram step"),
                 dir.display()
             ),
             Err(e) => e.to_string(),
