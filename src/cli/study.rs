@@ -138,6 +138,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
     let maps: Vec<Vec<f64>> =
         measured.iter().map(|m| metrics::error_map(&m.image, &reference.image)).collect();
     let scale = metrics::error_scale(&maps);
+    let mut written = Vec::new();
     for (m, map) in measured.iter().zip(&maps) {
         let pixmap = rayscope::heatmap::draw_values(
             req.scene.camera.width,
@@ -151,7 +152,8 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
         .context("cannot allocate an error image")?;
         let png = pixmap.encode_png().context("cannot encode an error image")?;
         let name = format!("error-{}-{}spp.png", file_word(&m.row.method), m.row.spp);
-        files.stage(&req.out.join(name), |w| w.write_all(&png))?;
+        files.stage(&req.out.join(&name), |w| w.write_all(&png))?;
+        written.push(name);
     }
     files.commit()?;
     made.keep();
@@ -162,7 +164,38 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
         measured.len(),
         req.out.display()
     );
+    let stale = stale_error_images(req.out, &written);
+    if !stale.is_empty() {
+        note!(
+            "note: {} also holds {} of an earlier study that this one does not describe ({}); \
+             they are left as they were",
+            req.out.display(),
+            rayscope::limits::counted(stale.len() as u64, "error image"),
+            shown_list(&stale)
+        );
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The error images in `out` (named as `study` names them) other than `written`, sorted.
+fn stale_error_images(out: &Path, written: &[String]) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(out) else { return Vec::new() };
+    let mut stale: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|name| writes(Path::new(name)) && name.starts_with("error-") && !written.contains(name))
+        .collect();
+    stale.sort();
+    stale
+}
+
+/// Up to four names, then how many more.
+fn shown_list(names: &[String]) -> String {
+    let shown: Vec<String> =
+        names.iter().take(4).map(|n| rayscope::limits::escaped(n).into_owned()).collect();
+    match names.len() {
+        n if n > 4 => format!("{}, and {} more", shown.join(", "), n - 4),
+        _ => shown.join(", "),
+    }
 }
 
 /// The reference, from the cache in the output folder when the scene, size, sample count

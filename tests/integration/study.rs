@@ -178,7 +178,15 @@ fn the_study_command_writes_its_files() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(String::from_utf8_lossy(&o.stderr).contains("from "), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("from "), "{err}");
+    // The first run's images that the second does not describe are named, and kept.
+    assert!(
+        err.contains("also holds 3 error images of an earlier study that this one does not describe \
+             (error-random-4spp.png, error-stratified-1spp.png, error-stratified-4spp.png); they are left as they were"),
+        "{err}"
+    );
+    assert!(dir.join("error-stratified-4spp.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
