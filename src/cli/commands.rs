@@ -191,7 +191,7 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
         let mean = rendered.samples as f64 / pixels.max(1.0);
         note!(
             "adaptive sampling (tolerance {}): {mean:.1} samples per pixel on average, from {} to {limit}: {:.0}% of a uniform render's",
-            a.tolerance,
+            rayscope::limits::fmt_number(a.tolerance),
             a.min_samples,
             100.0 * mean / f64::from(limit)
         );

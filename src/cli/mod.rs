@@ -324,7 +324,7 @@ struct Overrides {
     triangle: Option<TriangleArg>,
     /// Adaptive sampling: a pixel stops taking samples once the standard error of its mean
     /// is at most this (linear colour, e.g. 0.005), or at --spp; `off` takes every sample.
-    #[arg(long, value_parser = parse_tolerance, value_name = "T|off")]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_tolerance, value_name = "T|off")]
     tolerance: Option<Tolerance>,
     /// Shadow rays to each area light from every hit (default: the scene's, else 1).
     #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, value_name = "N")]

@@ -56,8 +56,8 @@ impl Offset {
         match self {
             Offset::Robust => "robust".into(),
             Offset::None => "none".into(),
-            Offset::Epsilon(e) => format!("epsilon:{e}"),
-            Offset::NormalEpsilon(e) => format!("normal-epsilon:{e}"),
+            Offset::Epsilon(e) => format!("epsilon:{}", crate::limits::fmt_number(*e)),
+            Offset::NormalEpsilon(e) => format!("normal-epsilon:{}", crate::limits::fmt_number(*e)),
         }
     }
 

@@ -155,12 +155,15 @@ impl PixelSampling {
         let error = self.std_error.map_or("not estimated".to_string(), |e| format!("{e:.5}"));
         match self.stop {
             SampleStop::Converged => {
-                format!("its standard error {error} reached the tolerance {}", self.tolerance)
+                format!(
+                    "its standard error {error} reached the tolerance {}",
+                    crate::limits::fmt_number(self.tolerance)
+                )
             }
             SampleStop::SampleLimit => {
                 format!(
                     "it reached the sample limit with standard error {error} (tolerance {})",
-                    self.tolerance
+                    crate::limits::fmt_number(self.tolerance)
                 )
             }
             SampleStop::RayBudget => format!("its ray budget ran out (standard error {error})"),

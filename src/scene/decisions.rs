@@ -134,7 +134,7 @@ impl Scene {
                     format!("adaptive, {} to {spp} per pixel", a.min_samples),
                     format!(
                         "settings.tolerance {}: a pixel stops once the standard error of its mean is at most that",
-                        a.tolerance
+                        limits::fmt_number(a.tolerance)
                     ),
                 ),
                 None => (format!("uniform, {spp} per pixel"), "no settings.tolerance".to_string()),

@@ -162,6 +162,8 @@ impl ObjSource {
         let bytes = crate::scene::read_regular_file(path, MAX_MESH_BYTES)
             .map_err(|e| format!("cannot read OBJ file {name}: {}", crate::limits::io_words(&e)))?;
         let raw = String::from_utf8_lossy(&bytes);
+        // A byte-order mark is no part of the first line (tobj would skip that line).
+        let raw = raw.strip_prefix('\u{feff}').unwrap_or(&raw);
         let mut text = String::with_capacity(raw.len());
         let mut triangles = 0usize;
         let mut unknown: Option<Unknown> = None;

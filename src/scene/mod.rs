@@ -186,7 +186,6 @@ impl Scene {
         let raw_file = file;
         let file = &*crate::limits::escaped(file);
         let name = Path::new(file).file_stem().map_or("scene".into(), |s| s.to_string_lossy());
-        let spec = parse(src, file)?;
         // Locating a problem scans the source, so only the first ones are located and the
         // rest are counted: 20,000 copies of a bad object stay a quick, readable answer.
         let locate_all = |problems: Vec<build::Problem>| -> Vec<Diagnostic> {
@@ -202,6 +201,7 @@ impl Scene {
             located
         };
         let base = Path::new(raw_file).parent().unwrap_or(Path::new(""));
+        let spec = parse(src, file)?;
         let mut diagnostics = duplicate_materials(src, file);
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) if diagnostics.is_empty() => {
@@ -423,7 +423,11 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
-            _ => tidy(&for_object_type(&message, &path, serde_json::from_str(src).ok().as_ref())),
+            _ => tidy(&for_object_type(
+                &as_written(&message, src, line, column),
+                &path,
+                serde_json::from_str(src).ok().as_ref(),
+            )),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
         let (mut all, hidden) = other_type_errors(src, file, &first);
@@ -457,7 +461,26 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
 /// (locating scans the source); the second value is how many more there are.
 fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnostic>, usize) {
     use serde_json::{Map, Value};
-    let Ok(whole) = serde_json::from_str::<Value>(src) else { return (Vec::new(), 0) };
+    let whole = match serde_json::from_str::<Value>(src) {
+        Ok(whole) => whole,
+        // Too deep to read as a whole (serde_json stops at 128 levels, to keep its stack):
+        // say so, rather than let the count look complete.
+        Err(e) if e.to_string().starts_with("recursion limit exceeded") => {
+            let note = Diagnostic {
+                file: file.into(),
+                line: e.line(),
+                column: e.column(),
+                path: "(root)".into(),
+                message: "arrays and objects nest more than 127 levels deep here, so the rest of the \
+                          file was not checked part by part: there may be more problems once the ones \
+                          above are fixed"
+                    .into(),
+            };
+            let said = first.message.contains("nest") || first.message.contains("recursion");
+            return (if said { Vec::new() } else { vec![note] }, 0);
+        }
+        Err(_) => return (Vec::new(), 0),
+    };
     let Value::Object(root) = whole.clone() else { return (Vec::new(), 0) };
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut hidden = 0;
@@ -555,6 +578,69 @@ fn tidy(message: &str) -> String {
     }
     out.push_str(rest);
     plain_words(&out)
+}
+
+/// serde's words for a number, or for what stands where a value should, put by what the
+/// file has at 1-based `line` and `column` (where serde stopped, just after it):
+/// - a whole number written `640.0` or `6.4e2` is "written with a fraction or exponent",
+///   and one with too many digits is "out of range": serde reads both as floating point and
+///   prints them alike;
+/// - a number beyond the range of `f64` (`1e400`) is named;
+/// - a comment (`//`, `/*`) is said to be one: JSON has none.
+fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
+    let Some(text) = src.lines().nth(line.saturating_sub(1)) else { return message.to_owned() };
+    // serde's column is that of the last character it read (1-based).
+    let end = text.char_indices().nth(column).map_or(text.len(), |(i, _)| i);
+    let number_char = |c: char| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-');
+    let before = &text[..end];
+    let start = before.rfind(|c: char| !number_char(c)).map_or(0, |i| i + 1);
+    let token = &before[start..];
+    const FLOAT: &str = "invalid type: floating point `";
+    if let Some(at) = message.find(FLOAT)
+        && token.bytes().any(|b| b.is_ascii_digit())
+    {
+        let tail = &message[at + FLOAT.len()..];
+        let tail = &tail[tail.find('`').map_or(tail.len(), |i| i + 1)..];
+        let words = if token.contains(['.', 'e', 'E']) && token != "-0" {
+            // Not between backticks: the message's numbers there are printed short, as 640.
+            format!(
+                "invalid type: the number {} has a fraction or exponent (write the whole number \
+                 without one)",
+                shorten(token)
+            )
+        } else if token.trim_start_matches('-').trim_start_matches('0').is_empty() {
+            "invalid type: negative zero `-0`".to_owned()
+        } else {
+            format!("invalid type: whole number out of range, {}", shorten(token))
+        };
+        return format!("{}{words}{tail}", &message[..at]);
+    }
+    if message == "number out of range" && token.bytes().any(|b| b.is_ascii_digit()) {
+        return format!(
+            "the number {} is out of range: numbers must be within ±1.7976931348623157e308",
+            shorten(token)
+        );
+    }
+    let after = text[end.saturating_sub(1).min(text.len())..].trim_start();
+    if (message == "expected value" || message.starts_with("key must be a string"))
+        && (after.starts_with("//") || after.starts_with("/*") || before.trim_end().ends_with('/'))
+    {
+        return format!("{message}: this looks like a comment, and JSON has no comments (remove it)");
+    }
+    // serde_json's words for a value of the wrong kind where it reads a name of a closed set
+    // (an object's `type`, `accel`, `sampler`): there is a value, just not a string.
+    if message == "expected value" {
+        let found = match after.chars().next() {
+            Some('0'..='9' | '-') => "a number",
+            Some('t' | 'f') => "true or false",
+            Some('n') => "null",
+            Some('[') => "an array",
+            Some('{') => "an object",
+            _ => return message.to_owned(),
+        };
+        return format!("expected one of this field's names, as a string in quotes, found {found}");
+    }
+    message.to_owned()
 }
 
 /// `NaN` or `Infinity` (as JavaScript writes them) at 1-based `line` and `column` of

@@ -201,6 +201,9 @@ fn adaptive_sampling_from_the_command_line() {
     // Errors name the argument and the reason.
     let o = rayscope(&[&args[..], &["--tolerance=-2", "-o", out.to_str().unwrap()]].concat());
     assert!(!o.status.success() && text(&o).contains("must be > 0"), "{}", text(&o));
+    // Written apart from its flag, a negative value is still read as the flag's value.
+    let o = rayscope(&[&args[..], &["--tolerance", "-2", "-o", out.to_str().unwrap()]].concat());
+    assert!(!o.status.success() && text(&o).contains("must be > 0, got -2"), "{}", text(&o));
     let o = rayscope(
         &[&args[..], &["--sampler", "regular", "--tolerance", "0.01", "-o", out.to_str().unwrap()]].concat(),
     );

@@ -301,6 +301,10 @@ fn lines_that_are_no_obj_statement_are_skipped_with_one_warning_naming_the_first
     let w = the_mesh_warning(&scene);
     assert!(w.contains("objects[0].file: line 2 of model.obj starts with `vv`"), "{w}");
     assert!(w.contains("it and 1 more like it were skipped"), "{w}");
+    // A byte-order mark does not hide the first line's vertex.
+    let scene = mesh_named_m("bom", "\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\n");
+    assert_eq!(vertices(&scene, 0), [DVec3::ZERO, DVec3::X, DVec3::Y]);
+    assert!(scene.warnings.iter().all(|w| !w.path.starts_with("objects")), "{:?}", scene.warnings);
     // A file of nothing but known statements has no such warning.
     let clean = write_scene(
         &temp_dir("known-statements"),

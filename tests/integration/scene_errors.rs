@@ -126,7 +126,11 @@ fn fields_of_another_shape_and_missing_fields_are_named() {
 #[test]
 fn numbers_too_large_for_a_double_and_wrong_types_are_reported() {
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 1e999, 0], "radius": 1 } ] }"#);
-    assert!(e[0].contains("number out of range"), "{}", e[0]);
+    assert!(
+        e[0].ends_with("objects[0].center[1]: the number 1e999 is out of range: numbers must be within ±1.7976931348623157e308"),
+        "{}",
+        e[0]
+    );
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0], "radius": 1 } ] }"#);
     assert!(e[0].ends_with("objects[0].center: expected 3 numbers [x, y, z], got 2"), "{}", e[0]);
     let e = errors(r#"{ "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": "one" } ] }"#);
@@ -257,7 +261,7 @@ fn echoed_values_are_short() {
     let e = errors(r#"{ "camera": { "width": 1e308 } }"#);
     assert!(
         e[0].contains(
-            "camera.width: invalid type: number with a fraction or exponent `1e308`, expected a whole number from 0 to 4294967295"
+            "camera.width: invalid type: the number 1e308 has a fraction or exponent (write the whole number without one), expected a whole number from 0 to 4294967295"
         ),
         "{}",
         e[0]
@@ -481,6 +485,64 @@ fn a_misspelt_name_gets_a_suggestion_and_a_strange_one_does_not() {
     assert!(e[0].contains("unknown field `fovv` (did you mean `fov`?)"), "{}", e[0]);
     let e = errors(r#"{ "name": "open"#);
     assert!(e[0].ends_with("name: the file ends inside a string (its closing `\"` is missing)"), "{}", e[0]);
+}
+
+#[test]
+fn a_whole_number_is_blamed_for_what_the_file_wrote() {
+    // serde reads 640.0 and a 26-digit integer alike as floating point; the file tells them apart.
+    for (written, words) in [
+        ("640.0", "the number 640.0 has a fraction or exponent"),
+        ("6.4e2", "the number 6.4e2 has a fraction or exponent"),
+        ("99999999999999999999999999", "whole number out of range, 99999999999999999999999999"),
+    ] {
+        let e = errors(&format!(r#"{{ "camera": {{ "width": {written} }} }}"#));
+        assert!(e[0].contains(&format!("camera.width: invalid type: {words}")), "{written}: {}", e[0]);
+    }
+}
+
+#[test]
+fn a_name_of_a_closed_set_written_as_another_kind_of_value_says_what_it_found() {
+    for (value, found) in
+        [("5", "a number"), ("true", "true or false"), ("null", "null"), (r#"["sphere"]"#, "an array")]
+    {
+        let e = errors(&format!(
+            r#"{{ "objects": [ {{ "type": {value}, "center": [0, 0, 0], "radius": 1 }} ] }}"#
+        ));
+        assert!(
+            e[0].ends_with(&format!(
+                "objects[0].type: expected one of this field's names, as a string in quotes, found {found}"
+            )),
+            "{}",
+            e[0]
+        );
+    }
+}
+
+#[test]
+fn a_comment_is_said_to_be_one() {
+    for src in ["{\n  // the camera\n  \"camera\": {}\n}", r#"{ "camera": /* wide */ {} }"#] {
+        let e = errors(src);
+        assert!(
+            e[0].ends_with("this looks like a comment, and JSON has no comments (remove it)"),
+            "{}",
+            e[0]
+        );
+    }
+}
+
+#[test]
+fn a_file_too_deep_to_check_part_by_part_says_so() {
+    let deep = format!("{}{}", "[".repeat(200), "]".repeat(200));
+    let src = format!(
+        r#"{{ "lights": [{{ "position": [0, 0, 0], "qq": {deep} }}], "objects": [{{ "type": "sphere", "radius": "r" }}] }}"#
+    );
+    let e = errors(&src);
+    assert_eq!(e.len(), 2, "{e:#?}");
+    assert!(
+        e[1].contains("nest more than 127 levels deep here, so the rest of the file was not checked"),
+        "{}",
+        e[1]
+    );
 }
 
 #[test]

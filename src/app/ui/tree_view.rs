@@ -65,7 +65,7 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
             a.samples,
             a.limit,
             a.stop.name().replace('_', " "),
-            a.tolerance
+            crate::limits::fmt_number(a.tolerance)
         ));
     }
     if tree.truncated {
