@@ -197,10 +197,9 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
 /// draw its last step at a typical panel size) and a full progressive render (every pass,
 /// coarse to fine) of each scene at 800x600.
 fn app_figures(scenes: &[Scene], status: &Status) -> Result<()> {
-    status.lines(&[
-"| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, all threads (median of 5) |",
-"|---|---:|---:|",
-])?;
+    const HEAD: &str = "| scene | click: trace + diagram 700x700 (median of 20) | progressive passes at 800x600, \
+                        all threads (median of 5) |";
+    status.lines(&[HEAD, "|---|---:|---:|"])?;
     for scene in scenes {
         status.set(format!("{}: a click and a progressive render in the app", scene.name));
         let full = scene.clone().with_image_size(800, 600);

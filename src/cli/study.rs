@@ -171,31 +171,23 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
              they are left as they were",
             req.out.display(),
             rayscope::limits::counted(stale.len() as u64, "error image"),
-            shown_list(&stale)
+            rayscope::limits::fmt_names(stale.iter().map(String::as_str))
         );
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// The error images in `out` (named as `study` names them) other than `written`, sorted.
+/// The error images in `out` (named as `study` names them) other than `written`, sorted,
+/// with the characters a name may hide written as escapes.
 fn stale_error_images(out: &Path, written: &[String]) -> Vec<String> {
     let Ok(entries) = std::fs::read_dir(out) else { return Vec::new() };
     let mut stale: Vec<String> = entries
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|name| writes(Path::new(name)) && name.starts_with("error-") && !written.contains(name))
+        .map(|name| rayscope::limits::escaped(&name).into_owned())
         .collect();
     stale.sort();
     stale
-}
-
-/// Up to four names, then how many more.
-fn shown_list(names: &[String]) -> String {
-    let shown: Vec<String> =
-        names.iter().take(4).map(|n| rayscope::limits::escaped(n).into_owned()).collect();
-    match names.len() {
-        n if n > 4 => format!("{}, and {} more", shown.join(", "), n - 4),
-        _ => shown.join(", "),
-    }
 }
 
 /// The reference, from the cache in the output folder when the scene, size, sample count

@@ -191,6 +191,13 @@ impl Methods {
 #[cfg(test)]
 mod tests {
     #[test]
+    fn offset_names_print_their_epsilon_short() {
+        use super::Offset;
+        assert_eq!(Offset::Epsilon(1e-300).name(), "epsilon:1e-300");
+        assert_eq!(Offset::NormalEpsilon(0.0001).name(), "normal-epsilon:0.0001");
+    }
+
+    #[test]
     fn method_names_are_the_ones_scene_files_use() {
         use super::{SphereRoots, TriangleTest};
         for m in [SphereRoots::Stable, SphereRoots::Naive] {

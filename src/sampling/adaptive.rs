@@ -176,6 +176,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn why_a_pixel_stopped_prints_its_tolerance_short() {
+        let a = PixelSampling {
+            samples: 4,
+            limit: 64,
+            stop: SampleStop::Converged,
+            std_error: Some(0.004),
+            tolerance: 1e-300,
+            min_samples: 4,
+        };
+        assert_eq!(a.why_stopped(), "its standard error 0.00400 reached the tolerance 1e-300");
+    }
+
+    #[test]
     fn the_estimate_is_the_textbook_standard_error_of_the_mean() {
         let values = [0.25, 1.0, 0.5, 0.0, 0.75];
         let mut e = Estimate::default();

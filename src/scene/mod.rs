@@ -419,18 +419,16 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
         } else {
             line_column(src, locate(src, &path))
         };
+        // The whole text as JSON, read once for the messages and the part-by-part pass.
+        let whole = serde_json::from_str::<serde_json::Value>(src);
         let message = match not_a_json_number(src, line, column) {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
-            _ => tidy(&for_object_type(
-                &as_written(&message, src, line, column),
-                &path,
-                serde_json::from_str(src).ok().as_ref(),
-            )),
+            _ => tidy(&for_object_type(&as_written(&message, src, line, column), &path, whole.as_ref().ok())),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
-        let (mut all, hidden) = other_type_errors(src, file, &first);
+        let (mut all, hidden) = other_type_errors(src, file, &first, whole);
         all.push(first);
         all.sort_by_key(|d| (d.line, d.column));
         if hidden > 0 {
@@ -459,9 +457,14 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
 ///
 /// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
 /// (locating scans the source); the second value is how many more there are.
-fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnostic>, usize) {
+fn other_type_errors(
+    src: &str,
+    file: &str,
+    first: &Diagnostic,
+    whole: serde_json::Result<serde_json::Value>,
+) -> (Vec<Diagnostic>, usize) {
     use serde_json::{Map, Value};
-    let whole = match serde_json::from_str::<Value>(src) {
+    let whole = match whole {
         Ok(whole) => whole,
         // Too deep to read as a whole (serde_json stops at 128 levels, to keep its stack):
         // say so, rather than let the count look complete.
@@ -476,7 +479,7 @@ fn other_type_errors(src: &str, file: &str, first: &Diagnostic) -> (Vec<Diagnost
                           above are fixed"
                     .into(),
             };
-            let said = first.message.contains("nest") || first.message.contains("recursion");
+            let said = first.message.starts_with("recursion limit exceeded");
             return (if said { Vec::new() } else { vec![note] }, 0);
         }
         Err(_) => return (Vec::new(), 0),
