@@ -31,6 +31,8 @@ pub const MAX_GRID_RESOLUTION: u32 = crate::accel::grid::MAX_RESOLUTION;
 
 /// Largest lesson file read, in bytes.
 pub const MAX_LESSON_BYTES: u64 = 4 * 1024 * 1024;
+/// Most steps in one lesson: each is a slide, and an exported deck holds them all.
+pub const MAX_LESSON_STEPS: usize = 500;
 /// Largest environment image file read, in bytes.
 pub const MAX_ENVIRONMENT_BYTES: u64 = 256 * 1024 * 1024;
 /// Largest OBJ file of a mesh read, in bytes.

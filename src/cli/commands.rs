@@ -100,6 +100,12 @@ impl Inputs {
     /// that a slip of `-o` cannot replace a scene or a note with an image.
     fn png_target(&self, output: &Path) -> Result<Target> {
         let target = self.target(output)?;
+        // Image bytes would only garble the terminal (and could leave it in a strange mode).
+        anyhow::ensure!(
+            !(target == Target::Stdout && io::IsTerminal::is_terminal(&io::stdout())),
+            "-o -: refusing to write a PNG image to the terminal; redirect it to a file \
+             (`> out.png`) or a program (`| display`), or give a file name with -o"
+        );
         if let Target::File(path) = &target
             && path.is_file()
         {
@@ -268,6 +274,9 @@ pub fn trace(
     output: &Path,
 ) -> Result<ExitCode> {
     let target = inputs.target(output)?;
+    if let Target::File(path) = &target {
+        refuse_to_replace_with_trace(path)?;
+    }
     let trace = trace_arg(scene, pixel)?;
     sample_of(&trace, sample)?;
     emit(&target, |w| {
@@ -283,6 +292,22 @@ pub fn trace(
         note!("wrote {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses, before any work, an existing file at `path` that holds something other than a
+/// trace: a note or a scene is not the user's to lose to `trace -o`. An empty file, or a
+/// trace an earlier run wrote (text or JSON), is replaced.
+fn refuse_to_replace_with_trace(path: &Path) -> Result<()> {
+    if !path.is_file() {
+        return Ok(());
+    }
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    anyhow::ensure!(
+        bytes.is_empty() || rayscope::raytree::PixelTrace::is_written_trace(&bytes),
+        "refusing to replace {}: it is not a trace that rayscope wrote (text or JSON); remove it first or choose another name",
+        path.display()
+    );
+    Ok(())
 }
 
 pub fn check(path: &Path) -> Result<ExitCode> {

@@ -115,6 +115,18 @@ pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonErro
     let mut headings = 0;
     while let Some((&(heading_line, heading), after)) = rest.split_first() {
         let end = after.iter().position(|(_, l)| is_heading(l)).unwrap_or(after.len());
+        if headings == crate::limits::MAX_LESSON_STEPS {
+            // Each step is a slide of its own (a 1920x1080 image in the exported deck).
+            let count = headings + rest.iter().filter(|(_, l)| is_heading(l)).count();
+            errors.push(err(
+                heading_line,
+                format!(
+                    "a lesson has at most {} steps, and this one has {count}; split it into several lessons",
+                    crate::limits::MAX_LESSON_STEPS
+                ),
+            ));
+            break;
+        }
         match parse_step(file, heading_line, heading, &after[..end], &inherited, headings == 0) {
             Ok(step) => {
                 inherited = step.settings.inherited();

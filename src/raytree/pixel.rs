@@ -173,4 +173,61 @@ impl PixelTrace {
         }
         out
     }
+
+    /// Whether `bytes` hold what `rayscope trace` writes, as text or as JSON: the one kind
+    /// of file `trace -o` replaces (besides an empty one), so that a slip of `-o` cannot
+    /// turn a note or a scene into a trace.
+    ///
+    /// Text: the first line is `pixel (X, Y) of '…`. JSON: an object with the trace's
+    /// `scene`, `pixel`, `samples` and `events`.
+    #[must_use]
+    pub fn is_written_trace(bytes: &[u8]) -> bool {
+        /// The fields a JSON trace always has; the rest are skipped unread.
+        #[derive(serde::Deserialize)]
+        struct Probe {
+            #[allow(dead_code)]
+            scene: String,
+            #[allow(dead_code)]
+            pixel: [u32; 2],
+            #[allow(dead_code)]
+            samples: serde::de::IgnoredAny,
+            #[allow(dead_code)]
+            events: serde::de::IgnoredAny,
+        }
+        let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
+        if let Some(rest) = first_line.strip_prefix(b"pixel (") {
+            let text = String::from_utf8_lossy(rest);
+            let coordinates = text.split_once(") of '").map(|(xy, _)| xy);
+            return coordinates
+                .and_then(|xy| xy.split_once(", "))
+                .is_some_and(|(x, y)| x.parse::<u32>().is_ok() && y.parse::<u32>().is_ok());
+        }
+        serde_json::from_slice::<Probe>(bytes).is_ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PixelTrace;
+    use crate::Scene;
+
+    #[test]
+    fn a_written_trace_is_known_in_both_formats_and_nothing_else_is() {
+        let scene = Scene::builtin_default();
+        let trace = crate::render::trace_pixel(&scene, 3, 4).expect("the pixel is in the image");
+        let json = serde_json::to_vec_pretty(&trace.to_json(0)).unwrap();
+        assert!(PixelTrace::is_written_trace(&json));
+        assert!(PixelTrace::is_written_trace(trace.to_text(0).as_bytes()));
+        for other in [
+            "my notes about pixel (3, 4)\n",
+            "pixel (3, 4) is the odd one\n",
+            "pixel (x, 4) of 'mine'\n",
+            crate::scene::DEFAULT_SCENE_JSON,
+            r#"{"scene": "mine", "pixel": [3, 4]}"#,
+            "",
+        ] {
+            assert!(!PixelTrace::is_written_trace(other.as_bytes()), "{other:?}");
+        }
+        assert!(!PixelTrace::is_written_trace(b"\x89PNG\r\n\x1a\n"));
+    }
 }

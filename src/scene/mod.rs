@@ -425,7 +425,7 @@ fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
-            _ => tidy(&for_object_type(&as_written(&message, src, line, column), &path, whole.as_ref().ok())),
+            _ => worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok()),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
         let (mut all, hidden) = other_type_errors(src, file, &first, whole);
@@ -508,7 +508,7 @@ fn other_type_errors(
             line,
             column,
             path: shown,
-            message: tidy(&for_object_type(&e.into_inner().to_string(), &path, Some(&whole))),
+            message: worded(&e.into_inner().to_string(), &path, Some(&whole)),
         });
     };
     let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
@@ -552,6 +552,26 @@ fn for_object_type(message: &str, path: &JsonPath, root: Option<&serde_json::Val
     let fields: Vec<String> =
         ["type", "name", "material"].iter().chain(build::fields_of(kind)).map(|f| format!("`{f}`")).collect();
     format!("{}{EXPECTED}{} (the fields of a {})", &message[..at], fields.join(", "), build::kind_name(kind))
+}
+
+/// The words of a type error at `path`: [`tidy`]'s, with the fields of an object's own type
+/// for an unknown field, and a whole number's own range where serde knows only its type's.
+fn worded(message: &str, path: &JsonPath, root: Option<&serde_json::Value>) -> String {
+    with_field_range(tidy(&for_object_type(message, path, root)), path)
+}
+
+/// A whole number refused for its type's range (`-5` as a `u32`: "from 0 to 4294967295")
+/// is told its field's range instead, as the value check would: "must be between 1 and
+/// 16384 pixels".
+fn with_field_range(message: String, path: &JsonPath) -> String {
+    const TYPE_RANGE: &str = "expected a whole number from 0 to ";
+    let (Some(at), Some(range)) = (message.find(TYPE_RANGE), build::whole_number_range(&path.to_string()))
+    else {
+        return message;
+    };
+    let digits = at + TYPE_RANGE.len();
+    let end = message[digits..].find(|c: char| !c.is_ascii_digit()).map_or(message.len(), |e| digits + e);
+    format!("{}expected a whole number, and this field {range}{}", &message[..at], &message[end..])
 }
 
 /// A serde message with what it echoes from the file made short: numbers between
@@ -688,6 +708,17 @@ fn plain_words(message: &str) -> String {
         ("EOF while parsing a value", "the file ends where a value should be"),
     ] {
         out = out.replace(from, to);
+    }
+    // Escapes in strings. serde says "leading" of a lone trailing half too.
+    const UNPAIRED: &str = "a `\\u` escape here is one half of a UTF-16 surrogate pair (`\\ud800` to \
+                            `\\udfff`) without the other; write the character itself, or both halves \
+                            (`\\ud83d\\ude00` is one character)";
+    if out == "lone leading surrogate in hex escape" || out == "unexpected end of hex escape" {
+        out = UNPAIRED.to_owned();
+    } else if out == "invalid escape" {
+        out = "invalid escape: after a `\\` in a string only `\"`, `\\`, `/`, `b`, `f`, `n`, `r`, `t`, \
+               or `u` and four hex digits may follow"
+            .to_owned();
     }
     out = with_suggestion(&out.replace("unknown variant `", "unknown value `"));
     // serde_json reads a whole number too large for 64 bits as a float: say which it is.

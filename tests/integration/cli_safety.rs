@@ -218,6 +218,80 @@ fn dash_means_standard_output() {
     assert!(text(&o).contains("--all-steps writes one file per step"), "{}", text(&o));
 }
 
+/// A pseudo-terminal: the binary's standard output is then a terminal, as in a shell.
+#[cfg(unix)]
+fn terminal() -> (std::fs::File, std::fs::File) {
+    use std::os::fd::FromRawFd;
+    let (mut leader, mut follower) = (0, 0);
+    // SAFETY: openpty writes the two descriptors it opens; the names and modes may be null.
+    let status = unsafe {
+        libc::openpty(&mut leader, &mut follower, std::ptr::null_mut(), std::ptr::null(), std::ptr::null())
+    };
+    assert_eq!(status, 0, "openpty: {}", std::io::Error::last_os_error());
+    // SAFETY: both descriptors were just opened, and each is owned by one File only.
+    unsafe { (std::fs::File::from_raw_fd(leader), std::fs::File::from_raw_fd(follower)) }
+}
+
+#[cfg(unix)]
+#[test]
+fn an_image_is_not_written_to_a_terminal() {
+    for args in [
+        vec!["render", &shadows(), "--width", "16", "--height", "12", "-o", "-"],
+        vec!["render", &shadows(), "--width", "16", "--height", "12", "--heatmap", "tests", "-o", "-"],
+        vec!["diagram", &shadows(), "--pixel", "5,5", "-o", "-"],
+    ] {
+        let (leader, follower) = terminal();
+        let o = bin().args(&args).stdout(follower).stderr(Stdio::piped()).output().unwrap();
+        drop(leader);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("-o -: refusing to write a PNG image to the terminal; redirect it"), "{err}");
+    }
+    // A trace is text: it goes to the terminal as before.
+    let (mut leader, follower) = terminal();
+    let o = bin().args(["trace", &shadows(), "--pixel", "5,5"]).stdout(follower).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let mut shown = vec![0; 64];
+    let n = leader.read(&mut shown).unwrap();
+    assert!(String::from_utf8_lossy(&shown[..n]).starts_with("pixel (5, 5) of"), "{:?}", &shown[..n]);
+}
+
+#[test]
+fn trace_replaces_only_a_trace_or_an_empty_file() {
+    let dir = temp_dir("trace-over");
+    let trace = |out: &Path, format: &str| {
+        bin()
+            .args(["trace", &shadows(), "--pixel", "5,5", "--format", format, "-o"])
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    // A note and another scene are the user's: refused before any work, left as they were.
+    let note = dir.join("notes.txt");
+    let scene = dir.join("other.json");
+    std::fs::write(&note, "pixel 5,5 looks too dark\n").unwrap();
+    std::fs::copy(scene_path("shadows"), &scene).unwrap();
+    for (out, format) in [(&note, "text"), (&scene, "json")] {
+        let before = std::fs::read(out).unwrap();
+        let o = trace(out, format);
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(
+            text(&o).contains("it is not a trace that rayscope wrote (text or JSON); remove it first"),
+            "{}",
+            text(&o)
+        );
+        assert_eq!(std::fs::read(out).unwrap(), before);
+    }
+    // A trace of either format replaces an earlier one of either, and an empty file.
+    let out = dir.join("t.out");
+    std::fs::write(&out, b"").unwrap();
+    for format in ["text", "json", "text", "json"] {
+        let o = trace(&out, format);
+        assert!(o.status.success(), "{format}: {}", text(&o));
+    }
+    assert!(serde_json::from_slice::<serde_json::Value>(&std::fs::read(&out).unwrap()).is_ok());
+}
+
 #[test]
 fn trace_writes_its_output_file_whole() {
     let dir = temp_dir("trace-o");
@@ -593,7 +667,7 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
     );
     let o = bin().args(["trace", &shadows(), "--pixel", "10,10", "-o"]).arg(&png).output().unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("it holds a PNG image, and this output is text or other data"), "{}", text(&o));
+    assert!(text(&o).contains("it is not a trace that rayscope wrote"), "{}", text(&o));
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     // A PNG from an earlier run, or an empty file, is replaced.
     let out = dir.join("out.png");

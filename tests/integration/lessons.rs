@@ -131,6 +131,30 @@ fn every_problem_of_a_lesson_file_is_listed_not_only_the_first() {
 }
 
 #[test]
+fn a_lesson_of_more_steps_than_a_deck_holds_is_refused_at_the_first_step_too_many() {
+    let steps = |n: usize| {
+        let mut src = "---\ntitle: T\nscene: scenes/shadows.json\n---\n## Step 1\npixel: 1, 1\n".to_owned();
+        for i in 2..=n {
+            src.push_str(&format!("## Step {i}\n"));
+        }
+        src
+    };
+    let max = rayscope::limits::MAX_LESSON_STEPS;
+    assert_eq!(Lesson::from_str(&steps(max), "lessons/long.md").unwrap().steps.len(), max);
+    let all = Lesson::from_str_all(&steps(150_000), "lessons/long.md").unwrap_err();
+    assert_eq!(all.len(), 1, "{:?}", &all[..3.min(all.len())]);
+    // The front matter is 4 lines and step 1 two: step k's heading is on line 5 + k.
+    assert_eq!(all[0].line, 6 + max, "{}", all[0]);
+    assert!(
+        all[0].what.contains(&format!(
+            "a lesson has at most {max} steps, and this one has 150000; split it into several lessons"
+        )),
+        "{}",
+        all[0]
+    );
+}
+
+#[test]
 fn anchors_land_on_the_event_they_name() {
     let last = centre("last");
     let tree: &RayTree = last.tree();

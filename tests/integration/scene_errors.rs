@@ -261,7 +261,7 @@ fn echoed_values_are_short() {
     let e = errors(r#"{ "camera": { "width": 1e308 } }"#);
     assert!(
         e[0].contains(
-            "camera.width: invalid type: the number 1e308 has a fraction or exponent (write the whole number without one), expected a whole number from 0 to 4294967295"
+            "camera.width: invalid type: the number 1e308 has a fraction or exponent (write the whole number without one), expected a whole number, and this field must be between 1 and 16384 pixels"
         ),
         "{}",
         e[0]
@@ -425,8 +425,60 @@ fn nan_and_infinity_are_named_and_serde_type_names_are_not() {
     let e = errors(r#"{ "camera": 5 }"#);
     assert!(e[0].ends_with("camera: invalid type: integer `5`, expected an object"), "{}", e[0]);
     let e = errors(r#"{ "settings": { "samples_per_pixel": 4294967296 } }"#);
-    assert!(e[0].contains("expected a whole number from 0 to 4294967295"), "{}", e[0]);
+    assert!(
+        e[0].ends_with("expected a whole number, and this field must be between 1 and 16384"),
+        "{}",
+        e[0]
+    );
     assert!(!e[0].contains("u32"), "{}", e[0]);
+}
+
+#[test]
+fn a_whole_number_out_of_its_types_range_is_told_its_fields_range() {
+    for (src, path, range) in [
+        (r#"{ "camera": { "width": -5 } }"#, "camera.width", "between 1 and 16384 pixels"),
+        (r#"{ "camera": { "height": 99999999999 } }"#, "camera.height", "between 1 and 16384 pixels"),
+        (r#"{ "settings": { "max_depth": -3 } }"#, "settings.max_depth", "between 0 and 64"),
+        (r#"{ "settings": { "ray_budget": -1 } }"#, "settings.ray_budget", "between 1 and 100000000 rays"),
+        (
+            r#"{ "settings": { "grid_resolution": [4, -1, 4] } }"#,
+            "settings.grid_resolution[1]",
+            "between 1 and 256",
+        ),
+    ] {
+        let e = errors(src);
+        assert!(
+            e[0].contains(&format!("{path}: invalid value: integer `"))
+                && e[0].ends_with(&format!("expected a whole number, and this field must be {range}")),
+            "{src}: {}",
+            e[0]
+        );
+    }
+    // A field without a range of its own keeps the type's words.
+    let e = errors(r#"{ "materials": { "m": { "priority": -1 } }, "objects": [] }"#);
+    assert!(e[0].contains("expected a whole number from 0 to 4294967295"), "{}", e[0]);
+}
+
+#[test]
+fn an_escape_in_a_string_that_json_does_not_allow_is_explained() {
+    for escape in [r"\ud800b", r"\udc00", r"\ud800\u0041"] {
+        let e = errors(&format!(r#"{{ "name": "a{escape}", "objects": [] }}"#));
+        assert!(
+            e[0].ends_with(
+                "name: a `\\u` escape here is one half of a UTF-16 surrogate pair (`\\ud800` to `\\udfff`) \
+                 without the other; write the character itself, or both halves (`\\ud83d\\ude00` is one character)"
+            ),
+            "{escape}: {}",
+            e[0]
+        );
+    }
+    let e = errors(r#"{ "name": "a\q", "objects": [] }"#);
+    assert!(e[0].contains("name: invalid escape: after a `\\` in a string only"), "{}", e[0]);
+    // A pair, and the character itself, are fine.
+    for name in [r"\ud83d\ude00", "\u{1F600}"] {
+        let src = format!(r#"{{ "name": "a{name}", "objects": [] }}"#);
+        assert!(Scene::from_json_str(&src, "good.json").is_ok(), "{src}");
+    }
 }
 
 #[test]
