@@ -11,6 +11,9 @@ fn main() -> ExitCode {
         Ok(code) => code,
         // The reader of standard output went away (`| head`): that is not a failure.
         Err(err) if err.downcast_ref::<cli::io::StdoutClosed>().is_some() => ExitCode::SUCCESS,
+        // Interrupted: the handler is ending the run with 130; a write it refused meanwhile
+        // is not an error to report, nor a reason for another status.
+        Err(_) if rayscope::output::was_interrupted() => ExitCode::from(130),
         Err(err) => {
             match err.downcast_ref::<rayscope::SceneError>() {
                 // Several problems: one `error:` line each and their count, as `check` says

@@ -212,6 +212,13 @@ impl Drop for MadeFolders {
     }
 }
 
+/// Whether [`remove_temporary_files`] has run: the run was interrupted, and an error it
+/// meets since (a write refused) is that, not a failure of its own.
+#[must_use]
+pub fn was_interrupted() -> bool {
+    temporaries().closed
+}
+
 /// The error of a write attempted after [`remove_temporary_files`] has run.
 fn interrupted() -> io::Error {
     io::Error::new(io::ErrorKind::Interrupted, "the run was interrupted")
@@ -358,6 +365,12 @@ impl Kind {
 #[must_use]
 pub fn holds_png_or_nothing(path: &Path) -> bool {
     matches!(Kind::of(path), Ok(Kind::Png | Kind::Empty))
+}
+
+/// Whether the file at `path` is a GIF (an animation an earlier `--all-steps --gif` wrote).
+#[must_use]
+pub fn holds_gif(path: &Path) -> bool {
+    matches!(Kind::of(path), Ok(Kind::Gif))
 }
 
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty

@@ -301,9 +301,10 @@ fn refuse_to_replace_with_trace(path: &Path) -> Result<()> {
     if !path.is_file() {
         return Ok(());
     }
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let file = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let empty = file.metadata().is_ok_and(|m| m.len() == 0);
     anyhow::ensure!(
-        bytes.is_empty() || rayscope::raytree::PixelTrace::is_written_trace(&bytes),
+        empty || rayscope::raytree::PixelTrace::is_written_trace(file),
         "refusing to replace {}: it is not a trace that rayscope wrote (text or JSON); remove it first or choose another name",
         path.display()
     );
@@ -425,6 +426,16 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
             super::animation::MAX_GIF_FRAMES
         );
     }
+    // An input under one of the set's names is refused before any step is drawn, named as
+    // the step (or GIF) that would replace it.
+    for step in 0..count {
+        refuse_inputs(&step_path(step), &inputs.files)
+            .with_context(|| format!("--all-steps: step {step} of {count} would be written over an input"))?;
+    }
+    if req.gif {
+        refuse_inputs(&gif_path, &inputs.files)
+            .context("--gif: the animation would be written over an input")?;
+    }
     if count > LONG_STEP_SET {
         note!(
             "{count} steps: this writes {count} files and takes a while; --step N draws one, and \
@@ -441,14 +452,12 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         options.step = step;
         let pixmap = draw_one(&options)?;
         let path = step_path(step);
-        refuse_inputs(&path, &inputs.files)?;
         staged.stage(&path, |w| w.write_all(&png_bytes(&pixmap)?))?;
         if req.gif {
             frames.push(&pixmap).with_context(|| format!("cannot make the GIF {}", gif_path.display()))?;
         }
     }
     if req.gif {
-        refuse_inputs(&gif_path, &inputs.files)?;
         staged.stage(&gif_path, |w| frames.write(w))?;
     }
     progress.finish();
@@ -459,6 +468,12 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
     if req.gif {
         note!("wrote {}", gif_path.display());
+    } else if rayscope::output::holds_gif(&gif_path) {
+        // Left as it is (it may be the only copy of an earlier tree), but it is not of this set.
+        note!(
+            "note: {} is from an earlier run and does not show these steps; add --gif to redraw it, or remove it",
+            gif_path.display()
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

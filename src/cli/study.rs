@@ -305,13 +305,25 @@ fn print_summary(fitted: &[Fit]) {
     }
 }
 
+/// A saved fraction of samples in words: "71% fewer", or "13% more" when adaptive
+/// sampling took more than uniform sampling needs for the same error.
+fn saved_words(saved: f64) -> String {
+    let percent = (100.0 * saved).round();
+    if percent == 0.0 {
+        "about as many samples as uniform".to_string()
+    } else if percent > 0.0 {
+        format!("{percent:.0}% fewer samples than uniform")
+    } else {
+        format!("{:.0}% more samples than uniform", -percent)
+    }
+}
+
 /// Prints what adaptive sampling saved against uniform sampling.
 fn print_comparisons(compared: &[Comparison]) {
     for c in compared {
-        let saved = c.samples_saved_at_equal_error.map_or_else(
-            || "outside the uniform points".to_string(),
-            |s| format!("{:.0}% fewer samples than uniform", 100.0 * s),
-        );
+        let saved = c
+            .samples_saved_at_equal_error
+            .map_or_else(|| "outside the uniform points".to_string(), saved_words);
         let at_time = c
             .uniform_rmse_at_equal_time
             .map_or(String::new(), |u| format!("; uniform in the same time: RMSE {u:.5}"));
@@ -423,6 +435,14 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_saving_is_told_as_fewer_or_more_samples_never_as_negative_fewer() {
+        assert_eq!(super::saved_words(0.71), "71% fewer samples than uniform");
+        assert_eq!(super::saved_words(-0.13), "13% more samples than uniform");
+        assert_eq!(super::saved_words(-2.22e-16), "about as many samples as uniform");
+        assert_eq!(super::saved_words(0.004), "about as many samples as uniform");
+    }
+
     use super::*;
 
     #[test]

@@ -455,7 +455,11 @@ impl Lesson {
                 errors.push(LessonError::new(
                     &self.file,
                     h.line,
-                    format!("highlight `ray {}`: the tree has {} rays", h.value, tree.rays.len()),
+                    format!(
+                        "highlight `ray {}`: the tree has {}",
+                        h.value,
+                        crate::limits::counted(tree.rays.len() as u64, "ray")
+                    ),
                 ));
                 None
             }
@@ -473,7 +477,9 @@ impl Lesson {
             };
             let why = match id {
                 None => Err("there is no ray spawned after the step shown".to_owned()),
-                Some(id) if id >= tree.rays.len() => Err(format!("the tree has {} rays", tree.rays.len())),
+                Some(id) if id >= tree.rays.len() => {
+                    Err(format!("the tree has {}", crate::limits::counted(tree.rays.len() as u64, "ray")))
+                }
                 Some(id) if spawn_of(id).is_none_or(|k| k < shown) => Err(format!(
                     "ray {id} is already drawn at the step shown (step {shown}): show an earlier step"
                 )),

@@ -174,14 +174,16 @@ impl PixelTrace {
         out
     }
 
-    /// Whether `bytes` hold what `rayscope trace` writes, as text or as JSON: the one kind
+    /// Whether `input` holds what `rayscope trace` writes, as text or as JSON: the one kind
     /// of file `trace -o` replaces (besides an empty one), so that a slip of `-o` cannot
     /// turn a note or a scene into a trace.
     ///
     /// Text: the first line is `pixel (X, Y) of '…`. JSON: an object with the trace's
-    /// `scene`, `pixel`, `samples` and `events`.
+    /// `scene`, `pixel`, `samples` and `events`. Only the first line is held in memory; a
+    /// JSON file is read as a stream, its values skipped, so a large file costs no memory.
     #[must_use]
-    pub fn is_written_trace(bytes: &[u8]) -> bool {
+    pub fn is_written_trace(input: impl std::io::Read) -> bool {
+        use std::io::Read as _;
         /// The fields a JSON trace always has; the rest are skipped unread.
         #[derive(serde::Deserialize)]
         struct Probe {
@@ -194,15 +196,25 @@ impl PixelTrace {
             #[allow(dead_code)]
             events: serde::de::IgnoredAny,
         }
-        let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
-        if let Some(rest) = first_line.strip_prefix(b"pixel (") {
-            let text = String::from_utf8_lossy(rest);
+        const HEAD: &[u8] = b"pixel (";
+        let mut input = std::io::BufReader::new(input);
+        let mut head = Vec::new();
+        if (&mut input).take(HEAD.len() as u64).read_to_end(&mut head).is_err() {
+            return false;
+        }
+        if head == HEAD {
+            // The rest of a text trace's first line: `X, Y) of '…` (no line is that long).
+            let mut line = Vec::new();
+            if std::io::BufRead::read_until(&mut (&mut input).take(4096), b'\n', &mut line).is_err() {
+                return false;
+            }
+            let text = String::from_utf8_lossy(&line);
             let coordinates = text.split_once(") of '").map(|(xy, _)| xy);
             return coordinates
                 .and_then(|xy| xy.split_once(", "))
                 .is_some_and(|(x, y)| x.parse::<u32>().is_ok() && y.parse::<u32>().is_ok());
         }
-        serde_json::from_slice::<Probe>(bytes).is_ok()
+        serde_json::from_reader::<_, Probe>(std::io::Cursor::new(head).chain(input)).is_ok()
     }
 }
 
@@ -216,7 +228,7 @@ mod tests {
         let scene = Scene::builtin_default();
         let trace = crate::render::trace_pixel(&scene, 3, 4).expect("the pixel is in the image");
         let json = serde_json::to_vec_pretty(&trace.to_json(0)).unwrap();
-        assert!(PixelTrace::is_written_trace(&json));
+        assert!(PixelTrace::is_written_trace(&json[..]));
         assert!(PixelTrace::is_written_trace(trace.to_text(0).as_bytes()));
         for other in [
             "my notes about pixel (3, 4)\n",
@@ -228,6 +240,8 @@ mod tests {
         ] {
             assert!(!PixelTrace::is_written_trace(other.as_bytes()), "{other:?}");
         }
-        assert!(!PixelTrace::is_written_trace(b"\x89PNG\r\n\x1a\n"));
+        assert!(!PixelTrace::is_written_trace(&b"\x89PNG\r\n\x1a\n"[..]));
+        // A long file of something else is not read to its end to say so.
+        assert!(!PixelTrace::is_written_trace(std::io::repeat(b'x')));
     }
 }

@@ -171,6 +171,26 @@ fn an_output_that_is_an_input_is_refused() {
         assert!(text(&o).contains("it is the scene file this run reads"), "{}", text(&o));
         assert_eq!(std::fs::read(&victim).unwrap(), original, "{args:?} damaged the scene");
     }
+    // A scene under a name of the step set (step 2 here), or of its GIF: refused as that
+    // step before any is drawn, so no step of the set is left behind.
+    let step = dir.join("d-002.png");
+    let gif = dir.join("d.gif");
+    for (scene, words) in
+        [(&step, "--all-steps: step 2 of "), (&gif, "--gif: the animation would be written over an input")]
+    {
+        std::fs::copy(scene_path("shadows"), scene).unwrap();
+        let o = bin()
+            .args(["diagram", scene.to_str().unwrap(), "--pixel", "10,10", "--all-steps", "--gif", "-o"])
+            .arg(dir.join("d.png"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains(words), "{}", text(&o));
+        assert!(text(&o).contains(": it is the scene file this run reads"), "{}", text(&o));
+        assert_eq!(std::fs::read(scene).unwrap(), original);
+        assert!(!dir.join("d-000.png").exists(), "a step was written");
+        std::fs::remove_file(scene).unwrap();
+    }
 }
 
 #[test]
@@ -769,6 +789,18 @@ fn steps_left_from_a_longer_run_go_but_files_of_another_kind_under_their_names_s
         .unwrap();
     assert_clean(&o, "scene named like a step");
     assert!(scene.is_file(), "{}", text(&o));
+    // The GIF of an earlier run with --gif is kept, with a note that it is not of this set.
+    let gif = dir.join("d.gif");
+    assert_clean(&all_steps(&out, true), "a set with its GIF");
+    let animation = std::fs::read(&gif).unwrap();
+    let o = all_steps(&out, false);
+    assert_clean(&o, "a set without");
+    assert!(text(&o).contains("d.gif is from an earlier run and does not show these steps"), "{}", text(&o));
+    assert_eq!(std::fs::read(&gif).unwrap(), animation);
+    // A file of another kind under that name is none of its business.
+    std::fs::write(&gif, b"my notes").unwrap();
+    let o = all_steps(&out, false);
+    assert!(!text(&o).contains("is from an earlier run"), "{}", text(&o));
 }
 
 #[cfg(unix)]

@@ -300,6 +300,8 @@ fn scene_pixel_sample_lights_and_highlight_errors() {
 
     let e = resolve("lecture-2d", "pixel: 320, 200\nhighlight: ray 40", "").unwrap_err();
     assert_eq!(e.to_string(), "lessons/test.md:8: highlight `ray 40`: the tree has 12 rays");
+    let e = resolve("lecture-2d", "pixel: 320, 100\nhighlight: ray 9", "").unwrap_err();
+    assert_eq!(e.to_string(), "lessons/test.md:8: highlight `ray 9`: the tree has 1 ray");
 }
 
 #[test]
