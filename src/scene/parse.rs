@@ -1,0 +1,405 @@
+//! Reading a scene's JSON into a [`SceneSpec`]: the first of `check`'s two passes, types
+//! and shapes. serde stops at the first error; every other part of the wrong type is then
+//! found part by part, and each message is put in the scene format's words (a number is
+//! blamed for what the file wrote, an object's unknown field is offered its own type's
+//! fields, a whole number is told its field's range).
+
+use super::locate::{JsonPath, Segment, line_column, locate};
+use super::{Diagnostic, SceneError, SceneSpec, arrays, build, spec};
+use crate::limits::{self, shorten};
+
+/// Deserialises, keeping the JSON path and position of the first error.
+pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
+    // serde would read an object's fields from an array by position; the format has none.
+    if let Some(path) = arrays::first_array_for_object(src) {
+        let (line, column) = line_column(src, locate(src, &path));
+        return Err(SceneError::Invalid(vec![Diagnostic {
+            file: file.into(),
+            line,
+            column,
+            path: path.to_string(),
+            message: "expected an object ({ \"key\": value, … }), found an array".into(),
+        }]));
+    }
+    let mut de = serde_json::Deserializer::from_str(src);
+    let result: Result<SceneSpec, _> = serde_path_to_error::deserialize(&mut de);
+    let spec = result.map_err(|e| {
+        let path = convert_path(e.path());
+        let inner = e.into_inner();
+        let full = inner.to_string();
+        let suffix = format!(" at line {} column {}", inner.line(), inner.column());
+        let message = full.strip_suffix(&suffix).unwrap_or(&full).to_owned();
+        // A wrong number of elements is found at the end of the array: point at its start.
+        let counted = message.starts_with("expected ") && message.contains(", got ");
+        let (line, column) = if inner.line() > 0 && !counted {
+            (inner.line(), inner.column().max(1))
+        } else {
+            line_column(src, locate(src, &path))
+        };
+        // The whole text as JSON, read once for the messages and the part-by-part pass.
+        let whole = serde_json::from_str::<serde_json::Value>(src);
+        let message = match not_a_json_number(src, line, column) {
+            Some(word) if message == "expected value" || message == "invalid number" => {
+                format!("{word} is not a JSON number: write a finite number")
+            }
+            _ => worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok()),
+        };
+        let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
+        let (mut all, hidden) = other_type_errors(src, file, &first, whole);
+        all.push(first);
+        all.sort_by_key(|d| (d.line, d.column));
+        if hidden > 0 {
+            all.push(Diagnostic::not_shown(file, hidden));
+        }
+        SceneError::Invalid(all)
+    })?;
+    // Trailing garbage after the document is an error too.
+    de.end().map_err(|e| {
+        SceneError::Invalid(vec![Diagnostic {
+            file: file.into(),
+            line: e.line(),
+            column: e.column(),
+            path: "(root)".into(),
+            message: "unexpected text after the end of the scene".into(),
+        }])
+    })?;
+    Ok(spec)
+}
+
+/// After the first error of type or shape, the others: each top-level entry, each light,
+/// material and object deserialised on its own, so that `check` lists every part that is
+/// wrong rather than stopping at the first. Empty when the text is not valid JSON (there is
+/// then no telling where one part ends). The checks of values (ranges, names) need the
+/// whole scene, so they run once these are fixed.
+///
+/// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
+/// (locating scans the source); the second value is how many more there are.
+fn other_type_errors(
+    src: &str,
+    file: &str,
+    first: &Diagnostic,
+    whole: serde_json::Result<serde_json::Value>,
+) -> (Vec<Diagnostic>, usize) {
+    use serde_json::{Map, Value};
+    let whole = match whole {
+        Ok(whole) => whole,
+        // Too deep to read as a whole (serde_json stops at 128 levels, to keep its stack):
+        // say so, rather than let the count look complete.
+        Err(e) if e.to_string().starts_with("recursion limit exceeded") => {
+            let note = Diagnostic {
+                file: file.into(),
+                line: e.line(),
+                column: e.column(),
+                path: "(root)".into(),
+                message: "arrays and objects nest more than 127 levels deep here, so the rest of the \
+                          file was not checked part by part: there may be more problems once the ones \
+                          above are fixed"
+                    .into(),
+            };
+            let said = first.message.starts_with("recursion limit exceeded");
+            return (if said { Vec::new() } else { vec![note] }, 0);
+        }
+        Err(_) => return (Vec::new(), 0),
+    };
+    let Value::Object(root) = whole.clone() else { return (Vec::new(), 0) };
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut hidden = 0;
+    let mut probe = |value: Value, index: Option<usize>| {
+        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return };
+        let mut path = convert_path(e.path());
+        // The probe held one element: its index in the file is `index`.
+        if let (Some(i), Some(Segment::Index(_))) = (index, path.0.get(1)) {
+            path.0[1] = Segment::Index(i);
+        }
+        let shown = path.to_string();
+        if shown == first.path || out.iter().any(|d| d.path == shown) {
+            return;
+        }
+        if out.len() + 1 >= limits::MAX_DIAGNOSTICS {
+            hidden += 1;
+            return;
+        }
+        let (line, column) = line_column(src, locate(src, &path));
+        out.push(Diagnostic {
+            file: file.into(),
+            line,
+            column,
+            path: shown,
+            message: worded(&e.into_inner().to_string(), &path, Some(&whole)),
+        });
+    };
+    let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
+    for (key, value) in root {
+        match (key.as_str(), value) {
+            ("objects" | "lights", Value::Array(items)) => {
+                for (i, item) in items.into_iter().enumerate() {
+                    probe(one(&key, Value::Array(vec![item])), Some(i));
+                }
+            }
+            ("materials", Value::Object(materials)) => {
+                for (name, material) in materials {
+                    probe(one(&key, one(&name, material)), None);
+                }
+            }
+            (_, value) => probe(one(&key, value), None),
+        }
+    }
+    (out, hidden)
+}
+
+/// serde's `unknown field` of an object lists the fields of every object type, as one Rust
+/// type holds them all: this keeps those of the object's own `type` (with the fields every
+/// object has), so that the list, and the "did you mean" chosen from it, fit the object.
+/// Any other message, or an object whose type cannot be read, is left as it is.
+fn for_object_type(message: &str, path: &JsonPath, root: Option<&serde_json::Value>) -> String {
+    const EXPECTED: &str = ", expected one of ";
+    let (Some(root), [Segment::Key(list), Segment::Index(i), Segment::Key(_)]) = (root, path.0.as_slice())
+    else {
+        return message.to_owned();
+    };
+    let (Some(at), true, "objects") =
+        (message.find(EXPECTED), message.starts_with("unknown field `"), list.as_str())
+    else {
+        return message.to_owned();
+    };
+    let kind = root.get("objects").and_then(|o| o.get(*i)).and_then(|o| o.get("type")).cloned();
+    let Some(kind) = kind.and_then(|k| serde_json::from_value::<spec::ShapeKind>(k).ok()) else {
+        return message.to_owned();
+    };
+    let fields: Vec<String> =
+        ["type", "name", "material"].iter().chain(build::fields_of(kind)).map(|f| format!("`{f}`")).collect();
+    format!("{}{EXPECTED}{} (the fields of a {})", &message[..at], fields.join(", "), build::kind_name(kind))
+}
+
+/// The words of a type error at `path`: [`tidy`]'s, with the fields of an object's own type
+/// for an unknown field, and a whole number's own range where serde knows only its type's.
+fn worded(message: &str, path: &JsonPath, root: Option<&serde_json::Value>) -> String {
+    with_field_range(tidy(&for_object_type(message, path, root)), path)
+}
+
+/// A whole number refused for its type's range (`-5` as a `u32`: "from 0 to 4294967295")
+/// is told its field's range instead, as the value check would: "must be between 1 and
+/// 16384 pixels".
+fn with_field_range(message: String, path: &JsonPath) -> String {
+    const TYPE_RANGE: &str = "expected a whole number from 0 to ";
+    let (Some(at), Some(range)) = (message.find(TYPE_RANGE), build::whole_number_range(&path.to_string()))
+    else {
+        return message;
+    };
+    let digits = at + TYPE_RANGE.len();
+    let end = message[digits..].find(|c: char| !c.is_ascii_digit()).map_or(message.len(), |e| digits + e);
+    format!("{}expected a whole number, and this field {range}{}", &message[..at], &message[end..])
+}
+
+/// A serde message with what it echoes from the file made short: numbers between
+/// backticks are printed by [`limits::fmt_number`] (serde would print `1e308` with 309
+/// digits), and long quoted text is shortened by [`shorten`].
+fn tidy(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(512));
+    let mut rest = message;
+    while let Some(open) = rest.find(['`', '"']) {
+        let quote = rest.as_bytes()[open];
+        let body = &rest[open + 1..];
+        let close = match quote {
+            b'`' => body.find('`'),
+            _ => closing_quote(body),
+        };
+        let Some(close) = close else { break };
+        let quoted = &body[..close];
+        out.push_str(&rest[..=open]);
+        match quoted.parse::<f64>() {
+            Ok(x) if quote == b'`' && quoted.bytes().any(|b| b.is_ascii_digit()) => {
+                out.push_str(&limits::fmt_number(x));
+            }
+            _ => out.push_str(&shorten(quoted)),
+        }
+        out.push(char::from(quote));
+        rest = &body[close + 1..];
+    }
+    out.push_str(rest);
+    plain_words(&out)
+}
+
+/// serde's words for a number, or for what stands where a value should, put by what the
+/// file has at 1-based `line` and `column` (where serde stopped, just after it):
+/// - a whole number written `640.0` or `6.4e2` is "written with a fraction or exponent",
+///   and one with too many digits is "out of range": serde reads both as floating point and
+///   prints them alike;
+/// - a number beyond the range of `f64` (`1e400`) is named;
+/// - a comment (`//`, `/*`) is said to be one: JSON has none.
+fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
+    let Some(text) = src.lines().nth(line.saturating_sub(1)) else { return message.to_owned() };
+    // serde's column is that of the last character it read (1-based).
+    let end = text.char_indices().nth(column).map_or(text.len(), |(i, _)| i);
+    let number_char = |c: char| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-');
+    let before = &text[..end];
+    let start = before.rfind(|c: char| !number_char(c)).map_or(0, |i| i + 1);
+    let token = &before[start..];
+    const FLOAT: &str = "invalid type: floating point `";
+    if let Some(at) = message.find(FLOAT)
+        && token.bytes().any(|b| b.is_ascii_digit())
+    {
+        let tail = &message[at + FLOAT.len()..];
+        let tail = &tail[tail.find('`').map_or(tail.len(), |i| i + 1)..];
+        let words = if token.contains(['.', 'e', 'E']) && token != "-0" {
+            // Not between backticks: the message's numbers there are printed short, as 640.
+            format!(
+                "invalid type: the number {} has a fraction or exponent (write the whole number \
+                 without one)",
+                shorten(token)
+            )
+        } else if token.trim_start_matches('-').trim_start_matches('0').is_empty() {
+            "invalid type: negative zero `-0`".to_owned()
+        } else {
+            format!("invalid type: whole number out of range, {}", shorten(token))
+        };
+        return format!("{}{words}{tail}", &message[..at]);
+    }
+    if message == "number out of range" && token.bytes().any(|b| b.is_ascii_digit()) {
+        return format!(
+            "the number {} is out of range: numbers must be within ±1.7976931348623157e308",
+            shorten(token)
+        );
+    }
+    let after = text[end.saturating_sub(1).min(text.len())..].trim_start();
+    if (message == "expected value" || message.starts_with("key must be a string"))
+        && (after.starts_with("//") || after.starts_with("/*") || before.trim_end().ends_with('/'))
+    {
+        return format!("{message}: this looks like a comment, and JSON has no comments (remove it)");
+    }
+    // serde_json's words for a value of the wrong kind where it reads a name of a closed set
+    // (an object's `type`, `accel`, `sampler`): there is a value, just not a string.
+    if message == "expected value" {
+        let found = match after.chars().next() {
+            Some('0'..='9' | '-') => "a number",
+            Some('t' | 'f') => "true or false",
+            Some('n') => "null",
+            Some('[') => "an array",
+            Some('{') => "an object",
+            _ => return message.to_owned(),
+        };
+        return format!("expected one of this field's names, as a string in quotes, found {found}");
+    }
+    message.to_owned()
+}
+
+/// `NaN` or `Infinity` (as JavaScript writes them) at 1-based `line` and `column` of
+/// `src`: JSON has no such numbers, and serde only says it expected a value there.
+fn not_a_json_number(src: &str, line: usize, column: usize) -> Option<&'static str> {
+    let text = src.lines().nth(line.checked_sub(1)?)?;
+    // serde points at the word, or just after a sign before it.
+    let at: String = text.chars().skip(column.saturating_sub(2)).take(10).collect();
+    let at = at.trim_start_matches([' ', ':', ',', '[', '-', '+']);
+    ["NaN", "Infinity", "nan", "inf"]
+        .into_iter()
+        .find(|w| at.starts_with(w))
+        .map(|w| if w.starts_with('N') || w.starts_with('n') { "NaN" } else { "Infinity" })
+}
+
+/// serde's words for what it expected, in the scene format's terms: `struct CameraSpec`
+/// is "an object", `u32` a whole number in its range.
+fn plain_words(message: &str) -> String {
+    let mut out = message.to_owned();
+    if let Some(at) = out.find("expected struct ") {
+        let end = out[at + 16..]
+            .find(|c: char| !c.is_alphanumeric() && c != '_')
+            .map_or(out.len(), |e| at + 16 + e);
+        out.replace_range(at..end, "expected an object");
+    }
+    for (from, to) in [
+        ("expected u32", "expected a whole number from 0 to 4294967295"),
+        ("expected u64", "expected a whole number from 0 to 18446744073709551615"),
+        ("expected usize", "expected a whole number from 0 to 18446744073709551615"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected an array"),
+        ("invalid type: sequence", "invalid type: array"),
+        ("invalid type: map", "invalid type: object"),
+    ] {
+        out = out.replace(from, to);
+    }
+    // The end of the file, met inside something still open.
+    for (from, to) in [
+        ("EOF while parsing an object", "the file ends before this object is closed (a `}` is missing)"),
+        ("EOF while parsing a list", "the file ends before this array is closed (a `]` is missing)"),
+        ("EOF while parsing a string", "the file ends inside a string (its closing `\"` is missing)"),
+        ("EOF while parsing a value", "the file ends where a value should be"),
+    ] {
+        out = out.replace(from, to);
+    }
+    // Escapes in strings. serde says "leading" of a lone trailing half too.
+    const UNPAIRED: &str = "a `\\u` escape here is one half of a UTF-16 surrogate pair (`\\ud800` to \
+                            `\\udfff`) without the other; write the character itself, or both halves \
+                            (`\\ud83d\\ude00` is one character)";
+    if out == "lone leading surrogate in hex escape" || out == "unexpected end of hex escape" {
+        out = UNPAIRED.to_owned();
+    } else if out == "invalid escape" {
+        out = "invalid escape: after a `\\` in a string only `\"`, `\\`, `/`, `b`, `f`, `n`, `r`, `t`, \
+               or `u` and four hex digits may follow"
+            .to_owned();
+    }
+    out = with_suggestion(&out.replace("unknown variant `", "unknown value `"));
+    // serde_json reads a whole number too large for 64 bits as a float: say which it is.
+    const FLOAT: &str = "invalid type: floating point `";
+    if let Some(at) = out.find(FLOAT) {
+        let value = &out[at + FLOAT.len()..];
+        let value = &value[..value.find('`').unwrap_or(value.len())];
+        let words = if value == "-0" {
+            "invalid type: negative zero `"
+        } else if value.contains(['.', 'e', 'E']) {
+            "invalid type: number with a fraction or exponent `"
+        } else {
+            "invalid type: whole number out of range (shown rounded) `"
+        };
+        out.replace_range(at..at + FLOAT.len(), words);
+    }
+    out
+}
+
+/// `unknown field `radiuss`, expected one of `type`, …, `radius`, …` with `(did you mean
+/// `radius`?)` after the unknown name when one of the expected ones is a likely typo of it.
+fn with_suggestion(message: &str) -> String {
+    for lead in ["unknown field `", "unknown value `"] {
+        let Some(at) = message.find(lead) else { continue };
+        let after = &message[at + lead.len()..];
+        let Some(end) = after.find('`') else { continue };
+        let (unknown, rest) = (&after[..end], &after[end + 1..]);
+        let candidates = rest.split('`').skip(1).step_by(2);
+        let best = candidates
+            .map(|c| (strsim::damerau_levenshtein(&unknown.to_lowercase(), &c.to_lowercase()), c))
+            .min_by_key(|(d, _)| *d);
+        // At most two edits, and fewer than the name has letters (`x` is no typo of `y`).
+        if let Some((d, c)) = best.filter(|(d, _)| *d <= 2 && *d < unknown.chars().count()) {
+            let hint = if d == 0 { format!(" (write it `{c}`)") } else { format!(" (did you mean `{c}`?)") };
+            return format!("{}{lead}{unknown}`{hint}{rest}", &message[..at]);
+        }
+    }
+    message.to_owned()
+}
+
+/// The byte offset of the `"` that closes a Debug-escaped string whose body is `s`.
+fn closing_quote(s: &str) -> Option<usize> {
+    let mut escaped = false;
+    for (i, c) in s.char_indices() {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' => escaped = true,
+            '"' => return Some(i),
+            _ => {}
+        }
+    }
+    None
+}
+
+fn convert_path(path: &serde_path_to_error::Path) -> JsonPath {
+    use serde_path_to_error::Segment as S;
+    JsonPath(
+        path.iter()
+            .filter_map(|s| match s {
+                S::Seq { index } => Some(Segment::Index(*index)),
+                S::Map { key } => Some(Segment::Key(key.clone())),
+                S::Enum { variant } => Some(Segment::Key(variant.clone())),
+                S::Unknown => None,
+            })
+            .collect(),
+    )
+}
