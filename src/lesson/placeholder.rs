@@ -119,6 +119,16 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
             let [u, v] = tree.sample.camera.position;
             format!("({}, {})", number(u), number(v))
         }
+        ["sample", "time"] => number(
+            tree.sample
+                .camera
+                .time
+                .ok_or("`sample time` needs a scene with moving spheres (a shutter interval)")?,
+        ),
+        ["sample", "lens"] => {
+            let [u, v] = tree.sample.camera.lens.ok_or("`sample lens` needs a camera with an aperture")?;
+            format!("({}, {})", number(u), number(v))
+        }
         ["ray", n, field @ ..] => {
             let id = n.parse::<usize>().map_err(|_| format!("`{n}` is not a ray number"))?;
             let ray = tree.rays.get(id).ok_or_else(|| {

@@ -260,6 +260,24 @@ fn placeholders_match_the_tree() {
 }
 
 #[test]
+fn the_time_and_lens_point_of_a_sample_are_placeholders_where_the_camera_has_them() {
+    let s = resolve("motion-blur", "pixel: 100, 160\nsample: 9", "{sample time}").unwrap();
+    let time = s.tree().sample.camera.time.expect("a moving scene has sample times");
+    assert_eq!(s.narration, format!("{time:.4}"));
+    let s = resolve("depth-of-field", "pixel: 240, 165\nsample: 1", "{sample lens}").unwrap();
+    let [u, v] = s.tree().sample.camera.lens.expect("an aperture gives lens points");
+    assert_eq!(s.narration, format!("({u:.4}, {v:.4})"));
+    // A pinhole camera, and an instant shutter, have neither: an error that says what is needed.
+    for (placeholder, needs) in [("{sample time}", "moving spheres"), ("{sample lens}", "an aperture")] {
+        let l = Lesson::from_str(&lesson("lecture-2d", "pixel: 320, 200", placeholder), "lessons/test.md")
+            .unwrap();
+        let errors: Vec<String> = l.check(&root()).iter().map(ToString::to_string).collect();
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert!(errors[0].contains(needs), "{}", errors[0]);
+    }
+}
+
+#[test]
 fn placeholder_errors_name_file_line_and_placeholder() {
     let src = lesson(
         "lecture-2d",
