@@ -553,7 +553,15 @@ where
 }
 
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
-    let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y (for example 320,240), got `{s}`"))?;
+    let shown = rayscope::limits::escaped(s);
+    let (x, y) =
+        s.split_once(',').ok_or_else(|| format!("expected X,Y (for example 320,240), got `{shown}`"))?;
+    if y.contains(',') {
+        return Err(format!(
+            "expected two numbers, X,Y (for example 320,240), got {} in `{shown}`",
+            s.split(',').count()
+        ));
+    }
     let n = |v: &str| whole::<u32>(v).map_err(|why| format!("{why} (pixel coordinates count from 0)"));
     Ok((n(x)?, n(y)?))
 }

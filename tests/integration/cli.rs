@@ -215,6 +215,13 @@ fn bad_arguments_are_explained() {
     let o = rayscope(&["trace", "--pixel", "10"]);
     assert!(!o.status.success());
     assert!(text(&o).contains("expected X,Y"), "{}", text(&o));
+    let o = rayscope(&["trace", "--pixel", "5,5,5"]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o).contains("expected two numbers, X,Y (for example 320,240), got 3 in `5,5,5`"),
+        "{}",
+        text(&o)
+    );
     let o = rayscope(&["trace", "--pixel", "5000,1"]);
     assert!(!o.status.success());
     assert!(text(&o).contains("pixel (5000, 1) is outside the 640x480 image"), "{}", text(&o));
