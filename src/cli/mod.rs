@@ -525,6 +525,12 @@ impl From<PlaneArg> for rayscope::diagram::PlaneChoice {
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) =
         s.split_once(['x', 'X']).ok_or_else(|| format!("expected WxH (for example 1280x800), got `{s}`"))?;
+    if h.contains(['x', 'X']) {
+        return Err(format!(
+            "expected two sizes, WxH (for example 1280x800), got `{}`",
+            rayscope::limits::escaped(s)
+        ));
+    }
     let n = |v: &str| whole::<u32>(v).map_err(|why| format!("{why} (a size in pixels)"));
     Ok((n(w)?, n(h)?))
 }

@@ -136,6 +136,12 @@ impl Vary {
             "tolerance" => Axis::Tolerance,
             "light_samples" => Axis::LightSamples,
             "glossy_samples" => Axis::GlossySamples,
+            "" => {
+                return Err(format!(
+                    "`{text}`: nothing before `=`: name what to vary, one of sampler, accel, max_depth, \
+                     cutoff, tolerance, light_samples or glossy_samples"
+                ));
+            }
             other => {
                 return Err(format!(
                     "`{other}`: expected sampler, accel, max_depth, cutoff, tolerance, light_samples or glossy_samples"

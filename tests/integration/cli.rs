@@ -222,6 +222,13 @@ fn bad_arguments_are_explained() {
         "{}",
         text(&o)
     );
+    let o = rayscope(&["diagram", "--pixel", "5,5", "--size", "64x64x64"]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o).contains("expected two sizes, WxH (for example 1280x800), got `64x64x64`"),
+        "{}",
+        text(&o)
+    );
     let o = rayscope(&["trace", "--pixel", "5000,1"]);
     assert!(!o.status.success());
     assert!(text(&o).contains("pixel (5000, 1) is outside the 640x480 image"), "{}", text(&o));

@@ -126,6 +126,8 @@ fn vary_names_its_problem() {
         Vary::parse("tolerance=0").unwrap_err().contains("tolerance `0`: expected off or a number above 0")
     );
     assert!(Vary::parse("sampler").unwrap_err().contains("expected AXIS=V1,V2"));
+    let e = Vary::parse("=1,2").unwrap_err();
+    assert!(e.starts_with("`=1,2`: nothing before `=`: name what to vary, one of sampler, accel"), "{e}");
     assert!(Vary::parse("max_depth=99").unwrap_err().contains("from 0 to 64"));
     assert!(Vary::parse("cutoff=2").unwrap_err().contains("from 0 to 1"));
 }
