@@ -301,7 +301,13 @@ fn refuse_to_replace_with_trace(path: &Path) -> Result<()> {
     if !path.is_file() {
         return Ok(());
     }
-    let file = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let file = std::fs::File::open(path).map_err(|e| {
+        anyhow::anyhow!(
+            "refusing to replace {}: it cannot be read to see whether it is a trace ({}); remove it first or choose another name",
+            path.display(),
+            rayscope::limits::io_words(&e)
+        )
+    })?;
     let empty = file.metadata().is_ok_and(|m| m.len() == 0);
     anyhow::ensure!(
         empty || rayscope::raytree::PixelTrace::is_written_trace(file),
