@@ -1,10 +1,10 @@
-//! The `render`, `trace` and `check` commands.
+//! The `app`, `render`, `trace`, `check` and `diagram` commands (`diagram --all-steps` is in [`steps`]).
 
 use super::io::{StdoutClosed, note, outln};
 use super::progress::RowProgress;
 use anyhow::{Context, Result, bail};
 use rayscope::diagram::{self, DiagramOptions};
-use rayscope::output::{OutputError, StagedFiles, Target, refuse_inputs, write_target};
+use rayscope::output::{OutputError, Target, refuse_inputs, write_target};
 use rayscope::render::{trace_pixel, try_render_with};
 use rayscope::tracer::NoObserver;
 use rayscope::{Scene, SceneError};
@@ -12,6 +12,8 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+
+mod steps;
 
 /// `rayscope` with no command, or `rayscope app [SCENE]`: the debugger window.
 #[cfg(feature = "app")]
@@ -366,7 +368,7 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     }
     let image =
         if req.side_by_side { Some(try_render_with(scene, || NoObserver, &|| {})?.image) } else { None };
-    let mut options = DiagramOptions {
+    let options = DiagramOptions {
         plane: req.plane.into(),
         step: req.step.unwrap_or(usize::MAX),
         width: req.size.0,
@@ -395,94 +397,5 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     let Target::File(output) = target else {
         bail!("-o -: --all-steps writes one file per step; give a file name such as steps/diagram.png")
     };
-    // `-o steps/` or `-o steps` (a folder): the steps go inside it, as diagram-NNN.png.
-    let names_folder =
-        output.is_dir() || output.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR);
-    let png = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !names_folder && !png && output.extension().is_some() {
-        note!(
-            "note: {} does not end in .png; the steps are named after it, as {}-NNN.png",
-            output.display(),
-            output.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned())
-        );
-    }
-    let (dir, stem) = if names_folder {
-        (output.clone(), "diagram".to_owned())
-    } else {
-        (
-            output.parent().unwrap_or(Path::new("")).to_owned(),
-            output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned()),
-        )
-    };
-    let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
-    let gif_path = dir.join(format!("{stem}.gif"));
-    // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
-    // names the set will take are checked, before any step is drawn.
-    let made = rayscope::output::MadeFolders::make(&dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    rayscope::output::check_destination(&step_path(0))?;
-    if req.gif {
-        rayscope::output::check_destination(&gif_path)?;
-    }
-    let count = diagram::step_count(tree);
-    if req.gif && count > super::animation::MAX_GIF_FRAMES {
-        bail!(
-            "--gif: this tree has {count} steps, and a GIF animates at most {} (at 0.9 s a step); \
-             lower --max-depth, or leave out --gif to write the steps as PNG files only",
-            super::animation::MAX_GIF_FRAMES
-        );
-    }
-    // An input under one of the set's names is refused before any step is drawn, named as
-    // the step (or GIF) that would replace it.
-    for step in 0..count {
-        refuse_inputs(&step_path(step), &inputs.files)
-            .with_context(|| format!("--all-steps: step {step} of {count} would be written over an input"))?;
-    }
-    if req.gif {
-        refuse_inputs(&gif_path, &inputs.files)
-            .context("--gif: the animation would be written over an input")?;
-    }
-    if count > LONG_STEP_SET {
-        note!(
-            "{count} steps: this writes {count} files and takes a while; --step N draws one, and \
-             --max-depth lowers the count"
-        );
-    }
-    // Every file is staged first: a run that fails part way leaves the previous set.
-    let mut staged = StagedFiles::new();
-    let mut frames = super::animation::GifFrames::default();
-    let progress =
-        super::progress::RowProgress::counting(u32::try_from(count).unwrap_or(u32::MAX), "drawing", "steps");
-    for step in 0..count {
-        progress.row_done();
-        options.step = step;
-        let pixmap = draw_one(&options)?;
-        let path = step_path(step);
-        staged.stage(&path, |w| w.write_all(&png_bytes(&pixmap)?))?;
-        if req.gif {
-            frames.push(&pixmap).with_context(|| format!("cannot make the GIF {}", gif_path.display()))?;
-        }
-    }
-    if req.gif {
-        staged.stage(&gif_path, |w| frames.write(w))?;
-    }
-    progress.finish();
-    staged.commit()?;
-    made.keep();
-    // Steps left over from an earlier, longer run are not part of this set.
-    rayscope::output::remove_stale_steps(step_path, count, &inputs.files);
-    note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
-    if req.gif {
-        note!("wrote {}", gif_path.display());
-    } else if rayscope::output::holds_gif(&gif_path) {
-        // Left as it is (it may be the only copy of an earlier tree), but it is not of this set.
-        note!(
-            "note: {} is from an earlier run and does not show these steps; add --gif to redraw it, or remove it",
-            gif_path.display()
-        );
-    }
-    Ok(ExitCode::SUCCESS)
+    steps::write_all(inputs, req.gif, tree, &output, options, &draw_one)
 }
-
-/// More steps than this get a note before `--all-steps` starts on them.
-const LONG_STEP_SET: usize = 2000;
