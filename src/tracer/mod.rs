@@ -206,55 +206,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
         }
 
         // 1. Shadow rays and the local Phong colour.
-        let mut local = Color::ZERO;
-        let light_samples = scene.settings.light_samples.max(1);
-        for (index, light) in scene.lights.iter().enumerate() {
-            let radiance = light.radiance();
-            local += material.ambient * material.color * radiance;
-            // An area light is sampled: `light_samples` shadow rays to random points on it,
-            // averaged (one by default). A point light needs one.
-            let (rays, share) =
-                if light.is_area() { (light_samples, 1.0 / f64::from(light_samples)) } else { (1, 1.0) };
-            let d = if light.is_area() { self.dims.reserve_2d() } else { 0 };
-            for k in 0..rays {
-                let target = if light.is_area() {
-                    light.sample_point(self.dims.split_2d(d, k, rays))
-                } else {
-                    light.position
-                };
-                let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
-                let l = to_light.direction;
-                let n_dot_l = n.dot(l);
-                let facing_light = n_dot_l > 0.0; // false for NaN too
-                if !facing_light {
-                    // The light is behind the surface (or in its plane): it adds neither
-                    // diffuse nor specular light whatever lies between, so no shadow ray
-                    // is needed to know that.
-                    self.observer.light_behind(index, n_dot_l);
-                    continue;
-                }
-                if self.rays_left == 0 {
-                    // The budget is spent: this shadow ray and the remaining ones would each
-                    // be refused (and add nothing). Only the cheap ambient terms of the
-                    // remaining lights are still added.
-                    self.budget_exhausted = true;
-                    break;
-                }
-                if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
-                    let r = reflect(-l, n);
-                    // No highlight when R points away from the eye, even for n = 0.
-                    let r_dot_v = r.dot(-u);
-                    let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
-                        material.specular * r_dot_v.powf(material.shininess)
-                    } else {
-                        0.0
-                    };
-                    local += (material.diffuse * n_dot_l * material.color + Color::splat(specular))
-                        * radiance
-                        * share;
-                }
-            }
-        }
+        let local = self.local_colour(ray, material, surface, n, depth, weight);
         self.observer.local_shaded(local);
         if !material.spawns_secondary() {
             return (local, Some(Stop::Opaque));
@@ -338,6 +290,74 @@ impl<'a, O: Observer> Tracer<'a, O> {
         }
         self.media = media;
         (color, if traced { None } else { Some(Stop::Cutoff) })
+    }
+
+    /// The local colour of a hit (step 1 of [`Tracer::shade`]): for each light its ambient
+    /// share, and, where a shadow ray reaches it, its diffuse and specular (Phong) share;
+    /// an area light by the average of its `light_samples` shadow rays. Always inlined:
+    /// kept out of line, it made a render 7% slower (median user time, 6 interleaved runs).
+    #[inline(always)]
+    fn local_colour(
+        &mut self,
+        ray: &Ray,
+        material: &crate::Material,
+        surface: &SurfacePoint,
+        n: glam::DVec3,
+        depth: u32,
+        weight: f64,
+    ) -> Color {
+        let scene = self.scene;
+        let u = ray.direction;
+        let mut local = Color::ZERO;
+        let light_samples = scene.settings.light_samples.max(1);
+        for (index, light) in scene.lights.iter().enumerate() {
+            let radiance = light.radiance();
+            local += material.ambient * material.color * radiance;
+            // An area light is sampled: `light_samples` shadow rays to random points on it,
+            // averaged (one by default). A point light needs one.
+            let (rays, share) =
+                if light.is_area() { (light_samples, 1.0 / f64::from(light_samples)) } else { (1, 1.0) };
+            let d = if light.is_area() { self.dims.reserve_2d() } else { 0 };
+            for k in 0..rays {
+                let target = if light.is_area() {
+                    light.sample_point(self.dims.split_2d(d, k, rays))
+                } else {
+                    light.position
+                };
+                let to_light = scene.settings.methods.offset.spawn_to(surface, target).at_time(ray.time);
+                let l = to_light.direction;
+                let n_dot_l = n.dot(l);
+                let facing_light = n_dot_l > 0.0; // false for NaN too
+                if !facing_light {
+                    // The light is behind the surface (or in its plane): it adds neither
+                    // diffuse nor specular light whatever lies between, so no shadow ray
+                    // is needed to know that.
+                    self.observer.light_behind(index, n_dot_l);
+                    continue;
+                }
+                if self.rays_left == 0 {
+                    // The budget is spent: this shadow ray and the remaining ones would each
+                    // be refused (and add nothing). Only the cheap ambient terms of the
+                    // remaining lights are still added.
+                    self.budget_exhausted = true;
+                    break;
+                }
+                if self.light_visible(&to_light, index, depth + 1, weight, radiance) {
+                    let r = reflect(-l, n);
+                    // No highlight when R points away from the eye, even for n = 0.
+                    let r_dot_v = r.dot(-u);
+                    let specular = if material.specular > 0.0 && r_dot_v > 0.0 {
+                        material.specular * r_dot_v.powf(material.shininess)
+                    } else {
+                        0.0
+                    };
+                    local += (material.diffuse * n_dot_l * material.color + Color::splat(specular))
+                        * radiance
+                        * share;
+                }
+            }
+        }
+        local
     }
 
     /// A false interface: a transparent surface met inside a medium of higher priority
