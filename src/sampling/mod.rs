@@ -70,7 +70,8 @@ impl Sampler {
 
 /// The grid for `count` samples: the most nearly square `cols × rows` with exactly `count`
 /// cells (32 is 8 × 4), or, when only a thin strip would do (a prime count), the square
-/// grid `⌈√count⌉` wide with its last row partly used.
+/// grid `⌈√count⌉` wide with its last row short. [`cell_point`] then makes the rows of
+/// such a grid unequal in height, so that every cell still has area `1/count`.
 #[must_use]
 pub fn grid(count: u32) -> (u32, u32) {
     let count = count.max(1);
@@ -82,6 +83,30 @@ pub fn grid(count: u32) -> (u32, u32) {
     } else {
         let cols = root.ceil() as u32;
         (cols, count.div_ceil(cols))
+    }
+}
+
+/// The point at `(jx, jy) ∈ [0, 1)²` inside cell `cell` of the `count` strata of the unit
+/// square: `cols × rows` equal cells of [`grid`], or, when `count` does not fill that grid,
+/// full rows of `cols` cells and a last row of the remaining `k`, each row as tall as its
+/// share of the cells (`cols / count`, `k / count`), so that every cell has area
+/// `1 / count` and together they cover the square. (Leaving the unused cells of the last
+/// row empty would never sample that corner: a biased estimate that does not converge.)
+#[must_use]
+pub fn cell_point(cell: u32, count: u32, jx: f64, jy: f64) -> [f64; 2] {
+    let count = count.max(1);
+    let (cols, rows) = grid(count);
+    let (cx, cy) = (cell % cols, cell / cols);
+    if cols * rows == count {
+        return [(f64::from(cx) + jx) / f64::from(cols), (f64::from(cy) + jy) / f64::from(rows)];
+    }
+    let n = f64::from(count);
+    if cy + 1 < rows {
+        [(f64::from(cx) + jx) / f64::from(cols), (f64::from(cy * cols) + jy * f64::from(cols)) / n]
+    } else {
+        let last = count - cols * (rows - 1);
+        let k = f64::from(last);
+        [(f64::from(cx) + jx) / k, (f64::from(cy * cols) + jy * k) / n]
     }
 }
 
@@ -165,6 +190,67 @@ mod tests {
             cells[(p[1] * 4.0) as usize * 4 + (p[0] * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    /// The rectangle of cell `c` of `n`: its lower and upper corners.
+    fn cell(c: u32, n: u32) -> ([f64; 2], [f64; 2]) {
+        (cell_point(c, n, 0.0, 0.0), cell_point(c, n, 1.0, 1.0))
+    }
+
+    #[test]
+    fn the_strata_of_any_count_tile_the_square_in_equal_areas() {
+        for n in 1..=70 {
+            let cells: Vec<_> = (0..n).map(|c| cell(c, n)).collect();
+            for (c, (lo, hi)) in cells.iter().enumerate() {
+                let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+                assert!((area - 1.0 / f64::from(n)).abs() < 1e-12, "{n} strata: cell {c} has area {area}");
+                assert!(lo[0] >= 0.0 && lo[1] >= 0.0 && hi[0] <= 1.0 + 1e-12 && hi[1] <= 1.0 + 1e-12);
+            }
+            // Equal areas adding up to 1 tile the square if no two overlap.
+            for (a, (lo_a, hi_a)) in cells.iter().enumerate() {
+                for (lo_b, hi_b) in &cells[a + 1..] {
+                    let overlap = (hi_a[0].min(hi_b[0]) - lo_a[0].max(lo_b[0])).max(0.0)
+                        * (hi_a[1].min(hi_b[1]) - lo_a[1].max(lo_b[1])).max(0.0);
+                    assert!(overlap < 1e-12, "{n} strata overlap");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn regular_and_stratified_samples_of_any_count_are_centred_on_the_pixel() {
+        // Equal-area cells have their centres' mean at the centre of the square: with a
+        // corner left unsampled (5 samples in 5 of 6 cells), it was at (0.43, 0.45).
+        for n in 1..=64 {
+            for sampler in [Sampler::Regular, Sampler::Stratified] {
+                let pixels: u32 = if sampler == Sampler::Regular { 2 } else { 200 };
+                let mut mean = [0.0; 2];
+                for pixel in 0..u64::from(pixels) {
+                    for i in 0..n {
+                        let s = SampleSource::new(sampler, pixel, i, n);
+                        for p in [s.pixel_position(), s.lens()] {
+                            mean[0] += p[0];
+                            mean[1] += p[1];
+                        }
+                    }
+                }
+                let draws = f64::from(2 * pixels * n);
+                // Stratified: four standard errors of a mean of uniform numbers (it is less,
+                // stratified); the five-sample layout above was off by 0.067.
+                let tolerance = if sampler == Sampler::Regular {
+                    1e-12
+                } else {
+                    4.0 * (1.0f64 / 12.0).sqrt() / draws.sqrt()
+                };
+                for m in mean {
+                    assert!(
+                        (m / draws - 0.5).abs() < tolerance,
+                        "{sampler:?}, {n} samples: mean {}",
+                        m / draws
+                    );
+                }
+            }
+        }
     }
 
     #[test]

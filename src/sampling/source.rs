@@ -19,7 +19,7 @@
 //! do not depend on the thread count, and a pixel can be traced alone.
 
 use super::sobol::{owen_scramble, permutation_element, sobol0, sobol1, to_unit};
-use super::{FIRST_FREE_DIMENSION, SampleRng, Sampler, grid, mix64};
+use super::{FIRST_FREE_DIMENSION, SampleRng, Sampler, cell_point, mix64};
 
 /// The random numbers of one camera sample of one pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,13 +59,10 @@ impl SampleSource {
     /// centres, exactly, and one sample is the pixel centre.
     #[must_use]
     pub fn pixel_position(&self) -> [f64; 2] {
-        let (cols, rows) = grid(self.count);
-        let (cx, cy) = (f64::from(self.index % cols), f64::from(self.index / cols));
-        let (w, h) = (f64::from(cols), f64::from(rows));
         match self.sampler {
-            Sampler::Regular => [(cx + 0.5) / w, (cy + 0.5) / h],
+            Sampler::Regular => cell_point(self.index, self.count, 0.5, 0.5),
             Sampler::Random => [self.rng.get(0), self.rng.get(1)],
-            Sampler::Stratified => [(cx + self.rng.get(0)) / w, (cy + self.rng.get(1)) / h],
+            Sampler::Stratified => cell_point(self.index, self.count, self.rng.get(0), self.rng.get(1)),
             Sampler::Sobol => self.sobol_2d(0),
         }
     }
@@ -155,15 +152,12 @@ impl SampleSource {
         match self.sampler {
             Sampler::Random => [self.rng.get(d), self.rng.get(d + 1)],
             Sampler::Regular | Sampler::Stratified => {
-                let (cols, rows) = grid(self.count);
-                let cell = self.stratum(d);
-                let (cx, cy) = (f64::from(cell % cols), f64::from(cell / cols));
                 let (jx, jy) = if self.sampler == Sampler::Regular {
                     (0.5, 0.5)
                 } else {
                     (self.rng.get(d), self.rng.get(d + 1))
                 };
-                [(cx + jx) / f64::from(cols), (cy + jy) / f64::from(rows)]
+                cell_point(self.stratum(d), self.count, jx, jy)
             }
             Sampler::Sobol => self.sobol_2d(d),
         }
