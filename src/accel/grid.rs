@@ -13,9 +13,9 @@ use glam::DVec3;
 /// Most cells along one axis.
 pub const MAX_RESOLUTION: u32 = 256;
 /// Most cells in all.
-const MAX_CELLS: u64 = 1 << 22;
+pub const MAX_CELLS: u64 = 1 << 22;
 /// Most (cell, primitive) entries: past this the resolution is halved until it fits.
-const MAX_ENTRIES: u64 = 1 << 26;
+pub const MAX_ENTRIES: u64 = 1 << 26;
 
 /// A uniform grid over the bounded primitives; the unbounded ones are tested on every ray.
 #[derive(Debug, Clone, PartialEq)]

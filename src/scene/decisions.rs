@@ -87,6 +87,25 @@ impl Scene {
         } else {
             format!("settings.accel asks for {}", asked.name())
         };
+        let why = match &self.acceleration {
+            crate::accel::Accel::Grid(grid) => {
+                let [x, y, z] = grid.resolution();
+                let asked = self.settings.grid_resolution;
+                match asked.filter(|&r| r != [x, y, z]) {
+                    Some([ax, ay, az]) => format!(
+                        "{why}; {x}×{y}×{z} cells: settings.grid_resolution {ax}×{ay}×{az} was halved until \
+                         it fits the grid's limits ({} cells, {} cell entries)",
+                        crate::accel::grid::MAX_CELLS,
+                        crate::accel::grid::MAX_ENTRIES
+                    ),
+                    None if asked.is_some() => {
+                        format!("{why}; {x}×{y}×{z} cells, as settings.grid_resolution asks")
+                    }
+                    None => format!("{why}; {x}×{y}×{z} cells, about 3·∛N along the longest side"),
+                }
+            }
+            _ => why,
+        };
         out.push(Decision { topic: "structure", choice: used.name().to_string(), why });
 
         let dims = self.sampled_dimensions();

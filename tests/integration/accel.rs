@@ -146,6 +146,20 @@ fn the_scene_file_and_its_limits_choose_the_grid() {
         rayscope::accel::Accel::Grid(g) => assert_eq!(g.resolution(), [4, 2, 1]),
         other => panic!("{other:?}"),
     }
+    let why = |scene: &Scene| scene.decisions().into_iter().find(|d| d.topic == "structure").unwrap().why;
+    assert!(why(&scene).ends_with("4×2×1 cells, as settings.grid_resolution asks"), "{}", why(&scene));
+    // A resolution past the grid's memory limits is halved, and the decision says so.
+    let big = Scene::from_json_str(
+        r#"{ "settings": { "accel": "grid", "grid_resolution": [256, 256, 256] }, "objects": [ { "type": "sphere", "center": [0,0,0], "radius": 1 } ] }"#,
+        "g.json",
+    )
+    .unwrap();
+    assert!(
+        why(&big)
+            .contains("128×128×128 cells: settings.grid_resolution 256×256×256 was halved until it fits"),
+        "{}",
+        why(&big)
+    );
     let e = Scene::from_json_str(r#"{ "settings": { "grid_resolution": [4, 0, 1] } }"#, "g.json")
         .unwrap_err()
         .to_string();
