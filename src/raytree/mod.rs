@@ -74,7 +74,9 @@ pub struct RayRecord {
     /// Unit direction.
     #[schemars(with = "[f64; 3]")]
     pub direction: DVec3,
-    /// Its factor in the pixel colour (1 for the primary ray).
+    /// Its factor in the pixel colour (1 for the primary ray): the product of the split
+    /// shares from the eye down. The N glossy rays of one hit each carry the whole share and
+    /// count 1/N of it.
     pub weight: f64,
     /// What it hit, or `None` on a miss (for a shadow ray: what blocked it).
     pub hit: Option<HitRecord>,

@@ -84,7 +84,9 @@ pub fn permutation_element(mut i: u32, n: u32, seed: u32) -> u32 {
             break;
         }
     }
-    (i.wrapping_add(seed)) % n
+    // In 64 bits: `i + seed` wrapping at 2³² before the `% n` would map two indices to one
+    // stratum for the `n − 1` seeds nearest 2³² (Kensler's and pbrt-v4's code do so).
+    ((u64::from(i) + u64::from(seed)) % u64::from(n)) as u32
 }
 
 /// A 32-bit fraction as an `f64` in `[0, 1)` (exactly).
@@ -97,6 +99,23 @@ pub fn to_unit(v: u32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_permutation_is_one_for_every_count_and_seed_even_next_to_2_to_the_32() {
+        // The seeds nearest 2³² are the ones where `i + seed` wraps: with the wrap taken
+        // before `% n`, two indices met in one stratum.
+        let seeds = [0, 1, 0x9e37_79b9, u32::MAX / 2, u32::MAX - 300, u32::MAX - 2, u32::MAX - 1, u32::MAX];
+        for n in 1..=300 {
+            for seed in seeds {
+                let mut seen = vec![false; n as usize];
+                for i in 0..n {
+                    let p = permutation_element(i, n, seed) as usize;
+                    assert!(p < n as usize && !seen[p], "{n} strata, seed {seed:#x}: {p} twice");
+                    seen[p] = true;
+                }
+            }
+        }
+    }
 
     /// Whether the points form a (0, m, 2)-net in base 2: every elementary interval of area
     /// 1/n (2^a × 2^b cells with a + b = m) holds exactly one point.

@@ -18,7 +18,8 @@
 //!   reflection `R = 1` and `wr = max(kr, kt)` so all the transmitted energy is reflected.
 //!
 //! A ray's weight is the product of these factors from the eye down; a branch whose weight
-//! falls below `settings.cutoff` is not traced, and reflected/refracted rays are spawned
+//! falls below `settings.cutoff` is not traced (the `1/N` of `N` glossy rays averages them
+//! and is not part of it), and reflected/refracted rays are spawned
 //! only while `depth < settings.max_depth` (depth 0 is the primary ray).
 //!
 //! Each camera-side ray travels in a medium: the transparent objects it is inside, with a
@@ -67,7 +68,13 @@ pub struct Tracer<'a, O: Observer> {
 struct Branch {
     kind: RayKind,
     ray: Ray,
+    /// What its colour is multiplied by: the split's share (`wr`, `wt`), over the number of
+    /// glossy rays that share it.
     factor: f64,
+    /// What the path's weight is multiplied by: the split's share alone. The glossy rays'
+    /// `1/N` averages them; it takes no light from the path, so it does not count towards the
+    /// cutoff (else more glossy rays would cut more of the tree and darken the image).
+    path: f64,
 }
 
 impl<'a, O: Observer> Tracer<'a, O> {
@@ -246,6 +253,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
                     kind: RayKind::Reflected,
                     ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
                     factor: wr * share,
+                    path: wr,
                 });
             }
             if let Some(dir) = refracted.filter(|_| wt > 0.0) {
@@ -253,6 +261,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
                     kind: RayKind::Refracted,
                     ray: scene.settings.methods.offset.spawn(surface, dir).at_time(ray.time),
                     factor: wt,
+                    path: wt,
                 });
             }
         } else {
@@ -260,13 +269,14 @@ impl<'a, O: Observer> Tracer<'a, O> {
                 kind: RayKind::Reflected,
                 ray: scene.settings.methods.offset.spawn(surface, reflected).at_time(ray.time),
                 factor: kr * share,
+                path: kr,
             });
         }
 
         let mut color = local;
         let mut traced = false;
         for branch in branches.into_iter().flatten() {
-            let child_weight = weight * branch.factor;
+            let child_weight = weight * branch.path;
             if child_weight < scene.settings.cutoff {
                 continue;
             }

@@ -386,3 +386,40 @@ fn glossy_samples_spawn_that_many_reflected_rays_each_with_its_share() {
 fn as_stored_color(c: rayscope::Color) -> glam::DVec3 {
     rayscope::image::as_stored(c)
 }
+
+#[test]
+fn more_glossy_rays_average_the_reflection_and_never_cut_it() {
+    // A glossy ball that reflects half of a white background, with a cutoff of 0.3: its
+    // reflected rays carry weight 0.5, and sharing it among N rays (each counting 1/N of the
+    // colour) must not make them fall below the cutoff. They did: with 2 rays each had 0.25
+    // and was skipped, and the ball went black.
+    let trace = |glossy_samples: u32| {
+        let src = format!(
+            r#"{{
+              "camera": {{ "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 8, "height": 8, "fov": 20 }},
+              "background": [1, 1, 1],
+              "settings": {{ "max_depth": 3, "cutoff": 0.3, "glossy_samples": {glossy_samples} }},
+              "lights": [ {{ "position": [5, 5, 5] }} ],
+              "materials": {{ "g": {{ "color": [0.5, 0.5, 0.5], "ambient": 0, "diffuse": 0, "specular": 0,
+                                     "reflective": 0.5, "roughness": 0.2, "glossy": "phong" }} }},
+              "objects": [ {{ "type": "sphere", "center": [0, 0, 0], "radius": 1.0, "material": "g" }} ]
+            }}"#
+        );
+        trace_pixel(&Scene::from_json_str(&src, "glossy-cutoff.json").unwrap(), 4, 4).unwrap()
+    };
+    for n in [1, 2, 4, 16] {
+        let t = trace(n);
+        let reflected: Vec<_> = t.tree().rays.iter().filter(|r| r.kind == RayKind::Reflected).collect();
+        assert_eq!(reflected.len(), n as usize, "{n} glossy rays");
+        assert!(reflected.iter().all(|r| (r.weight - 0.5).abs() < 1e-12), "{n} glossy rays: weights");
+        // Every ray escapes to the white background: the ball shows half of it, whatever N.
+        assert!((t.color.x - 0.5).abs() < 1e-9, "{n} glossy rays: {}", t.color.x);
+        super::shading::check_colour_sums(t.tree());
+    }
+    // The shipped glossy scene with several glossy rays: the trees add up the same way.
+    let mut scene = shipped("glossy", 64, 48);
+    scene.settings.glossy_samples = 4;
+    for (x, y) in [(32, 24), (20, 30), (45, 20)] {
+        super::shading::check_colour_sums(trace_pixel(&scene, x, y).unwrap().tree());
+    }
+}

@@ -97,11 +97,14 @@ fn local_colour_is_ambient_plus_lambert_plus_phong() {
 }
 
 /// For every ray with children: returned colour = local + Σ (child weight / weight) × child colour.
-fn check_colour_sums(tree: &RayTree) {
+pub(crate) fn check_colour_sums(tree: &RayTree) {
     for r in tree.rays.iter().filter(|r| r.kind != RayKind::Shadow && r.hit.is_some()) {
         let mut sum = r.local.unwrap();
+        // The N glossy rays of one hit share its reflection: each counts 1/N.
+        let reflected = tree.children(r.id).filter(|c| c.kind == RayKind::Reflected).count() as f64;
         for child in tree.children(r.id).filter(|c| c.kind != RayKind::Shadow) {
-            sum += (child.weight / r.weight) * child.color;
+            let share = if child.kind == RayKind::Reflected { 1.0 / reflected } else { 1.0 };
+            sum += (child.weight / r.weight) * share * child.color;
         }
         assert!((sum - r.color).abs().max_element() < 1e-9, "ray {}: {sum:?} vs {:?}", r.id, r.color);
     }
