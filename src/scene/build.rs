@@ -372,17 +372,16 @@ fn lens(ck: &mut Checker, spec: &SceneSpec, p: &JsonPath) -> Option<(f64, Option
 /// pixels": for a type error that knows only the range of the number's type.
 pub(super) fn whole_number_range(path: &str) -> Option<String> {
     let field = path.split('[').next()?;
-    let refused = match field {
-        "camera.width" | "camera.height" => limits::image_side(0),
-        "settings.max_depth" => limits::max_depth(u32::MAX),
-        "settings.samples_per_pixel" => limits::samples(0),
-        "settings.min_samples" => limits::min_samples(0),
-        "settings.light_samples" | "settings.glossy_samples" => limits::rays_per_hit(0),
-        "settings.grid_resolution" => limits::grid_resolution(0),
-        "settings.ray_budget" => limits::ray_budget(0).map(|_| 0),
-        _ => return None,
-    };
-    let words = refused.err()?;
+    let words = match field {
+        "camera.width" | "camera.height" => limits::image_side(0).err(),
+        "settings.max_depth" => limits::max_depth(u32::MAX).err(),
+        "settings.samples_per_pixel" => limits::samples(0).err(),
+        "settings.min_samples" => limits::min_samples(0).err(),
+        "settings.light_samples" | "settings.glossy_samples" => limits::rays_per_hit(0).err(),
+        "settings.grid_resolution" => limits::grid_resolution(0).err(),
+        "settings.ray_budget" => limits::ray_budget(0).err(),
+        _ => None,
+    }?;
     Some(words.split(", got ").next()?.to_owned())
 }
 
