@@ -16,12 +16,17 @@
 //! no-op `()` when rendering, a [`RayCost`] when the debugger records a tree.
 
 mod bvh;
+pub mod camera_buffer;
+mod cells;
 pub mod grid;
+pub mod light_buffer;
 mod list;
 mod wide;
 
 pub use bvh::Bvh;
+pub use camera_buffer::CameraBuffer;
 pub use grid::Grid;
+pub use light_buffer::LightBuffer;
 pub use list::BoxList;
 pub use wide::WideBvh;
 

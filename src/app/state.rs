@@ -542,6 +542,10 @@ impl AppState {
             .filter(|(_, on)| **on)
             .map(|(l, _)| l.clone())
             .collect();
+        // The light buffers follow the lights by index.
+        if scene.lights.len() != self.loaded.lights.len() {
+            scene.rebuild_light_buffers();
+        }
         self.scene = scene;
         self.scene_version += 1;
         match self.pick.as_ref().map(|p| p.pixel) {

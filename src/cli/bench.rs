@@ -368,7 +368,7 @@ pub fn accel(
                 scene.name,
                 scene.objects.len(),
                 build * 1e3,
-                scene.acceleration.memory() as f64 / 1024.0,
+                scene.acceleration_memory() as f64 / 1024.0,
                 tests / rays.max(1.0),
                 rays / t1 / 1e6,
                 rays / tn / 1e6,

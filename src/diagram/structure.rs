@@ -39,8 +39,18 @@ impl Layer for Structure {
         if let Some(t) = ctx.tree.sample.camera.time {
             ray = ray.at_time(t);
         }
+        // The query the tree's cost came from: a camera ray's goes to the camera buffer
+        // where there is one, which visits no boxes at all.
         let mut log = BoxLog::default();
-        let _ = ctx.scene.intersect_counted(&ray, &mut log);
+        if r.kind == RayKind::Primary {
+            let _ = ctx.scene.primary_counted(&ray, &mut log);
+        } else {
+            let _ = ctx.scene.intersect_counted(&ray, &mut log);
+        }
+        if log.boxes.is_empty() && r.cost.cells_visited > 0 && ctx.scene.camera_buffer.is_some() {
+            let at = ctx.px(r.origin);
+            ctx.canvas.queue_label(at, "camera buffer: one cell, no boxes", ctx.font * 0.85, STRUCTURE, 2);
+        }
         let n = log.boxes.len().min(MAX_DRAWN);
         for (k, b) in log.boxes.iter().take(n).enumerate() {
             let Some(poly) = cut(b, ctx.plane) else { continue };

@@ -95,6 +95,21 @@ pub fn grid(count: u32) -> (u32, u32) {
 #[must_use]
 pub fn cell_point(cell: u32, count: u32, jx: f64, jy: f64) -> [f64; 2] {
     let count = count.max(1);
+    if count.is_power_of_two() {
+        // `grid` of 2^k is 2^⌈k/2⌉ × 2^⌊k/2⌋, and dividing by a power of two is multiplying
+        // by its reciprocal, the same bits: no square root, no divisor search and no
+        // division on the path of every camera ray.
+        let k = count.trailing_zeros();
+        let (col_bits, row_bits) = (k - k / 2, k / 2);
+        let (cx, cy) = (cell & ((1 << col_bits) - 1), cell >> col_bits);
+        let scale = |bits: u32| f64::from_bits((1023 - u64::from(bits)) << 52);
+        return [(f64::from(cx) + jx) * scale(col_bits), (f64::from(cy) + jy) * scale(row_bits)];
+    }
+    cell_point_in_grid(cell, count, jx, jy)
+}
+
+/// [`cell_point`] by way of [`grid`], for any count.
+fn cell_point_in_grid(cell: u32, count: u32, jx: f64, jy: f64) -> [f64; 2] {
     let (cols, rows) = grid(count);
     let (cx, cy) = (cell % cols, cell / cols);
     if cols * rows == count {
@@ -167,6 +182,28 @@ pub fn concentric_disk(u: [f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_power_of_two_shortcut_gives_the_grids_points_bit_for_bit() {
+        let rng = SampleRng::new(3, 9);
+        for k in 0..=20 {
+            let count = 1u32 << k;
+            for cell in (0..count).step_by((count as usize / 64).max(1)).chain([count - 1]) {
+                for d in 0..4 {
+                    let (jx, jy) = (rng.get(2 * d + cell % 7), rng.get(2 * d + 1));
+                    for (jx, jy) in [(jx, jy), (0.0, 0.0), (0.5, 0.5), (1.0 - f64::EPSILON / 2.0, 1e-300)] {
+                        let fast = cell_point(cell, count, jx, jy);
+                        let slow = cell_point_in_grid(cell, count, jx, jy);
+                        assert_eq!(
+                            fast.map(f64::to_bits),
+                            slow.map(f64::to_bits),
+                            "count {count}, cell {cell}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn numbers_are_uniform_and_depend_on_every_key_part() {

@@ -152,6 +152,8 @@ pub(crate) fn build(
         objects,
         warnings: Vec::new(),
         acceleration: crate::accel::Accel::List { count: 0 },
+        light_buffers: Vec::new(),
+        camera_buffer: None,
         mesh_files,
     };
     let mut warnings = ck.warnings;

@@ -170,6 +170,15 @@ pub struct Scene {
     /// [`crate::accel`]). After changing `objects`, the shutter or `settings.accel`, call
     /// [`Scene::rebuild_acceleration`].
     pub acceleration: Accel,
+    /// Each light's [`LightBuffer`](crate::accel::LightBuffer), by index in `lights`: built
+    /// with the `wide` structure for point lights (`None` otherwise), and used by
+    /// [`Scene::shadow_counted`]. A buffer that no longer matches its light (after `lights`
+    /// changed) is never wrong, only unused; [`Scene::rebuild_acceleration`] rebuilds them.
+    pub light_buffers: Vec<Option<crate::accel::LightBuffer>>,
+    /// The camera's [`CameraBuffer`](crate::accel::CameraBuffer), built with the `wide`
+    /// structure and used by [`Scene::primary_counted`]; like the light buffers, never
+    /// wrong when the camera has moved, only unused.
+    pub camera_buffer: Option<crate::accel::CameraBuffer>,
     /// The OBJ files its meshes were read from.
     pub mesh_files: Vec<std::path::PathBuf>,
 }
@@ -257,7 +266,13 @@ impl Scene {
     /// This scene with another image size; the vertical field of view is kept.
     #[must_use]
     pub fn with_image_size(mut self, width: u32, height: u32) -> Scene {
+        let before = self.camera.half_extent();
         self.camera = self.camera.with_size(width, height);
+        // The camera buffer's cells cover the image: a new shape of image needs new ones.
+        if self.camera_buffer.is_some() && self.camera.half_extent() != before {
+            let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)).collect();
+            self.camera_buffer = crate::accel::CameraBuffer::build(&self.camera, &bounds);
+        }
         self
     }
 
@@ -285,6 +300,33 @@ impl Scene {
         let shutter = self.camera.shutter;
         let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(shutter)).collect();
         self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution);
+        self.build_light_buffers(&bounds);
+        self.camera_buffer = (self.acceleration.kind() == AccelKind::Wide)
+            .then(|| crate::accel::CameraBuffer::build(&self.camera, &bounds))
+            .flatten();
+    }
+
+    /// Rebuilds the light buffers only, after `lights` changed (the structure and the
+    /// camera buffer do not depend on the lights).
+    pub fn rebuild_light_buffers(&mut self) {
+        let shutter = self.camera.shutter;
+        let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(shutter)).collect();
+        self.build_light_buffers(&bounds);
+    }
+
+    /// A light buffer for each point light, with the `wide` structure.
+    fn build_light_buffers(&mut self, bounds: &[Option<crate::geometry::Aabb>]) {
+        self.light_buffers = if self.acceleration.kind() == AccelKind::Wide {
+            self.lights
+                .iter()
+                .map(|l| match l.area {
+                    crate::light::LightArea::Point => crate::accel::LightBuffer::build(l.position, bounds),
+                    _ => None,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
     }
 
     /// This scene with another acceleration structure (the image is the same).
@@ -347,6 +389,57 @@ impl Scene {
                 .occluded(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods));
         }
         self.acceleration.occluded(ray, cost, |i, r| objects[i].shape.intersect(r))
+    }
+
+    /// [`Scene::occluded_counted`] for a shadow ray made by
+    /// [`spawn_ray_to`](crate::geometry::spawn_ray_to) towards the position of light
+    /// `light`: answered by the light's buffer where it has one and can (the same answer,
+    /// whether something blocks the ray, found with fewer tests), else by the structure.
+    #[inline]
+    pub fn shadow_counted<C: Cost>(&self, ray: &Ray, light: usize, cost: &mut C) -> Option<(usize, f64)> {
+        if let Some(Some(buffer)) = self.light_buffers.get(light) {
+            let ray = &within_reach(ray);
+            let objects = &self.objects;
+            let methods = self.settings.methods;
+            let answer = if methods.default_tests() {
+                buffer.occluded(ray, cost, |i, r| objects[i].shape.intersect(r))
+            } else {
+                buffer.occluded(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods))
+            };
+            if let Some(hit) = answer {
+                return hit;
+            }
+        }
+        self.occluded_counted(ray, cost)
+    }
+
+    /// Bytes the acceleration holds: the structure, and the camera and light buffers.
+    #[must_use]
+    pub fn acceleration_memory(&self) -> usize {
+        let buffers: usize = self.light_buffers.iter().flatten().map(crate::accel::LightBuffer::memory).sum();
+        self.acceleration.memory()
+            + buffers
+            + self.camera_buffer.as_ref().map_or(0, crate::accel::CameraBuffer::memory)
+    }
+
+    /// [`Scene::intersect_counted`] for a camera ray: answered by the camera buffer where
+    /// there is one and it can (the same hit, found with fewer tests), else by the structure.
+    #[inline]
+    pub fn primary_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
+        if let Some(buffer) = &self.camera_buffer {
+            let ray = &within_reach(ray);
+            let objects = &self.objects;
+            let methods = self.settings.methods;
+            let answer = if methods.default_tests() {
+                buffer.nearest(ray, cost, |i, r| objects[i].shape.intersect(r))
+            } else {
+                buffer.nearest(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods))
+            };
+            if let Some(hit) = answer {
+                return hit;
+            }
+        }
+        self.intersect_counted(ray, cost)
     }
 
     /// How the debugger names an object: its name, or its type and index.

@@ -172,7 +172,7 @@ impl<'a, O: Observer> Tracer<'a, O> {
             _ => self.stats.secondary += 1,
         }
         self.observer.ray_started(kind, depth, ray, weight, None);
-        let Some((object, t)) = self.nearest(ray) else {
+        let Some((object, t)) = self.nearest(ray, kind == RayKind::Primary) else {
             self.observer.ray_missed();
             let color = self.scene.miss_color(ray.direction);
             self.observer.ray_finished(color, Some(Stop::Miss));
@@ -401,12 +401,18 @@ impl<'a, O: Observer> Tracer<'a, O> {
     /// The nearest hit of `ray`, its cost reported if the observer wants it (a rendering
     /// observer does not, and then nothing is counted).
     #[inline]
-    fn nearest(&mut self, ray: &Ray) -> Option<(usize, f64)> {
+    fn nearest(&mut self, ray: &Ray, primary: bool) -> Option<(usize, f64)> {
         if self.observer.wants_cost() {
             let mut cost = crate::accel::RayCost::default();
-            let hit = self.scene.intersect_counted(ray, &mut cost);
+            let hit = if primary {
+                self.scene.primary_counted(ray, &mut cost)
+            } else {
+                self.scene.intersect_counted(ray, &mut cost)
+            };
             self.observer.ray_cost(&cost);
             hit
+        } else if primary {
+            self.scene.primary_counted(ray, &mut ())
         } else {
             self.scene.intersect(ray)
         }
@@ -423,14 +429,14 @@ impl<'a, O: Observer> Tracer<'a, O> {
         self.stats.shadow += 1;
         self.observer.ray_started(RayKind::Shadow, depth, ray, weight, Some(index));
         let blocker = if self.observer.wants_nearest_blocker() {
-            self.nearest(ray)
+            self.nearest(ray, false)
         } else if self.observer.wants_cost() {
             let mut cost = crate::accel::RayCost::default();
-            let blocker = self.scene.occluded_counted(ray, &mut cost);
+            let blocker = self.scene.shadow_counted(ray, index, &mut cost);
             self.observer.ray_cost(&cost);
             blocker
         } else {
-            self.scene.occluded(ray)
+            self.scene.shadow_counted(ray, index, &mut ())
         };
         match blocker {
             Some((object, t)) if self.observer.wants_nearest_blocker() => {

@@ -292,3 +292,102 @@ fn the_box_log_records_exactly_the_nodes_and_cells_a_query_visits() {
     .pixmap;
     assert_ne!(plain.data(), boxed.data());
 }
+
+/// A scene of random spheres, triangles, a moving sphere and a plane, seen through a lens
+/// with an open shutter, lit by a point light above, a point light inside a glass bulb and
+/// an area light: what the camera and light buffers must get exactly right.
+fn buffer_scene(seed: u32) -> Scene {
+    let u = |i: u64, d: u32| SampleRng::new(i, seed).get(d);
+    let mut objects = vec![
+        r#"{ "type": "plane", "point": [0, -2, 0], "normal": [0, 1, 0] }"#.to_string(),
+        r#"{ "type": "sphere", "name": "bulb", "center": [1, 3, 0], "radius": 0.4, "material": { "transparency": 1, "ior": 1.5 } }"#.to_string(),
+        r#"{ "type": "sphere", "center": [0, 0, 0], "radius": 0.5, "center_end": [0.6, 0, 0] }"#.to_string(),
+    ];
+    for i in 0..150u64 {
+        let c = [u(i, 0) * 16.0 - 8.0, u(i, 1) * 6.0 - 2.0, u(i, 2) * 16.0 - 8.0];
+        if i % 5 == 0 {
+            let p = |k: u32| c.map(|x| x + u(i, 10 + k) * 1.2 - 0.6);
+            let (a, b, d) = (p(0), p(1), p(2));
+            objects.push(format!(r#"{{ "type": "triangle", "vertices": [{a:?}, {b:?}, {d:?}] }}"#));
+        } else {
+            objects.push(format!(
+                r#"{{ "type": "sphere", "center": {c:?}, "radius": {} }}"#,
+                0.05 + u(i, 3) * 0.7
+            ));
+        }
+    }
+    let json = format!(
+        r#"{{ "camera": {{ "position": [3, 4, 14], "look_at": [0, 0, 0], "fov": 50, "width": 48, "height": 32,
+               "aperture": 0.4, "focus_distance": 12, "shutter": [0, 1] }},
+             "settings": {{ "samples_per_pixel": 2, "max_depth": 3 }},
+             "lights": [ {{ "position": [2, 12, 4] }}, {{ "position": [1, 3, 0], "intensity": 0.5 }},
+                         {{ "type": "rect", "position": [-6, 8, 2], "u": [2, 0, 0], "v": [0, 0, 2], "intensity": 0.5 }} ],
+             "objects": [ {} ] }}"#,
+        objects.join(",\n")
+    );
+    Scene::from_json_str(&json, "buffers.json").unwrap()
+}
+
+#[test]
+fn the_camera_and_light_buffers_answer_exactly_as_the_plain_loop() {
+    use rayscope::geometry::{SurfacePoint, spawn_ray_to};
+    let mut scenes: Vec<Scene> = (1..=3).map(buffer_scene).collect();
+    scenes.push(shipped("rtiow-final", 64, 36));
+    scenes.push(shipped("bunny", 64, 36));
+    let mut answered = [0u32; 2];
+    for scene in scenes {
+        let wide = scene.clone().with_accel(AccelKind::Wide);
+        let plain = scene.clone().without_acceleration();
+        assert!(wide.camera_buffer.is_some(), "{}", scene.name);
+        assert!(wide.light_buffers.iter().any(Option::is_some), "{}", scene.name);
+        assert!(plain.camera_buffer.is_none() && plain.light_buffers.is_empty());
+        let cam = &wide.camera;
+        for i in 0..1500u64 {
+            let r = SampleRng::new(i, 11);
+            let lens = cam.has_lens().then(|| rayscope::sampling::concentric_disk([r.get(2), r.get(3)]));
+            let (px, py) = (r.get(0) * f64::from(cam.width), r.get(1) * f64::from(cam.height));
+            let ray = cam.ray_through_lens(px, py, lens, cam.time(r.get(4)));
+            let mut cost = RayCost::default();
+            let hit = wide.primary_counted(&ray, &mut cost);
+            assert_eq!(hit, plain.intersect(&ray), "{}: camera ray {ray:?}", scene.name);
+            answered[0] += u32::from(cost.cells_visited == 1 && cost.boxes_tested == 0);
+            let Some((object, t)) = hit else { continue };
+            let surface: SurfacePoint = wide.objects[object].shape.surface(&ray, t);
+            for (index, light) in wide.lights.iter().enumerate() {
+                let shadow = spawn_ray_to(&surface, light.position).at_time(ray.time);
+                let mut cost = RayCost::default();
+                let blocked = wide.shadow_counted(&shadow, index, &mut cost).is_some();
+                assert_eq!(
+                    blocked,
+                    plain.occluded(&shadow).is_some(),
+                    "{}: shadow ray {shadow:?}",
+                    scene.name
+                );
+                answered[1] += u32::from(cost.cells_visited == 1 && cost.boxes_tested == 0);
+            }
+        }
+        // And the images agree, over every sample.
+        assert_eq!(render(&wide), render(&plain), "{}", scene.name);
+    }
+    // The buffers, not the hierarchy, answered most of them.
+    assert!(answered[0] > 5000 && answered[1] > 5000, "{answered:?} answered by the buffers");
+}
+
+#[test]
+fn only_the_wide_structure_builds_buffers_and_a_camera_ray_then_visits_no_box() {
+    let scene = shipped("rtiow-final", 64, 36);
+    for kind in [AccelKind::None, AccelKind::Boxes, AccelKind::Bvh, AccelKind::Grid] {
+        let s = scene.clone().with_accel(kind);
+        assert!(s.camera_buffer.is_none() && s.light_buffers.is_empty(), "{kind:?}");
+    }
+    let trace = rayscope::trace_pixel(&scene.clone().with_accel(AccelKind::Wide), 32, 20).unwrap();
+    let primary = &trace.samples[0].rays[0];
+    assert_eq!(
+        (primary.cost.cells_visited, primary.cost.boxes_tested, primary.cost.nodes_visited),
+        (1, 0, 0)
+    );
+    assert!(primary.cost.primitives_tested >= 1);
+    let bvh = rayscope::trace_pixel(&scene.with_accel(AccelKind::Bvh), 32, 20).unwrap();
+    assert!(bvh.samples[0].rays[0].cost.boxes_tested > 0);
+    assert_eq!(bvh.samples[0].rays[0].hit, primary.hit);
+}

@@ -1,0 +1,298 @@
+//! Lists of primitives over windows of planes of directions: what the light buffer and the
+//! camera buffer share. Each primitive has an extent on a plane (a rectangle of
+//! coordinates, found by the buffer); a window of the plane is cut into cells, each listing
+//! the primitives whose extent meets it; two more lists hold those that reach the rest of
+//! the rectangle where rays are expected (a reference: the image, a cube's face), and those
+//! that reach beyond it, for the coordinates that fall there.
+
+/// The widening of every extent: `MARGIN · (1 + |x|)` on each side. The buffers' queries
+/// are off by about 1e-15 of that, and at worst (see their `occluded` and `nearest`) by
+/// 1e-8, so it is loose by orders of magnitude, and it costs nothing: cells are far wider.
+pub(super) const MARGIN: f64 = 1e-6;
+
+/// Most cells along a side of a window.
+pub const MAX_RESOLUTION: u32 = 1024;
+
+/// Most (cell, primitive) entries: past this the cells are made larger until it fits.
+pub const MAX_ENTRIES: u64 = 1 << 24;
+
+/// Most cells in all.
+pub const MAX_CELLS: u32 = 1 << 22;
+
+/// The mean list length cells are made smaller for (while that shortens the lists).
+const TARGET_LIST: f64 = 2.0;
+
+/// A primitive and its extent `[u0, u1, v0, v1]` on a plane, widened by [`MARGIN`].
+pub(super) type Extent = (u32, [f64; 4]);
+
+/// `[lo, hi]` widened by the margin.
+#[inline]
+pub(super) fn widen(lo: f64, hi: f64) -> (f64, f64) {
+    (lo - MARGIN * (1.0 + lo.abs()), hi + MARGIN * (1.0 + hi.abs()))
+}
+
+/// A window of one plane, cut into `ru × rv` cells.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Window {
+    /// The window's lower corner.
+    u0: f64,
+    v0: f64,
+    /// Cells per unit of the coordinates.
+    su: f64,
+    sv: f64,
+    /// Cells along each side (0: no window).
+    ru: u32,
+    rv: u32,
+    /// The window's first cell.
+    first: u32,
+    /// The cell for coordinates in `reference` but not in the window: it lists the
+    /// primitives whose extent meets that part.
+    rest: u32,
+    /// The cell for coordinates outside `reference`.
+    outside: u32,
+    /// The rectangle the plane's rays are expected in.
+    reference: [f64; 4],
+}
+
+impl Window {
+    /// The cell of coordinates `(u, v)`.
+    #[inline(always)]
+    fn cell(&self, u: f64, v: f64) -> u32 {
+        let x = (u - self.u0) * self.su;
+        let y = (v - self.v0) * self.sv;
+        let [r0, r1, s0, s1] = self.reference;
+        if x >= 0.0 && y >= 0.0 && x < f64::from(self.ru) && y < f64::from(self.rv) {
+            self.first + (y as u32) * self.ru + x as u32
+        } else if u >= r0 && u <= r1 && v >= s0 && v <= s1 {
+            self.rest
+        } else {
+            self.outside
+        }
+    }
+}
+
+/// The cells of some planes and their lists.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct CellLists {
+    windows: Vec<Window>,
+    /// Cell `c`'s primitives are `items[starts[c]..starts[c + 1]]`.
+    starts: Vec<u32>,
+    items: Vec<u32>,
+    /// The mean length of a window cell's list.
+    mean: f64,
+}
+
+impl CellLists {
+    /// The lists of extents `on[p]` of each plane `p`, whose rays fall in the rectangle
+    /// `reference` (`[u0, u1, v0, v1]`): each plane's window is the part of `reference` its
+    /// small primitives (less than a quarter of it) cover, cut into about eight cells per
+    /// primitive. `None` if even coarse cells would hold more than [`MAX_ENTRIES`].
+    pub(super) fn build(on: &[Vec<Extent>], reference: [f64; 4]) -> Option<CellLists> {
+        let mut density = 8.0;
+        // The finest layout seen that fits, and whether a finer one may still be tried.
+        let mut best: Option<CellLists> = None;
+        loop {
+            let (windows, cells) = layout(on, reference, density);
+            let mut starts = vec![0u32; cells as usize + 1];
+            let mut entries = 0u64;
+            each_entry(on, &windows, |c, _| {
+                starts[c as usize + 1] += 1;
+                entries += 1;
+            });
+            if entries > MAX_ENTRIES || cells > MAX_CELLS {
+                if best.is_some() {
+                    return best;
+                }
+                if density < 1e-3 {
+                    return None;
+                }
+                density /= 4.0;
+                continue;
+            }
+            // How long a window's list is on average (what a ray spread evenly over it
+            // tests), the outside cells left out.
+            let window_cells: u64 = windows.iter().map(|w| u64::from(w.ru * w.rv)).sum();
+            let outside: u64 = windows
+                .iter()
+                .map(|w| u64::from(starts[w.rest as usize + 1]) + u64::from(starts[w.outside as usize + 1]))
+                .sum();
+            let mean = (entries - outside) as f64 / window_cells.max(1) as f64;
+            for c in 0..cells as usize {
+                starts[c + 1] += starts[c];
+            }
+            let mut fill = starts.clone();
+            let mut items = vec![0u32; entries as usize];
+            each_entry(on, &windows, |c, index| {
+                items[fill[c as usize] as usize] = index;
+                fill[c as usize] += 1;
+            });
+            let lists = CellLists { windows, starts, items, mean };
+            if best.as_ref().is_some_and(|b| mean * 1.25 > b.mean) {
+                return best; // smaller cells did not pay: keep the larger ones
+            }
+            // Long lists where many primitives overlap (a scene seen at a grazing angle):
+            // smaller cells, while they pay.
+            if mean > TARGET_LIST && density < 4096.0 {
+                best = Some(lists);
+                density *= 4.0;
+                continue;
+            }
+            return Some(lists);
+        }
+    }
+
+    /// The primitives listed where coordinates `(u, v)` of plane `plane` fall.
+    #[inline(always)]
+    pub(super) fn list(&self, plane: usize, u: f64, v: f64) -> &[u32] {
+        let c = self.windows[plane].cell(u, v) as usize;
+        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// Cells in all.
+    pub(super) fn cell_count(&self) -> usize {
+        self.starts.len() - 1
+    }
+
+    /// Entries in all.
+    pub(super) fn entry_count(&self) -> usize {
+        self.items.len()
+    }
+
+    /// Bytes held.
+    pub(super) fn memory(&self) -> usize {
+        (self.starts.len() + self.items.len()) * 4 + self.windows.len() * std::mem::size_of::<Window>()
+    }
+}
+
+/// The windows and cells for about `density` cells per primitive, and the number of cells
+/// in all.
+fn layout(on: &[Vec<Extent>], reference: [f64; 4], density: f64) -> (Vec<Window>, u32) {
+    let [r0, r1, s0, s1] = reference;
+    let quarter = (r1 - r0) * (s1 - s0) / 4.0;
+    let mut windows = Vec::with_capacity(on.len());
+    let mut cells = 0u32;
+    for list in on {
+        let mut window = Window {
+            u0: 0.0,
+            v0: 0.0,
+            su: 0.0,
+            sv: 0.0,
+            ru: 0,
+            rv: 0,
+            first: cells,
+            rest: 0,
+            outside: 0,
+            reference,
+        };
+        // The part of `reference` the small extents cover.
+        let (mut w, mut n) = ([f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY], 0usize);
+        for (_, [u0, u1, v0, v1]) in list {
+            let (u0, u1, v0, v1) = (u0.max(r0), u1.min(r1), v0.max(s0), v1.min(s1));
+            if u0 <= u1 && v0 <= v1 && (u1 - u0) * (v1 - v0) < quarter {
+                w = [w[0].min(u0), w[1].max(u1), w[2].min(v0), w[3].max(v1)];
+                n += 1;
+            }
+        }
+        if n > 0 {
+            // Square cells, about `density · n` of them, at most `MAX_RESOLUTION` a side.
+            let wu = (w[1] - w[0]).max((r1 - r0) * 1e-9);
+            let wv = (w[3] - w[2]).max((s1 - s0) * 1e-9);
+            let side = (wu * wv / (density * n as f64)).sqrt();
+            let cap = f64::from(MAX_RESOLUTION);
+            window.ru = (wu / side).ceil().clamp(1.0, cap) as u32;
+            window.rv = (wv / side).ceil().clamp(1.0, cap) as u32;
+            window.u0 = w[0];
+            window.v0 = w[2];
+            window.su = f64::from(window.ru) / wu;
+            window.sv = f64::from(window.rv) / wv;
+            cells += window.ru * window.rv;
+        }
+        window.rest = cells;
+        window.outside = cells + 1;
+        cells += 2;
+        windows.push(window);
+    }
+    (windows, cells)
+}
+
+/// Calls `f(cell, primitive)` for every entry of the lists, primitives in the order of
+/// `on` within each cell.
+fn each_entry(on: &[Vec<Extent>], windows: &[Window], mut f: impl FnMut(u32, u32)) {
+    for (window, list) in windows.iter().zip(on) {
+        let (ru, rv) = (f64::from(window.ru), f64::from(window.rv));
+        let [r0, r1, s0, s1] = window.reference;
+        for &(index, [u0, u1, v0, v1]) in list {
+            if u0 < r0 || u1 > r1 || v0 < s0 || v1 > s1 {
+                f(window.outside, index);
+            }
+            // The part in `reference`, in cells (the query's arithmetic, so that a
+            // coordinate in the extent falls in the cells found here).
+            let (u0, u1, v0, v1) = (u0.max(r0), u1.min(r1), v0.max(s0), v1.min(s1));
+            if u0 > u1 || v0 > v1 {
+                continue;
+            }
+            let x0 = (u0 - window.u0) * window.su;
+            let x1 = (u1 - window.u0) * window.su;
+            let y0 = (v0 - window.v0) * window.sv;
+            let y1 = (v1 - window.v0) * window.sv;
+            // Not `x1 >= ru` alone: a coordinate that rounds to `ru` is outside too.
+            if window.ru == 0 || !(x0 >= 0.0 && y0 >= 0.0 && x1 < ru && y1 < rv) {
+                f(window.rest, index);
+            }
+            if window.ru == 0 || !(x1 >= 0.0 && y1 >= 0.0 && x0 < ru && y0 < rv) {
+                continue;
+            }
+            let cell = |x: f64, r: u32| (x.max(0.0) as u32).min(r - 1);
+            for j in cell(y0, window.rv)..=cell(y1, window.rv) {
+                for i in cell(x0, window.ru)..=cell(x1, window.ru) {
+                    f(window.first + j * window.ru + i, index);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::SampleRng;
+
+    #[test]
+    fn every_point_of_an_extent_finds_its_primitive_listed() {
+        let u = |i: u64, d: u32| SampleRng::new(i, 77).get(d);
+        let reference = [-1.0, 1.0, -0.5, 0.5];
+        let mut on = vec![Vec::new(), Vec::new()];
+        for i in 0..600u64 {
+            // Mostly small extents in a corner of the reference, some large, some reaching
+            // beyond it, some wholly outside.
+            let size = if i % 10 == 0 { 1.5 * u(i, 0) } else { 0.02 * u(i, 0) };
+            let (cu, cv) = (u(i, 1) * 2.6 - 1.6, u(i, 2) * 1.4 - 0.9);
+            let (u0, u1) = widen(cu - size, cu + size * u(i, 3));
+            let (v0, v1) = widen(cv - size * u(i, 4), cv + size);
+            on[(i % 2) as usize].push((i as u32, [u0, u1, v0, v1]));
+        }
+        let lists = CellLists::build(&on, reference).expect("it fits");
+        assert!(lists.cell_count() > 100, "{} cells", lists.cell_count());
+        let mut checked = 0;
+        for (plane, extents) in on.iter().enumerate() {
+            for (k, &(index, [u0, u1, v0, v1])) in extents.iter().enumerate() {
+                let corners = [(u0, v0), (u1, v1), (u0, v1), (u1, v0)];
+                let inside = (0..20).map(|j| {
+                    let (a, b) = (u(k as u64 * 100 + j, 5), u(k as u64 * 100 + j, 6));
+                    (u0 + (u1 - u0) * a, v0 + (v1 - v0) * b)
+                });
+                for (p, q) in corners.into_iter().chain(inside) {
+                    assert!(lists.list(plane, p, q).contains(&index), "plane {plane}, {index} at ({p}, {q})");
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 600 * 24);
+        // The cells are worth having: a point's list is far shorter than all 300 of a plane.
+        let mean = (0..1000u64)
+            .map(|i| lists.list(0, u(i, 8) * 2.0 - 1.0, u(i, 9) - 0.5).len())
+            .sum::<usize>() as f64
+            / 1000.0;
+        assert!(mean < 30.0, "a point's list holds {mean} primitives on average");
+    }
+}
