@@ -49,6 +49,10 @@ pub const MAX_MESH_SCALE: f64 = 1e9;
 pub const MAX_ENVIRONMENT_TEXELS: u64 = 8192 * 4096;
 /// Largest magnitude of a coordinate, a distance, a radius or a vector component.
 pub const MAX_COORDINATE: f64 = 1e9;
+/// Most point lights given a light buffer (the first ones in the file); the shadow rays of
+/// the rest walk the hierarchy. Each buffer holds up to some entries per object, so a scene
+/// of thousands of lights would otherwise hold thousands of copies of its objects' lists.
+pub const MAX_LIGHT_BUFFERS: usize = 8;
 /// Largest colour component, light intensity or environment intensity.
 pub const MAX_RADIANCE: f64 = 1e6;
 /// Largest material coefficient (ambient, diffuse, specular).

@@ -13,11 +13,16 @@ pub(super) const MARGIN: f64 = 1e-6;
 /// Most cells along a side of a window.
 pub const MAX_RESOLUTION: u32 = 1024;
 
-/// Most (cell, primitive) entries: past this the cells are made larger until it fits.
-pub const MAX_ENTRIES: u64 = 1 << 24;
+/// Most (cell, primitive) entries of one buffer: past this the cells are made larger until
+/// it fits. The limit is also at most [`ENTRIES_PER_PRIMITIVE`] per primitive, so a
+/// buffer never holds much more than the scene does.
+pub const MAX_ENTRIES: u64 = 1 << 23;
 
-/// Most cells in all.
-pub const MAX_CELLS: u32 = 1 << 22;
+/// Most entries per primitive (with at least 65,536 allowed).
+pub const ENTRIES_PER_PRIMITIVE: u64 = 64;
+
+/// Most cells of one buffer.
+pub const MAX_CELLS: u32 = 1 << 21;
 
 /// The mean list length cells are made smaller for (while that shortens the lists).
 const TARGET_LIST: f64 = 2.0;
@@ -86,10 +91,14 @@ impl CellLists {
     /// The lists of extents `on[p]` of each plane `p`, whose rays fall in the rectangle
     /// `reference` (`[u0, u1, v0, v1]`): each plane's window is the part of `reference` its
     /// small primitives (less than a quarter of it) cover, cut into about eight cells per
-    /// primitive. `None` if even coarse cells would hold more than [`MAX_ENTRIES`].
+    /// primitive, finer where lists are long. `None` if even coarse cells would hold more
+    /// entries than the limits allow ([`MAX_ENTRIES`], [`ENTRIES_PER_PRIMITIVE`]).
     pub(super) fn build(on: &[Vec<Extent>], reference: [f64; 4]) -> Option<CellLists> {
+        let primitives: u64 = on.iter().map(|l| l.len() as u64).sum();
+        let max_entries = (primitives * ENTRIES_PER_PRIMITIVE).clamp(1 << 16, MAX_ENTRIES);
+        let max_cells = u32::try_from(max_entries).unwrap_or(u32::MAX).min(MAX_CELLS);
         let mut density = 8.0;
-        // The finest layout seen that fits, and whether a finer one may still be tried.
+        // The finest layout seen that fits.
         let mut best: Option<CellLists> = None;
         loop {
             let (windows, cells) = layout(on, reference, density);
@@ -99,7 +108,7 @@ impl CellLists {
                 starts[c as usize + 1] += 1;
                 entries += 1;
             });
-            if entries > MAX_ENTRIES || cells > MAX_CELLS {
+            if entries > max_entries || cells > max_cells {
                 if best.is_some() {
                     return best;
                 }

@@ -14,6 +14,12 @@
 //! plain loop returns (the nearest `t`, the lower index on a tie), so images and ray
 //! trees do not depend on the choice. Each query reports its work to a [`Cost`]: the
 //! no-op `()` when rendering, a [`RayCost`] when the debugger records a tree.
+//!
+//! With [`AccelKind::Wide`] the scene also builds a [`CameraBuffer`] and a [`LightBuffer`]
+//! for each point light: lists of primitives over cells of directions, which answer a
+//! camera ray or a shadow ray with a few primitive tests and no boxes. Their answers are
+//! exact too (whether a shadow ray is blocked, and a camera ray's nearest hit), and a ray
+//! they cannot vouch for goes to the hierarchy.
 
 mod bvh;
 pub mod camera_buffer;
@@ -50,7 +56,8 @@ pub enum AccelKind {
     /// A uniform grid walked with a 3D DDA (Amanatides and Woo).
     Grid,
     /// The hierarchy collapsed to four children per node, with `f32` boxes rounded
-    /// outward: the fast one.
+    /// outward, and buffers that answer camera rays and shadow rays to point lights from
+    /// lists: the fast one.
     Wide,
     /// What the scene needs: `none` below [`BVH_THRESHOLD`] bounded primitives, else `wide`.
     #[default]
@@ -141,7 +148,7 @@ pub struct RayCost {
     pub primitives_tested: u32,
     /// Hierarchy nodes visited.
     pub nodes_visited: u32,
-    /// Grid cells visited.
+    /// Grid cells visited, or 1 for a query a camera or light buffer answered.
     pub cells_visited: u32,
 }
 

@@ -314,13 +314,18 @@ impl Scene {
         self.build_light_buffers(&bounds);
     }
 
-    /// A light buffer for each point light, with the `wide` structure.
+    /// A light buffer for each of the first [`MAX_LIGHT_BUFFERS`](limits::MAX_LIGHT_BUFFERS)
+    /// point lights, with the `wide` structure.
     fn build_light_buffers(&mut self, bounds: &[Option<crate::geometry::Aabb>]) {
         self.light_buffers = if self.acceleration.kind() == AccelKind::Wide {
+            let mut built = 0;
             self.lights
                 .iter()
                 .map(|l| match l.area {
-                    crate::light::LightArea::Point => crate::accel::LightBuffer::build(l.position, bounds),
+                    crate::light::LightArea::Point if built < limits::MAX_LIGHT_BUFFERS => {
+                        built += 1;
+                        crate::accel::LightBuffer::build(l.position, bounds)
+                    }
                     _ => None,
                 })
                 .collect()
