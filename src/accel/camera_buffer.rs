@@ -31,8 +31,8 @@ pub struct CameraBuffer {
     forward: DVec3,
     /// Half the side of the square around the lens disk (the aperture's radius).
     lens: f64,
-    /// The focus distance.
-    focus: f64,
+    /// One over the focus distance.
+    inv_focus: f64,
     /// Primitives reaching within `near` of the lens plane, and unbounded ones: tested on
     /// every ray.
     always: Vec<u32>,
@@ -130,7 +130,7 @@ impl CameraBuffer {
             up,
             forward,
             lens,
-            focus,
+            inv_focus: 1.0 / focus,
             always,
             cells,
             depth,
@@ -183,8 +183,10 @@ impl CameraBuffer {
         if !(ez.abs() <= self.tolerance && ex.abs() <= reach && ey.abs() <= reach && dz >= MIN_FORWARD) {
             return None;
         }
-        let u = ex / self.focus + ray.direction.dot(self.right) / dz;
-        let w = ey / self.focus + ray.direction.dot(self.up) / dz;
+        // One division: the reciprocals' rounding is far inside the lists' margin.
+        let inv = 1.0 / dz;
+        let u = ex * self.inv_focus + ray.direction.dot(self.right) * inv;
+        let w = ey * self.inv_focus + ray.direction.dot(self.up) * inv;
         cost.cell();
         let mut nearest = Nearest::new(ray);
         for &i in &self.always {

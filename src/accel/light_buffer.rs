@@ -157,7 +157,9 @@ impl LightBuffer {
         if let Some(hit) = first_hit(self.always.iter().copied(), ray, cost, &mut test) {
             return Some(Some(hit));
         }
-        Some(first_hit(self.cells.list(face, u / m, v / m).iter().copied(), ray, cost, &mut test))
+        // One division for both coordinates: the reciprocal's rounding is far inside the margin.
+        let inv = 1.0 / m;
+        Some(first_hit(self.cells.list(face, u * inv, v * inv).iter().copied(), ray, cost, &mut test))
     }
 }
 
