@@ -39,9 +39,9 @@ pub struct CameraBuffer {
     /// The cells of the focus plane, in units of the focus distance (the pinhole image
     /// plane's coordinates), each list nearest first.
     cells: CellLists,
-    /// Each primitive's least depth in front of the lens plane (a listed one's; `−∞` for
-    /// the rest): no ray meets it before that `t`, so a list stops at the first primitive
-    /// beyond the nearest hit.
+    /// Each primitive's least depth in front of the lens plane (for a listed primitive whose
+    /// hits lie in its box; `−∞` for the rest): no ray meets it before that `t`, so a list
+    /// stops at the first primitive beyond the nearest hit. The `−∞` ones come first.
     depth: Vec<f64>,
     /// How far in front of the lens plane a listed primitive must lie: `1e-4` of the
     /// scene's size.
@@ -54,9 +54,19 @@ pub struct CameraBuffer {
 impl CameraBuffer {
     /// The buffer of `camera` over primitives with these bounds (`None`: unbounded); `None`
     /// if no buffer can help (no bounded primitive, bounds that are not finite, or lists
-    /// too long to hold).
+    /// too long to hold or to pay).
+    ///
+    /// `in_box(i)` says whether every hit primitive `i`'s test reports lies in its box (up
+    /// to rounding of the scene's size). Only those primitives can end a list early: a test
+    /// whose `t` is noise in a degenerate case (the watertight triangle test for a ray in
+    /// the triangle's plane puts its hit anywhere along the ray) would otherwise be passed
+    /// over for a farther one.
     #[must_use]
-    pub fn build(camera: &Camera, bounds: &[Option<Aabb>]) -> Option<CameraBuffer> {
+    pub fn build(
+        camera: &Camera,
+        bounds: &[Option<Aabb>],
+        in_box: impl Fn(usize) -> bool,
+    ) -> Option<CameraBuffer> {
         let lens = if camera.has_lens() { camera.aperture * 0.5 } else { 0.0 };
         let focus = camera.focus_distance;
         let mut scale = camera.position.abs().max_element().max(lens).max(focus);
@@ -118,7 +128,9 @@ impl CameraBuffer {
             let (v0, v1) = widen(e[2], e[3]);
             let extent: Extent = (i as u32, [u0, u1, v0, v1]);
             on[0].push(extent);
-            depth[i] = z0;
+            if in_box(i) {
+                depth[i] = z0;
+            }
         }
         // Nearest first (each cell's list keeps this order).
         on[0].sort_by(|a, b| depth[a.0 as usize].total_cmp(&depth[b.0 as usize]));
@@ -243,7 +255,7 @@ mod tests {
             let bounds: Vec<_> = spheres.iter().map(|s| Shape::Sphere(*s).bounds([0.0, 0.0])).collect();
             let mut camera = Camera::look_at(position, DVec3::ZERO, DVec3::Y, 40.0, 64, 48).expect("a frame");
             camera.aperture = aperture;
-            let buffer = CameraBuffer::build(&camera, &bounds).expect("bounded");
+            let buffer = CameraBuffer::build(&camera, &bounds, |_| true).expect("bounded");
             let u = |i: u64, d: u32| SampleRng::new(i, 50 + seed).get(d);
             let mut rays: Vec<Ray> = (0..6000)
                 .map(|i| {
@@ -280,7 +292,7 @@ mod tests {
         let mut camera =
             Camera::look_at(DVec3::new(0.0, 0.0, 30.0), DVec3::ZERO, DVec3::Y, 40.0, 64, 48).unwrap();
         camera.aperture = 0.5;
-        let buffer = CameraBuffer::build(&camera, &bounds).expect("bounded");
+        let buffer = CameraBuffer::build(&camera, &bounds, |_| true).expect("bounded");
         let test = |i: usize, r: &Ray| spheres[i].intersect(r);
         let off_lens = Ray::new(camera.position + camera.right * 0.3, -DVec3::Z);
         assert_eq!(buffer.nearest(&off_lens, &mut (), test), None);

@@ -24,6 +24,9 @@ pub const ENTRIES_PER_PRIMITIVE: u64 = 64;
 /// Most cells of one buffer.
 pub const MAX_CELLS: u32 = 1 << 21;
 
+/// The longest mean list a buffer is built with.
+const MAX_MEAN_LIST: f64 = 16.0;
+
 /// The mean list length cells are made smaller for (while that shortens the lists).
 const TARGET_LIST: f64 = 2.0;
 
@@ -102,15 +105,10 @@ impl CellLists {
         let mut best: Option<CellLists> = None;
         loop {
             let (windows, cells) = layout(on, reference, density);
-            let mut starts = vec![0u32; cells as usize + 1];
-            let mut entries = 0u64;
-            each_entry(on, &windows, |c, _| {
-                starts[c as usize + 1] += 1;
-                entries += 1;
-            });
+            let (entries, per_window) = count_entries(on, &windows);
             if entries > max_entries || cells > max_cells {
                 if best.is_some() {
-                    return best;
+                    return best.filter(|b| b.mean <= MAX_MEAN_LIST);
                 }
                 if density < 1e-3 {
                     return None;
@@ -118,14 +116,13 @@ impl CellLists {
                 density /= 4.0;
                 continue;
             }
-            // How long a window's list is on average (what a ray spread evenly over it
-            // tests), the outside cells left out.
-            let window_cells: u64 = windows.iter().map(|w| u64::from(w.ru * w.rv)).sum();
-            let outside: u64 = windows
-                .iter()
-                .map(|w| u64::from(starts[w.rest as usize + 1]) + u64::from(starts[w.outside as usize + 1]))
-                .sum();
-            let mean = (entries - outside) as f64 / window_cells.max(1) as f64;
+            let mean = mean_list(&windows, &per_window);
+            if best.as_ref().is_some_and(|b| mean * 1.25 > b.mean) {
+                // Smaller cells did not pay: keep the larger ones.
+                return best.filter(|b| b.mean <= MAX_MEAN_LIST);
+            }
+            let mut starts = vec![0u32; cells as usize + 1];
+            each_entry(on, &windows, |c, _| starts[c as usize + 1] += 1);
             for c in 0..cells as usize {
                 starts[c + 1] += starts[c];
             }
@@ -136,9 +133,6 @@ impl CellLists {
                 fill[c as usize] += 1;
             });
             let lists = CellLists { windows, starts, items, mean };
-            if best.as_ref().is_some_and(|b| mean * 1.25 > b.mean) {
-                return best; // smaller cells did not pay: keep the larger ones
-            }
             // Long lists where many primitives overlap (a scene seen at a grazing angle):
             // smaller cells, while they pay.
             if mean > TARGET_LIST && density < 4096.0 {
@@ -146,7 +140,9 @@ impl CellLists {
                 density *= 4.0;
                 continue;
             }
-            return Some(lists);
+            // Lists this long everywhere (many objects each covering much of the view) would
+            // cost more than the hierarchy's walk: no buffer.
+            return (lists.mean <= MAX_MEAN_LIST).then_some(lists);
         }
     }
 
@@ -224,37 +220,101 @@ fn layout(on: &[Vec<Extent>], reference: [f64; 4], density: f64) -> (Vec<Window>
     (windows, cells)
 }
 
+/// Which of a window's lists an extent enters: the outside one, the rest one, and a
+/// rectangle of cells `[i0, i1] × [j0, j1]`.
+struct Cover {
+    outside: bool,
+    rest: bool,
+    cells: Option<[u32; 4]>,
+}
+
+impl Cover {
+    /// The entries it makes.
+    fn entries(&self) -> u64 {
+        let rect = self.cells.map_or(0, |[i0, i1, j0, j1]| u64::from(i1 - i0 + 1) * u64::from(j1 - j0 + 1));
+        u64::from(self.outside) + u64::from(self.rest) + rect
+    }
+}
+
+/// The lists of `window` that the extent `[u0, u1] × [v0, v1]` enters.
+fn cover(window: &Window, [u0, u1, v0, v1]: [f64; 4]) -> Cover {
+    let (ru, rv) = (f64::from(window.ru), f64::from(window.rv));
+    let [r0, r1, s0, s1] = window.reference;
+    let outside = u0 < r0 || u1 > r1 || v0 < s0 || v1 > s1;
+    // The part in `reference`, in cells (the query's arithmetic, so that a coordinate in
+    // the extent falls in the cells found here).
+    let (u0, u1, v0, v1) = (u0.max(r0), u1.min(r1), v0.max(s0), v1.min(s1));
+    if u0 > u1 || v0 > v1 {
+        return Cover { outside, rest: false, cells: None };
+    }
+    let x0 = (u0 - window.u0) * window.su;
+    let x1 = (u1 - window.u0) * window.su;
+    let y0 = (v0 - window.v0) * window.sv;
+    let y1 = (v1 - window.v0) * window.sv;
+    // Not `x1 >= ru` alone: a coordinate that rounds to `ru` is outside too.
+    let rest = window.ru == 0 || !(x0 >= 0.0 && y0 >= 0.0 && x1 < ru && y1 < rv);
+    if window.ru == 0 || !(x1 >= 0.0 && y1 >= 0.0 && x0 < ru && y0 < rv) {
+        return Cover { outside, rest, cells: None };
+    }
+    let cell = |x: f64, r: u32| (x.max(0.0) as u32).min(r - 1);
+    let cells = [cell(x0, window.ru), cell(x1, window.ru), cell(y0, window.rv), cell(y1, window.rv)];
+    Cover { outside, rest, cells: Some(cells) }
+}
+
+/// The number of entries of the lists, and for each window how many are in its cells and
+/// in its rest list: found from each extent's rectangle of cells, without visiting them.
+fn count_entries(on: &[Vec<Extent>], windows: &[Window]) -> (u64, Vec<(u64, u64)>) {
+    let mut all = 0;
+    let mut per_window = Vec::with_capacity(windows.len());
+    for (window, list) in windows.iter().zip(on) {
+        let (mut cells, mut rest) = (0, 0);
+        for &(_, extent) in list {
+            let c = cover(window, extent);
+            all += c.entries();
+            cells += c.entries() - u64::from(c.outside) - u64::from(c.rest);
+            rest += u64::from(c.rest);
+        }
+        per_window.push((cells, rest));
+    }
+    (all, per_window)
+}
+
+/// The mean length of the list a ray spread evenly over each window's reference rectangle
+/// meets (a cell's, or the rest list where the window does not reach), averaged over the
+/// windows.
+fn mean_list(windows: &[Window], per_window: &[(u64, u64)]) -> f64 {
+    let sum: f64 = windows
+        .iter()
+        .zip(per_window)
+        .map(|(w, &(cells, rest))| {
+            let [r0, r1, s0, s1] = w.reference;
+            let whole = ((r1 - r0) * (s1 - s0)).max(f64::MIN_POSITIVE);
+            let covered =
+                if w.ru == 0 { 0.0 } else { (f64::from(w.ru) / w.su) * (f64::from(w.rv) / w.sv) }.min(whole);
+            let in_cells = if w.ru == 0 { 0.0 } else { cells as f64 / f64::from(w.ru * w.rv) };
+            (in_cells * covered + rest as f64 * (whole - covered)) / whole
+        })
+        .sum();
+    sum / windows.len().max(1) as f64
+}
+
 /// Calls `f(cell, primitive)` for every entry of the lists, primitives in the order of
 /// `on` within each cell.
 fn each_entry(on: &[Vec<Extent>], windows: &[Window], mut f: impl FnMut(u32, u32)) {
     for (window, list) in windows.iter().zip(on) {
-        let (ru, rv) = (f64::from(window.ru), f64::from(window.rv));
-        let [r0, r1, s0, s1] = window.reference;
-        for &(index, [u0, u1, v0, v1]) in list {
-            if u0 < r0 || u1 > r1 || v0 < s0 || v1 > s1 {
+        for &(index, extent) in list {
+            let c = cover(window, extent);
+            if c.outside {
                 f(window.outside, index);
             }
-            // The part in `reference`, in cells (the query's arithmetic, so that a
-            // coordinate in the extent falls in the cells found here).
-            let (u0, u1, v0, v1) = (u0.max(r0), u1.min(r1), v0.max(s0), v1.min(s1));
-            if u0 > u1 || v0 > v1 {
-                continue;
-            }
-            let x0 = (u0 - window.u0) * window.su;
-            let x1 = (u1 - window.u0) * window.su;
-            let y0 = (v0 - window.v0) * window.sv;
-            let y1 = (v1 - window.v0) * window.sv;
-            // Not `x1 >= ru` alone: a coordinate that rounds to `ru` is outside too.
-            if window.ru == 0 || !(x0 >= 0.0 && y0 >= 0.0 && x1 < ru && y1 < rv) {
+            if c.rest {
                 f(window.rest, index);
             }
-            if window.ru == 0 || !(x1 >= 0.0 && y1 >= 0.0 && x0 < ru && y0 < rv) {
-                continue;
-            }
-            let cell = |x: f64, r: u32| (x.max(0.0) as u32).min(r - 1);
-            for j in cell(y0, window.rv)..=cell(y1, window.rv) {
-                for i in cell(x0, window.ru)..=cell(x1, window.ru) {
-                    f(window.first + j * window.ru + i, index);
+            if let Some([i0, i1, j0, j1]) = c.cells {
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        f(window.first + j * window.ru + i, index);
+                    }
                 }
             }
         }
@@ -303,5 +363,41 @@ mod tests {
             .sum::<usize>() as f64
             / 1000.0;
         assert!(mean < 30.0, "a point's list holds {mean} primitives on average");
+    }
+
+    #[test]
+    fn the_entries_counted_without_visiting_are_the_entries_made() {
+        let u = |i: u64, d: u32| SampleRng::new(i, 78).get(d);
+        let reference = [-2.0, 2.0, -1.0, 1.0];
+        let on: Vec<Vec<Extent>> = (0..3)
+            .map(|p| {
+                (0..400u64)
+                    .map(|i| {
+                        let size = if i % 7 == 0 { 3.0 * u(i, p) } else { 0.05 * u(i, p) };
+                        let (cu, cv) = (u(i, 3 + p) * 5.0 - 2.5, u(i, 6 + p) * 2.6 - 1.3);
+                        (i as u32, [cu - size, cu + size, cv - size * 0.5, cv + size])
+                    })
+                    .collect()
+            })
+            .collect();
+        for density in [0.5, 8.0, 64.0] {
+            let (windows, cells) = layout(&on, reference, density);
+            let (all, per_window) = count_entries(&on, &windows);
+            let (mut made, mut in_cells, mut in_rest) = (0u64, vec![0u64; 3], vec![0u64; 3]);
+            each_entry(&on, &windows, |c, _| {
+                made += 1;
+                assert!(c < cells);
+                for (p, w) in windows.iter().enumerate() {
+                    if c == w.rest {
+                        in_rest[p] += 1;
+                    } else if c >= w.first && c < w.first + w.ru * w.rv {
+                        in_cells[p] += 1;
+                    }
+                }
+            });
+            let made_per_window: Vec<_> = in_cells.into_iter().zip(in_rest).collect();
+            assert_eq!((all, per_window.clone()), (made, made_per_window), "density {density}");
+            assert!(per_window.iter().all(|&(c, r)| c > 300 && r > 0), "{per_window:?}");
+        }
     }
 }

@@ -271,7 +271,8 @@ impl Scene {
         // The camera buffer's cells cover the image: a new shape of image needs new ones.
         if self.camera_buffer.is_some() && self.camera.half_extent() != before {
             let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)).collect();
-            self.camera_buffer = crate::accel::CameraBuffer::build(&self.camera, &bounds);
+            self.camera_buffer =
+                crate::accel::CameraBuffer::build(&self.camera, &bounds, |i| self.hits_in_box(i));
         }
         self
     }
@@ -302,7 +303,7 @@ impl Scene {
         self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution);
         self.build_light_buffers(&bounds);
         self.camera_buffer = (self.acceleration.kind() == AccelKind::Wide)
-            .then(|| crate::accel::CameraBuffer::build(&self.camera, &bounds))
+            .then(|| crate::accel::CameraBuffer::build(&self.camera, &bounds, |i| self.hits_in_box(i)))
             .flatten();
     }
 
@@ -416,6 +417,15 @@ impl Scene {
             }
         }
         self.occluded_counted(ray, cost)
+    }
+
+    /// Whether every hit object `index`'s test reports lies in its bounding box, up to
+    /// rounding: the robust sphere test's do. Triangle hits need not: for a ray in the
+    /// triangle's plane the watertight test's `t` is rounding noise.
+    fn hits_in_box(&self, index: usize) -> bool {
+        use crate::geometry::SphereRoots;
+        self.settings.methods.sphere == SphereRoots::Stable
+            && matches!(self.objects[index].shape, Shape::Sphere(_) | Shape::MovingSphere(_))
     }
 
     /// Bytes the acceleration holds: the structure, and the camera and light buffers.

@@ -391,3 +391,40 @@ fn only_the_wide_structure_builds_buffers_and_a_camera_ray_then_visits_no_box() 
     assert!(bvh.samples[0].rays[0].cost.boxes_tested > 0);
     assert_eq!(bvh.samples[0].rays[0].hit, primary.hit);
 }
+
+#[test]
+fn a_triangle_hit_in_front_of_its_box_is_not_passed_over_by_the_camera_buffer() {
+    // Found by a review: the camera lies in the triangle's plane, so for the rays of this
+    // one-row image the watertight test's `t` is rounding noise, and pixel 788 "hits" the
+    // triangle at t = 1.22, in front of its box. Sorted lists that stopped at the box's hit
+    // (t = 1.75) took the box instead; every other structure takes the triangle.
+    let json = r#"{"camera":{"position":[1.6903640585379396,-0.7256240472168312,1.2390587061636316],"look_at":[0.9142375583237023,-1.172606896402252,0.8297273951387643],"fov":0.04161492276139855,"width":801,"height":1},"settings":{"max_depth":0,"accel":"wide"},"lights":[{"position":[0,100,0]}],"objects":[{"type":"triangle","vertices":[[-5.432469845503816,-3.2599162196324425,4.080086610874826],[-14.155027444156575,-8.465148830661237,-1.285162407281505],[-1.3448081238258403,-4.468700625248809,-8.757104539488587]],"material":{"color":[1,0,0],"ambient":1}},{"type":"box","min":[0.5226421462553412,-1.5420283324247963,0.05703563759313782],"max":[0.5826421462553413,-1.4820283324247963,0.11703563759313781],"material":{"color":[0,1,0],"ambient":1}}]}"#;
+    let scene = Scene::from_json_str(json, "coplanar.json").unwrap();
+    assert!(scene.camera_buffer.is_some());
+    let plain = scene.clone().without_acceleration();
+    assert_eq!(render(&scene), render(&plain));
+    let hit = |s: &Scene| {
+        rayscope::trace_pixel(s, 788, 0).unwrap().samples[0].rays[0].hit.as_ref().map(|h| h.object.index)
+    };
+    assert_eq!(hit(&scene), hit(&plain));
+}
+
+#[test]
+fn no_camera_buffer_is_built_where_its_lists_would_be_long_everywhere() {
+    // Boxes that each cover the whole view: every cell would list all of them.
+    let walls: Vec<String> = (0..200)
+        .map(|i| {
+            let z = -5.0 - f64::from(i) * 0.01;
+            format!(r#"{{ "type": "box", "min": [-50, -50, {z}], "max": [50, 50, {}] }}"#, z + 0.001)
+        })
+        .collect();
+    let json = format!(
+        r#"{{ "camera": {{ "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 32, "height": 24 }},
+             "lights": [ {{ "position": [0, 0, 4] }} ], "objects": [ {} ] }}"#,
+        walls.join(",")
+    );
+    let scene = Scene::from_json_str(&json, "walls.json").unwrap();
+    assert_eq!(scene.acceleration.kind(), AccelKind::Wide);
+    assert!(scene.camera_buffer.is_none());
+    assert_eq!(render(&scene), render(&scene.clone().without_acceleration()));
+}
