@@ -69,12 +69,14 @@ impl Window {
         let x = (u - self.u0) * self.su;
         let y = (v - self.v0) * self.sv;
         let [r0, r1, s0, s1] = self.reference;
-        if x >= 0.0 && y >= 0.0 && x < f64::from(self.ru) && y < f64::from(self.rv) {
-            self.first + (y as u32) * self.ru + x as u32
-        } else if u >= r0 && u <= r1 && v >= s0 && v <= s1 {
-            self.rest
-        } else {
+        // The reference first: a window stretched to a minimum width may reach past it, and
+        // the cells list only the parts of extents inside it.
+        if !(u >= r0 && u <= r1 && v >= s0 && v <= s1) {
             self.outside
+        } else if x >= 0.0 && y >= 0.0 && x < f64::from(self.ru) && y < f64::from(self.rv) {
+            self.first + (y as u32) * self.ru + x as u32
+        } else {
+            self.rest
         }
     }
 }
@@ -363,6 +365,22 @@ mod tests {
             .sum::<usize>() as f64
             / 1000.0;
         assert!(mean < 30.0, "a point's list holds {mean} primitives on average");
+    }
+
+    #[test]
+    fn a_window_stretched_past_the_reference_still_finds_what_reaches_beyond_it() {
+        // One tiny extent right at the reference's right edge makes a window narrower than
+        // its minimum width, which is then stretched past the edge; a second extent crosses
+        // the edge. Coordinates just beyond the edge must still find the second.
+        let reference = [-1.0, 1.0, -1.0, 1.0];
+        let edge = 1.0 - 1e-12;
+        let on = vec![vec![(0, [edge, edge + 1e-13, 0.0, 1e-13]), (1, [-0.5, 1.5, -1.0, 1.0])]];
+        let lists = CellLists::build(&on, reference).expect("it fits");
+        assert!(lists.cell_count() > 3, "the window has cells");
+        for u in [1.0, 1.0 + 1e-12, 1.0 + 5e-10, 1.0 + 1.5e-9, 1.0 + 1.9e-9, 1.2] {
+            assert!(lists.list(0, u, 0.0).contains(&1), "u = {u}");
+        }
+        assert!(lists.list(0, edge, 0.0).contains(&0));
     }
 
     #[test]
