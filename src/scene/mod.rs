@@ -439,9 +439,14 @@ impl Scene {
 
     /// [`Scene::intersect_counted`] for a camera ray: answered by the camera buffer where
     /// there is one and it can (the same hit, found with fewer tests), else by the structure.
+    /// With the naive sphere test (set after the buffer was built, say by `--sphere naive`)
+    /// the structure answers: the buffer's lists stop early at spheres, which is sound only
+    /// for the stable test's hits.
     #[inline]
     pub fn primary_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
-        if let Some(buffer) = &self.camera_buffer {
+        if let Some(buffer) = &self.camera_buffer
+            && self.settings.methods.sphere == crate::geometry::SphereRoots::Stable
+        {
             let ray = &within_reach(ray);
             let objects = &self.objects;
             let methods = self.settings.methods;

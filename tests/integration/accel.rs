@@ -387,6 +387,11 @@ fn only_the_wide_structure_builds_buffers_and_a_camera_ray_then_visits_no_box() 
         (1, 0, 0)
     );
     assert!(primary.cost.primitives_tested >= 1);
+    // The naive sphere test, set after the buffer was built: the hierarchy answers.
+    let mut naive = scene.clone().with_accel(AccelKind::Wide);
+    naive.settings.methods.sphere = rayscope::geometry::SphereRoots::Naive;
+    let traced = rayscope::trace_pixel(&naive, 32, 20).unwrap();
+    assert!(traced.samples[0].rays[0].cost.boxes_tested > 0);
     let bvh = rayscope::trace_pixel(&scene.with_accel(AccelKind::Bvh), 32, 20).unwrap();
     assert!(bvh.samples[0].rays[0].cost.boxes_tested > 0);
     assert_eq!(bvh.samples[0].rays[0].hit, primary.hit);
