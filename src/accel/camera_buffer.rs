@@ -11,7 +11,7 @@
 //! tie). A ray the buffer cannot vouch for (one that does not start on its lens, or runs
 //! nearly sideways) is left to the hierarchy.
 
-use super::cells::{CellLists, Extent, widen};
+use super::cells::{BufferSize, CellLists, Extent, scene_size, widen};
 use super::{Cost, Nearest};
 use crate::Camera;
 use crate::geometry::{Aabb, Ray};
@@ -33,11 +33,9 @@ pub struct CameraBuffer {
     lens: f64,
     /// One over the focus distance.
     inv_focus: f64,
-    /// Primitives reaching within `near` of the lens plane, and unbounded ones: tested on
-    /// every ray.
-    always: Vec<u32>,
     /// The cells of the focus plane, in units of the focus distance (the pinhole image
-    /// plane's coordinates), each list nearest first.
+    /// plane's coordinates), each list nearest first; tested on every ray, the primitives
+    /// reaching within `near` of the lens plane and the unbounded ones.
     cells: CellLists,
     /// Each primitive's least depth in front of the lens plane (for a listed primitive whose
     /// hits lie in its box; `−∞` for the rest): no ray meets it before that `t`, so a list
@@ -69,18 +67,10 @@ impl CameraBuffer {
     ) -> Option<CameraBuffer> {
         let lens = if camera.has_lens() { camera.aperture * 0.5 } else { 0.0 };
         let focus = camera.focus_distance;
-        let mut scale = camera.position.abs().max_element().max(lens).max(focus);
-        for b in bounds.iter().flatten() {
-            if !(b.min.is_finite() && b.max.is_finite()) {
-                return None;
-            }
-            scale = scale.max(b.min.abs().max_element()).max(b.max.abs().max_element());
-        }
-        if !(scale > 0.0 && scale.is_finite() && focus > 0.0 && focus.is_finite())
-            || bounds.iter().all(Option::is_none)
-        {
+        if !(focus > 0.0 && focus.is_finite()) {
             return None;
         }
+        let scale = scene_size(camera.position.abs().max_element().max(lens).max(focus), bounds)?;
         let (near, tolerance) = (scale * 1e-4, scale * 1e-12);
         let (p, right, up, forward) = (camera.position, camera.right, camera.up, camera.forward);
         let corners: &[(f64, f64)] = if lens > 0.0 {
@@ -96,15 +86,10 @@ impl CameraBuffer {
                 always.push(i as u32);
                 continue;
             };
-            let box_corners = (0..8).map(|k| {
-                let c = DVec3::new(
-                    if k & 1 == 0 { b.min.x } else { b.max.x },
-                    if k & 2 == 0 { b.min.y } else { b.max.y },
-                    if k & 4 == 0 { b.min.z } else { b.max.z },
-                ) - p;
+            let box_corners = b.corners().map(|c| {
+                let c = c - p;
                 (c.dot(right), c.dot(up), c.dot(forward))
             });
-            let box_corners: Vec<_> = box_corners.collect();
             let (z0, z1) = box_corners
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| (lo.min(c.2), hi.max(c.2)));
@@ -135,7 +120,7 @@ impl CameraBuffer {
         // Nearest first (each cell's list keeps this order).
         on[0].sort_by(|a, b| depth[a.0 as usize].total_cmp(&depth[b.0 as usize]));
         let [hw, hh] = camera.half_extent();
-        let cells = CellLists::build(&on, [-hw, hw, -hh, hh])?;
+        let cells = CellLists::build(&on, [-hw, hw, -hh, hh], always)?;
         Some(CameraBuffer {
             position: p,
             right,
@@ -143,7 +128,6 @@ impl CameraBuffer {
             forward,
             lens,
             inv_focus: 1.0 / focus,
-            always,
             cells,
             depth,
             near,
@@ -151,22 +135,10 @@ impl CameraBuffer {
         })
     }
 
-    /// Cells in all.
+    /// Its cells, entries and bytes.
     #[must_use]
-    pub fn cell_count(&self) -> usize {
-        self.cells.cell_count()
-    }
-
-    /// (cell, primitive) entries in all, and the primitives tested on every ray.
-    #[must_use]
-    pub fn entry_count(&self) -> (usize, usize) {
-        (self.cells.entry_count(), self.always.len())
-    }
-
-    /// Bytes it holds.
-    #[must_use]
-    pub fn memory(&self) -> usize {
-        self.cells.memory() + self.always.len() * 4 + std::mem::size_of::<Self>()
+    pub fn size(&self) -> BufferSize {
+        self.cells.size(std::mem::size_of::<Self>() + self.depth.len() * 8)
     }
 
     /// The nearest hit of camera ray `ray`, if the buffer can answer: `None` when it cannot
@@ -180,11 +152,13 @@ impl CameraBuffer {
     /// so the two agree to `1e-8` of the coordinate, far inside the lists' margin. Each list
     /// is sorted by depth and left at the first primitive that must lie beyond the nearest
     /// hit found: the hit is the plain loop's, whatever the order of the tests, since
-    /// [`Nearest`] breaks ties by index.
+    /// [`Nearest`] breaks ties by index. With `stop_early` false every listed primitive is
+    /// tested: for tests whose hits may lie outside the box (the naive sphere test).
     #[inline]
     pub fn nearest<C: Cost>(
         &self,
         ray: &Ray,
+        stop_early: bool,
         cost: &mut C,
         mut test: impl FnMut(usize, &Ray) -> Option<f64>,
     ) -> Option<Option<(usize, f64)>> {
@@ -201,14 +175,14 @@ impl CameraBuffer {
         let w = ey * self.inv_focus + ray.direction.dot(self.up) * inv;
         cost.cell();
         let mut nearest = Nearest::new(ray);
-        for &i in &self.always {
+        for &i in self.cells.always() {
             nearest.consider(i, cost, &mut test);
         }
         for &i in self.cells.list(0, u, w) {
             // A point at depth `z` along the ray is at `t = (z − e_z)/d_z ≥ z − e_z`, as
             // `d_z ≤ 1`: from the first primitive whose least depth is beyond the nearest
             // hit so far (loosened far beyond rounding), none can be nearer.
-            if (self.depth[i as usize] - self.tolerance) * (1.0 - 1e-12) > nearest.limit() {
+            if stop_early && (self.depth[i as usize] - self.tolerance) * (1.0 - 1e-12) > nearest.limit() {
                 break;
             }
             nearest.consider(i, cost, &mut test);
@@ -272,7 +246,7 @@ mod tests {
                 rays.push(Ray::new(from, (to - from).normalize()));
             }
             for ray in rays {
-                let Some(found) = buffer.nearest(&ray, &mut (), |i, r| spheres[i].intersect(r)) else {
+                let Some(found) = buffer.nearest(&ray, true, &mut (), |i, r| spheres[i].intersect(r)) else {
                     continue;
                 };
                 answered += 1;
@@ -295,12 +269,12 @@ mod tests {
         let buffer = CameraBuffer::build(&camera, &bounds, |_| true).expect("bounded");
         let test = |i: usize, r: &Ray| spheres[i].intersect(r);
         let off_lens = Ray::new(camera.position + camera.right * 0.3, -DVec3::Z);
-        assert_eq!(buffer.nearest(&off_lens, &mut (), test), None);
+        assert_eq!(buffer.nearest(&off_lens, true, &mut (), test), None);
         let in_front = Ray::new(camera.position - DVec3::Z * 1e-3, -DVec3::Z);
-        assert_eq!(buffer.nearest(&in_front, &mut (), test), None);
+        assert_eq!(buffer.nearest(&in_front, true, &mut (), test), None);
         let sideways = Ray::new(camera.position, DVec3::X);
-        assert_eq!(buffer.nearest(&sideways, &mut (), test), None);
+        assert_eq!(buffer.nearest(&sideways, true, &mut (), test), None);
         let on_lens = Ray::new(camera.position + camera.right * 0.2, -DVec3::Z);
-        assert!(buffer.nearest(&on_lens, &mut (), test).is_some());
+        assert!(buffer.nearest(&on_lens, true, &mut (), test).is_some());
     }
 }

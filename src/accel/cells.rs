@@ -5,6 +5,8 @@
 //! the rectangle where rays are expected (a reference: the image, a cube's face), and those
 //! that reach beyond it, for the coordinates that fall there.
 
+use crate::geometry::Aabb;
+
 /// The widening of every extent: `MARGIN · (1 + |x|)` on each side. The buffers' queries
 /// are off by about 1e-15 of that, and at worst (see their `occluded` and `nearest`) by
 /// 1e-8, so it is loose by orders of magnitude, and it costs nothing: cells are far wider.
@@ -81,47 +83,75 @@ impl Window {
     }
 }
 
-/// The cells of some planes and their lists.
+/// How big a camera or light buffer is, as `check` reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BufferSize {
+    /// Cells in all.
+    pub cells: usize,
+    /// (cell, primitive) entries in all.
+    pub entries: usize,
+    /// Primitives tested on every ray, whatever its cell.
+    pub always: usize,
+    /// Bytes held.
+    pub bytes: usize,
+}
+
+/// The size of a scene for a buffer's tolerances: the largest coordinate of `start` and of
+/// the bounded primitives' boxes. `None` if a box is not finite, no primitive is bounded,
+/// or the size is not a positive finite number.
+pub(super) fn scene_size(start: f64, bounds: &[Option<Aabb>]) -> Option<f64> {
+    let mut size = start;
+    for b in bounds.iter().flatten() {
+        if !(b.min.is_finite() && b.max.is_finite()) {
+            return None;
+        }
+        size = size.max(b.min.abs().max_element()).max(b.max.abs().max_element());
+    }
+    (size > 0.0 && size.is_finite() && bounds.iter().any(Option::is_some)).then_some(size)
+}
+
+/// The cells of some planes and their lists, and the primitives tested on every ray.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct CellLists {
     windows: Vec<Window>,
     /// Cell `c`'s primitives are `items[starts[c]..starts[c + 1]]`.
     starts: Vec<u32>,
     items: Vec<u32>,
-    /// The mean length of a window cell's list.
-    mean: f64,
+    /// Primitives every query tests, whatever its cell (unbounded ones, say).
+    always: Vec<u32>,
 }
 
 impl CellLists {
     /// The lists of extents `on[p]` of each plane `p`, whose rays fall in the rectangle
-    /// `reference` (`[u0, u1, v0, v1]`): each plane's window is the part of `reference` its
-    /// small primitives (less than a quarter of it) cover, cut into about eight cells per
-    /// primitive, finer where lists are long. `None` if even coarse cells would hold more
-    /// entries than the limits allow ([`MAX_ENTRIES`], [`ENTRIES_PER_PRIMITIVE`]).
-    pub(super) fn build(on: &[Vec<Extent>], reference: [f64; 4]) -> Option<CellLists> {
+    /// `reference` (`[u0, u1, v0, v1]`), beside the primitives `always` tested: each plane's
+    /// window is the part of `reference` its small primitives (less than a quarter of it)
+    /// cover, cut into about eight cells per primitive, finer where lists are long. `None`
+    /// if even coarse cells would hold more entries than the limits allow ([`MAX_ENTRIES`],
+    /// [`ENTRIES_PER_PRIMITIVE`]), or the lists would be too long to pay.
+    pub(super) fn build(on: &[Vec<Extent>], reference: [f64; 4], always: Vec<u32>) -> Option<CellLists> {
         let primitives: u64 = on.iter().map(|l| l.len() as u64).sum();
         let max_entries = (primitives * ENTRIES_PER_PRIMITIVE).clamp(1 << 16, MAX_ENTRIES);
         let max_cells = u32::try_from(max_entries).unwrap_or(u32::MAX).min(MAX_CELLS);
+        // Lists this long everywhere (many objects each covering much of the view) would
+        // cost more than the hierarchy's walk: no buffer.
+        let worth =
+            |best: Option<(CellLists, f64)>| best.filter(|(_, mean)| *mean <= MAX_MEAN_LIST).map(|b| b.0);
         let mut density = 8.0;
-        // The finest layout seen that fits.
-        let mut best: Option<CellLists> = None;
+        // The finest layout seen that fits, and its mean list length.
+        let mut best: Option<(CellLists, f64)> = None;
         loop {
             let (windows, cells) = layout(on, reference, density);
             let (entries, per_window) = count_entries(on, &windows);
             if entries > max_entries || cells > max_cells {
-                if best.is_some() {
-                    return best.filter(|b| b.mean <= MAX_MEAN_LIST);
-                }
-                if density < 1e-3 {
-                    return None;
+                if best.is_some() || density < 1e-3 {
+                    return worth(best);
                 }
                 density /= 4.0;
                 continue;
             }
             let mean = mean_list(&windows, &per_window);
-            if best.as_ref().is_some_and(|b| mean * 1.25 > b.mean) {
-                // Smaller cells did not pay: keep the larger ones.
-                return best.filter(|b| b.mean <= MAX_MEAN_LIST);
+            if best.as_ref().is_some_and(|b| mean * 1.25 > b.1) {
+                return worth(best); // smaller cells did not pay: keep the larger ones
             }
             let mut starts = vec![0u32; cells as usize + 1];
             each_entry(on, &windows, |c, _| starts[c as usize + 1] += 1);
@@ -134,18 +164,20 @@ impl CellLists {
                 items[fill[c as usize] as usize] = index;
                 fill[c as usize] += 1;
             });
-            let lists = CellLists { windows, starts, items, mean };
+            best = Some((CellLists { windows, starts, items, always: always.clone() }, mean));
             // Long lists where many primitives overlap (a scene seen at a grazing angle):
             // smaller cells, while they pay.
-            if mean > TARGET_LIST && density < 4096.0 {
-                best = Some(lists);
-                density *= 4.0;
-                continue;
+            if mean <= TARGET_LIST || density >= 4096.0 {
+                return worth(best);
             }
-            // Lists this long everywhere (many objects each covering much of the view) would
-            // cost more than the hierarchy's walk: no buffer.
-            return (lists.mean <= MAX_MEAN_LIST).then_some(lists);
+            density *= 4.0;
         }
+    }
+
+    /// The primitives every query tests.
+    #[inline(always)]
+    pub(super) fn always(&self) -> &[u32] {
+        &self.always
     }
 
     /// The primitives listed where coordinates `(u, v)` of plane `plane` fall.
@@ -155,19 +187,16 @@ impl CellLists {
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
 
-    /// Cells in all.
-    pub(super) fn cell_count(&self) -> usize {
-        self.starts.len() - 1
-    }
-
-    /// Entries in all.
-    pub(super) fn entry_count(&self) -> usize {
-        self.items.len()
-    }
-
-    /// Bytes held.
-    pub(super) fn memory(&self) -> usize {
-        (self.starts.len() + self.items.len()) * 4 + self.windows.len() * std::mem::size_of::<Window>()
+    /// Its size, with `own` bytes of the buffer that holds it.
+    pub(super) fn size(&self, own: usize) -> BufferSize {
+        BufferSize {
+            cells: self.starts.len() - 1,
+            entries: self.items.len(),
+            always: self.always.len(),
+            bytes: own
+                + (self.starts.len() + self.items.len() + self.always.len()) * 4
+                + self.windows.len() * std::mem::size_of::<Window>(),
+        }
     }
 }
 
@@ -342,8 +371,8 @@ mod tests {
             let (v0, v1) = widen(cv - size * u(i, 4), cv + size);
             on[(i % 2) as usize].push((i as u32, [u0, u1, v0, v1]));
         }
-        let lists = CellLists::build(&on, reference).expect("it fits");
-        assert!(lists.cell_count() > 100, "{} cells", lists.cell_count());
+        let lists = CellLists::build(&on, reference, Vec::new()).expect("it fits");
+        assert!(lists.size(0).cells > 100, "{} cells", lists.size(0).cells);
         let mut checked = 0;
         for (plane, extents) in on.iter().enumerate() {
             for (k, &(index, [u0, u1, v0, v1])) in extents.iter().enumerate() {
@@ -375,8 +404,8 @@ mod tests {
         let reference = [-1.0, 1.0, -1.0, 1.0];
         let edge = 1.0 - 1e-12;
         let on = vec![vec![(0, [edge, edge + 1e-13, 0.0, 1e-13]), (1, [-0.5, 1.5, -1.0, 1.0])]];
-        let lists = CellLists::build(&on, reference).expect("it fits");
-        assert!(lists.cell_count() > 3, "the window has cells");
+        let lists = CellLists::build(&on, reference, Vec::new()).expect("it fits");
+        assert!(lists.size(0).cells > 3, "the window has cells");
         for u in [1.0, 1.0 + 1e-12, 1.0 + 5e-10, 1.0 + 1.5e-9, 1.0 + 1.9e-9, 1.2] {
             assert!(lists.list(0, u, 0.0).contains(&1), "u = {u}");
         }

@@ -9,7 +9,7 @@
 //! primitive tests are the scene's own, and a ray the buffer cannot vouch for (one that does
 //! not end at the light, or starts too near it or too far) is left to the hierarchy.
 
-use super::cells::{CellLists, Extent, widen};
+use super::cells::{BufferSize, CellLists, Extent, scene_size, widen};
 use super::{Cost, first_hit};
 use crate::geometry::{Aabb, Ray};
 use glam::DVec3;
@@ -18,9 +18,8 @@ use glam::DVec3;
 #[derive(Debug, Clone, PartialEq)]
 pub struct LightBuffer {
     light: DVec3,
-    /// Primitives within `2·near` of the light, and unbounded ones: tested on every ray.
-    always: Vec<u32>,
-    /// The six faces' cells, their coordinates in `[−1, 1]²`.
+    /// The six faces' cells, their coordinates in `[−1, 1]²`; tested on every ray, the
+    /// primitives within `2·near` of the light and the unbounded ones.
     cells: CellLists,
     /// A ray must end within this of the light (per axis), and start at least this far
     /// from it: `1e-4` of the scene's size.
@@ -78,16 +77,7 @@ impl LightBuffer {
     /// finite, or lists too long to hold).
     #[must_use]
     pub fn build(light: DVec3, bounds: &[Option<Aabb>]) -> Option<LightBuffer> {
-        let mut scale = light.abs().max_element();
-        for b in bounds.iter().flatten() {
-            if !(b.min.is_finite() && b.max.is_finite()) {
-                return None;
-            }
-            scale = scale.max(b.min.abs().max_element()).max(b.max.abs().max_element());
-        }
-        if !(scale > 0.0 && scale.is_finite()) || bounds.iter().all(Option::is_none) {
-            return None;
-        }
+        let scale = scene_size(light.abs().max_element(), bounds)?;
         let near = scale * 1e-4;
         let far = scale * 1e3;
         let mut always = Vec::new();
@@ -104,32 +94,14 @@ impl LightBuffer {
             }
             extents(i as u32, lo, hi, near, &mut on);
         }
-        let cells = CellLists::build(&on, [-1.0, 1.0, -1.0, 1.0])?;
-        Some(LightBuffer { light, always, cells, near, far })
+        let cells = CellLists::build(&on, [-1.0, 1.0, -1.0, 1.0], always)?;
+        Some(LightBuffer { light, cells, near, far })
     }
 
-    /// The light it was built for.
+    /// Its cells (over the six faces), entries and bytes.
     #[must_use]
-    pub fn light(&self) -> DVec3 {
-        self.light
-    }
-
-    /// Cells in all, over the six faces.
-    #[must_use]
-    pub fn cell_count(&self) -> usize {
-        self.cells.cell_count()
-    }
-
-    /// (cell, primitive) entries in all, and the primitives tested on every ray.
-    #[must_use]
-    pub fn entry_count(&self) -> (usize, usize) {
-        (self.cells.entry_count(), self.always.len())
-    }
-
-    /// Bytes it holds.
-    #[must_use]
-    pub fn memory(&self) -> usize {
-        self.cells.memory() + self.always.len() * 4 + std::mem::size_of::<Self>()
+    pub fn size(&self) -> BufferSize {
+        self.cells.size(std::mem::size_of::<Self>())
     }
 
     /// Some hit of the shadow ray `ray` before `ray.t_max`, if the buffer can answer:
@@ -154,7 +126,7 @@ impl LightBuffer {
             return None;
         }
         cost.cell();
-        if let Some(hit) = first_hit(self.always.iter().copied(), ray, cost, &mut test) {
+        if let Some(hit) = first_hit(self.cells.always().iter().copied(), ray, cost, &mut test) {
             return Some(Some(hit));
         }
         // One division for both coordinates: the reciprocal's rounding is far inside the margin.
@@ -269,10 +241,10 @@ mod tests {
         let bounds =
             vec![Shape::Sphere(bulb).bounds([0.0, 0.0]), None, Shape::Sphere(far).bounds([0.0, 0.0])];
         let buffer = LightBuffer::build(light, &bounds).expect("bounded");
-        assert_eq!(buffer.always, vec![0, 1]);
+        assert_eq!(buffer.cells.always(), [0, 1]);
         // The cells list the far sphere only.
-        assert_eq!(buffer.entry_count().1, 2);
-        assert!(buffer.entry_count().0 > 0);
+        assert_eq!(buffer.size().always, 2);
+        assert!(buffer.size().entries > 0);
         for face in 0..6 {
             for u in [-0.9, 0.0, 0.9] {
                 assert!(buffer.cells.list(face, u, -u).iter().all(|&i| i == 2));

@@ -31,6 +31,7 @@ mod wide;
 
 pub use bvh::Bvh;
 pub use camera_buffer::CameraBuffer;
+pub use cells::BufferSize;
 pub use grid::Grid;
 pub use light_buffer::LightBuffer;
 pub use list::BoxList;

@@ -360,15 +360,10 @@ pub(super) fn draw(
             _ => None,
         })
         .collect();
-    let structure = options.selected.filter(|_| options.structure).map(|id| {
-        use crate::accel::AccelKind;
-        match scene.acceleration.kind() {
-            AccelKind::None => format!("no structure here (accel none): ray #{id} tests every object"),
-            AccelKind::Grid => format!("teal: the grid cells ray #{id} walked, numbered in order"),
-            AccelKind::Boxes => format!("teal: the object boxes ray #{id} tested, numbered in order"),
-            _ => format!("teal: the hierarchy's boxes ray #{id} entered, numbered in order"),
-        }
-    });
+    let structure = options
+        .selected
+        .filter(|_| options.structure)
+        .map(|id| super::structure::legend_note(scene, tree, id));
     let legend = Legend::new(
         &c,
         w,

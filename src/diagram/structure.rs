@@ -6,7 +6,7 @@ use super::layer::{Context, Layer};
 use super::plane::CrossSection;
 use crate::accel::BoxLog;
 use crate::geometry::{Aabb, Ray, RayKind};
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
 /// Draws the boxes or cells the selected ray visited, when
 /// [`DiagramOptions::structure`](super::DiagramOptions::structure) asks for them.
@@ -47,10 +47,6 @@ impl Layer for Structure {
         } else {
             let _ = ctx.scene.intersect_counted(&ray, &mut log);
         }
-        if log.boxes.is_empty() && r.cost.cells_visited > 0 && ctx.scene.camera_buffer.is_some() {
-            let at = ctx.px(r.origin);
-            ctx.canvas.queue_label(at, "camera buffer: one cell, no boxes", ctx.font * 0.85, STRUCTURE, 2);
-        }
         let n = log.boxes.len().min(MAX_DRAWN);
         for (k, b) in log.boxes.iter().take(n).enumerate() {
             let Some(poly) = cut(b, ctx.plane) else { continue };
@@ -74,20 +70,32 @@ impl Layer for Structure {
     }
 }
 
+/// What the legend says the structure overlay shows for ray `id` of `tree`.
+pub(super) fn legend_note(scene: &crate::Scene, tree: &crate::RayTree, id: usize) -> String {
+    use crate::accel::AccelKind;
+    let by_camera_buffer = tree
+        .rays
+        .get(id)
+        .is_some_and(|r| r.kind == RayKind::Primary && r.cost.cells_visited > 0 && r.cost.boxes_tested == 0);
+    match scene.acceleration.kind() {
+        AccelKind::None => format!("no structure here (accel none): ray #{id} tests every object"),
+        AccelKind::Grid => format!("teal: the grid cells ray #{id} walked, numbered in order"),
+        AccelKind::Boxes => format!("teal: the object boxes ray #{id} tested, numbered in order"),
+        _ if by_camera_buffer => {
+            format!("no boxes: the camera buffer answered ray #{id} from one cell (--accel bvh shows a walk)")
+        }
+        _ => format!("teal: the hierarchy's boxes ray #{id} entered, numbered in order"),
+    }
+}
+
 /// The polygon where the plane cuts box `b`, in plane coordinates (counter-clockwise), or
 /// `None` if it misses the box or only touches it.
 fn cut(b: &Aabb, plane: &CrossSection) -> Option<Vec<DVec2>> {
     if !(b.min.is_finite() && b.max.is_finite()) {
         return None;
     }
-    let corner = |i: usize| {
-        DVec3::new(
-            if i & 1 == 0 { b.min.x } else { b.max.x },
-            if i & 2 == 0 { b.min.y } else { b.max.y },
-            if i & 4 == 0 { b.min.z } else { b.max.z },
-        )
-    };
-    let d: Vec<f64> = (0..8).map(|i| plane.distance(corner(i))).collect();
+    let corner = b.corners();
+    let d = corner.map(|c| plane.distance(c));
     let mut pts = Vec::new();
     for i in 0..8 {
         for bit in [1, 2, 4] {
@@ -97,11 +105,11 @@ fn cut(b: &Aabb, plane: &CrossSection) -> Option<Vec<DVec2>> {
             }
             let (da, db) = (d[i], d[j]);
             if da == 0.0 {
-                pts.push(plane.project(corner(i)));
+                pts.push(plane.project(corner[i]));
             }
             if (da < 0.0) != (db < 0.0) && da != 0.0 && db != 0.0 {
                 let t = da / (da - db);
-                pts.push(plane.project(corner(i) + (corner(j) - corner(i)) * t));
+                pts.push(plane.project(corner[i] + (corner[j] - corner[i]) * t));
             }
         }
     }
@@ -118,6 +126,20 @@ fn cut(b: &Aabb, plane: &CrossSection) -> Option<Vec<DVec2>> {
 mod tests {
     use super::*;
     use crate::diagram::PlaneChoice;
+    use glam::DVec3;
+
+    #[test]
+    fn the_legend_says_when_the_camera_buffer_answered_the_ray() {
+        let scene =
+            crate::Scene::from_json_file(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/rtiow-final.json"))
+                .unwrap()
+                .with_image_size(64, 36);
+        let wide = crate::trace_pixel(&scene, 32, 20).unwrap();
+        assert!(legend_note(&scene, wide.tree(), 0).contains("camera buffer answered ray #0"));
+        let bvh_scene = scene.with_accel(crate::accel::AccelKind::Bvh);
+        let bvh = crate::trace_pixel(&bvh_scene, 32, 20).unwrap();
+        assert!(legend_note(&bvh_scene, bvh.tree(), 0).contains("hierarchy's boxes ray #0 entered"));
+    }
 
     #[test]
     fn a_box_cut_through_its_middle_gives_its_cross_section() {

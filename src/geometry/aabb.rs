@@ -13,6 +13,19 @@ pub struct Aabb {
 }
 
 impl Aabb {
+    /// The eight corners; bit 0 of the index picks `max.x` over `min.x`, bit 1 `y`, bit 2 `z`.
+    #[must_use]
+    pub fn corners(&self) -> [DVec3; 8] {
+        let (a, b) = (self.min, self.max);
+        std::array::from_fn(|i| {
+            DVec3::new(
+                if i & 1 == 0 { a.x } else { b.x },
+                if i & 2 == 0 { a.y } else { b.y },
+                if i & 4 == 0 { a.z } else { b.z },
+            )
+        })
+    }
+
     /// The empty box (the identity of [`Aabb::union`]).
     pub const EMPTY: Aabb = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
 

@@ -108,21 +108,22 @@ impl Scene {
         };
         out.push(Decision { topic: "structure", choice: used.name().to_string(), why });
         if let Some(b) = &self.camera_buffer {
-            let (entries, always) = b.entry_count();
+            let size = b.size();
             out.push(Decision {
                 topic: "camera rays",
                 choice: "camera buffer".to_string(),
                 why: format!(
                     "each camera ray tests the objects listed for its cell of the focus plane, nearest \
-                     first, instead of walking the hierarchy: {} cells, {entries} entries, {} tested on every ray",
-                    b.cell_count(),
-                    limits::counted(always as u64, "object")
+                     first, instead of walking the hierarchy: {} cells, {} entries, {} tested on every ray",
+                    size.cells,
+                    size.entries,
+                    limits::counted(size.always as u64, "object")
                 ),
             });
         }
         for (light, b) in self.lights.iter().zip(&self.light_buffers) {
             let Some(b) = b else { continue };
-            let (entries, always) = b.entry_count();
+            let size = b.size();
             out.push(Decision {
                 topic: "shadow rays",
                 choice: format!(
@@ -131,9 +132,10 @@ impl Scene {
                 ),
                 why: format!(
                     "each shadow ray to this point light tests only the objects listed for its direction \
-                     from the light: {} cells, {entries} entries, {} tested on every ray",
-                    b.cell_count(),
-                    limits::counted(always as u64, "object")
+                     from the light: {} cells, {} entries, {} tested on every ray",
+                    size.cells,
+                    size.entries,
+                    limits::counted(size.always as u64, "object")
                 ),
             });
         }

@@ -270,9 +270,7 @@ impl Scene {
         self.camera = self.camera.with_size(width, height);
         // The camera buffer's cells cover the image: a new shape of image needs new ones.
         if self.camera_buffer.is_some() && self.camera.half_extent() != before {
-            let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)).collect();
-            self.camera_buffer =
-                crate::accel::CameraBuffer::build(&self.camera, &bounds, |i| self.hits_in_box(i));
+            self.camera_buffer = self.build_camera_buffer(&self.bounds());
         }
         self
     }
@@ -298,21 +296,36 @@ impl Scene {
     /// Builds the acceleration structure `settings.accel` asks for over the objects as they
     /// are now.
     pub fn rebuild_acceleration(&mut self) {
-        let shutter = self.camera.shutter;
-        let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(shutter)).collect();
+        let bounds = self.bounds();
         self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution);
         self.build_light_buffers(&bounds);
         self.camera_buffer = (self.acceleration.kind() == AccelKind::Wide)
-            .then(|| crate::accel::CameraBuffer::build(&self.camera, &bounds, |i| self.hits_in_box(i)))
+            .then(|| self.build_camera_buffer(&bounds))
             .flatten();
     }
 
     /// Rebuilds the light buffers only, after `lights` changed (the structure and the
     /// camera buffer do not depend on the lights).
     pub fn rebuild_light_buffers(&mut self) {
-        let shutter = self.camera.shutter;
-        let bounds: Vec<_> = self.objects.iter().map(|o| o.shape.bounds(shutter)).collect();
-        self.build_light_buffers(&bounds);
+        self.build_light_buffers(&self.bounds());
+    }
+
+    /// Every object's bounds over the shutter interval, as the structures are built from.
+    fn bounds(&self) -> Vec<Option<crate::geometry::Aabb>> {
+        self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)).collect()
+    }
+
+    /// The camera buffer over `bounds`. Only spheres end its lists early: their hits lie in
+    /// their boxes. A triangle's need not (for a ray in the triangle's plane the watertight
+    /// test's `t` is rounding noise); the naive sphere test's do not either, and under it
+    /// [`Scene::primary_counted`] tests whole lists.
+    fn build_camera_buffer(
+        &self,
+        bounds: &[Option<crate::geometry::Aabb>],
+    ) -> Option<crate::accel::CameraBuffer> {
+        crate::accel::CameraBuffer::build(&self.camera, bounds, |i| {
+            matches!(self.objects[i].shape, Shape::Sphere(_) | Shape::MovingSphere(_))
+        })
     }
 
     /// A light buffer for each of the first [`MAX_LIGHT_BUFFERS`](limits::MAX_LIGHT_BUFFERS)
@@ -419,41 +432,30 @@ impl Scene {
         self.occluded_counted(ray, cost)
     }
 
-    /// Whether every hit object `index`'s test reports lies in its bounding box, up to
-    /// rounding: the robust sphere test's do. Triangle hits need not: for a ray in the
-    /// triangle's plane the watertight test's `t` is rounding noise.
-    fn hits_in_box(&self, index: usize) -> bool {
-        use crate::geometry::SphereRoots;
-        self.settings.methods.sphere == SphereRoots::Stable
-            && matches!(self.objects[index].shape, Shape::Sphere(_) | Shape::MovingSphere(_))
-    }
-
     /// Bytes the acceleration holds: the structure, and the camera and light buffers.
     #[must_use]
     pub fn acceleration_memory(&self) -> usize {
-        let buffers: usize = self.light_buffers.iter().flatten().map(crate::accel::LightBuffer::memory).sum();
-        self.acceleration.memory()
-            + buffers
-            + self.camera_buffer.as_ref().map_or(0, crate::accel::CameraBuffer::memory)
+        let buffers = self.light_buffers.iter().flatten().map(|b| b.size().bytes);
+        let camera = self.camera_buffer.as_ref().map(|b| b.size().bytes);
+        self.acceleration.memory() + buffers.chain(camera).sum::<usize>()
     }
 
     /// [`Scene::intersect_counted`] for a camera ray: answered by the camera buffer where
     /// there is one and it can (the same hit, found with fewer tests), else by the structure.
-    /// With the naive sphere test (set after the buffer was built, say by `--sphere naive`)
-    /// the structure answers: the buffer's lists stop early at spheres, which is sound only
-    /// for the stable test's hits.
+    /// Its lists stop early at spheres only under the stable sphere test, whose hits lie in
+    /// their boxes; the naive test's need not (and may be chosen after the buffer was built,
+    /// by `--sphere naive`).
     #[inline]
     pub fn primary_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
-        if let Some(buffer) = &self.camera_buffer
-            && self.settings.methods.sphere == crate::geometry::SphereRoots::Stable
-        {
+        if let Some(buffer) = &self.camera_buffer {
             let ray = &within_reach(ray);
             let objects = &self.objects;
             let methods = self.settings.methods;
             let answer = if methods.default_tests() {
-                buffer.nearest(ray, cost, |i, r| objects[i].shape.intersect(r))
+                buffer.nearest(ray, true, cost, |i, r| objects[i].shape.intersect(r))
             } else {
-                buffer.nearest(ray, cost, |i, r| objects[i].shape.intersect_with(r, &methods))
+                let stop_early = methods.sphere == crate::geometry::SphereRoots::Stable;
+                buffer.nearest(ray, stop_early, cost, |i, r| objects[i].shape.intersect_with(r, &methods))
             };
             if let Some(hit) = answer {
                 return hit;

@@ -387,11 +387,20 @@ fn only_the_wide_structure_builds_buffers_and_a_camera_ray_then_visits_no_box() 
         (1, 0, 0)
     );
     assert!(primary.cost.primitives_tested >= 1);
-    // The naive sphere test, set after the buffer was built: the hierarchy answers.
+    // The naive sphere test, set after the buffer was built: the buffer tests its whole
+    // list (more primitives than when it stops early), and finds the plain loop's hit.
     let mut naive = scene.clone().with_accel(AccelKind::Wide);
     naive.settings.methods.sphere = rayscope::geometry::SphereRoots::Naive;
     let traced = rayscope::trace_pixel(&naive, 32, 20).unwrap();
-    assert!(traced.samples[0].rays[0].cost.boxes_tested > 0);
+    let plain = rayscope::trace_pixel(&naive.clone().without_acceleration(), 32, 20).unwrap();
+    assert_eq!(traced.samples[0].rays[0].hit, plain.samples[0].rays[0].hit);
+    let tested = |s: &Scene| -> u32 {
+        (0..64)
+            .step_by(3)
+            .map(|x| rayscope::trace_pixel(s, x, 12).unwrap().samples[0].rays[0].cost.primitives_tested)
+            .sum()
+    };
+    assert!(tested(&naive) > tested(&scene.clone().with_accel(AccelKind::Wide)));
     let bvh = rayscope::trace_pixel(&scene.with_accel(AccelKind::Bvh), 32, 20).unwrap();
     assert!(bvh.samples[0].rays[0].cost.boxes_tested > 0);
     assert_eq!(bvh.samples[0].rays[0].hit, primary.hit);

@@ -109,6 +109,19 @@ fn live_settings_retrace_the_picked_pixel() {
 }
 
 #[test]
+fn switching_a_light_off_rebuilds_the_light_buffers_for_the_lights_left() {
+    // The bunny scene has two point lights and enough triangles for the wide structure.
+    let mut s = AppState::new(SceneSource::File(scene_path("bunny")));
+    assert_eq!(s.scene.light_buffers.len(), 2);
+    s.apply(Command::SetLight(0, false));
+    assert_eq!(s.scene.lights.len(), 1);
+    let mut fresh = s.scene.clone();
+    fresh.rebuild_acceleration();
+    assert_eq!(s.scene.light_buffers, fresh.light_buffers, "one buffer, for the light still on");
+    assert!(s.scene.light_buffers[0].is_some());
+}
+
+#[test]
 fn a_broken_scene_shows_its_error_and_keeps_the_last_good_scene() {
     let mut s = mirror_glass();
     s.apply(Command::PickPixel(320, 240));
