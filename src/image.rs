@@ -27,7 +27,7 @@ pub struct Image {
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
     /// The pixels do not fit in memory.
-    #[error("cannot allocate {} for a {width}x{height} image", format_bytes(*bytes))]
+    #[error("cannot allocate {} for a {width}x{height} image", crate::limits::fmt_bytes(*bytes))]
     Allocation {
         /// Width asked for.
         width: u32,
@@ -57,19 +57,6 @@ pub enum ImageError {
         /// What went wrong.
         message: String,
     },
-}
-
-/// `bytes` in the largest decimal unit that keeps it at least 1, with one decimal
-/// ("3.2 GB").
-fn format_bytes(bytes: u128) -> String {
-    const UNITS: [&str; 8] = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB", "ZB"];
-    let mut value = bytes as f64;
-    let mut unit = 0;
-    while value >= 1000.0 && unit + 1 < UNITS.len() {
-        value /= 1000.0;
-        unit += 1;
-    }
-    if unit == 0 { format!("{bytes} bytes") } else { format!("{value:.1} {}", UNITS[unit]) }
 }
 
 /// The sRGB transfer function applied to a linear value in `[0, 1]` (clamped), as a byte.
@@ -184,6 +171,9 @@ impl Image {
         let mut encoder = png::Encoder::new(&mut w, self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
+        // An sRGB chunk (with the gAMA and cHRM fallbacks), so that viewers and tools that
+        // read colour spaces take the bytes as the sRGB they are.
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         // fdeflate's fast mode: on rtiow-final at 1024x576 the render command takes 6% less
         // time than with the default, for a file 11% larger.
         encoder.set_compression(png::Compression::Fast);
@@ -300,6 +290,11 @@ mod tests {
         (info, buf)
     }
 
+    /// The rendering intent of the PNG's sRGB chunk, if it has one.
+    fn reader_srgb(bytes: &[u8]) -> Option<png::SrgbRenderingIntent> {
+        png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap().info().srgb
+    }
+
     #[test]
     fn the_streamed_png_decodes_to_the_srgb_bytes_of_every_pixel() {
         // The largest has more rows than one band holds: it is written in two.
@@ -310,6 +305,7 @@ mod tests {
             let (info, data) = decode(&bytes);
             assert_eq!((info.width, info.height), (w, h));
             assert_eq!(info.color_type, png::ColorType::Rgb);
+            assert_eq!(reader_srgb(&bytes), Some(png::SrgbRenderingIntent::Perceptual), "marked as sRGB");
             let expected: Vec<u8> = image
                 .pixels
                 .iter()

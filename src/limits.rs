@@ -461,6 +461,20 @@ pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     }
 }
 
+/// `bytes` in the largest decimal unit that keeps it at least 1, with one decimal
+/// ("3.2 GB").
+#[must_use]
+pub fn fmt_bytes(bytes: u128) -> String {
+    const UNITS: [&str; 8] = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB", "ZB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 1000.0 && unit + 1 < UNITS.len() {
+        value /= 1000.0;
+        unit += 1;
+    }
+    if unit == 0 { format!("{bytes} bytes") } else { format!("{value:.1} {}", UNITS[unit]) }
+}
+
 /// `n` and the noun, plural unless `n` is 1: `1 ray`, `2 rays`, `3 boxes`.
 #[must_use]
 pub fn counted(n: impl Into<u64>, noun: &str) -> String {

@@ -114,10 +114,11 @@ impl Scene {
                 choice: "camera buffer".to_string(),
                 why: format!(
                     "each camera ray tests the objects listed for its cell of the focus plane, nearest \
-                     first, instead of walking the hierarchy: {} cells, {} entries, {} tested on every ray",
+                     first, instead of walking the hierarchy: {} cells, {} entries, {} tested on every ray, {}",
                     size.cells,
                     size.entries,
-                    limits::counted(size.always as u64, "object")
+                    limits::counted(size.always as u64, "object"),
+                    limits::fmt_bytes(size.bytes as u128)
                 ),
             });
         }
@@ -132,10 +133,11 @@ impl Scene {
                 ),
                 why: format!(
                     "each shadow ray to this point light tests only the objects listed for its direction \
-                     from the light: {} cells, {} entries, {} tested on every ray",
+                     from the light: {} cells, {} entries, {} tested on every ray, {}",
                     size.cells,
                     size.entries,
-                    limits::counted(size.always as u64, "object")
+                    limits::counted(size.always as u64, "object"),
+                    limits::fmt_bytes(size.bytes as u128)
                 ),
             });
         }

@@ -142,6 +142,12 @@ fn check_says_what_rayscope_decided_and_why() {
     assert!(t.contains("sampled:  pixel position (anti-aliasing); lens point (depth of field"), "{t}");
     assert!(t.contains("glossy directions (63 rough reflective materials)"), "{t}");
     assert!(t.contains("samples:  uniform, 4 per pixel"), "{t}");
+    // The buffers `wide` builds, with their sizes in bytes.
+    for (topic, what) in [("camera rays:", "camera buffer ("), ("shadow rays:", "light buffer for 'sun' (")] {
+        let line =
+            t.lines().find(|l| l.trim_start().starts_with(topic)).unwrap_or_else(|| panic!("{topic} {t}"));
+        assert!(line.contains(what) && line.contains(" cells, ") && line.ends_with(" kB)"), "{line}");
+    }
     let o = rayscope(&["check", scene_path("soft-shadows").to_str().unwrap()]);
     assert!(text(&o).contains("points on area light 'panel' (soft shadows)"), "{}", text(&o));
     // One regular sample: the summary agrees with the warning that the lens does nothing.
