@@ -8,7 +8,8 @@
 //! place until every file of the set has been written.
 //!
 //! An existing file is only replaced by one of its kind (an image by an image of its
-//! format, text by text), so a slip of `-o` cannot turn a scene into a PNG. A device or a
+//! format, text by text that starts the same way: see [`check_replace`]), so a slip of `-o`
+//! cannot turn a scene into a PNG, or a note into a table. A device or a
 //! named pipe (`/dev/null`, a FIFO, `/dev/stdout`) is written in place, as a shell
 //! redirection would; a folder or a symbolic link to anything else is refused. The
 //! temporary files of a run are remembered, so that a run interrupted by a signal can
@@ -316,47 +317,133 @@ fn destination(path: &Path) -> io::Result<Destination> {
 }
 
 /// What a file holds, as far as replacing it goes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 enum Kind {
     Empty,
     Png,
     Gif,
-    /// Text (a trace, a table, SVG) or anything else.
-    Other,
+    /// Text (a trace, a table, SVG) or anything else, in the format its start shows.
+    Text(TextFormat),
 }
+
+/// The format of a text file, from its start: enough to tell a note from a table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum TextFormat {
+    /// An SVG image (`<svg` or `<?xml` first).
+    Svg,
+    /// A trace rayscope wrote, text (`pixel (` first) or JSON (first key
+    /// `budget_exhausted`): the two formats of one output.
+    Trace,
+    /// A JSON object, by its first key (rayscope writes keys in order, so each of its JSON
+    /// outputs starts with its own), or `[` for an array.
+    Json(String),
+    /// Anything else, by its first line up to the first comma: a CSV table by the name of
+    /// its first column.
+    Line(String),
+    /// Not text (a zero byte, or not UTF-8), by the letters and digits it starts with (a
+    /// format's magic, such as the study cache's `RSREF2`).
+    Binary(String),
+    /// Some text, its format not known yet: an output named before it is written.
+    Any,
+}
+
+/// How many bytes of a file its kind is read from.
+const HEAD_BYTES: u64 = 256;
 
 impl Kind {
     /// The kind of the file at `path`, from its first bytes.
     fn of(path: &Path) -> io::Result<Kind> {
-        let mut head = Vec::with_capacity(8);
-        io::Read::read_to_end(&mut io::Read::take(File::open(path)?, 8), &mut head)?;
-        Ok(match head.as_slice() {
+        let mut head = Vec::with_capacity(HEAD_BYTES as usize);
+        io::Read::read_to_end(&mut io::Read::take(File::open(path)?, HEAD_BYTES), &mut head)?;
+        Ok(Kind::from_head(&head))
+    }
+
+    /// The kind of a file that starts with `head`.
+    fn from_head(head: &[u8]) -> Kind {
+        match head {
             [] => Kind::Empty,
-            b"\x89PNG\r\n\x1a\n" => Kind::Png,
+            [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n', ..] => Kind::Png,
             [b'G', b'I', b'F', b'8', ..] => Kind::Gif,
-            _ => Kind::Other,
-        })
+            _ => Kind::Text(TextFormat::of(head)),
+        }
     }
 
     /// Whether a file holding `old` may be replaced by an output of kind `new`: when it is
-    /// empty or of the same kind; else the error that says so.
-    fn may_replace(old: Kind, new: Kind) -> io::Result<()> {
-        if old == Kind::Empty || old == new {
+    /// empty or of the same kind and format; else the error that says so.
+    fn may_replace(old: &Kind, new: &Kind) -> io::Result<()> {
+        let same = match (old, new) {
+            (Kind::Empty, _) => true,
+            (Kind::Text(_), Kind::Text(TextFormat::Any)) => true,
+            _ => old == new,
+        };
+        if same {
             return Ok(());
         }
         Err(io::Error::other(format!(
             "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
-            old.words(),
-            new.words()
+            old.words(new),
+            new.words(old)
         )))
     }
 
-    fn words(self) -> &'static str {
+    /// What it is, in words, beside `other`: text formats are named only against text.
+    fn words(&self, other: &Kind) -> String {
+        match (self, other) {
+            (Kind::Empty, _) => "nothing".into(),
+            (Kind::Png, _) => "a PNG image".into(),
+            (Kind::Gif, _) => "a GIF".into(),
+            (Kind::Text(f), Kind::Text(_)) => f.words(),
+            (Kind::Text(_), _) => "text or other data".into(),
+        }
+    }
+}
+
+impl TextFormat {
+    /// The format of text that starts with `head`.
+    fn of(head: &[u8]) -> TextFormat {
+        // A cut at the end of the head may split a character: only the part before it counts.
+        let valid = match std::str::from_utf8(head) {
+            Ok(_) => head.len(),
+            Err(e) if e.error_len().is_none() => e.valid_up_to(),
+            Err(_) => 0,
+        };
+        if valid == 0 && !head.is_empty() || head[..valid].contains(&0) {
+            let magic = head.iter().take(8).take_while(|b| b.is_ascii_alphanumeric());
+            return TextFormat::Binary(magic.map(|&b| char::from(b)).collect());
+        }
+        let text = String::from_utf8_lossy(&head[..valid]);
+        let text = text.trim_start_matches('\u{feff}').trim_start();
+        if text.starts_with("<svg") || text.starts_with("<?xml") {
+            return TextFormat::Svg;
+        }
+        if text.starts_with("pixel (") {
+            return TextFormat::Trace;
+        }
+        if let Some(rest) = text.strip_prefix('{') {
+            let key = rest.trim_start().strip_prefix('"').and_then(|k| k.split('"').next()).unwrap_or("");
+            if key == "budget_exhausted" {
+                return TextFormat::Trace;
+            }
+            return TextFormat::Json(key.to_owned());
+        }
+        if text.starts_with('[') {
+            return TextFormat::Json("[".into());
+        }
+        let line = text.split(['\n', '\r', ',']).next().unwrap_or("");
+        TextFormat::Line(line.chars().take(60).collect())
+    }
+
+    fn words(&self) -> String {
         match self {
-            Kind::Empty => "nothing",
-            Kind::Png => "a PNG image",
-            Kind::Gif => "a GIF",
-            Kind::Other => "text or other data",
+            TextFormat::Svg => "an SVG image".into(),
+            TextFormat::Trace => "a trace".into(),
+            TextFormat::Json(key) if key == "[" => "a JSON array".into(),
+            TextFormat::Json(key) => format!("JSON whose first key is \"{key}\""),
+            TextFormat::Line(line) if line.is_empty() => "text whose first line is empty".into(),
+            TextFormat::Line(line) => format!("text that begins \"{}\"", line.escape_debug()),
+            TextFormat::Binary(magic) if magic.is_empty() => "binary data".into(),
+            TextFormat::Binary(magic) => format!("binary data that begins \"{magic}\""),
+            TextFormat::Any => "text".into(),
         }
     }
 }
@@ -374,8 +461,11 @@ pub fn holds_gif(path: &Path) -> bool {
 }
 
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty
-/// or of the same kind: an image only by an image of its format, text only by what is not
-/// an image. So a render cannot land on a scene or a note, nor a trace on a PNG.
+/// or of the same kind: an image only by an image of its format, text only by text that
+/// starts the same way (an SVG by an SVG, a trace by a trace, a JSON document by one with
+/// the same first key, other text by text with the same first line up to its first comma,
+/// which for a CSV table is its first column's name). So a render cannot land on a scene,
+/// a trace on a PNG, nor a table or a chart on a note.
 ///
 /// A read-only file is not replaced either (a shell redirect could not write it), and the
 /// file that replaces one keeps its permissions: a private image stays private.
@@ -389,7 +479,7 @@ fn check_replace(path: &Path, temp: &Path) -> io::Result<()> {
             "refusing to replace it: it is read-only; make it writable or choose another name",
         ));
     }
-    Kind::may_replace(Kind::of(path)?, Kind::of(temp)?)?;
+    Kind::may_replace(&Kind::of(path)?, &Kind::of(temp)?)?;
     std::fs::set_permissions(temp, plain(permissions))
 }
 
@@ -409,8 +499,9 @@ fn plain(permissions: std::fs::Permissions) -> std::fs::Permissions {
 
 /// Refuses, before any work, an existing file at `path` that the output the name stands
 /// for could not replace (see [`check_replace`]): the output's kind is taken from the
-/// extension, `.png` a PNG image, `.gif` a GIF, anything else text. So a run that would
-/// end by refusing to write over a note says so at its start.
+/// extension, `.png` a PNG image, `.gif` a GIF, `.svg` an SVG image, anything else text of
+/// a format not known yet. So a run that would end by refusing to write over a note says
+/// so at its start (a text output over text of another format is refused when written).
 pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
     if !path.is_file() {
         return Ok(());
@@ -419,10 +510,23 @@ pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
     let new = match ext.as_deref() {
         Some("png") => Kind::Png,
         Some("gif") => Kind::Gif,
-        _ => Kind::Other,
+        Some("svg") => Kind::Text(TextFormat::Svg),
+        _ => Kind::Text(TextFormat::Any),
     };
     Kind::of(path)
-        .and_then(|old| Kind::may_replace(old, new))
+        .and_then(|old| Kind::may_replace(&old, &new))
+        .map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
+}
+
+/// [`check_replaceable`] for an output known to start with `start` (a table's header, a
+/// JSON document's first key): refuses, before any work, an existing file that the output
+/// will not be allowed to replace.
+pub fn check_replaceable_by(path: &Path, start: &[u8]) -> Result<(), OutputError> {
+    if !path.is_file() {
+        return Ok(());
+    }
+    Kind::of(path)
+        .and_then(|old| Kind::may_replace(&old, &Kind::from_head(start)))
         .map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
 }
 
@@ -728,31 +832,82 @@ mod tests {
     fn a_successful_write_replaces_the_file() {
         let dir = temp_dir("ok");
         let path = dir.join("out.json");
-        std::fs::write(&path, b"old").unwrap();
-        write_file(&path, |w: &mut dyn Write| w.write_all(b"new")).unwrap();
-        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        std::fs::write(&path, b"{\"rows\": 1}").unwrap();
+        write_file(&path, |w: &mut dyn Write| w.write_all(b"{\"rows\": 2}")).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"{\"rows\": 2}");
         assert!(leftovers(&dir).is_empty());
+    }
+
+    #[test]
+    fn text_is_replaced_only_by_text_that_starts_the_same_way() {
+        let dir = temp_dir("formats");
+        let path = dir.join("out.txt");
+        let replaces = |old: &[u8], new: &[u8]| {
+            std::fs::write(&path, old).unwrap();
+            let result = write_file(&path, |w: &mut dyn Write| w.write_all(new));
+            let now = std::fs::read(&path).unwrap();
+            assert!(leftovers(&dir).is_empty());
+            match result {
+                Ok(()) => {
+                    assert_eq!(now, new);
+                    Ok(())
+                }
+                Err(e) => {
+                    assert_eq!(now, old, "a refused write leaves the file as it was");
+                    Err(e.to_string())
+                }
+            }
+        };
+        // A table over a table with the same first column, a chart over a chart, a trace
+        // over a trace in either format, JSON over JSON with the same first key.
+        assert!(replaces(b"method,spp\nrandom,1\n", b"method,spp,rmse\nsobol,4,0.1\n").is_ok());
+        assert!(replaces(b"<svg width=\"10\">", b"<?xml version=\"1.0\"?>\n<svg>").is_ok());
+        assert!(replaces(b"pixel (1, 2) of 'a': color", b"{\n  \"budget_exhausted\": false").is_ok());
+        assert!(replaces(b"{\"budget_exhausted\": true}", b"pixel (3, 4) of 'b'").is_ok());
+        assert!(replaces(b"{ \"axis\": \"spp\" }", b"{\n  \"axis\": \"sampler\"\n}").is_ok());
+        assert!(replaces(b"RSREF2\x01\0\0\0\xff", b"RSREF2\x02\0\0\0\xfe").is_ok());
+        let e = replaces(b"notes", b"RSREF2\x02\0\0\0\xfe").unwrap_err();
+        assert!(e.contains("and this output is binary data that begins \"RSREF2\""), "{e}");
+        // A note is not replaced by a table or a chart, nor one JSON document by another.
+        let e = replaces(b"my data, all of it\n", b"method,spp\n").unwrap_err();
+        assert!(
+            e.contains(
+                "it holds text that begins \"my data\", and this output is text that begins \"method\""
+            ),
+            "{e}"
+        );
+        let e = replaces(b"notes", b"<svg width=\"10\">").unwrap_err();
+        assert!(e.contains("it holds text that begins \"notes\", and this output is an SVG image"), "{e}");
+        let e = replaces(b"{\"camera\": {}}", b"{\"axis\": 1}").unwrap_err();
+        assert!(e.contains("JSON whose first key is \"camera\""), "{e}");
+        let e = replaces(b"<svg/>", b"pixel (0, 0)").unwrap_err();
+        assert!(e.contains("it holds an SVG image, and this output is a trace"), "{e}");
+        // Before the run, only the image formats and SVG are known from the name.
+        std::fs::write(&path, b"notes").unwrap();
+        assert!(check_replaceable(&path).is_ok());
+        std::fs::write(dir.join("chart.svg"), b"notes").unwrap();
+        assert!(check_replaceable(&dir.join("chart.svg")).is_err());
     }
 
     #[test]
     fn a_staged_set_lands_whole_or_not_at_all() {
         let dir = temp_dir("set");
-        let (a, b) = (dir.join("a.png"), dir.join("b.png"));
-        std::fs::write(&a, b"old a").unwrap();
+        let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+        std::fs::write(&a, b"a,old").unwrap();
         let mut set = StagedFiles::new();
-        set.stage(&a, |w: &mut dyn Write| w.write_all(b"new a")).unwrap();
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,new")).unwrap();
         assert!(set.stage(&b, |_: &mut dyn Write| Err(io::Error::other("full"))).is_err());
         drop(set);
-        assert_eq!(std::fs::read(&a).unwrap(), b"old a");
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,old");
         assert!(!b.exists() && leftovers(&dir).is_empty());
 
         let mut set = StagedFiles::new();
-        set.stage(&a, |w: &mut dyn Write| w.write_all(b"new a")).unwrap();
-        set.stage(&b, |w: &mut dyn Write| w.write_all(b"new b")).unwrap();
-        assert_eq!(std::fs::read(&a).unwrap(), b"old a", "nothing lands before the commit");
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,new")).unwrap();
+        set.stage(&b, |w: &mut dyn Write| w.write_all(b"b,new")).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,old", "nothing lands before the commit");
         set.commit().unwrap();
-        assert_eq!(std::fs::read(&a).unwrap(), b"new a");
-        assert_eq!(std::fs::read(&b).unwrap(), b"new b");
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,new");
+        assert_eq!(std::fs::read(&b).unwrap(), b"b,new");
     }
 
     #[test]

@@ -56,6 +56,35 @@ pub fn stability_writes(inside: &Path) -> bool {
     ) || inside.starts_with("images")
 }
 
+/// How `study`'s fixed outputs start, for [`check_outputs`] (a test holds them to the files
+/// written).
+pub const STUDY_STARTS: [(&str, &[u8]); 4] = [
+    ("study.csv", b"method,"),
+    ("study.json", b"{\n  \"adaptive_against_uniform\""),
+    ("chart.png", b"\x89PNG\r\n\x1a\n"),
+    ("chart.svg", b"<svg"),
+];
+
+/// How `study --stability`'s fixed outputs start.
+pub const STABILITY_STARTS: [(&str, &[u8]); 6] = [
+    ("stability.csv", b"method,"),
+    ("stability.json", b"{\n  \"acne_threshold\""),
+    ("stability.png", b"\x89PNG\r\n\x1a\n"),
+    ("stability.svg", b"<svg"),
+    ("grazing.png", b"\x89PNG\r\n\x1a\n"),
+    ("grazing.svg", b"<svg"),
+];
+
+/// Refuses, before any work, a file in `out` under the name of one of the outputs `starts`
+/// that the output could not replace (a note saved as `study.csv`), so that the run does
+/// not end by refusing to write it.
+fn check_outputs(out: &Path, starts: &[(&str, &[u8])]) -> Result<()> {
+    for (name, start) in starts {
+        rayscope::output::check_replaceable_by(&out.join(name), start)?;
+    }
+    Ok(())
+}
+
 /// The output folder and its `subfolder`, made before any work, so that a path that
 /// cannot be a folder fails at once and names itself. The folders made are removed again
 /// (each only while empty) if the run fails or is interrupted before it calls `keep()`:
@@ -86,6 +115,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
         }
     }
     let made = make_folder(req.out, "cache")?;
+    check_outputs(req.out, &STUDY_STARTS)?;
     let reference = cached_reference(req)?;
     let regions = Regions::find(req.scene, &reference.image);
     let total = req.vary.values.len() * req.spp.len();
@@ -211,9 +241,11 @@ fn cached_reference(req: &Request<'_>) -> Result<Reference> {
     Ok(reference)
 }
 
-/// The cache format: "RSREF1", width and height (u32, little-endian), then RGB `f32`s.
+/// The cache format: "RSREF2", width and height (u32, little-endian), the RGB `f32`s, and
+/// a 64-bit checksum of everything before it, so that a file changed or damaged since it
+/// was written is rendered again rather than trusted.
 fn encode(image: &rayscope::Image) -> Vec<u8> {
-    let mut out = b"RSREF1".to_vec();
+    let mut out = b"RSREF2".to_vec();
     out.extend(image.width.to_le_bytes());
     out.extend(image.height.to_le_bytes());
     for p in &image.pixels {
@@ -221,12 +253,30 @@ fn encode(image: &rayscope::Image) -> Vec<u8> {
             out.extend(v.to_le_bytes());
         }
     }
+    let sum = checksum(&out);
+    out.extend(sum.to_le_bytes());
     out
 }
 
-/// Reads the cache format back, or `None` if it is not a `w × h` reference.
+/// A 64-bit checksum of `bytes` (eight at a time through the sampler's bit mixer).
+fn checksum(bytes: &[u8]) -> u64 {
+    let mut sum = rayscope::sampling::mix64(bytes.len() as u64);
+    for chunk in bytes.chunks(8) {
+        let mut word = [0u8; 8];
+        word[..chunk.len()].copy_from_slice(chunk);
+        sum = rayscope::sampling::mix64(sum ^ u64::from_le_bytes(word));
+    }
+    sum
+}
+
+/// Reads the cache format back, or `None` if it is not a `w × h` reference whose checksum
+/// holds and whose values are all finite.
 fn decode(bytes: &[u8], w: u32, h: u32) -> Option<rayscope::Image> {
-    let body = bytes.strip_prefix(b"RSREF1")?;
+    let (content, sum) = bytes.split_at_checked(bytes.len().checked_sub(8)?)?;
+    if checksum(content) != u64::from_le_bytes(sum.try_into().ok()?) {
+        return None;
+    }
+    let body = content.strip_prefix(b"RSREF2")?;
     let (size, data) = body.split_at_checked(8)?;
     let (bw, bh) =
         (u32::from_le_bytes(size[..4].try_into().ok()?), u32::from_le_bytes(size[4..].try_into().ok()?));
@@ -235,6 +285,9 @@ fn decode(bytes: &[u8], w: u32, h: u32) -> Option<rayscope::Image> {
     }
     let floats: Vec<f32> =
         data.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    if !floats.iter().all(|v| v.is_finite()) {
+        return None;
+    }
     let pixels = floats.chunks_exact(3).map(|c| glam::Vec3::new(c[0], c[1], c[2])).collect();
     Some(rayscope::Image { width: w, height: h, pixels })
 }
@@ -344,6 +397,7 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     use super::study_chart::StabilityChart;
     use rayscope::study::stability::{grazing_angles, methods, scales, sweep, sweep_grazing};
     let made = make_folder(out, "images")?;
+    check_outputs(out, &STABILITY_STARTS)?;
     let total = scales().len() * methods().len() + 9 + grazing_angles().len() * (methods().len() + 1);
     let count = std::sync::atomic::AtomicUsize::new(0);
     let mut result = sweep(scene, &|method, scale| {

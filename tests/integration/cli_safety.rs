@@ -1009,3 +1009,93 @@ fn a_lesson_folder_an_empty_vary_item_and_an_export_under_a_file_are_named() {
     assert!(text(&o).ends_with("a part of its path is not a folder\n"), "{}", text(&o));
     assert_eq!(std::fs::read(&file).unwrap(), b"mine");
 }
+
+#[cfg(feature = "cli")]
+#[test]
+fn tables_and_charts_do_not_replace_notes_under_their_names() {
+    let dir = temp_dir("notes-as-tables");
+    let stability = |out: &Path| {
+        run(&[
+            "study",
+            &shadows(),
+            "--stability",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    // A study's own files are replaced by the next run's.
+    let out = dir.join("stability");
+    for _ in 0..2 {
+        let o = stability(&out);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    // A note under one of their names is kept, and the run refuses before any work.
+    for name in ["stability.csv", "stability.json", "stability.svg"] {
+        let note = out.join(name);
+        let before = std::fs::read(&note).unwrap();
+        std::fs::write(&note, b"my data, all of it\n").unwrap();
+        let o = stability(&out);
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(
+            text(&o).contains("refusing to replace it: it holds text that begins \"my data\""),
+            "{}",
+            text(&o)
+        );
+        assert!(!text(&o).contains("at scale"), "the sweep ran before the refusal: {}", text(&o));
+        assert_eq!(std::fs::read(&note).unwrap(), b"my data, all of it\n");
+        std::fs::write(&note, before).unwrap();
+    }
+    let study_out = dir.join("study");
+    std::fs::create_dir_all(&study_out).unwrap();
+    std::fs::write(study_out.join("study.json"), b"{\"mine\": true}").unwrap();
+    let o = run(&[
+        "study",
+        &shadows(),
+        "--vary",
+        "sampler=random",
+        "--spp",
+        "1",
+        "--width",
+        "8",
+        "--height",
+        "6",
+        "--runs",
+        "1",
+        "-o",
+        study_out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("it holds JSON whose first key is \"mine\""), "{}", text(&o));
+    assert!(!text(&o).contains("reference: rendering"), "rendered first: {}", text(&o));
+    assert_eq!(std::fs::read(study_out.join("study.json")).unwrap(), b"{\"mine\": true}");
+    // A bench chart named .svg does not replace a note either.
+    std::fs::write(dir.join("t.svg"), b"text").unwrap();
+    let o = run(&[
+        "bench",
+        &shadows(),
+        "--accel",
+        "bvh",
+        "--clouds",
+        "10",
+        "--runs",
+        "1",
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--chart",
+        dir.join("t.svg").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(
+        text(&o).contains("it holds text that begins \"text\", and this output is an SVG image"),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(std::fs::read(dir.join("t.svg")).unwrap(), b"text");
+    let _ = std::fs::remove_dir_all(&dir);
+}

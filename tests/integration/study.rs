@@ -182,6 +182,28 @@ fn the_study_command_writes_its_files() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("from "), "{err}");
+    // A cache file damaged since (one value made NaN, one bit flipped) is rendered again,
+    // not trusted.
+    let cache = std::fs::read_dir(dir.join("cache")).unwrap().next().unwrap().unwrap().path();
+    let good = std::fs::read(&cache).unwrap();
+    let mut nan = good.clone();
+    nan[14..18].copy_from_slice(&f32::NAN.to_le_bytes());
+    let mut flipped = good.clone();
+    flipped[20] ^= 1;
+    for damaged in [nan, flipped] {
+        std::fs::write(&cache, &damaged).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+            .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])
+            .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success() && err.contains("reference: rendering 64 spp"), "{err}");
+        assert_eq!(std::fs::read(&cache).unwrap(), good, "the cache is written again, as it was");
+        let csv = std::fs::read_to_string(dir.join("study.csv")).unwrap();
+        assert!(!csv.to_lowercase().contains("nan"), "{csv}");
+    }
     // The first run's images that the second does not describe are named, and kept.
     assert!(
         err.contains("also holds 3 error images of an earlier study that this one does not describe \
