@@ -59,6 +59,49 @@ pub enum ImageError {
     },
 }
 
+/// The text chunk (keyword, text) every PNG rayscope writes carries, so that a file can be
+/// known as one of its outputs: only such files are removed as steps or slides left over
+/// from an earlier run.
+pub const PNG_SOFTWARE: (&str, &str) = ("Software", "rayscope");
+
+/// Adds [`PNG_SOFTWARE`] to a PNG about to be written.
+fn mark<W: Write>(encoder: &mut png::Encoder<'_, W>) -> Result<(), png::EncodingError> {
+    encoder.add_text_chunk(PNG_SOFTWARE.0.to_owned(), PNG_SOFTWARE.1.to_owned())
+}
+
+/// `pixmap` as PNG bytes (8-bit RGBA, alpha not premultiplied, as `Pixmap::encode_png`
+/// writes it), marked sRGB and as rayscope's ([`PNG_SOFTWARE`]). Every drawing rayscope
+/// saves (diagrams, slides, charts, heatmaps) is encoded here.
+pub fn encode_pixmap_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, png::EncodingError> {
+    let mut rgba = Vec::with_capacity(pixmap.pixels().len() * 4);
+    for p in pixmap.pixels() {
+        let c = p.demultiply();
+        rgba.extend([c.red(), c.green(), c.blue(), c.alpha()]);
+    }
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, pixmap.width(), pixmap.height());
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    mark(&mut encoder)?;
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(&rgba)?;
+    writer.finish()?;
+    Ok(bytes)
+}
+
+/// Whether the file at `path` is a PNG that rayscope wrote (it carries [`PNG_SOFTWARE`]).
+#[must_use]
+pub fn is_rayscope_png(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else { return false };
+    let Ok(reader) = png::Decoder::new(std::io::BufReader::new(file)).read_info() else { return false };
+    reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .any(|t| t.keyword == PNG_SOFTWARE.0 && t.text.starts_with(PNG_SOFTWARE.1))
+}
+
 /// The sRGB transfer function applied to a linear value in `[0, 1]` (clamped), as a byte.
 #[must_use]
 pub fn linear_to_srgb8(x: f64) -> u8 {
@@ -174,6 +217,7 @@ impl Image {
         // An sRGB chunk (with the gAMA and cHRM fallbacks), so that viewers and tools that
         // read colour spaces take the bytes as the sRGB they are.
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        mark(&mut encoder).map_err(encode)?;
         // fdeflate's fast mode: on rtiow-final at 1024x576 the render command takes 6% less
         // time than with the default, for a file 11% larger.
         encoder.set_compression(png::Compression::Fast);

@@ -726,9 +726,10 @@ impl Drop for StagedFiles {
 }
 
 /// Removes the steps an earlier, longer run left after this run's last one: `step(first)`,
-/// `step(first + 1)`, … while each is a PNG file that is not one of the run's `inputs`.
-/// The first name that is missing, or holds anything else (a scene, a note, a link), ends
-/// the removal and is left as it is: only images of the kind the set is made of go.
+/// `step(first + 1)`, … while each is a PNG file that rayscope wrote (it carries
+/// [`PNG_SOFTWARE`](crate::image::PNG_SOFTWARE)) and is not one of the run's `inputs`.
+/// The first name that is missing, or holds anything else (a scene, a note, a link, a PNG
+/// of the user's own), ends the removal and is left as it is.
 /// Returns how many were removed.
 pub fn remove_stale_steps(
     step: impl Fn(usize) -> PathBuf,
@@ -739,7 +740,8 @@ pub fn remove_stale_steps(
     for n in first.. {
         let path = step(n);
         let is_png_file = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file())
-            && matches!(Kind::of(&path), Ok(Kind::Png));
+            && matches!(Kind::of(&path), Ok(Kind::Png))
+            && crate::image::is_rayscope_png(&path);
         if !is_png_file || refuse_inputs(&path, inputs).is_err() || std::fs::remove_file(&path).is_err() {
             break;
         }

@@ -224,7 +224,7 @@ pub fn heatmap(
     let start = Instant::now();
     let map = rayscope::heatmap::CostMap::try_of(scene)?;
     let pixmap = map.draw(metric).context("cannot allocate the heatmap image")?;
-    let png = pixmap.encode_png().context("cannot encode the heatmap")?;
+    let png = rayscope::image::encode_pixmap_png(&pixmap).context("cannot encode the heatmap")?;
     emit(&target, |w| w.write_all(&png))?;
     note!(
         "heatmap of '{}' (accel {}, asked for {}): {} — mean {:.1}, max {} per pixel; written to {} in {:.2} s",
@@ -343,7 +343,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
 }
 
 fn png_bytes(pixmap: &tiny_skia::Pixmap) -> io::Result<Vec<u8>> {
-    pixmap.encode_png().map_err(io::Error::other)
+    rayscope::image::encode_pixmap_png(pixmap).map_err(io::Error::other)
 }
 
 pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {

@@ -25,7 +25,7 @@ pub fn png(w: u32, h: u32, draw: impl FnOnce(Area<'_, BitMapBackend<'_>>) -> Res
             *dst = p;
         }
     }
-    pixmap.encode_png().context("cannot encode the chart")
+    rayscope::image::encode_pixmap_png(&pixmap).context("cannot encode the chart")
 }
 
 /// The same chart as SVG text.

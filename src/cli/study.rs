@@ -180,7 +180,7 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
             &[format!("{} spp", m.row.spp), format!("RMSE {:.4}", m.row.rmse)],
         )
         .context("cannot allocate an error image")?;
-        let png = pixmap.encode_png().context("cannot encode an error image")?;
+        let png = rayscope::image::encode_pixmap_png(&pixmap).context("cannot encode an error image")?;
         let name = format!("error-{}-{}spp.png", file_word(&m.row.method), m.row.spp);
         files.stage(&req.out.join(&name), |w| w.write_all(&png))?;
         written.push(name);
@@ -452,7 +452,7 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
         }
         for (method, image) in row {
             let pixmap = image.to_pixmap().context("cannot allocate an image")?;
-            let png = pixmap.encode_png().context("cannot encode an image")?;
+            let png = rayscope::image::encode_pixmap_png(&pixmap).context("cannot encode an image")?;
             let name = format!("{}-{scale:e}.png", file_word(method));
             files.stage(&out.join("images").join(name), |w| w.write_all(&png))?;
         }

@@ -127,7 +127,7 @@ pub fn slides(
             let (file, line, step, title) = at(&step);
             ExportError::Slide { file, line, step, title, cause }
         })?;
-        let png = pixmap.encode_png().map_err(|e| {
+        let png = crate::image::encode_pixmap_png(&pixmap).map_err(|e| {
             let (file, line, step, title) = at(&step);
             let cause = SlideError::Encode(e.to_string());
             ExportError::Slide { file, line, step, title, cause }

@@ -779,6 +779,20 @@ fn steps_left_from_a_longer_run_go_but_files_of_another_kind_under_their_names_s
     assert_eq!(std::fs::read(step(count + 1)).unwrap(), b"my notes", "a note was removed");
     assert!(step(count + 2).is_file(), "a scene was removed");
     assert!(step(count + 3).is_file(), "the removal went past a file it may not remove");
+    // A PNG of the user's own (one rayscope did not write) under a step's name stays too.
+    std::fs::remove_file(step(count + 1)).unwrap();
+    let mut mine = Vec::new();
+    let mut encoder = png::Encoder::new(&mut mine, 16, 12);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.write_header().unwrap().write_image_data(&[200; 16 * 12 * 3]).unwrap();
+    std::fs::write(step(count), &png).unwrap();
+    std::fs::write(step(count + 1), &mine).unwrap();
+    assert_clean(&all_steps(&out, false), "third set");
+    assert!(!step(count).exists(), "the stale step stays");
+    assert_eq!(std::fs::read(step(count + 1)).unwrap(), mine, "a PNG rayscope did not write was removed");
+    assert!(
+        rayscope::image::is_rayscope_png(&step(0)) && !rayscope::image::is_rayscope_png(&step(count + 1))
+    );
     // The scene being read is never removed, even as a PNG-named stale step.
     let scene = step(count);
     std::fs::copy(scene_path("shadows"), &scene).unwrap();

@@ -99,9 +99,17 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
         root().join("lessons/short.md"),
     )
     .unwrap();
+    // A PNG of the user's own under the name of the old deck's last slide is not its to remove.
+    let last = dir.join(slide_name(long.len() - 1));
+    let mut mine = Vec::new();
+    let mut encoder = png::Encoder::new(&mut mine, 16, 12);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.write_header().unwrap().write_image_data(&[90; 16 * 12 * 3]).unwrap();
+    std::fs::write(&last, &mine).unwrap();
     export(&short, &root(), &dir, &mut |_, _| {}).unwrap();
     assert!(dir.join(slide_name(0)).is_file());
     assert!(!dir.join(slide_name(1)).exists(), "a slide of the longer export is left");
+    assert_eq!(std::fs::read(&last).unwrap(), mine, "a PNG rayscope did not write was removed");
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
     assert!(index.contains("<title>Short</title>"));
 

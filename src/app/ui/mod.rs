@@ -437,8 +437,8 @@ impl RayscopeUi {
             let written = crate::diagram::draw(&self.state.scene, pick.tree(), &options)
                 .map_err(|e| e.to_string())
                 .and_then(|pixmap| {
-                    let png =
-                        pixmap.encode_png().map_err(|e| format!("cannot encode {}: {e}", path.display()))?;
+                    let png = crate::image::encode_pixmap_png(&pixmap)
+                        .map_err(|e| format!("cannot encode {}: {e}", path.display()))?;
                     staged.stage(&path, |w| w.write_all(&png)).map_err(|e| e.to_string())
                 });
             if let Err(message) = written {
