@@ -12,8 +12,8 @@ fn files_of(target: &Path) -> Result<Vec<PathBuf>> {
         Ok(lessons_in(target))
     } else if target.is_file() {
         Ok(vec![target.to_owned()])
-    } else if target.exists() {
-        anyhow::bail!("{}: not a lesson file or folder (it is a device, pipe or socket)", target.display())
+    } else if let Some(why) = rayscope::scene::not_a_readable_file(target) {
+        anyhow::bail!("{}: not a lesson file or folder: it is {why}", target.display())
     } else {
         anyhow::bail!("{}: no such lesson file or folder", target.display())
     }

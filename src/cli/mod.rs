@@ -186,7 +186,7 @@ enum Command {
         #[arg(long, value_name = "DIR", requires = "lesson")]
         export: Option<PathBuf>,
         /// List the lessons of a folder: file, title, number of steps.
-        #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "lessons")]
+        #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "lessons", conflicts_with = "check")]
         list: Option<PathBuf>,
         /// Trace every step of every lesson (a folder or one file) and resolve every anchor
         /// and placeholder; exit 1 listing every problem.

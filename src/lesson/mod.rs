@@ -234,6 +234,8 @@ impl ResolvedStep {
 }
 
 /// The lesson files of `dir`: every `*.md` whose name starts with a digit, sorted by name.
+/// An entry so named that is not a regular file (a folder, a link that loops) is listed
+/// too, so that reading it names the problem rather than skipping it.
 #[must_use]
 pub fn lessons_in(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -245,7 +247,6 @@ pub fn lessons_in(dir: &Path) -> Vec<PathBuf> {
                         && p.file_name()
                             .and_then(|n| n.to_str())
                             .is_some_and(|n| n.starts_with(|c: char| c.is_ascii_digit()))
-                        && p.is_file()
                 })
                 .collect()
         })
@@ -363,6 +364,12 @@ impl Lesson {
         // An absolute name is the same path under both folders: look for it once.
         candidates.dedup();
         candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+            // Something under the name that cannot be read is named as what it is.
+            if let Some((p, why)) =
+                candidates.iter().find_map(|p| crate::scene::not_a_readable_file(p).map(|w| (p, w)))
+            {
+                return self.err(name.line, format!("scene `{n}`: {} is {why}", p.display()));
+            }
             let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
             self.err(name.line, format!("scene `{n}`: no such file (looked for {})", tried.join(" and ")))
         })

@@ -30,6 +30,18 @@ pub fn read_regular_file(path: &Path, max_bytes: u64) -> io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Why something is at `path` but is not a regular file that can be read: a directory, a
+/// FIFO, a link that leads nowhere or loops. `None` if nothing is there, or a regular file.
+#[must_use]
+pub fn not_a_readable_file(path: &Path) -> Option<String> {
+    std::fs::symlink_metadata(path).ok()?;
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => None,
+        Ok(m) => Some(format!("not a regular file ({})", describe(m.file_type()))),
+        Err(e) => Some(format!("a symbolic link that cannot be followed ({})", crate::limits::io_words(&e))),
+    }
+}
+
 fn too_large(bytes: u64, max_bytes: u64) -> io::Result<()> {
     crate::limits::file_size(bytes, max_bytes)
         .map(|_| ())

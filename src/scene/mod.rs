@@ -26,7 +26,7 @@ pub mod spec;
 mod unused;
 
 pub use error::{Diagnostic, SceneError, problem_count, problems_found};
-pub use file::read_regular_file;
+pub use file::{not_a_readable_file, read_regular_file};
 pub use spec::SceneSpec;
 
 use crate::accel::{Accel, AccelKind, Cost};

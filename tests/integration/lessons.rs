@@ -457,6 +457,56 @@ mod cli {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn lessons_and_scenes_that_are_not_regular_files_are_named_as_what_they_are() {
+        let dir = std::env::temp_dir().join(format!("rayscope-odd-lessons-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("lessons")).unwrap();
+        std::fs::create_dir_all(dir.join("scenes")).unwrap();
+        assert!(Command::new("mkfifo").arg(dir.join("scenes/fifo.json")).status().unwrap().success());
+        std::fs::write(
+            dir.join("lessons/01-fifo.md"),
+            "---\ntitle: T\nscene: fifo\n---\n\n## One\npixel: 1, 1\n\nx\n",
+        )
+        .unwrap();
+        std::os::unix::fs::symlink("02-loop.md", dir.join("lessons/02-loop.md")).unwrap();
+        std::fs::create_dir_all(dir.join("lessons/03-folder.md")).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+            .args(["lesson", "--check", "lessons"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains(
+                "lessons/01-fifo.md:3: scene `fifo`: scenes/fifo.json is not a regular file (a FIFO"
+            ),
+            "{err}"
+        );
+        assert!(
+            err.contains("lessons/02-loop.md:1: cannot read the lesson:"),
+            "a looping link is skipped: {err}"
+        );
+        assert!(
+            err.contains("lessons/03-folder.md:1: cannot read the lesson: not a regular file (a directory)"),
+            "{err}"
+        );
+        assert!(err.contains("3 problems in 3 lessons"), "{err}");
+        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+            .args(["lesson", "--check", "lessons/02-loop.md"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("not a lesson file or folder: it is a symbolic link that cannot be followed"),
+            "{err}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     #[test]
     fn checking_a_folder_without_lessons_fails_and_dash_is_no_export_folder() {
         let run = |args: &[&str]| {
@@ -477,6 +527,18 @@ mod cli {
         assert_eq!(o.status.code(), Some(1), "{err}");
         assert!(err.contains("--export -: a lesson exports to a folder"), "{err}");
         assert!(!root().join("-").exists(), "a folder named - was made");
+
+        // --list and --check are two different runs: asking for both is an error, not one
+        // of them silently.
+        for args in
+            [&["lesson", "--list", "--check"][..], &["lesson", "--list", "lessons", "--check", "lessons"]]
+        {
+            let o = run(args);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+            assert!(err.contains("'--list [<DIR>]' cannot be used with '--check"), "{err}");
+            assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+        }
     }
 }
 
