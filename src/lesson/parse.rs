@@ -297,7 +297,14 @@ fn parse_step(
 }
 
 fn number<T: std::str::FromStr>(value: &str) -> Result<T, String> {
-    value.trim().parse::<T>().map_err(|_| format!("`{value}` is not a whole number ≥ 0"))
+    let digits = value.trim();
+    digits.parse::<T>().map_err(|_| {
+        if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+            format!("`{value}` is out of range (far too large)")
+        } else {
+            format!("`{value}` is not a whole number ≥ 0")
+        }
+    })
 }
 
 fn indices(list: &str) -> Result<Vec<usize>, String> {

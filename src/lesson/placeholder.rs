@@ -136,8 +136,72 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
             })?;
             ray_value(ray, field, s.scene)?
         }
-        _ => return Err("unknown placeholder".into()),
+        _ => return Err(unknown(name, PLACEHOLDERS.iter().map(|p| (*p).to_owned()))),
     })
+}
+
+/// Every placeholder but the per-ray ones (`ray N` and a field of [`RAY_FIELDS`]).
+pub const PLACEHOLDERS: [&str; 14] = [
+    "pixel color",
+    "pixel",
+    "rays",
+    "events",
+    "samples",
+    "samples limit",
+    "samples stop",
+    "samples error",
+    "objects",
+    "accel",
+    "tests",
+    "sample position",
+    "sample time",
+    "sample lens",
+];
+
+/// The fields of `{ray N …}`.
+pub const RAY_FIELDS: [&str; 26] = [
+    "t",
+    "kind",
+    "depth",
+    "weight",
+    "object",
+    "point",
+    "normal",
+    "origin",
+    "direction",
+    "color",
+    "local",
+    "stop",
+    "fresnel R",
+    "fresnel T",
+    "fresnel n1",
+    "fresnel n2",
+    "fresnel cos_i",
+    "fresnel cos_t",
+    "theta_i",
+    "theta_t",
+    "cost",
+    "cost tests",
+    "cost boxes",
+    "cost primitives",
+    "cost nodes",
+    "cost cells",
+];
+
+/// `unknown placeholder`, with the likeliest of `known` it is a typo of (`{pixel colour}`:
+/// did you mean `{pixel color}`?).
+fn unknown(name: &str, known: impl Iterator<Item = String>) -> String {
+    let name = name.split_whitespace().collect::<Vec<_>>().join(" ");
+    let best = known
+        .map(|k| (strsim::damerau_levenshtein(&name.to_lowercase(), &k.to_lowercase()), k))
+        .min_by_key(|(d, _)| *d);
+    match best {
+        // At most two edits, and fewer than the name has letters.
+        Some((d, k)) if d <= 2 && d < name.chars().count() => {
+            format!("unknown placeholder (did you mean `{{{k}}}`?)")
+        }
+        _ => "unknown placeholder".into(),
+    }
 }
 
 fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, String> {
@@ -175,7 +239,11 @@ fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, S
         ["cost", "primitives"] => ray.cost.primitives_tested.to_string(),
         ["cost", "nodes"] => ray.cost.nodes_visited.to_string(),
         ["cost", "cells"] => ray.cost.cells_visited.to_string(),
-        _ => return Err("unknown placeholder".into()),
+        _ => {
+            let name = field.join(" ");
+            let known = RAY_FIELDS.iter().map(|f| format!("ray {id} {f}"));
+            return Err(unknown(&format!("ray {id} {name}"), known));
+        }
     })
 }
 
@@ -206,5 +274,27 @@ mod tests {
         assert_eq!(fill("a } b", &source).unwrap_err().len(), 1);
         assert!(fill("a {pixel", &source).unwrap_err()[0].contains("no `}`"));
         assert_eq!(fill("{x} {y}", &source).unwrap_err().len(), 2);
+    }
+
+    #[test]
+    fn every_listed_placeholder_is_known_and_typos_get_a_suggestion() {
+        let scene = Scene::builtin_default();
+        let trace = crate::trace_pixel(&scene, 320, 240).unwrap();
+        let source = Source { scene: &scene, trace: &trace, tree: trace.tree() };
+        let known = PLACEHOLDERS
+            .iter()
+            .map(|p| (*p).to_owned())
+            .chain(RAY_FIELDS.iter().map(|f| format!("ray 0 {f}")));
+        for p in known {
+            // Known: filled, or refused for a reason of this tree (no lens, no split).
+            if let Err(why) = value_of(&p, &source) {
+                assert!(!why.contains("unknown placeholder"), "{p}: {why}");
+            }
+        }
+        let why = |p: &str| value_of(p, &source).unwrap_err();
+        assert_eq!(why("pixel colour"), "unknown placeholder (did you mean `{pixel color}`?)");
+        assert_eq!(why("ray 0 wieght"), "unknown placeholder (did you mean `{ray 0 weight}`?)");
+        assert_eq!(why("samples  stopp"), "unknown placeholder (did you mean `{samples stop}`?)");
+        assert_eq!(why("bogus"), "unknown placeholder");
     }
 }

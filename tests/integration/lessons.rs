@@ -105,6 +105,12 @@ fn parse_errors_name_the_line() {
             "`Pixel`: setting keys are lower-case: write `pixel:`",
         ),
         ("---\nTitle: T\nscene: x\n---\n## S\npixel: 1, 1\n", 2, "keys are lower-case: write `title:`"),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nwidth: 99999999999999999999\n",
+            7,
+            "`99999999999999999999` is out of range (far too large)",
+        ),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nwidth: -4\n", 7, "`-4` is not a whole number ≥ 0"),
     ];
     for (src, line, what) in cases {
         let e = Lesson::from_str(src, "lessons/bad.md").unwrap_err();
