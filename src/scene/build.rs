@@ -268,7 +268,12 @@ impl Meshes {
         let Some(transform) = transform else { return };
         let mesh = match source.load(&transform) {
             Ok(mesh) => mesh,
-            Err(message) => return ck.error(&file_path, message),
+            Err(message) => {
+                // Skipped lines may be why it failed (a face refers to a vertex on one).
+                let skipped =
+                    source.unknown.as_ref().map(|u| format!(" (note: {})", u.warning(&shorten(file))));
+                return ck.error(&file_path, format!("{message}{}", skipped.unwrap_or_default()));
+            }
         };
         if let Some(unknown) = &source.unknown {
             ck.warnings.push(Problem {

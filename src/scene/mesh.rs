@@ -161,6 +161,18 @@ impl ObjSource {
         let name = shorten(&path.to_string_lossy()).into_owned();
         let bytes = crate::scene::read_regular_file(path, MAX_MESH_BYTES)
             .map_err(|e| format!("cannot read OBJ file {name}: {}", crate::limits::io_words(&e)))?;
+        // UTF-16 text (a byte-order mark, or a zero byte after the first character) reads
+        // as nothing but unknown lines: say what it is instead.
+        let utf16 = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+            Some("it starts with a UTF-16 byte-order mark")
+        } else if bytes.get(1) == Some(&0) {
+            Some("its second byte is zero, as in UTF-16 text or binary data")
+        } else {
+            None
+        };
+        if let Some(why) = utf16 {
+            return Err(format!("cannot load OBJ file {name}: {why}; save it as UTF-8 or ASCII text"));
+        }
         let raw = String::from_utf8_lossy(&bytes);
         // A byte-order mark is no part of the first line (tobj would skip that line).
         let raw = raw.strip_prefix('\u{feff}').unwrap_or(&raw);

@@ -313,6 +313,31 @@ fn lines_that_are_no_obj_statement_are_skipped_with_one_warning_naming_the_first
     );
     let scene = load(&clean);
     assert!(scene.warnings.iter().all(|w| !w.path.starts_with("objects")), "{:?}", scene.warnings);
+    // When the mesh then fails, the skipped lines are part of the error: they may be why.
+    let (e, _) = mesh_error(
+        "skipped-then-failed",
+        "vv 5 5 5\nv 0 0 0\nv 1 0 0\nf 1 2 3\n",
+        r#"{ "type": "mesh", "file": "model.obj" }"#,
+    );
+    assert!(e.contains("model.obj: line 4: a face refers to vertex 3, but the file has 2 vertices"), "{e}");
+    assert!(e.contains("(note: line 1 of model.obj starts with `vv`"), "{e}");
+}
+
+#[test]
+fn utf16_obj_files_are_named_as_such() {
+    let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (bom, why) in [
+        (&[0xff, 0xfe][..], "it starts with a UTF-16 byte-order mark"),
+        (&[][..], "its second byte is zero, as in UTF-16 text or binary data"),
+    ] {
+        let dir = temp_dir("utf16");
+        let mut bytes = bom.to_vec();
+        bytes.extend(text.encode_utf16().flat_map(u16::to_le_bytes));
+        let path = write_scene(&dir, "", r#"{ "type": "mesh", "file": "model.obj" }"#);
+        std::fs::write(dir.join("model.obj"), &bytes).unwrap();
+        let e = errors(&path);
+        assert!(e[0].contains(&format!("model.obj: {why}; save it as UTF-8 or ASCII text")), "{e:?}");
+    }
 }
 
 #[test]
