@@ -234,8 +234,17 @@ impl Scene {
     /// UTF-8 is an error at the line and column of the first bad byte.
     pub fn from_json_file(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let bytes = read_regular_file(path, limits::MAX_SCENE_BYTES)
-            .map_err(|cause| SceneError::Io { path: path.to_owned(), cause })?;
+        let bytes = read_regular_file(path, limits::MAX_SCENE_BYTES).map_err(|cause| {
+            // `-` means standard input to many tools; a scene is read from a file only.
+            let cause = if path == Path::new("-") && cause.kind() == std::io::ErrorKind::NotFound {
+                std::io::Error::other(
+                    "there is no file of that name, and a scene is not read from standard input: give the scene file's path",
+                )
+            } else {
+                cause
+            };
+            SceneError::Io { path: path.to_owned(), cause }
+        })?;
         let file = path.display().to_string();
         let src = utf8(bytes, &file)?;
         Scene::from_json_str(&src, &file)

@@ -420,6 +420,16 @@ fn a_missing_scene_names_its_cause_once() {
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(t.matches("no such file or folder").count(), 1, "{t}");
+    // `-` is not standard input here: the message says so rather than only "no such file".
+    for command in ["check", "render"] {
+        let o = bin().args([command, "-"]).current_dir(std::env::temp_dir()).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(
+            text(&o).contains("a scene is not read from standard input: give the scene file's path"),
+            "{}",
+            text(&o)
+        );
+    }
 }
 
 #[test]
