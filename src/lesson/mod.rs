@@ -342,7 +342,15 @@ impl Lesson {
     /// Every problem of the lesson: each step traced, every anchor and placeholder resolved.
     #[must_use]
     pub fn check(&self, root: &Path) -> Vec<LessonError> {
-        (0..self.steps.len()).filter_map(|i| self.resolve(i, root).err()).flatten().collect()
+        let mut all = Vec::new();
+        for i in 0..self.steps.len() {
+            if let Err(mut errors) = self.resolve(i, root) {
+                // A step's problems in line order (those that let it be traced come first).
+                errors.sort_by_key(|e| e.line);
+                all.extend(errors);
+            }
+        }
+        all
     }
 
     fn err(&self, line: usize, what: String) -> Vec<LessonError> {
@@ -395,6 +403,9 @@ impl Lesson {
             (None, Some(h)) => (scaled(h, w0, h0), h),
             (None, None) => (w0, h0),
         };
+        // Problems that do not stop the step being traced are gathered, so that one check
+        // lists them with the ones found later.
+        let mut errors = Vec::new();
         let mut lights_on = vec![true; loaded.lights.len()];
         if let Some(l) = &s.lights {
             let (list, on) = match &l.value {
@@ -408,13 +419,16 @@ impl Lesson {
             for &n in list {
                 let Some(slot) = lights_on.get_mut(n) else {
                     let count = loaded.lights.len();
-                    return Err(self.err(
+                    // The step is still traced with the lights that exist.
+                    errors.push(LessonError::new(
+                        &self.file,
                         l.line,
                         format!(
                             "lights: no light {n}: the scene has {count} (0 to {})",
                             count.saturating_sub(1)
                         ),
                     ));
+                    continue;
                 };
                 *slot = on;
             }
@@ -433,20 +447,31 @@ impl Lesson {
         }
         scene.lights =
             loaded.lights.iter().zip(&lights_on).filter(|(_, on)| **on).map(|(l, _)| l.clone()).collect();
-        let Some(pixel) = &s.pixel else {
-            return Err(self.err(step.line, "no `pixel: X, Y` given".into()));
+        let fatal = |mut errors: Vec<LessonError>, e: LessonError| {
+            errors.push(e);
+            errors
         };
-        let (x, y) = pixel.value;
-        let trace =
-            trace_pixel(&scene, x, y).map_err(|e| self.err(pixel.line, format!("pixel {x}, {y}: {e}")))?;
-        let sample = s.sample.value;
-        let Some(tree) = trace.sample(sample) else {
-            return Err(self.err(
-                s.sample.line,
-                format!("sample {sample}: {}", crate::limits::sample_range(trace.samples.len())),
+        let Some(pixel) = &s.pixel else {
+            return Err(fatal(
+                errors,
+                LessonError::new(&self.file, step.line, "no `pixel: X, Y` given".into()),
             ));
         };
-        let mut errors = Vec::new();
+        let (x, y) = pixel.value;
+        let trace = match trace_pixel(&scene, x, y) {
+            Ok(trace) => trace,
+            Err(e) => {
+                return Err(fatal(
+                    errors,
+                    LessonError::new(&self.file, pixel.line, format!("pixel {x}, {y}: {e}")),
+                ));
+            }
+        };
+        let sample = s.sample.value;
+        let Some(tree) = trace.sample(sample) else {
+            let why = format!("sample {sample}: {}", crate::limits::sample_range(trace.samples.len()));
+            return Err(fatal(errors, LessonError::new(&self.file, s.sample.line, why)));
+        };
         let shown = s.show.value.resolve(tree).unwrap_or_else(|why| {
             errors.push(LessonError::new(
                 &self.file,

@@ -134,6 +134,18 @@ fn every_problem_of_a_lesson_file_is_listed_not_only_the_first() {
     let src = "---\ntitle: T\nscene: x\n---\n## One\npixel: 1, 1\nspp: 0\n\n## Two\nshow: last\n";
     let all = Lesson::from_str_all(src, "lessons/bad.md").unwrap_err();
     assert_eq!(all.len(), 1, "{all:?}");
+    // Checking the steps goes on past a problem that still lets the step be traced (a
+    // light that is not there), so one run lists what the trace then shows.
+    let src = "---\ntitle: T\nscene: lecture-2d\n---\n## One\npixel: 320, 200\nlights: off 42\n\n\
+               The {pixel colour} and {ray 40 t}.\n\n## Two\nlights: all\npixel: 1, 1\nsample: 7\n";
+    let lesson = Lesson::from_str(src, "lessons/bad.md").unwrap();
+    let all = lesson.check(&root());
+    let lines: Vec<(usize, &str)> = all.iter().map(|e| (e.line, e.what.as_str())).collect();
+    assert_eq!(lines.len(), 4, "{lines:?}");
+    assert!(lines[0].0 == 7 && lines[0].1.contains("no light 42"), "{lines:?}");
+    assert!(lines[1].0 == 9 && lines[1].1.contains("did you mean `{pixel color}`"), "{lines:?}");
+    assert!(lines[2].0 == 9 && lines[2].1.contains("{ray 40 t}"), "{lines:?}");
+    assert!(lines[3].0 == 14 && lines[3].1.contains("sample 7"), "{lines:?}");
 }
 
 #[test]
