@@ -214,8 +214,8 @@ impl Image {
         let mut encoder = png::Encoder::new(&mut w, self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
-        // An sRGB chunk (with the gAMA and cHRM fallbacks), so that viewers and tools that
-        // read colour spaces take the bytes as the sRGB they are.
+        // An sRGB chunk, so that viewers and tools that read colour spaces take the bytes as
+        // the sRGB they are.
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         mark(&mut encoder).map_err(encode)?;
         // fdeflate's fast mode: on rtiow-final at 1024x576 the render command takes 6% less

@@ -331,8 +331,8 @@ enum Kind {
 enum TextFormat {
     /// An SVG image (`<svg` or `<?xml` first).
     Svg,
-    /// A trace rayscope wrote, text (`pixel (` first) or JSON (first key
-    /// `budget_exhausted`): the two formats of one output.
+    /// A trace rayscope wrote, text (`pixel (` first, or the line naming teaching methods)
+    /// or JSON (first key `budget_exhausted`): the two formats of one output.
     Trace,
     /// A JSON object, by its first key (rayscope writes keys in order, so each of its JSON
     /// outputs starts with its own), or `[` for an array.
@@ -416,7 +416,7 @@ impl TextFormat {
         if text.starts_with("<svg") || text.starts_with("<?xml") {
             return TextFormat::Svg;
         }
-        if text.starts_with("pixel (") {
+        if text.starts_with("pixel (") || text.starts_with(crate::raytree::pixel::TEACHING_METHODS) {
             return TextFormat::Trace;
         }
         if let Some(rest) = text.strip_prefix('{') {
@@ -729,13 +729,14 @@ impl Drop for StagedFiles {
 /// `step(first + 1)`, … while each is a PNG file that rayscope wrote (it carries
 /// [`PNG_SOFTWARE`](crate::image::PNG_SOFTWARE)) and is not one of the run's `inputs`.
 /// The first name that is missing, or holds anything else (a scene, a note, a link, a PNG
-/// of the user's own), ends the removal and is left as it is.
-/// Returns how many were removed.
+/// of the user's own, a step of an older rayscope that did not mark its PNGs), ends the
+/// removal and is left as it is. Returns how many were removed, and the file that ended
+/// the removal if one is there (so that the caller can say it was kept).
 pub fn remove_stale_steps(
     step: impl Fn(usize) -> PathBuf,
     first: usize,
     inputs: &[(PathBuf, &str)],
-) -> usize {
+) -> (usize, Option<PathBuf>) {
     let mut removed = 0;
     for n in first.. {
         let path = step(n);
@@ -743,11 +744,22 @@ pub fn remove_stale_steps(
             && matches!(Kind::of(&path), Ok(Kind::Png))
             && crate::image::is_rayscope_png(&path);
         if !is_png_file || refuse_inputs(&path, inputs).is_err() || std::fs::remove_file(&path).is_err() {
-            break;
+            let there = std::fs::symlink_metadata(&path).is_ok();
+            return (removed, there.then_some(path));
         }
         removed += 1;
     }
-    removed
+    (removed, None)
+}
+
+/// The note for a file [`remove_stale_steps`] left where a step of an earlier run could be.
+#[must_use]
+pub fn kept_step_note(path: &Path) -> String {
+    format!(
+        "note: {} was left as it was: it is not a step or slide this version of rayscope wrote \
+         (a file of your own, or an older rayscope's); any that follow it were not removed either",
+        path.display()
+    )
 }
 
 /// The canonical form of `path`, also for a file that does not exist yet (its folder's
@@ -866,6 +878,8 @@ mod tests {
         assert!(replaces(b"<svg width=\"10\">", b"<?xml version=\"1.0\"?>\n<svg>").is_ok());
         assert!(replaces(b"pixel (1, 2) of 'a': color", b"{\n  \"budget_exhausted\": false").is_ok());
         assert!(replaces(b"{\"budget_exhausted\": true}", b"pixel (3, 4) of 'b'").is_ok());
+        let teaching = b"methods (for teaching, not the robust defaults): offset none\npixel (1, 1) of 'c'";
+        assert!(replaces(b"{\"budget_exhausted\": true}", teaching).is_ok());
         assert!(replaces(b"{ \"axis\": \"spp\" }", b"{\n  \"axis\": \"sampler\"\n}").is_ok());
         assert!(replaces(b"RSREF2\x01\0\0\0\xff", b"RSREF2\x02\0\0\0\xfe").is_ok());
         let e = replaces(b"notes", b"RSREF2\x02\0\0\0\xfe").unwrap_err();

@@ -166,6 +166,9 @@ pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> 
         exported.index.display(),
         started.elapsed().as_secs_f64()
     );
+    if let Some(kept) = &exported.kept {
+        note!("{}", rayscope::output::kept_step_note(kept));
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -237,6 +237,11 @@ fn cached_reference(req: &Request<'_>) -> Result<Reference> {
     let bar = RowProgress::new(h);
     let reference = render_reference(req.scene, req.reference_spp, &|| bar.row_done())?;
     bar.finish();
+    // Whatever is under the cache's own name in its own folder is an earlier cache that did
+    // not read back (another format, damaged): it is replaced whatever it holds.
+    if path.is_file() {
+        let _ = std::fs::remove_file(&path);
+    }
     write_file(&path, |out| out.write_all(&encode(&reference.image)))?;
     Ok(reference)
 }

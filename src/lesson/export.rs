@@ -70,6 +70,9 @@ pub struct Exported {
     pub slides: Vec<PathBuf>,
     /// The deck.
     pub index: PathBuf,
+    /// A file under the name of the slide after the last that was left as it was (not a
+    /// slide this rayscope wrote), if there is one.
+    pub kept: Option<PathBuf>,
 }
 
 /// Renders shared between steps that show the same scene with the same settings.
@@ -198,8 +201,8 @@ pub fn export(
     staged.commit()?;
     made.keep();
     // Slides left over from an earlier, longer export (PNG files only).
-    crate::output::remove_stale_steps(|i| dir.join(slide_name(i)), slides.len(), &[]);
-    Ok(Exported { slides: paths, index })
+    let (_, kept) = crate::output::remove_stale_steps(|i| dir.join(slide_name(i)), slides.len(), &[]);
+    Ok(Exported { slides: paths, index, kept })
 }
 
 /// The deck: every slide embedded as a data URI, the narration, question and answer as

@@ -240,9 +240,9 @@ fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, S
         ["cost", "nodes"] => ray.cost.nodes_visited.to_string(),
         ["cost", "cells"] => ray.cost.cells_visited.to_string(),
         _ => {
-            let name = field.join(" ");
-            let known = RAY_FIELDS.iter().map(|f| format!("ray {id} {f}"));
-            return Err(unknown(&format!("ray {id} {name}"), known));
+            // The likeliest field, judged on the field alone (`ray 0 ` is no part of a typo).
+            let why = unknown(&field.join(" "), RAY_FIELDS.iter().map(|f| (*f).to_owned()));
+            return Err(why.replace("`{", &format!("`{{ray {id} ")));
         }
     })
 }
@@ -296,5 +296,8 @@ mod tests {
         assert_eq!(why("ray 0 wieght"), "unknown placeholder (did you mean `{ray 0 weight}`?)");
         assert_eq!(why("samples  stopp"), "unknown placeholder (did you mean `{samples stop}`?)");
         assert_eq!(why("bogus"), "unknown placeholder");
+        // A one-letter field is no typo of another (`ray 0 ` does not count as letters).
+        assert_eq!(why("ray 0 x"), "unknown placeholder");
+        assert_eq!(why("ray 0 zz"), "unknown placeholder");
     }
 }

@@ -7,6 +7,10 @@ use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
 
+/// How a text trace made with methods other than the robust defaults starts (the line
+/// before the pixel's).
+pub const TEACHING_METHODS: &str = "methods (for teaching, not the robust defaults):";
+
 /// What `trace_pixel` returns: every sample's tree; `color` is their average, exactly the
 /// rendered pixel.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
@@ -144,7 +148,7 @@ impl PixelTrace {
         if !self.methods.is_default() {
             let m = &self.methods;
             out.push_str(&format!(
-                "methods (for teaching, not the robust defaults): offset {}, sphere {}, triangle {}\n",
+                "{TEACHING_METHODS} offset {}, sphere {}, triangle {}\n",
                 m.offset.name(),
                 m.sphere.name(),
                 m.triangle.name()
@@ -202,6 +206,19 @@ impl PixelTrace {
         if (&mut input).take(HEAD.len() as u64).read_to_end(&mut head).is_err() {
             return false;
         }
+        // A trace with methods other than the defaults says so on a line before the pixel's.
+        if head == &TEACHING_METHODS.as_bytes()[..HEAD.len()] {
+            let mut line = Vec::new();
+            if std::io::BufRead::read_until(&mut (&mut input).take(4096), b'\n', &mut line).is_err()
+                || ![&head[..], &line[..]].concat().starts_with(TEACHING_METHODS.as_bytes())
+            {
+                return false;
+            }
+            head.clear();
+            if (&mut input).take(HEAD.len() as u64).read_to_end(&mut head).is_err() {
+                return false;
+            }
+        }
         if head == HEAD {
             // The rest of a text trace's first line: `X, Y) of '…` (no line is that long).
             let mut line = Vec::new();
@@ -230,7 +247,15 @@ mod tests {
         let json = serde_json::to_vec_pretty(&trace.to_json(0)).unwrap();
         assert!(PixelTrace::is_written_trace(&json[..]));
         assert!(PixelTrace::is_written_trace(trace.to_text(0).as_bytes()));
+        // With teaching methods the text starts with a line naming them.
+        let mut naive = scene.clone();
+        naive.settings.methods.sphere = crate::geometry::SphereRoots::Naive;
+        let text = crate::render::trace_pixel(&naive, 3, 4).unwrap().to_text(0);
+        assert!(text.starts_with(super::TEACHING_METHODS), "{text}");
+        assert!(PixelTrace::is_written_trace(text.as_bytes()));
         for other in [
+            "methods (for teaching, not the robust defaults): mine\nmy notes\n",
+            "methods (for teaching\npixel (3, 4) of 'a'\n",
             "my notes about pixel (3, 4)\n",
             "pixel (3, 4) is the odd one\n",
             "pixel (x, 4) of 'mine'\n",

@@ -165,8 +165,8 @@ impl ObjSource {
         // as nothing but unknown lines: say what it is instead.
         let utf16 = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
             Some("it starts with a UTF-16 byte-order mark")
-        } else if bytes.get(1) == Some(&0) {
-            Some("its second byte is zero, as in UTF-16 text or binary data")
+        } else if bytes.first() == Some(&0) || bytes.get(1) == Some(&0) {
+            Some("it has a zero byte at its start, as UTF-16 text or binary data has")
         } else {
             None
         };

@@ -797,7 +797,16 @@ fn steps_left_from_a_longer_run_go_but_files_of_another_kind_under_their_names_s
     encoder.write_header().unwrap().write_image_data(&[200; 16 * 12 * 3]).unwrap();
     std::fs::write(step(count), &png).unwrap();
     std::fs::write(step(count + 1), &mine).unwrap();
-    assert_clean(&all_steps(&out, false), "third set");
+    let o = all_steps(&out, false);
+    assert_clean(&o, "third set");
+    assert!(
+        text(&o).contains(&format!(
+            "note: {} was left as it was: it is not a step or slide",
+            step(count + 1).display()
+        )),
+        "{}",
+        text(&o)
+    );
     assert!(!step(count).exists(), "the stale step stays");
     assert_eq!(std::fs::read(step(count + 1)).unwrap(), mine, "a PNG rayscope did not write was removed");
     assert!(

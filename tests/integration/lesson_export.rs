@@ -106,10 +106,11 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     encoder.set_color(png::ColorType::Rgb);
     encoder.write_header().unwrap().write_image_data(&[90; 16 * 12 * 3]).unwrap();
     std::fs::write(&last, &mine).unwrap();
-    export(&short, &root(), &dir, &mut |_, _| {}).unwrap();
+    let exported = export(&short, &root(), &dir, &mut |_, _| {}).unwrap();
     assert!(dir.join(slide_name(0)).is_file());
     assert!(!dir.join(slide_name(1)).exists(), "a slide of the longer export is left");
     assert_eq!(std::fs::read(&last).unwrap(), mine, "a PNG rayscope did not write was removed");
+    assert_eq!(exported.kept.as_deref(), Some(last.as_path()), "the file kept is named");
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
     assert!(index.contains("<title>Short</title>"));
 

@@ -326,13 +326,16 @@ fn lines_that_are_no_obj_statement_are_skipped_with_one_warning_naming_the_first
 #[test]
 fn utf16_obj_files_are_named_as_such() {
     let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-    for (bom, why) in [
-        (&[0xff, 0xfe][..], "it starts with a UTF-16 byte-order mark"),
-        (&[][..], "its second byte is zero, as in UTF-16 text or binary data"),
+    for (bom, big_endian, why) in [
+        (&[0xff, 0xfe][..], false, "it starts with a UTF-16 byte-order mark"),
+        (&[][..], false, "it has a zero byte at its start, as UTF-16 text or binary data has"),
+        (&[][..], true, "it has a zero byte at its start, as UTF-16 text or binary data has"),
     ] {
         let dir = temp_dir("utf16");
         let mut bytes = bom.to_vec();
-        bytes.extend(text.encode_utf16().flat_map(u16::to_le_bytes));
+        bytes.extend(
+            text.encode_utf16().flat_map(|u| if big_endian { u.to_be_bytes() } else { u.to_le_bytes() }),
+        );
         let path = write_scene(&dir, "", r#"{ "type": "mesh", "file": "model.obj" }"#);
         std::fs::write(dir.join("model.obj"), &bytes).unwrap();
         let e = errors(&path);

@@ -190,7 +190,12 @@ fn the_study_command_writes_its_files() {
     nan[14..18].copy_from_slice(&f32::NAN.to_le_bytes());
     let mut flipped = good.clone();
     flipped[20] ^= 1;
-    for damaged in [nan, flipped] {
+    // An older format's cache, and one whose start is damaged too.
+    let mut older = good.clone();
+    older[..6].copy_from_slice(b"RSREF1");
+    let mut zeroed = good.clone();
+    zeroed[..4].fill(0);
+    for damaged in [nan, flipped, older, zeroed] {
         std::fs::write(&cache, &damaged).unwrap();
         let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
             .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])

@@ -102,7 +102,9 @@ pub(super) fn write_all(
     staged.commit()?;
     made.keep();
     // Steps left over from an earlier, longer run are not part of this set.
-    rayscope::output::remove_stale_steps(step_path, count, &inputs.files);
+    if let (_, Some(kept)) = rayscope::output::remove_stale_steps(step_path, count, &inputs.files) {
+        note!("{}", rayscope::output::kept_step_note(&kept));
+    }
     note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
     if gif {
         note!("wrote {}", gif_path.display());
