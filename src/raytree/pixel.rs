@@ -207,7 +207,7 @@ impl PixelTrace {
             return false;
         }
         // A trace with methods other than the defaults says so on a line before the pixel's.
-        if head == &TEACHING_METHODS.as_bytes()[..HEAD.len()] {
+        if head == TEACHING_METHODS.as_bytes()[..HEAD.len()] {
             let mut line = Vec::new();
             if std::io::BufRead::read_until(&mut (&mut input).take(4096), b'\n', &mut line).is_err()
                 || ![&head[..], &line[..]].concat().starts_with(TEACHING_METHODS.as_bytes())
