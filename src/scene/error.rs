@@ -35,6 +35,18 @@ impl Diagnostic {
     }
 }
 
+/// Takes a last [`Diagnostic::not_shown`] off `diagnostics`, returning how many problems it
+/// stood for (0 if there was none).
+pub(crate) fn take_not_shown(diagnostics: &mut Vec<Diagnostic>) -> usize {
+    let hidden = diagnostics
+        .last()
+        .and_then(|d| d.message.strip_prefix("and ")?.strip_suffix(NOT_SHOWN)?.parse::<usize>().ok());
+    if hidden.is_some() {
+        diagnostics.pop();
+    }
+    hidden.unwrap_or(0)
+}
+
 /// How many problems `diagnostics` stand for: the last one may be a
 /// [`Diagnostic::not_shown`] (a scene with thousands of bad objects).
 #[must_use]

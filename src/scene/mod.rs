@@ -211,7 +211,22 @@ impl Scene {
             located
         };
         let base = Path::new(raw_file).parent().unwrap_or(Path::new(""));
-        let spec = parse::parse(src, file)?;
+        let spec = match parse::parse(src, file) {
+            Ok(spec) => spec,
+            Err(SceneError::Invalid(mut diagnostics)) => {
+                // The parts that read are checked for their values in the same run, so that
+                // one `check` lists the problems of both kinds.
+                if let Some((spec, aside)) = parse::set_aside(src)
+                    && let Err(problems) = build::build(&spec, &name, base)
+                {
+                    let own = |p: &build::Problem| !aside.iter().any(|a| p.path.0.starts_with(&a.0));
+                    let values: Vec<build::Problem> = problems.into_iter().filter(own).collect();
+                    diagnostics = merged(file, diagnostics, locate_all(values));
+                }
+                return Err(SceneError::Invalid(diagnostics));
+            }
+            Err(e) => return Err(e),
+        };
         let mut diagnostics = duplicate_materials(src, file);
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) if diagnostics.is_empty() => {
@@ -508,6 +523,27 @@ impl Scene {
             self.settings.max_depth,
         )
     }
+}
+
+/// Two lists of located problems as one, in the order of the file, with at most
+/// [`MAX_DIAGNOSTICS`](limits::MAX_DIAGNOSTICS) shown and the rest counted in one last line.
+fn merged(file: &str, a: Vec<Diagnostic>, b: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    let mut hidden = 0;
+    let mut all = Vec::with_capacity(a.len() + b.len());
+    for mut list in [a, b] {
+        hidden += error::take_not_shown(&mut list);
+        all.extend(list);
+    }
+    all.sort_by_key(|d| (d.line, d.column));
+    let max = limits::MAX_DIAGNOSTICS;
+    if all.len() > max {
+        hidden += all.len() - max;
+        all.truncate(max);
+    }
+    if hidden > 0 {
+        all.push(Diagnostic::not_shown(file, hidden));
+    }
+    all
 }
 
 /// `ray` with hits beyond [`limits::MAX_RAY_DISTANCE`] ignored.

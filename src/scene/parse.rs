@@ -1,6 +1,7 @@
 //! Reading a scene's JSON into a [`SceneSpec`]: the first of `check`'s two passes, types
-//! and shapes. serde stops at the first error; every other part of the wrong type is then
-//! found part by part, and each message is put in the scene format's words (a number is
+//! and shapes (the second, of values, then runs on the parts that read: [`set_aside`]).
+//! serde stops at the first error; every other part of the wrong type is then found part by
+//! part, and each message is put in the scene format's words (a number is
 //! blamed for what the file wrote, an object's unknown field is offered its own type's
 //! fields, a whole number is told its field's range).
 
@@ -69,8 +70,8 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
 /// After the first error of type or shape, the others: each top-level entry, each light,
 /// material and object deserialised on its own, so that `check` lists every part that is
 /// wrong rather than stopping at the first. Empty when the text is not valid JSON (there is
-/// then no telling where one part ends). The checks of values (ranges, names) need the
-/// whole scene, so they run once these are fixed.
+/// then no telling where one part ends). The checks of values (ranges, names) then run on
+/// the parts that read ([`set_aside`]).
 ///
 /// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
 /// (locating scans the source); the second value is how many more there are.
@@ -145,6 +146,72 @@ fn other_type_errors(
         }
     }
     (out, hidden)
+}
+
+/// The scene with each part of the wrong type or shape set aside, so that the checks of
+/// values can run on the rest in the same pass: a light or object that does not read is
+/// replaced by a plain one (so that the others keep their indices), a material by the
+/// default one, any other top-level entry left out. Returns the scene and the paths of the
+/// parts set aside, whose value problems are not reported (they are not what the file
+/// says); `None` if the text is not JSON or the rest still does not read.
+pub(super) fn set_aside(src: &str) -> Option<(SceneSpec, Vec<JsonPath>)> {
+    use serde_json::{Map, Value, json};
+    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return None };
+    let reads = |key: &str, value: &Value| {
+        serde_json::from_value::<SceneSpec>(Value::Object(Map::from_iter([(key.to_owned(), value.clone())])))
+            .is_ok()
+    };
+    let mut aside = Vec::new();
+    let mut kept = Map::new();
+    for (key, value) in root {
+        let at = JsonPath(vec![Segment::Key(key.clone())]);
+        match (key.as_str(), value) {
+            (list @ ("objects" | "lights"), Value::Array(items)) => {
+                let plain = if list == "objects" {
+                    json!({ "type": "sphere", "center": [0, 0, 0], "radius": 1 })
+                } else {
+                    json!({ "position": [0, 0, 0] })
+                };
+                let items = items
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, item)| {
+                        if reads(&key, &Value::Array(vec![item.clone()])) {
+                            item
+                        } else {
+                            aside.push(at.index(i));
+                            plain.clone()
+                        }
+                    })
+                    .collect();
+                kept.insert(key, Value::Array(items));
+            }
+            ("materials", Value::Object(materials)) => {
+                let materials = materials
+                    .into_iter()
+                    .map(|(name, material)| {
+                        let one = Value::Object(Map::from_iter([(name.clone(), material.clone())]));
+                        if reads(&key, &one) {
+                            (name, material)
+                        } else {
+                            aside.push(at.key(&name));
+                            (name, json!({}))
+                        }
+                    })
+                    .collect();
+                kept.insert(key, Value::Object(materials));
+            }
+            (_, value) => {
+                if reads(&key, &value) {
+                    kept.insert(key, value);
+                } else {
+                    aside.push(at);
+                }
+            }
+        }
+    }
+    let spec = serde_json::from_value::<SceneSpec>(Value::Object(kept)).ok()?;
+    Some((spec, aside))
 }
 
 /// serde's `unknown field` of an object lists the fields of every object type, as one Rust

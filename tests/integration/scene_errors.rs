@@ -86,6 +86,49 @@ fn every_problem_is_listed_at_once() {
 }
 
 #[test]
+fn problems_of_type_and_of_value_are_listed_in_one_run_in_file_order() {
+    let src = r#"{
+  "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "fov": -5 },
+  "materials": { "m": { "color": "red" } },
+  "objects": [
+    { "type": "sphere", "center": [0, 0, 0], "radius": "one", "material": "m" },
+    { "type": "sphere", "center": [0, 0, 0], "radius": -2, "material": "m" },
+    { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "nope" }
+  ]
+}"#;
+    let e = errors(src);
+    let joined = e.join("\n");
+    assert_eq!(e.len(), 5, "{joined}");
+    let expected = [
+        ("camera.fov: must be between 0 and 180 degrees, got -5", "\"fov\""),
+        ("materials.m.color: invalid type: string \"red\"", "\"red\""),
+        ("objects[0].radius: invalid type: string \"one\"", "\"one\""),
+        ("objects[1].radius: must be > 0, got -2", "-2"),
+        ("objects[2].material: no material named `nope`", "\"nope\""),
+    ];
+    for ((what, needle), line) in expected.iter().zip(&e) {
+        assert!(line.contains(what), "{what}: {joined}");
+        assert!(line.starts_with(&format!("bad.json: line {}, ", line_of(src, needle))), "{line}");
+    }
+    // The parts set aside are not blamed for the values of what replaced them: a plain
+    // sphere stands for objects[0], the default material for m, and neither is an error.
+    assert!(!joined.contains("objects[0].material"), "{joined}");
+    // Past the limit, the problems of both kinds are counted in one last line.
+    let mut objects = Vec::new();
+    for i in 0..300 {
+        let radius = if i % 2 == 0 { "\"x\"" } else { "-1" };
+        objects.push(format!(r#"{{ "type": "sphere", "center": [0, 0, 0], "radius": {radius} }}"#));
+    }
+    let e = errors(&format!(r#"{{ "objects": [{}] }}"#, objects.join(",\n")));
+    assert_eq!(e.len(), rayscope::limits::MAX_DIAGNOSTICS + 1, "{e:?}");
+    assert!(e.last().unwrap().contains("and 200 more like these, not shown"), "{e:?}");
+    assert!(
+        e[0].contains("objects[0].radius: invalid type") && e[1].contains("objects[1].radius: must be > 0"),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn a_missing_material_reference_lists_the_known_ones() {
     let src = r#"{ "materials": { "glass": {}, "mirror": {} },
                   "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "glas" } ] }"#;
