@@ -337,11 +337,12 @@ enum TextFormat {
     /// A JSON object, by its first key (rayscope writes keys in order, so each of its JSON
     /// outputs starts with its own), or `[` for an array.
     Json(String),
-    /// Anything else, by its first line up to the first comma: a CSV table by the name of
-    /// its first column.
+    /// Anything else, by its first line up to the second comma: a CSV table by the names of
+    /// its first two columns.
     Line(String),
-    /// Not text (a zero byte, or not UTF-8), by the letters and digits it starts with (a
-    /// format's magic, such as the study cache's `RSREF2`).
+    /// Not text (a zero byte, or not UTF-8: binary data, or text in another encoding), by the
+    /// letters and digits it starts with (a format's magic, such as the study cache's
+    /// `RSREF2`).
     Binary(String),
     /// Some text, its format not known yet: an output named before it is written.
     Any,
@@ -429,8 +430,10 @@ impl TextFormat {
         if text.starts_with('[') {
             return TextFormat::Json("[".into());
         }
-        let line = text.split(['\n', '\r', ',']).next().unwrap_or("");
-        TextFormat::Line(line.chars().take(60).collect())
+        // Up to the second comma: a table by its first two columns' names.
+        let line = text.split(['\n', '\r']).next().unwrap_or("");
+        let fields: Vec<&str> = line.splitn(3, ',').take(2).collect();
+        TextFormat::Line(fields.join(",").chars().take(60).collect())
     }
 
     fn words(&self) -> String {
@@ -441,8 +444,8 @@ impl TextFormat {
             TextFormat::Json(key) => format!("JSON whose first key is \"{key}\""),
             TextFormat::Line(line) if line.is_empty() => "text whose first line is empty".into(),
             TextFormat::Line(line) => format!("text that begins \"{}\"", line.escape_debug()),
-            TextFormat::Binary(magic) if magic.is_empty() => "binary data".into(),
-            TextFormat::Binary(magic) => format!("binary data that begins \"{magic}\""),
+            TextFormat::Binary(magic) if magic.is_empty() => "data that is not UTF-8 text".into(),
+            TextFormat::Binary(magic) => format!("data that is not UTF-8 text, beginning \"{magic}\""),
             TextFormat::Any => "text".into(),
         }
     }
@@ -463,8 +466,8 @@ pub fn holds_gif(path: &Path) -> bool {
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty
 /// or of the same kind: an image only by an image of its format, text only by text that
 /// starts the same way (an SVG by an SVG, a trace by a trace, a JSON document by one with
-/// the same first key, other text by text with the same first line up to its first comma,
-/// which for a CSV table is its first column's name). So a render cannot land on a scene,
+/// the same first key, other text by text with the same first line up to its second comma,
+/// which for a CSV table is its first two columns' names). So a render cannot land on a scene,
 /// a trace on a PNG, nor a table or a chart on a note.
 ///
 /// A read-only file is not replaced either (a shell redirect could not write it), and the
@@ -883,15 +886,17 @@ mod tests {
         assert!(replaces(b"{ \"axis\": \"spp\" }", b"{\n  \"axis\": \"sampler\"\n}").is_ok());
         assert!(replaces(b"RSREF2\x01\0\0\0\xff", b"RSREF2\x02\0\0\0\xfe").is_ok());
         let e = replaces(b"notes", b"RSREF2\x02\0\0\0\xfe").unwrap_err();
-        assert!(e.contains("and this output is binary data that begins \"RSREF2\""), "{e}");
+        assert!(e.contains("and this output is data that is not UTF-8 text, beginning \"RSREF2\""), "{e}");
         // A note is not replaced by a table or a chart, nor one JSON document by another.
         let e = replaces(b"my data, all of it\n", b"method,spp\n").unwrap_err();
         assert!(
             e.contains(
-                "it holds text that begins \"my data\", and this output is text that begins \"method\""
+                "it holds text that begins \"my data, all of it\", and this output is text that begins \"method,spp\""
             ),
             "{e}"
         );
+        // A table of one's own whose first column has the same name is not the same table.
+        assert!(replaces(b"method,mine\na,1\n", b"method,spp\nrandom,1\n").is_err());
         let e = replaces(b"notes", b"<svg width=\"10\">").unwrap_err();
         assert!(e.contains("it holds text that begins \"notes\", and this output is an SVG image"), "{e}");
         let e = replaces(b"{\"camera\": {}}", b"{\"axis\": 1}").unwrap_err();
@@ -909,21 +914,21 @@ mod tests {
     fn a_staged_set_lands_whole_or_not_at_all() {
         let dir = temp_dir("set");
         let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
-        std::fs::write(&a, b"a,old").unwrap();
+        std::fs::write(&a, b"a,x\nold").unwrap();
         let mut set = StagedFiles::new();
-        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,new")).unwrap();
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,x\nnew")).unwrap();
         assert!(set.stage(&b, |_: &mut dyn Write| Err(io::Error::other("full"))).is_err());
         drop(set);
-        assert_eq!(std::fs::read(&a).unwrap(), b"a,old");
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,x\nold");
         assert!(!b.exists() && leftovers(&dir).is_empty());
 
         let mut set = StagedFiles::new();
-        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,new")).unwrap();
-        set.stage(&b, |w: &mut dyn Write| w.write_all(b"b,new")).unwrap();
-        assert_eq!(std::fs::read(&a).unwrap(), b"a,old", "nothing lands before the commit");
+        set.stage(&a, |w: &mut dyn Write| w.write_all(b"a,x\nnew")).unwrap();
+        set.stage(&b, |w: &mut dyn Write| w.write_all(b"b,x\nnew")).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,x\nold", "nothing lands before the commit");
         set.commit().unwrap();
-        assert_eq!(std::fs::read(&a).unwrap(), b"a,new");
-        assert_eq!(std::fs::read(&b).unwrap(), b"b,new");
+        assert_eq!(std::fs::read(&a).unwrap(), b"a,x\nnew");
+        assert_eq!(std::fs::read(&b).unwrap(), b"b,x\nnew");
     }
 
     #[test]

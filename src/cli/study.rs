@@ -59,7 +59,7 @@ pub fn stability_writes(inside: &Path) -> bool {
 /// How `study`'s fixed outputs start, for [`check_outputs`] (a test holds them to the files
 /// written).
 pub const STUDY_STARTS: [(&str, &[u8]); 4] = [
-    ("study.csv", b"method,"),
+    ("study.csv", b"method,sampler,"),
     ("study.json", b"{\n  \"adaptive_against_uniform\""),
     ("chart.png", b"\x89PNG\r\n\x1a\n"),
     ("chart.svg", b"<svg"),
@@ -67,7 +67,7 @@ pub const STUDY_STARTS: [(&str, &[u8]); 4] = [
 
 /// How `study --stability`'s fixed outputs start.
 pub const STABILITY_STARTS: [(&str, &[u8]); 6] = [
-    ("stability.csv", b"method,"),
+    ("stability.csv", b"method,sweep,"),
     ("stability.json", b"{\n  \"acne_threshold\""),
     ("stability.png", b"\x89PNG\r\n\x1a\n"),
     ("stability.svg", b"<svg"),

@@ -1074,7 +1074,7 @@ fn tables_and_charts_do_not_replace_notes_under_their_names() {
         let o = stability(&out);
         assert_eq!(o.status.code(), Some(1), "{}", text(&o));
         assert!(
-            text(&o).contains("refusing to replace it: it holds text that begins \"my data\""),
+            text(&o).contains("refusing to replace it: it holds text that begins \"my data, all of it\""),
             "{}",
             text(&o)
         );
