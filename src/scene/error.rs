@@ -35,12 +35,15 @@ impl Diagnostic {
     }
 }
 
+/// How many problems `d` stands for if it is a [`Diagnostic::not_shown`].
+fn not_shown_count(d: &Diagnostic) -> Option<usize> {
+    d.message.strip_prefix("and ")?.strip_suffix(NOT_SHOWN)?.parse::<usize>().ok()
+}
+
 /// Takes a last [`Diagnostic::not_shown`] off `diagnostics`, returning how many problems it
 /// stood for (0 if there was none).
 pub(crate) fn take_not_shown(diagnostics: &mut Vec<Diagnostic>) -> usize {
-    let hidden = diagnostics
-        .last()
-        .and_then(|d| d.message.strip_prefix("and ")?.strip_suffix(NOT_SHOWN)?.parse::<usize>().ok());
+    let hidden = diagnostics.last().and_then(not_shown_count);
     if hidden.is_some() {
         diagnostics.pop();
     }
@@ -51,9 +54,7 @@ pub(crate) fn take_not_shown(diagnostics: &mut Vec<Diagnostic>) -> usize {
 /// [`Diagnostic::not_shown`] (a scene with thousands of bad objects).
 #[must_use]
 pub fn problem_count(diagnostics: &[Diagnostic]) -> usize {
-    let hidden = diagnostics
-        .last()
-        .and_then(|d| d.message.strip_prefix("and ")?.strip_suffix(NOT_SHOWN)?.parse::<usize>().ok());
+    let hidden = diagnostics.last().and_then(not_shown_count);
     match hidden {
         Some(n) => diagnostics.len() - 1 + n,
         None => diagnostics.len(),

@@ -213,19 +213,17 @@ impl Scene {
         let base = Path::new(raw_file).parent().unwrap_or(Path::new(""));
         let spec = match parse::parse(src, file) {
             Ok(spec) => spec,
-            Err(SceneError::Invalid(mut diagnostics)) => {
+            Err(parse::Unread { error: SceneError::Invalid(mut diagnostics), rest: Some((spec, aside)) }) => {
                 // The parts that read are checked for their values in the same run, so that
                 // one `check` lists the problems of both kinds.
-                if let Some((spec, aside)) = parse::set_aside(src)
-                    && let Err(problems) = build::build(&spec, &name, base)
-                {
+                if let Err(problems) = build::build(&spec, &name, base) {
                     let own = |p: &build::Problem| !aside.iter().any(|a| p.path.0.starts_with(&a.0));
                     let values: Vec<build::Problem> = problems.into_iter().filter(own).collect();
                     diagnostics = merged(file, diagnostics, locate_all(values));
                 }
                 return Err(SceneError::Invalid(diagnostics));
             }
-            Err(e) => return Err(e),
+            Err(unread) => return Err(unread.error),
         };
         let mut diagnostics = duplicate_materials(src, file);
         match build::build(&spec, &name, base) {

@@ -1,5 +1,5 @@
 //! Reading a scene's JSON into a [`SceneSpec`]: the first of `check`'s two passes, types
-//! and shapes (the second, of values, then runs on the parts that read: [`set_aside`]).
+//! and shapes (the second, of values, then runs on the parts that read: [`Unread`]).
 //! serde stops at the first error; every other part of the wrong type is then found part by
 //! part, and each message is put in the scene format's words (a number is
 //! blamed for what the file wrote, an object's unknown field is offered its own type's
@@ -9,18 +9,33 @@ use super::locate::{JsonPath, Segment, line_column, locate};
 use super::{Diagnostic, SceneError, SceneSpec, arrays, build, spec};
 use crate::limits::{self, shorten};
 
+/// What [`parse`] found wrong: the problems, and, where the text is JSON, the rest of the
+/// scene with the parts that do not read set aside ([`each_part`]), so that the checks of
+/// values can run on it in the same pass. The paths are those of the parts set aside: their
+/// values are not what the file says, and are not reported.
+pub(super) struct Unread {
+    pub error: SceneError,
+    pub rest: Option<(SceneSpec, Vec<JsonPath>)>,
+}
+
+impl From<SceneError> for Unread {
+    fn from(error: SceneError) -> Unread {
+        Unread { error, rest: None }
+    }
+}
+
 /// Deserialises, keeping the JSON path and position of the first error.
-pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
+pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
     // serde would read an object's fields from an array by position; the format has none.
     if let Some(path) = arrays::first_array_for_object(src) {
         let (line, column) = line_column(src, locate(src, &path));
-        return Err(SceneError::Invalid(vec![Diagnostic {
+        return Err(Unread::from(SceneError::Invalid(vec![Diagnostic {
             file: file.into(),
             line,
             column,
             path: path.to_string(),
             message: "expected an object ({ \"key\": value, … }), found an array".into(),
-        }]));
+        }])));
     }
     let mut de = serde_json::Deserializer::from_str(src);
     let result: Result<SceneSpec, _> = serde_path_to_error::deserialize(&mut de);
@@ -46,32 +61,32 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, SceneError> {
             _ => worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok()),
         };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
-        let (mut all, hidden) = other_type_errors(src, file, &first, whole);
+        let (mut all, hidden, rest) = other_type_errors(src, file, &first, whole);
         all.push(first);
         all.sort_by_key(|d| (d.line, d.column));
         if hidden > 0 {
             all.push(Diagnostic::not_shown(file, hidden));
         }
-        SceneError::Invalid(all)
+        Unread { error: SceneError::Invalid(all), rest }
     })?;
     // Trailing garbage after the document is an error too.
     de.end().map_err(|e| {
-        SceneError::Invalid(vec![Diagnostic {
+        Unread::from(SceneError::Invalid(vec![Diagnostic {
             file: file.into(),
             line: e.line(),
             column: e.column(),
             path: "(root)".into(),
             message: "unexpected text after the end of the scene".into(),
-        }])
+        }]))
     })?;
     Ok(spec)
 }
 
-/// After the first error of type or shape, the others: each top-level entry, each light,
-/// material and object deserialised on its own, so that `check` lists every part that is
-/// wrong rather than stopping at the first. Empty when the text is not valid JSON (there is
-/// then no telling where one part ends). The checks of values (ranges, names) then run on
-/// the parts that read ([`set_aside`]).
+/// After the first error of type or shape, the others: each part of the scene
+/// ([`each_part`]) deserialised on its own, so that `check` lists every part that is wrong
+/// rather than stopping at the first; and the rest of the scene, those parts set aside, for
+/// the checks of values (ranges, names). Nothing when the text is not valid JSON (there is
+/// then no telling where one part ends).
 ///
 /// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
 /// (locating scans the source); the second value is how many more there are.
@@ -80,8 +95,8 @@ fn other_type_errors(
     file: &str,
     first: &Diagnostic,
     whole: serde_json::Result<serde_json::Value>,
-) -> (Vec<Diagnostic>, usize) {
-    use serde_json::{Map, Value};
+) -> (Vec<Diagnostic>, usize, Option<(SceneSpec, Vec<JsonPath>)>) {
+    use serde_json::Value;
     let whole = match whole {
         Ok(whole) => whole,
         // Too deep to read as a whole (serde_json stops at 128 levels, to keep its stack):
@@ -98,15 +113,15 @@ fn other_type_errors(
                     .into(),
             };
             let said = first.message.starts_with("recursion limit exceeded");
-            return (if said { Vec::new() } else { vec![note] }, 0);
+            return (if said { Vec::new() } else { vec![note] }, 0, None);
         }
-        Err(_) => return (Vec::new(), 0),
+        Err(_) => return (Vec::new(), 0, None),
     };
-    let Value::Object(root) = whole.clone() else { return (Vec::new(), 0) };
+    let Value::Object(root) = whole.clone() else { return (Vec::new(), 0, None) };
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut hidden = 0;
-    let mut probe = |value: Value, index: Option<usize>| {
-        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return };
+    let probe = |value: Value, index: Option<usize>| {
+        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return true };
         let mut path = convert_path(e.path());
         // The probe held one element: its index in the file is `index`.
         if let (Some(i), Some(Segment::Index(_))) = (index, path.0.get(1)) {
@@ -114,11 +129,11 @@ fn other_type_errors(
         }
         let shown = path.to_string();
         if shown == first.path || out.iter().any(|d| d.path == shown) {
-            return;
+            return false;
         }
         if out.len() + 1 >= limits::MAX_DIAGNOSTICS {
             hidden += 1;
-            return;
+            return false;
         }
         let (line, column) = line_column(src, locate(src, &path));
         out.push(Diagnostic {
@@ -128,41 +143,27 @@ fn other_type_errors(
             path: shown,
             message: worded(&e.into_inner().to_string(), &path, Some(&whole)),
         });
+        false
     };
-    let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
-    for (key, value) in root {
-        match (key.as_str(), value) {
-            ("objects" | "lights", Value::Array(items)) => {
-                for (i, item) in items.into_iter().enumerate() {
-                    probe(one(&key, Value::Array(vec![item])), Some(i));
-                }
-            }
-            ("materials", Value::Object(materials)) => {
-                for (name, material) in materials {
-                    probe(one(&key, one(&name, material)), None);
-                }
-            }
-            (_, value) => probe(one(&key, value), None),
-        }
-    }
-    (out, hidden)
+    let (rest, aside) = each_part(root, probe);
+    let rest = serde_json::from_value::<SceneSpec>(Value::Object(rest)).ok().map(|spec| (spec, aside));
+    (out, hidden, rest)
 }
 
-/// The scene with each part of the wrong type or shape set aside, so that the checks of
-/// values can run on the rest in the same pass: a light or object that does not read is
-/// replaced by a plain one (so that the others keep their indices), a material by the
-/// default one, any other top-level entry left out. Returns the scene and the paths of the
-/// parts set aside, whose value problems are not reported (they are not what the file
-/// says); `None` if the text is not JSON or the rest still does not read.
-pub(super) fn set_aside(src: &str) -> Option<(SceneSpec, Vec<JsonPath>)> {
+/// Offers each part of the scene document `root` that reads on its own (each light, each
+/// material, each object, and every other top-level entry) to `reads`, as a document that
+/// holds it alone (with the element's index for a light or object), and returns `root`
+/// with the parts it says do not read set aside, and their paths. A light or object set
+/// aside is replaced by a plain one, so that the others keep their indices; a material by
+/// the default one; any other entry is left out.
+fn each_part(
+    root: serde_json::Map<String, serde_json::Value>,
+    mut reads: impl FnMut(serde_json::Value, Option<usize>) -> bool,
+) -> (serde_json::Map<String, serde_json::Value>, Vec<JsonPath>) {
     use serde_json::{Map, Value, json};
-    let Ok(Value::Object(root)) = serde_json::from_str::<Value>(src) else { return None };
-    let reads = |key: &str, value: &Value| {
-        serde_json::from_value::<SceneSpec>(Value::Object(Map::from_iter([(key.to_owned(), value.clone())])))
-            .is_ok()
-    };
+    let one = |key: &str, value: Value| Value::Object(Map::from_iter([(key.to_owned(), value)]));
     let mut aside = Vec::new();
-    let mut kept = Map::new();
+    let mut rest = Map::new();
     for (key, value) in root {
         let at = JsonPath(vec![Segment::Key(key.clone())]);
         match (key.as_str(), value) {
@@ -172,46 +173,39 @@ pub(super) fn set_aside(src: &str) -> Option<(SceneSpec, Vec<JsonPath>)> {
                 } else {
                     json!({ "position": [0, 0, 0] })
                 };
-                let items = items
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, item)| {
-                        if reads(&key, &Value::Array(vec![item.clone()])) {
-                            item
-                        } else {
-                            aside.push(at.index(i));
-                            plain.clone()
-                        }
-                    })
-                    .collect();
-                kept.insert(key, Value::Array(items));
+                let mut kept = Vec::with_capacity(items.len());
+                for (i, item) in items.into_iter().enumerate() {
+                    if reads(one(&key, Value::Array(vec![item.clone()])), Some(i)) {
+                        kept.push(item);
+                    } else {
+                        aside.push(at.index(i));
+                        kept.push(plain.clone());
+                    }
+                }
+                rest.insert(key, Value::Array(kept));
             }
             ("materials", Value::Object(materials)) => {
-                let materials = materials
-                    .into_iter()
-                    .map(|(name, material)| {
-                        let one = Value::Object(Map::from_iter([(name.clone(), material.clone())]));
-                        if reads(&key, &one) {
-                            (name, material)
-                        } else {
-                            aside.push(at.key(&name));
-                            (name, json!({}))
-                        }
-                    })
-                    .collect();
-                kept.insert(key, Value::Object(materials));
+                let mut kept = Map::new();
+                for (name, material) in materials {
+                    if reads(one(&key, one(&name, material.clone())), None) {
+                        kept.insert(name, material);
+                    } else {
+                        aside.push(at.key(&name));
+                        kept.insert(name, json!({}));
+                    }
+                }
+                rest.insert(key, Value::Object(kept));
             }
             (_, value) => {
-                if reads(&key, &value) {
-                    kept.insert(key, value);
+                if reads(one(&key, value.clone()), None) {
+                    rest.insert(key, value);
                 } else {
                     aside.push(at);
                 }
             }
         }
     }
-    let spec = serde_json::from_value::<SceneSpec>(Value::Object(kept)).ok()?;
-    Some((spec, aside))
+    (rest, aside)
 }
 
 /// serde's `unknown field` of an object lists the fields of every object type, as one Rust
