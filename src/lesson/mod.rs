@@ -447,30 +447,24 @@ impl Lesson {
         }
         scene.lights =
             loaded.lights.iter().zip(&lights_on).filter(|(_, on)| **on).map(|(l, _)| l.clone()).collect();
-        let fatal = |mut errors: Vec<LessonError>, e: LessonError| {
-            errors.push(e);
-            errors
-        };
+        // Without a pixel, its trace or the sample asked for, the rest cannot be resolved.
         let Some(pixel) = &s.pixel else {
-            return Err(fatal(
-                errors,
-                LessonError::new(&self.file, step.line, "no `pixel: X, Y` given".into()),
-            ));
+            errors.push(LessonError::new(&self.file, step.line, "no `pixel: X, Y` given".into()));
+            return Err(errors);
         };
         let (x, y) = pixel.value;
         let trace = match trace_pixel(&scene, x, y) {
             Ok(trace) => trace,
             Err(e) => {
-                return Err(fatal(
-                    errors,
-                    LessonError::new(&self.file, pixel.line, format!("pixel {x}, {y}: {e}")),
-                ));
+                errors.push(LessonError::new(&self.file, pixel.line, format!("pixel {x}, {y}: {e}")));
+                return Err(errors);
             }
         };
         let sample = s.sample.value;
         let Some(tree) = trace.sample(sample) else {
             let why = format!("sample {sample}: {}", crate::limits::sample_range(trace.samples.len()));
-            return Err(fatal(errors, LessonError::new(&self.file, s.sample.line, why)));
+            errors.push(LessonError::new(&self.file, s.sample.line, why));
+            return Err(errors);
         };
         let shown = s.show.value.resolve(tree).unwrap_or_else(|why| {
             errors.push(LessonError::new(

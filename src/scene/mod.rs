@@ -213,11 +213,11 @@ impl Scene {
         let base = Path::new(raw_file).parent().unwrap_or(Path::new(""));
         let spec = match parse::parse(src, file) {
             Ok(spec) => spec,
-            Err(parse::Unread { error: SceneError::Invalid(mut diagnostics), rest: Some((spec, aside)) }) => {
+            Err(parse::Unread { error: SceneError::Invalid(mut diagnostics), rest: Some(rest) }) => {
                 // The parts that read are checked for their values in the same run, so that
                 // one `check` lists the problems of both kinds.
-                if let Err(problems) = build::build(&spec, &name, base) {
-                    let own = |p: &build::Problem| !aside.iter().any(|a| p.path.0.starts_with(&a.0));
+                if let Err(problems) = build::build(&rest.spec, &name, base) {
+                    let own = |p: &build::Problem| !rest.paths.iter().any(|a| p.path.0.starts_with(&a.0));
                     let values: Vec<build::Problem> = problems.into_iter().filter(own).collect();
                     diagnostics = merged(file, diagnostics, locate_all(values));
                 }

@@ -15,7 +15,15 @@ use crate::limits::{self, shorten};
 /// values are not what the file says, and are not reported.
 pub(super) struct Unread {
     pub error: SceneError,
-    pub rest: Option<(SceneSpec, Vec<JsonPath>)>,
+    pub rest: Option<Box<SetAside>>,
+}
+
+/// A scene with the parts that did not read set aside ([`each_part`]).
+pub(super) struct SetAside {
+    /// The scene without them.
+    pub spec: SceneSpec,
+    /// Where they were.
+    pub paths: Vec<JsonPath>,
 }
 
 impl From<SceneError> for Unread {
@@ -95,7 +103,7 @@ fn other_type_errors(
     file: &str,
     first: &Diagnostic,
     whole: serde_json::Result<serde_json::Value>,
-) -> (Vec<Diagnostic>, usize, Option<(SceneSpec, Vec<JsonPath>)>) {
+) -> (Vec<Diagnostic>, usize, Option<Box<SetAside>>) {
     use serde_json::Value;
     let whole = match whole {
         Ok(whole) => whole,
@@ -146,7 +154,9 @@ fn other_type_errors(
         false
     };
     let (rest, aside) = each_part(root, probe);
-    let rest = serde_json::from_value::<SceneSpec>(Value::Object(rest)).ok().map(|spec| (spec, aside));
+    let rest = serde_json::from_value::<SceneSpec>(Value::Object(rest))
+        .ok()
+        .map(|spec| Box::new(SetAside { spec, paths: aside }));
     (out, hidden, rest)
 }
 
