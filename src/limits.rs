@@ -461,6 +461,22 @@ pub fn environment_texels(width: u32, height: u32) -> Result<u64, String> {
     }
 }
 
+/// The one of `candidates` that `word` is likeliest a typo of, with its edit distance (case
+/// ignored, a swap of neighbours one edit): at most two edits, and fewer than `word` has
+/// letters (`x` is no typo of `y`). Distance 0 is the same word in another case.
+#[must_use]
+pub fn likely_typo<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<(usize, &'a str)> {
+    let lower = word.to_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| (strsim::damerau_levenshtein(&lower, &c.to_lowercase()), c))
+        .min_by_key(|(d, _)| *d)
+        .filter(|(d, _)| *d <= 2 && *d < word.chars().count())
+}
+
 /// `bytes` in the largest decimal unit that keeps it at least 1, with one decimal
 /// ("3.2 GB").
 #[must_use]

@@ -136,7 +136,7 @@ fn value_of(name: &str, s: &Source<'_>) -> Result<String, String> {
             })?;
             ray_value(ray, field, s.scene)?
         }
-        _ => return Err(unknown(name, PLACEHOLDERS.iter().map(|p| (*p).to_owned()))),
+        _ => return Err(unknown(name, &PLACEHOLDERS, "")),
     })
 }
 
@@ -189,18 +189,12 @@ pub const RAY_FIELDS: [&str; 26] = [
 ];
 
 /// `unknown placeholder`, with the likeliest of `known` it is a typo of (`{pixel colour}`:
-/// did you mean `{pixel color}`?).
-fn unknown(name: &str, known: impl Iterator<Item = String>) -> String {
+/// did you mean `{pixel color}`?), written after `prefix` (`ray 3 ` for a ray's field).
+fn unknown(name: &str, known: &[&str], prefix: &str) -> String {
     let name = name.split_whitespace().collect::<Vec<_>>().join(" ");
-    let best = known
-        .map(|k| (strsim::damerau_levenshtein(&name.to_lowercase(), &k.to_lowercase()), k))
-        .min_by_key(|(d, _)| *d);
-    match best {
-        // At most two edits, and fewer than the name has letters.
-        Some((d, k)) if d <= 2 && d < name.chars().count() => {
-            format!("unknown placeholder (did you mean `{{{k}}}`?)")
-        }
-        _ => "unknown placeholder".into(),
+    match crate::limits::likely_typo(&name, known.iter().copied()) {
+        Some((_, k)) => format!("unknown placeholder (did you mean `{{{prefix}{k}}}`?)"),
+        None => "unknown placeholder".into(),
     }
 }
 
@@ -241,8 +235,7 @@ fn ray_value(ray: &RayRecord, field: &[&str], scene: &Scene) -> Result<String, S
         ["cost", "cells"] => ray.cost.cells_visited.to_string(),
         _ => {
             // The likeliest field, judged on the field alone (`ray 0 ` is no part of a typo).
-            let why = unknown(&field.join(" "), RAY_FIELDS.iter().map(|f| (*f).to_owned()));
-            return Err(why.replace("`{", &format!("`{{ray {id} ")));
+            return Err(unknown(&field.join(" "), &RAY_FIELDS, &format!("ray {id} ")));
         }
     })
 }

@@ -435,11 +435,7 @@ fn with_suggestion(message: &str) -> String {
         let Some(end) = after.find('`') else { continue };
         let (unknown, rest) = (&after[..end], &after[end + 1..]);
         let candidates = rest.split('`').skip(1).step_by(2);
-        let best = candidates
-            .map(|c| (strsim::damerau_levenshtein(&unknown.to_lowercase(), &c.to_lowercase()), c))
-            .min_by_key(|(d, _)| *d);
-        // At most two edits, and fewer than the name has letters (`x` is no typo of `y`).
-        if let Some((d, c)) = best.filter(|(d, _)| *d <= 2 && *d < unknown.chars().count()) {
+        if let Some((d, c)) = limits::likely_typo(unknown, candidates) {
             let hint = if d == 0 { format!(" (write it `{c}`)") } else { format!(" (did you mean `{c}`?)") };
             return format!("{}{lead}{unknown}`{hint}{rest}", &message[..at]);
         }
