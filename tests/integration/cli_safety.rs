@@ -1085,44 +1085,24 @@ fn tables_and_charts_do_not_replace_notes_under_their_names() {
     let study_out = dir.join("study");
     std::fs::create_dir_all(&study_out).unwrap();
     std::fs::write(study_out.join("study.json"), b"{\"mine\": true}").unwrap();
-    let o = run(&[
-        "study",
-        &shadows(),
-        "--vary",
-        "sampler=random",
-        "--spp",
-        "1",
-        "--width",
-        "8",
-        "--height",
-        "6",
-        "--runs",
-        "1",
-        "-o",
-        study_out.to_str().unwrap(),
-    ]);
+    let o = bin()
+        .args(["study", &shadows(), "--vary", "sampler=random", "--spp", "1"])
+        .args(["--width", "8", "--height", "6", "--runs", "1", "-o"])
+        .arg(&study_out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("it holds JSON whose first key is \"mine\""), "{}", text(&o));
     assert!(!text(&o).contains("reference: rendering"), "rendered first: {}", text(&o));
     assert_eq!(std::fs::read(study_out.join("study.json")).unwrap(), b"{\"mine\": true}");
     // A bench chart named .svg does not replace a note either.
     std::fs::write(dir.join("t.svg"), b"text").unwrap();
-    let o = run(&[
-        "bench",
-        &shadows(),
-        "--accel",
-        "bvh",
-        "--clouds",
-        "10",
-        "--runs",
-        "1",
-        "--width",
-        "8",
-        "--height",
-        "8",
-        "--chart",
-        dir.join("t.svg").to_str().unwrap(),
-    ]);
+    let o = bin()
+        .args(["bench", &shadows(), "--accel", "bvh", "--clouds", "10", "--runs", "1"])
+        .args(["--width", "8", "--height", "8", "--chart"])
+        .arg(dir.join("t.svg"))
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(
         text(&o).contains("it holds text that begins \"text\", and this output is an SVG image"),

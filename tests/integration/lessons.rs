@@ -490,11 +490,14 @@ mod cli {
         .unwrap();
         std::os::unix::fs::symlink("02-loop.md", dir.join("lessons/02-loop.md")).unwrap();
         std::fs::create_dir_all(dir.join("lessons/03-folder.md")).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
-            .args(["lesson", "--check", "lessons"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
+        let check = |target: &str| {
+            Command::new(env!("CARGO_BIN_EXE_rayscope"))
+                .args(["lesson", "--check", target])
+                .current_dir(&dir)
+                .output()
+                .unwrap()
+        };
+        let o = check("lessons");
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{err}");
         assert!(
@@ -512,11 +515,7 @@ mod cli {
             "{err}"
         );
         assert!(err.contains("3 problems in 3 lessons"), "{err}");
-        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
-            .args(["lesson", "--check", "lessons/02-loop.md"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
+        let o = check("lessons/02-loop.md");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(
             err.contains("not a lesson file or folder: it is a symbolic link that cannot be followed"),

@@ -174,12 +174,15 @@ fn the_study_command_writes_its_files() {
     let svg = std::fs::read_to_string(dir.join("chart.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("random") && svg.contains("N^-1/2"));
     // A second run reuses the reference from the cache.
-    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
-        .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])
-        .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let again = || {
+        Command::new(env!("CARGO_BIN_EXE_rayscope"))
+            .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])
+            .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap()
+    };
+    let o = again();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("from "), "{err}");
     // A cache file damaged since (one value made NaN, one bit flipped) is rendered again,
@@ -197,12 +200,7 @@ fn the_study_command_writes_its_files() {
     zeroed[..4].fill(0);
     for damaged in [nan, flipped, older, zeroed] {
         std::fs::write(&cache, &damaged).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
-            .args(["study", "scenes/soft-shadows.json", "--vary", "sampler=random", "--spp", "1"])
-            .args(["--width", "24", "--height", "18", "--runs", "1", "--reference-spp", "64", "-o"])
-            .arg(&dir)
-            .output()
-            .unwrap();
+        let o = again();
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success() && err.contains("reference: rendering 64 spp"), "{err}");
         assert_eq!(std::fs::read(&cache).unwrap(), good, "the cache is written again, as it was");
