@@ -32,13 +32,22 @@ impl SceneSource {
         }
     }
 
-    /// Reads and validates the scene; the error names file, line and JSON path.
+    /// Reads and validates the scene; the error names file, line and JSON path. A fault of
+    /// rayscope's own while reading (a panic) is an error too, so that a file saved half
+    /// written never closes the window and the last good scene stays.
     pub fn load(&self) -> Result<Scene, String> {
         match self {
             SceneSource::Builtin => {
                 Scene::from_json_str(DEFAULT_SCENE_JSON, "<built-in default>").map_err(|e| e.to_string())
             }
-            SceneSource::File(p) => Scene::from_json_file(p).map_err(|e| e.to_string()),
+            SceneSource::File(p) => match std::panic::catch_unwind(|| Scene::from_json_file(p)) {
+                Ok(read) => read.map_err(|e| e.to_string()),
+                Err(_) => Err(format!(
+                    "{}: rayscope failed while reading this file (a fault of rayscope's own; please \
+                     report it with the file)",
+                    crate::limits::escaped(&p.display().to_string())
+                )),
+            },
         }
     }
 }

@@ -56,7 +56,7 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         // A wrong number of elements is found at the end of the array: point at its start.
         let counted = message.starts_with("expected ") && message.contains(", got ");
         let (line, column) = if inner.line() > 0 && !counted {
-            (inner.line(), inner.column().max(1))
+            (inner.line(), char_column(src, inner.line(), inner.column()))
         } else {
             line_column(src, locate(src, &path))
         };
@@ -82,7 +82,7 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         Unread::from(SceneError::Invalid(vec![Diagnostic {
             file: file.into(),
             line: e.line(),
-            column: e.column(),
+            column: char_column(src, e.line(), e.column()),
             path: "(root)".into(),
             message: "unexpected text after the end of the scene".into(),
         }]))
@@ -113,7 +113,7 @@ fn other_type_errors(
             let note = Diagnostic {
                 file: file.into(),
                 line: e.line(),
-                column: e.column(),
+                column: char_column(src, e.line(), e.column()),
                 path: "(root)".into(),
                 message: "arrays and objects nest more than 127 levels deep here, so the rest of the \
                           file was not checked part by part: there may be more problems once the ones \
@@ -291,6 +291,18 @@ fn tidy(message: &str) -> String {
     plain_words(&out)
 }
 
+/// serde_json's column, which counts bytes (to just past the last byte it read, 1-based), as
+/// a column in characters, as messages give it: a character serde stopped inside counts as
+/// read. At least 1.
+fn char_column(src: &str, line: usize, byte_column: usize) -> usize {
+    let Some(text) = src.lines().nth(line.saturating_sub(1)) else { return byte_column.max(1) };
+    let mut end = byte_column.min(text.len());
+    while !text.is_char_boundary(end) {
+        end += 1;
+    }
+    text[..end].chars().count().max(1)
+}
+
 /// serde's words for a number, or for what stands where a value should, put by what the
 /// file has at 1-based `line` and `column` (where serde stopped, just after it):
 /// - a whole number written `640.0` or `6.4e2` is "written with a fraction or exponent",
@@ -304,7 +316,8 @@ fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
     let end = text.char_indices().nth(column).map_or(text.len(), |(i, _)| i);
     let number_char = |c: char| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-');
     let before = &text[..end];
-    let start = before.rfind(|c: char| !number_char(c)).map_or(0, |i| i + 1);
+    let start =
+        before.char_indices().rev().find(|&(_, c)| !number_char(c)).map_or(0, |(i, c)| i + c.len_utf8());
     let token = &before[start..];
     const FLOAT: &str = "invalid type: floating point `";
     if let Some(at) = message.find(FLOAT)
@@ -332,10 +345,16 @@ fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
             shorten(token)
         );
     }
-    let after = text[end.saturating_sub(1).min(text.len())..].trim_start();
-    if (message == "expected value" || message.starts_with("key must be a string"))
-        && (after.starts_with("//") || after.starts_with("/*") || before.trim_end().ends_with('/'))
-    {
+    // From the last character serde read.
+    let last = before.char_indices().next_back().map_or(0, |(i, _)| i);
+    let after = text[last..].trim_start_matches([' ', '\t', '\r', '\n']);
+    let syntax = message == "expected value"
+        || message.starts_with("key must be a string")
+        || message.starts_with("expected `,` or");
+    if syntax && let Some(c) = after.chars().next().filter(|c| !c.is_ascii()) {
+        return format!("{message}: found {}", not_json_character(c));
+    }
+    if syntax && (after.starts_with("//") || after.starts_with("/*") || before.trim_end().ends_with('/')) {
         return format!("{message}: this looks like a comment, and JSON has no comments (remove it)");
     }
     // serde_json's words for a value of the wrong kind where it reads a name of a closed set
@@ -352,6 +371,28 @@ fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
         return format!("expected one of this field's names, as a string in quotes, found {found}");
     }
     message.to_owned()
+}
+
+/// A character that is not ASCII where JSON's syntax allows only ASCII (outside strings), in
+/// words that say what to write instead for the ones a word processor or a copy from the web
+/// brings in.
+fn not_json_character(c: char) -> String {
+    let code = format!("`{c}` (U+{:04X})", u32::from(c));
+    match c {
+        '\u{2018}'..='\u{201f}' | '\u{2032}' | '\u{2033}' | '\u{ab}' | '\u{bb}' => {
+            format!("the typographic quote {code}: JSON strings need straight double quotes, \"")
+        }
+        '\u{2212}' | '\u{2010}' | '\u{2011}' | '\u{2012}' | '\u{2013}' | '\u{2014}' | '\u{fe63}'
+        | '\u{ff0d}' => {
+            format!("the dash {code}, which is not a minus sign in JSON: write the ASCII hyphen-minus, -")
+        }
+        '\u{ff10}'..='\u{ff19}' => format!("the full-width digit {code}: write the ASCII digit"),
+        '\u{feff}' => format!("a byte order mark {code} (a file may start with one, but only one)"),
+        '\u{a0}' | '\u{2000}'..='\u{200b}' | '\u{3000}' => {
+            format!("the space {code}, which JSON does not count as white space: write an ordinary space")
+        }
+        _ => format!("the character {code}, which JSON allows only inside a string"),
+    }
 }
 
 /// `NaN` or `Infinity` (as JavaScript writes them) at 1-based `line` and `column` of

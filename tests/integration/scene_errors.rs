@@ -671,3 +671,58 @@ fn every_part_of_the_wrong_type_or_shape_is_listed_not_just_the_first() {
         !e.iter().any(|d| d.contains("lights[0]") || d.contains("materials.b") || d.contains("objects[2]"))
     );
 }
+
+/// The column, in characters, of the first occurrence of `needle` on its line (1-based).
+fn char_column_of(text: &str, needle: &str) -> usize {
+    let at = text.find(needle).expect("needle in text");
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    text[line_start..at].chars().count() + 1
+}
+
+#[test]
+fn a_character_that_is_not_ascii_beside_a_syntax_error_is_named_and_never_panics() {
+    // Each: the scene, the character the error is at, and words the message must hold.
+    let cases = [
+        (r#"{"camera":{"fov":“45”},"objects":[]}"#, "“", "straight double quotes"),
+        (r#"{“camera”:{}}"#, "“", "straight double quotes"),
+        (r#"{"camera":{"fov":45°},"objects":[]}"#, "°", "U+00B0"),
+        (r#"{"camera":{"width":−5}}"#, "−", "hyphen-minus"),
+        (r#"{"objects":[{"type":"sphere","radius":１}]}"#, "１", "full-width digit"),
+        (r#"{"objects":[], é}"#, "é", "only inside a string"),
+        (r#"{"camera":{"fov":4é5},"objects":[]}"#, "é", "U+00E9"),
+        ("{\"objects\":[]\u{a0}}", "\u{a0}", "ordinary space"),
+    ];
+    for (src, at, words) in cases {
+        let e = errors(src);
+        let column = char_column_of(src, at);
+        assert!(e[0].starts_with(&format!("bad.json: line 1, column {column}:")), "{src}: {}", e[0]);
+        assert!(e[0].contains(words), "{src}: {}", e[0]);
+    }
+    // A second byte order mark is named as one (the first is allowed).
+    let e = errors("\u{feff}\u{feff}{\"objects\":[]}");
+    assert!(e[0].contains("byte order mark"), "{}", e[0]);
+}
+
+#[test]
+fn columns_count_characters_and_messages_do_not_depend_on_text_earlier_on_the_line() {
+    // The same errors after a name of 21 two-byte letters and after one of 21 ASCII letters:
+    // the same column (in characters) and the same words.
+    for tail in [
+        r#""camera":{"fov":200,}}"#,
+        r#""camera":{"width":640.0}}"#,
+        r#""camera":{"width":1e400}}"#,
+        "\"objects\":[], // c\n\"x\":1}",
+        "\"objects\":[] // c\n}",
+    ] {
+        let accented = format!("{{\"name\":\"{}\", {tail}", "é".repeat(21));
+        let plain = format!("{{\"name\":\"{}\", {tail}", "a".repeat(21));
+        assert_eq!(errors(&accented), errors(&plain), "{tail}");
+    }
+    let e = errors(r#"{"name":"ééé", "camera":{"width":640.0}}"#);
+    assert!(e[0].contains("the number 640.0 has a fraction or exponent"), "{}", e[0]);
+    let e = errors(r#"{"name":"ééé", "camera":{"width":1e400}}"#);
+    assert!(e[0].contains("the number 1e400 is out of range"), "{}", e[0]);
+    // A comment after a value is called one, as one where a key should be is.
+    let e = errors("{\"name\":\"ééé\", \"objects\":[] // c\n}");
+    assert!(e[0].contains("this looks like a comment"), "{}", e[0]);
+}
