@@ -143,13 +143,16 @@ fn other_type_errors(
             hidden += 1;
             return false;
         }
-        let (line, column) = line_column(src, locate(src, &path));
+        let offset = locate(src, &path);
+        let (line, column) = line_column(src, offset);
+        let message = e.into_inner().to_string();
+        let message = number_as_written(&message, number_at(src, offset)).unwrap_or(message);
         out.push(Diagnostic {
             file: file.into(),
             line,
             column,
             path: shown,
-            message: worded(&e.into_inner().to_string(), &path, Some(&whole)),
+            message: worded(&message, &path, Some(&whole)),
         });
         false
     };
@@ -303,22 +306,20 @@ fn char_column(src: &str, line: usize, byte_column: usize) -> usize {
     text[..end].chars().count().max(1)
 }
 
-/// serde's words for a number, or for what stands where a value should, put by what the
-/// file has at 1-based `line` and `column` (where serde stopped, just after it):
-/// - a whole number written `640.0` or `6.4e2` is "written with a fraction or exponent",
-///   and one with too many digits is "out of range": serde reads both as floating point and
-///   prints them alike;
-/// - a number beyond the range of `f64` (`1e400`) is named;
-/// - a comment (`//`, `/*`) is said to be one: JSON has none.
-fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
-    let Some(text) = src.lines().nth(line.saturating_sub(1)) else { return message.to_owned() };
-    // serde's column is that of the last character it read (1-based).
-    let end = text.char_indices().nth(column).map_or(text.len(), |(i, _)| i);
-    let number_char = |c: char| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-');
-    let before = &text[..end];
-    let start =
-        before.char_indices().rev().find(|&(_, c)| !number_char(c)).map_or(0, |(i, c)| i + c.len_utf8());
-    let token = &before[start..];
+/// Whether `c` can be part of a JSON number.
+fn number_char(c: char) -> bool {
+    c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')
+}
+
+/// The number the file has at byte `offset` of `src` (where a value was located), as written.
+fn number_at(src: &str, offset: usize) -> &str {
+    let rest = src.get(offset..).unwrap_or("");
+    &rest[..rest.find(|c: char| !number_char(c)).unwrap_or(rest.len())]
+}
+
+/// serde's words for a number, put by the number's text `token` (see [`as_written`]); `None`
+/// when they need no change.
+fn number_as_written(message: &str, token: &str) -> Option<String> {
     const FLOAT: &str = "invalid type: floating point `";
     if let Some(at) = message.find(FLOAT)
         && token.bytes().any(|b| b.is_ascii_digit())
@@ -337,13 +338,33 @@ fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
         } else {
             format!("invalid type: whole number out of range, {}", shorten(token))
         };
-        return format!("{}{words}{tail}", &message[..at]);
+        return Some(format!("{}{words}{tail}", &message[..at]));
     }
     if message == "number out of range" && token.bytes().any(|b| b.is_ascii_digit()) {
-        return format!(
+        return Some(format!(
             "the number {} is out of range: numbers must be within ±1.7976931348623157e308",
             shorten(token)
-        );
+        ));
+    }
+    None
+}
+
+/// serde's words for a number, or for what stands where a value should, put by what the
+/// file has at 1-based `line` and `column` (where serde stopped, just after it):
+/// - a whole number written `640.0` or `6.4e2` is "written with a fraction or exponent",
+///   and one with too many digits is "out of range": serde reads both as floating point and
+///   prints them alike;
+/// - a number beyond the range of `f64` (`1e400`) is named;
+/// - a comment (`//`, `/*`) is said to be one: JSON has none.
+fn as_written(message: &str, src: &str, line: usize, column: usize) -> String {
+    let Some(text) = src.lines().nth(line.saturating_sub(1)) else { return message.to_owned() };
+    // serde's column is that of the last character it read (1-based).
+    let end = text.char_indices().nth(column).map_or(text.len(), |(i, _)| i);
+    let before = &text[..end];
+    let start =
+        before.char_indices().rev().find(|&(_, c)| !number_char(c)).map_or(0, |(i, c)| i + c.len_utf8());
+    if let Some(words) = number_as_written(message, &before[start..]) {
+        return words;
     }
     // From the last character serde read.
     let last = before.char_indices().next_back().map_or(0, |(i, _)| i);

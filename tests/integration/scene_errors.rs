@@ -726,3 +726,17 @@ fn columns_count_characters_and_messages_do_not_depend_on_text_earlier_on_the_li
     let e = errors("{\"name\":\"ééé\", \"objects\":[] // c\n}");
     assert!(e[0].contains("this looks like a comment"), "{}", e[0]);
 }
+
+#[test]
+fn a_whole_number_written_with_a_fraction_is_named_so_also_beside_another_error() {
+    let src = r#"{
+  "objects": [ { "type": "sphere", "radiuss": 1 } ],
+  "settings": { "max_depth": 5.0 },
+  "camera": { "width": 640.0 }
+}"#;
+    let e = errors(src);
+    let of = |path: &str| e.iter().find(|d| d.contains(path)).unwrap_or_else(|| panic!("{path}: {e:?}"));
+    assert!(of("settings.max_depth").contains("the number 5.0 has a fraction or exponent"), "{e:?}");
+    assert!(of("camera.width").contains("the number 640.0 has a fraction or exponent"), "{e:?}");
+    assert!(!e.iter().any(|d| d.contains("out of range (shown rounded)")), "{e:?}");
+}
