@@ -20,6 +20,9 @@ pub const MAX_BENCH_RUNS: usize = 1000;
 pub const MIN_DIAGRAM_SIDE: u32 = 64;
 /// Largest diagram side, in pixels.
 pub const MAX_DIAGRAM_SIDE: u32 = 8192;
+/// The widest slide `diagram --side-by-side` draws: the render, scaled to the diagram's
+/// height, and the diagram beside it.
+pub const MAX_SLIDE_WIDTH: u32 = 16384;
 /// Longest object, material, light or scene name, in characters.
 pub const MAX_NAME_CHARS: usize = 200;
 /// Most problems (or warnings) listed for one scene; the rest are counted.

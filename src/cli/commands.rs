@@ -366,6 +366,9 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
             n.saturating_sub(1)
         );
     }
+    if req.side_by_side {
+        diagram::slide_width((scene.camera.width, scene.camera.height), req.size)?;
+    }
     let image =
         if req.side_by_side { Some(try_render_with(scene, || NoObserver, &|| {})?.image) } else { None };
     let options = DiagramOptions {

@@ -136,6 +136,40 @@ pub enum DiagramError {
         max = crate::limits::MAX_DIAGRAM_SIDE
     )]
     BadSize(u32, u32),
+    /// The render scaled to the diagram's height, and the diagram beside it, make a slide too
+    /// wide to draw.
+    #[error(
+        "--side-by-side: the {render_width}x{render_height} render, scaled to the diagram's height of \
+         {height}, and the diagram beside it make a slide {width} pixels wide, more than the limit of \
+         {max}; give a lower --size, or render a less wide image (--width, --height)",
+        max = crate::limits::MAX_SLIDE_WIDTH
+    )]
+    SlideTooWide {
+        /// The slide's width.
+        width: u64,
+        /// The diagram's height.
+        height: u32,
+        /// The render's width.
+        render_width: u32,
+        /// The render's height.
+        render_height: u32,
+    },
+}
+
+/// The width of the slide [`side_by_side`] draws for a `render` (width, height) and a
+/// `diagram` of that size, or the error if it is over [`MAX_SLIDE_WIDTH`]
+/// (crate::limits::MAX_SLIDE_WIDTH). Cheap: check it before rendering.
+pub fn slide_width(render: (u32, u32), diagram: (u32, u32)) -> Result<u32, DiagramError> {
+    let scaled = (f64::from(render.0) * f64::from(diagram.1) / f64::from(render.1.max(1))).round() as u64;
+    let width = scaled + u64::from(diagram.0);
+    u32::try_from(width).ok().filter(|&w| w <= crate::limits::MAX_SLIDE_WIDTH).ok_or(
+        DiagramError::SlideTooWide {
+            width,
+            height: diagram.1,
+            render_width: render.0,
+            render_height: render.1,
+        },
+    )
 }
 
 /// Number of steps of a tree: one per event, plus step 0 (before any event).
@@ -290,6 +324,7 @@ pub fn side_by_side(
     image: &Image,
     options: &DiagramOptions,
 ) -> Result<Pixmap, DiagramError> {
+    slide_width((image.width, image.height), (options.width, options.height))?;
     let diagram = draw_pixel(scene, trace, sample, options)?.pixmap;
     slide::beside(image, trace.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
 }

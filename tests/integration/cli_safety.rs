@@ -1112,3 +1112,53 @@ fn tables_and_charts_do_not_replace_notes_under_their_names() {
     assert_eq!(std::fs::read(dir.join("t.svg")).unwrap(), b"text");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_side_by_side_slide_too_wide_to_draw_is_refused_before_any_work() {
+    let dir = temp_dir("slide-width");
+    let out = dir.join("slide.png");
+    // 16384x1 at the diagram's 800 pixels would be over 13 million pixels wide.
+    let o = run(&[
+        "diagram",
+        &shadows(),
+        "--pixel",
+        "0,0",
+        "--width",
+        "16384",
+        "--height",
+        "1",
+        "--side-by-side",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let t = text(&o);
+    assert!(t.contains("--side-by-side") && t.contains("13108480 pixels wide") && t.contains("16384"), "{t}");
+    assert!(!out.exists());
+    // A slide within the limit is drawn, as wide as the scaled render and the diagram.
+    let o = run(&[
+        "diagram",
+        &shadows(),
+        "--pixel",
+        "0,0",
+        "--width",
+        "64",
+        "--height",
+        "32",
+        "--size",
+        "320x200",
+        "--side-by-side",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let png = image_size(&out);
+    assert_eq!(png, (400 + 320, 200));
+}
+
+/// The width and height a PNG's header gives.
+fn image_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (word(16), word(20))
+}
