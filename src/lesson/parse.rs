@@ -203,6 +203,48 @@ fn split_key(line: &str) -> Option<(&str, &str)> {
         .then_some((key, value.trim()))
 }
 
+/// A line where a step's settings end that looks like a setting written wrongly, so that it
+/// would silently become narration: the setting it looks like, and the error. Either a key
+/// before `:` (or `=`, or a full-width colon) that is a setting's name in another case, with
+/// `-` or a space for `_`, with a letter that is not ASCII, or a likely typo of one
+/// (`max-depth: 0`, `Pixel: 1, 1`, `max_dépth: 0`, `max_depth=0`); or a setting's exact
+/// name followed by a value without the colon (`max_depth 0`, `pixel 320, 240`). A line of
+/// narration right after the settings is not mistaken for one unless it starts like that.
+fn mistyped_setting(line: &str) -> Option<(&'static str, String)> {
+    let normal = |key: &str| -> String {
+        key.trim()
+            .chars()
+            .filter_map(|c| match c {
+                '-' | ' ' | '_' => Some('_'),
+                c if c.is_ascii_alphabetic() => Some(c.to_ascii_lowercase()),
+                _ => None,
+            })
+            .collect()
+    };
+    let keys = KEYS.iter().copied();
+    if let Some(at) = line.find([':', '：', '=']) {
+        let written = line[..at].trim();
+        if written.is_empty() || written.chars().count() > 24 || written.split_whitespace().count() > 3 {
+            return None;
+        }
+        let (distance, meant) = crate::limits::likely_typo(&normal(written), keys)?;
+        let sep = line[at..].chars().next().unwrap_or(':');
+        let why = if distance == 0 && sep == ':' && written.chars().any(|c| c.is_ascii_uppercase()) {
+            "setting keys are lower-case".to_owned()
+        } else if distance == 0 && sep != ':' {
+            format!("a setting is written `key: value`, with a colon, not `{sep}`")
+        } else {
+            format!("it looks like the setting `{meant}`")
+        };
+        return Some((meant, format!("`{}`: {why}: write `{meant}:`", crate::limits::escaped(written))));
+    }
+    let (first, rest) = line.trim().split_once(char::is_whitespace)?;
+    let meant = KEYS.iter().copied().find(|k| *k == first)?;
+    let rest = rest.trim();
+    let value_like = !rest.contains(' ') || rest.chars().all(|c| c.is_ascii_digit() || ", .-".contains(c));
+    value_like.then(|| (meant, format!("`{first} {rest}`: a setting needs a colon: write `{meant}: {rest}`")))
+}
+
 /// The lines as narration text, without leading and trailing blank lines.
 fn text_of(lines: &[(usize, &str)]) -> Text {
     let start = lines.iter().position(|(_, l)| !l.trim().is_empty()).unwrap_or(lines.len());
@@ -231,16 +273,11 @@ fn parse_step(
     let mut given = Given::default();
     while let Some(&(n, line)) = lines.get(i) {
         let Some((key, value)) = split_key(line) else {
-            // `Pixel: 1, 1` would silently be narration: keys are lower-case.
-            if let Some(key) = line.split_once(':').map(|(k, _)| k.trim())
-                && KEYS.contains(&key.to_ascii_lowercase().as_str())
-            {
-                errors.push(err(
-                    n,
-                    format!("`{key}`: setting keys are lower-case: write `{}:`", key.to_ascii_lowercase()),
-                ));
+            // `Pixel: 1, 1` or `max-depth: 0` would silently be narration.
+            if let Some((meant, what)) = mistyped_setting(line) {
+                errors.push(err(n, what));
                 // Given, if misspelt: no second error that the step lacks it.
-                let _ = given.once(&key.to_ascii_lowercase(), n);
+                let _ = given.once(meant, n);
             }
             break;
         };

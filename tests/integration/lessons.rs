@@ -105,6 +105,35 @@ fn parse_errors_name_the_line() {
             "`Pixel`: setting keys are lower-case: write `pixel:`",
         ),
         ("---\nTitle: T\nscene: x\n---\n## S\npixel: 1, 1\n", 2, "keys are lower-case: write `title:`"),
+        // Settings written nearly right would be narration: each is an error at its line.
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax-depth: 0\n",
+            7,
+            "looks like the setting `max_depth`",
+        ),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax depth: 0\n",
+            7,
+            "looks like the setting `max_depth`",
+        ),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_dépth: 0\n",
+            7,
+            "looks like the setting `max_depth`",
+        ),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nshów: start\n",
+            7,
+            "looks like the setting `show`",
+        ),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_depth=0\n", 7, "with a colon, not `=`"),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_depth：0\n", 7, "with a colon, not `：`"),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nmax_depth 0\n",
+            7,
+            "needs a colon: write `max_depth: 0`",
+        ),
+        ("---\ntitle: T\nscene: x\n---\n## S\npixél: 1, 1\n", 6, "looks like the setting `pixel`"),
         (
             "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nwidth: 99999999999999999999\n",
             7,
@@ -117,6 +146,17 @@ fn parse_errors_name_the_line() {
         assert_eq!(e.line, *line, "{src:?}: {e}");
         assert!(e.to_string().starts_with(&format!("lessons/bad.md:{line}: ")), "{e}");
         assert!(e.what.contains(what), "{src:?}: {e}");
+    }
+}
+
+#[test]
+fn narration_right_after_the_settings_is_not_taken_for_a_mistyped_setting() {
+    for line in
+        ["Hello world: this is narration.", "Spp matters here.", "The pixel shows it.", "Note: look left."]
+    {
+        let src = format!("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n{line}\n");
+        let lesson = Lesson::from_str(&src, "lessons/ok.md").unwrap_or_else(|e| panic!("{line}: {e}"));
+        assert_eq!(lesson.steps[0].narration, [(7, line.to_owned())], "{line}");
     }
 }
 
