@@ -7,6 +7,8 @@ use crate::raytree::Event;
 
 /// The grey of a line that is not a ray (the legend's swatch too).
 pub(super) const NOT_CAST: [u8; 4] = [120, 120, 130, 170];
+/// The dots of that line (the legend draws its swatch alike).
+pub(super) const NOT_CAST_DASH: &[f32] = &[2.0, 5.0];
 
 /// Draws each light-behind decision the step has reached.
 pub(super) struct Behind;
@@ -28,7 +30,7 @@ impl Layer for Behind {
             if !(length.is_finite() && length > 1.0) {
                 continue;
             }
-            ctx.canvas.line(from, to, NOT_CAST, 1.2, Some(&[2.0, 5.0]));
+            ctx.canvas.line(from, to, NOT_CAST, 1.2, Some(NOT_CAST_DASH));
             // A small cross a little way along: this ray is not cast.
             let along = (to - from) / length;
             let mark = from + along * length.min(36.0);

@@ -2,11 +2,12 @@
 //! where they hide least of the drawing.
 
 use super::LegendMode;
-use super::behind::NOT_CAST;
+use super::behind::{NOT_CAST, NOT_CAST_DASH};
 use super::canvas::{Canvas, Rgba, TextBox};
 use super::draw::{BLOCKED, FAINT, INK, kind_color};
 use super::frame::Frame;
 use super::plane::CrossSection;
+use super::rays::{BLOCKED_DASH, OFF_PLANE_DASH, SHADOW_DASH};
 use super::structure::STRUCTURE;
 use crate::geometry::RayKind;
 use crate::raytree::RayTree;
@@ -67,8 +68,9 @@ pub(super) struct Keep<'a> {
     pub outlines: &'a [DVec2],
 }
 
-/// One entry of the legend: a line swatch (if any) and its words.
-type Item = (Option<Rgba>, String);
+/// One entry of the legend: a line swatch (if any: its colour, and its dashes as the rays
+/// of its kind are drawn) and its words.
+type Item = (Option<(Rgba, Option<&'static [f32]>)>, String);
 
 /// The legend's rows, measured (and cut short to fit a narrow view).
 pub(super) struct Legend {
@@ -110,21 +112,27 @@ impl Legend {
             LegendMode::Full => {
                 let mut lines: Vec<Item> = vec![
                     (None, head),
-                    (Some(kind_color(RayKind::Primary)), "primary ray".into()),
-                    (Some(kind_color(RayKind::Shadow)), "shadow ray, reaches the light".into()),
-                    (Some(BLOCKED), "shadow ray, blocked".into()),
-                    (Some(kind_color(RayKind::Reflected)), "reflected ray".into()),
-                    (Some(kind_color(RayKind::Refracted)), "refracted ray".into()),
-                    (Some(FAINT), "dashed: projection of a ray leaving the plane".into()),
+                    (Some((kind_color(RayKind::Primary), None)), "primary ray".into()),
+                    (
+                        Some((kind_color(RayKind::Shadow), Some(SHADOW_DASH))),
+                        "shadow ray (dashed), reaches the light".into(),
+                    ),
+                    (Some((BLOCKED, Some(BLOCKED_DASH))), "shadow ray, blocked (dotted)".into()),
+                    (Some((kind_color(RayKind::Reflected), None)), "reflected ray".into()),
+                    (Some((kind_color(RayKind::Refracted), None)), "refracted ray".into()),
+                    (
+                        Some((FAINT, Some(OFF_PLANE_DASH))),
+                        "long dashes: projection of a ray leaving the plane".into(),
+                    ),
                 ];
                 if tree.events.iter().any(|e| e.light_behind().is_some()) {
                     lines.push((
-                        Some(NOT_CAST),
+                        Some((NOT_CAST, Some(NOT_CAST_DASH))),
                         "dotted, crossed: light behind the surface, no shadow ray".into(),
                     ));
                 }
                 if let Some(words) = structure {
-                    lines.push((Some(STRUCTURE), words.to_owned()));
+                    lines.push((Some((STRUCTURE, None)), words.to_owned()));
                 }
                 lines.push((None, format!("plane: {}", plane.reason)));
                 if !missed.is_empty() {
@@ -155,17 +163,20 @@ impl Legend {
                     (RayKind::Refracted, "refracted"),
                 ] {
                     if drawn(kind) {
-                        items.push((Some(kind_color(kind)), word.into()));
+                        items.push((
+                            Some((kind_color(kind), (kind == RayKind::Shadow).then_some(SHADOW_DASH))),
+                            word.into(),
+                        ));
                     }
                     if kind == RayKind::Shadow && blocked {
-                        items.push((Some(BLOCKED), "blocked".into()));
+                        items.push((Some((BLOCKED, Some(BLOCKED_DASH))), "blocked".into()));
                     }
                 }
                 if behind {
-                    items.push((Some(NOT_CAST), "light behind".into()));
+                    items.push((Some((NOT_CAST, Some(NOT_CAST_DASH))), "light behind".into()));
                 }
                 if structure.is_some() {
-                    items.push((Some(STRUCTURE), "boxes visited".into()));
+                    items.push((Some((STRUCTURE, None)), "boxes visited".into()));
                 }
                 // Packed into rows no wider than the view.
                 let mut rows: Vec<Vec<Item>> = vec![Vec::new()];
@@ -220,14 +231,14 @@ impl Legend {
             let y = y0 + 6.0 + line_h * i as f32;
             let mut x = x0 + 8.0;
             for (color, text) in row {
-                if let Some(col) = color {
+                if let Some((col, dash)) = color {
                     let mid = f64::from(y + line_h / 2.0);
                     c.line(
                         DVec2::new(f64::from(x), mid),
                         DVec2::new(f64::from(x + 22.0), mid),
                         *col,
                         3.0,
-                        None,
+                        *dash,
                     );
                     x += SWATCH;
                 }

@@ -11,6 +11,13 @@ use crate::geometry::RayKind;
 use crate::raytree::RayRecord;
 use glam::{DVec2, DVec3};
 
+/// The dashes of a shadow ray that reaches its light (the legend draws its swatch alike).
+pub(super) const SHADOW_DASH: &[f32] = &[7.0, 4.0];
+/// The dots of a blocked shadow ray.
+pub(super) const BLOCKED_DASH: &[f32] = &[3.0, 4.0];
+/// The long dashes of a ray drawn as its projection because it leaves the plane.
+pub(super) const OFF_PLANE_DASH: &[f32] = &[10.0, 5.0];
+
 /// The halo of the ray being worked on at this step.
 const HIGHLIGHT: Rgba = [255, 214, 64, 170];
 /// The halo of the ray selected in the app.
@@ -70,9 +77,9 @@ fn draw_ray(ctx: &mut Context<'_>, r: &RayRecord, noted_lights: &mut Vec<usize>)
         c.line(start, end, HIGHLIGHT, width + 8.0, None);
     }
     let dash: Option<&[f32]> = match (blocked, leaves, r.kind) {
-        (true, _, _) => Some(&[3.0, 4.0]),
-        (_, true, _) => Some(&[10.0, 5.0]),
-        (_, _, RayKind::Shadow) => Some(&[7.0, 4.0]),
+        (true, _, _) => Some(BLOCKED_DASH),
+        (_, true, _) => Some(OFF_PLANE_DASH),
+        (_, _, RayKind::Shadow) => Some(SHADOW_DASH),
         _ => None,
     };
     if dash.is_some() || !resolved {
