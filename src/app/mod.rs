@@ -26,7 +26,9 @@ pub enum AppError {
          Everything it shows is available from the command line:\n  \
          rayscope render [SCENE] -o out.png\n  \
          rayscope trace [SCENE] --pixel X,Y\n  \
-         rayscope diagram [SCENE] --pixel X,Y -o diagram.png"
+         rayscope diagram [SCENE] --pixel X,Y -o diagram.png\n  \
+         rayscope lesson LESSON                 (a lesson's steps, resolved, as text)\n  \
+         rayscope lesson LESSON --export DIR    (its slides and a deck, DIR/index.html)"
     )]
     NoDisplay,
     /// The windowing system refused.

@@ -427,14 +427,17 @@ fn acceleration(scenes: &[Scene], runs: usize, pool: &rayon::ThreadPool, status:
         status.bar.finish_and_clear();
         outln!("")?;
         outln!(
-            "every object (at WxH): the plain loop is timed on a smaller image of the same view, so that it"
+            "every object (at WxH): the plain loop is timed on a smaller image of the same view, so that a run"
         )?;
-        outln!("takes seconds, not minutes; its rays per second barely depend on the image size.")?;
+        outln!(
+            "takes tens of seconds rather than many minutes; its rays per second barely depend on the image size."
+        )?;
     }
     Ok(())
 }
 
-/// The object tests one timed run of the plain loop may take: a few seconds.
+/// The object tests one timed run of the plain loop may take (tens of seconds for a scene
+/// of glass, whose secondary rays are not counted here).
 const PLAIN_LOOP_TESTS: f64 = 4e8;
 
 /// The image size at which a scene's plain loop is timed: its own, or a smaller one of the
