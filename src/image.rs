@@ -239,7 +239,7 @@ impl Image {
     /// the file whole or not at all (see [`crate::output`]).
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), ImageError> {
         let path = path.as_ref();
-        let error = |message: String| ImageError::Write { path: path.display().to_string(), message };
+        let error = |message: String| ImageError::Write { path: crate::limits::shown_path(path), message };
         self.check_encodable().map_err(|e| error(encode_message(e)))?;
         crate::output::write_file(path, |w| self.write_png(w).map_err(ImageError::into_io)).map_err(|e| {
             match e {

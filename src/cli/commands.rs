@@ -82,7 +82,11 @@ impl Inputs {
     fn target(&self, output: &Path) -> Result<Target> {
         let target = self.pattern_target(output)?;
         if let Target::File(path) = &target {
-            anyhow::ensure!(!path.is_dir(), "-o {}: it is a folder; give the name of a file", path.display());
+            anyhow::ensure!(
+                !path.is_dir(),
+                "-o {}: it is a folder; give the name of a file",
+                rayscope::limits::shown_path(path)
+            );
             rayscope::output::check_destination(path)?;
         }
         Ok(target)
@@ -114,7 +118,7 @@ impl Inputs {
             anyhow::ensure!(
                 rayscope::output::holds_png_or_nothing(path),
                 "refusing to replace {}: it is not a PNG image; remove it first or choose another name",
-                path.display()
+                rayscope::limits::shown_path(path)
             );
         }
         if let Target::File(path) = &target {
@@ -157,7 +161,7 @@ impl Inputs {
             {
                 anyhow::bail!(
                     "refusing to write {}: it is the {what} this run reads (choose another output folder)",
-                    folder.join(inside).display()
+                    rayscope::limits::shown_path(&folder.join(inside))
                 );
             }
         }
@@ -291,7 +295,7 @@ pub fn trace(
         }
     })?;
     if let Target::File(path) = &target {
-        note!("wrote {}", path.display());
+        note!("wrote {}", rayscope::limits::shown_path(path));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -306,7 +310,7 @@ fn refuse_to_replace_with_trace(path: &Path) -> Result<()> {
     let file = std::fs::File::open(path).map_err(|e| {
         anyhow::anyhow!(
             "refusing to replace {}: it cannot be read to see whether it is a trace ({}); remove it first or choose another name",
-            path.display(),
+            rayscope::limits::shown_path(path),
             rayscope::limits::io_words(&e)
         )
     })?;
@@ -314,7 +318,7 @@ fn refuse_to_replace_with_trace(path: &Path) -> Result<()> {
     anyhow::ensure!(
         empty || rayscope::raytree::PixelTrace::is_written_trace(file),
         "refusing to replace {}: it is not a trace that rayscope wrote (text or JSON); remove it first or choose another name",
-        path.display()
+        rayscope::limits::shown_path(path)
     );
     Ok(())
 }
@@ -393,7 +397,7 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
         let pixmap = draw_one(&options)?;
         emit(&target, |w| w.write_all(&png_bytes(&pixmap)?))?;
         if let Target::File(path) = &target {
-            note!("wrote {}", path.display());
+            note!("wrote {}", rayscope::limits::shown_path(path));
         }
         return Ok(ExitCode::SUCCESS);
     }

@@ -13,9 +13,9 @@ fn files_of(target: &Path) -> Result<Vec<PathBuf>> {
     } else if target.is_file() {
         Ok(vec![target.to_owned()])
     } else if let Some(why) = rayscope::scene::not_a_readable_file(target) {
-        anyhow::bail!("{}: not a lesson file or folder: it is {why}", target.display())
+        anyhow::bail!("{}: not a lesson file or folder: it is {why}", rayscope::limits::shown_path(target))
     } else {
-        anyhow::bail!("{}: no such lesson file or folder", target.display())
+        anyhow::bail!("{}: no such lesson file or folder", rayscope::limits::shown_path(target))
     }
 }
 
@@ -41,7 +41,7 @@ pub fn list(target: &Path) -> Result<ExitCode> {
         }
     }
     if files.is_empty() {
-        note!("{}: no lessons (files named NN-topic.md)", target.display());
+        note!("{}: no lessons (files named NN-topic.md)", rayscope::limits::shown_path(target));
     }
     Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
@@ -52,7 +52,10 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
     if files.is_empty() {
         // Checking nothing must not pass: a script that runs this in CI would never notice
         // a mistyped folder.
-        note!("error: {}: no lessons to check (files named NN-topic.md)", target.display());
+        note!(
+            "error: {}: no lessons to check (files named NN-topic.md)",
+            rayscope::limits::shown_path(target)
+        );
         return Ok(ExitCode::FAILURE);
     }
     let (mut steps, mut problems, mut failing) = (0, 0, 0);
@@ -105,13 +108,16 @@ pub fn find(name: &Path) -> Result<PathBuf> {
         return Ok(name.to_owned());
     }
     if name.exists() && !name.is_dir() {
-        anyhow::bail!("{}: not a lesson file (it is a device, pipe or socket)", name.display());
+        anyhow::bail!(
+            "{}: not a lesson file (it is a device, pipe or socket)",
+            rayscope::limits::shown_path(name)
+        );
     }
     if name.is_dir() && !lessons_in(name).is_empty() {
         anyhow::bail!(
             "{}: a folder of lessons, not one lesson; `rayscope lesson --list {0}` lists them and \
              `rayscope lesson --check {0}` checks them",
-            name.display()
+            rayscope::limits::shown_path(name)
         );
     }
     let dir = Path::new("lessons");
@@ -130,18 +136,18 @@ pub fn find(name: &Path) -> Result<PathBuf> {
         [] if !dir.is_dir() => anyhow::bail!(
             "{}: no such lesson: it is not a file, and there is no {}/ folder here to look the \
              name up in (run from the folder that holds lessons/, or give the lesson's path)",
-            name.display(),
-            dir.display()
+            rayscope::limits::shown_path(name),
+            rayscope::limits::shown_path(dir)
         ),
         [] => anyhow::bail!(
             "{}: no such lesson (not a file, and no lesson in {}/ is named so; see `rayscope lesson --list`)",
-            name.display(),
-            dir.display()
+            rayscope::limits::shown_path(name),
+            rayscope::limits::shown_path(dir)
         ),
         many => anyhow::bail!(
             "{}: several lessons match: {}",
-            name.display(),
-            many.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+            rayscope::limits::shown_path(name),
+            many.iter().map(|p| rayscope::limits::shown_path(p)).collect::<Vec<_>>().join(", ")
         ),
     }
 }
@@ -162,8 +168,8 @@ pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> 
     note!(
         "wrote {} ({}) and {} in {:.1} s",
         rayscope::limits::counted(exported.slides.len() as u64, "slide"),
-        dir.join("step-NN.png").display(),
-        exported.index.display(),
+        rayscope::limits::shown_path(&dir.join("step-NN.png")),
+        rayscope::limits::shown_path(&exported.index),
         started.elapsed().as_secs_f64()
     );
     if let Some(kept) = &exported.kept {
@@ -186,7 +192,7 @@ pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
         outln!(
             "\n## {}\n[{}, pixel {},{}, sample {}, step {} of {}, {}; {}]",
             step.title,
-            step.scene_path.display(),
+            rayscope::limits::shown_path(&step.scene_path),
             step.pixel.0,
             step.pixel.1,
             step.sample,

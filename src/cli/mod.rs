@@ -78,9 +78,13 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
     anyhow::ensure!(
         matches!(ext.as_deref(), Some("png" | "svg")),
         "--chart {}: the name must end in .png or .svg (the format is chosen by it)",
-        path.display()
+        rayscope::limits::shown_path(path)
     );
-    anyhow::ensure!(!path.is_dir(), "--chart {}: it is a folder; give the name of a file", path.display());
+    anyhow::ensure!(
+        !path.is_dir(),
+        "--chart {}: it is a folder; give the name of a file",
+        rayscope::limits::shown_path(path)
+    );
     rayscope::output::check_destination(path)?;
     rayscope::output::check_replaceable(path)?;
     // Each scene's own inputs too (its environment image, its meshes), so the scenes are
@@ -261,7 +265,7 @@ pub fn run() -> Result<ExitCode> {
                     let points = clouds::measure(&kinds, max, runs, &pool)?;
                     if let Some(path) = chart {
                         clouds::chart(&points, &path)?;
-                        io::note!("wrote {}", path.display());
+                        io::note!("wrote {}", rayscope::limits::shown_path(&path));
                     }
                 }
                 return Ok(code);

@@ -93,16 +93,16 @@ pub fn make_folder(out: &Path, subfolder: &str) -> Result<rayscope::output::Made
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
         "-o {}: it is a file; study writes its results into a folder (give a folder's path)",
-        out.display()
+        rayscope::limits::shown_path(out)
     );
     let dir = out.join(subfolder);
     anyhow::ensure!(
         !dir.exists() || dir.is_dir(),
         "cannot use {}: study keeps a folder of that name there, and it is a file",
-        dir.display()
+        rayscope::limits::shown_path(&dir)
     );
     rayscope::output::MadeFolders::make(&dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))
+        .with_context(|| format!("cannot create the folder {}", rayscope::limits::shown_path(&dir)))
 }
 
 /// Runs the study.
@@ -192,14 +192,14 @@ pub fn run(req: &Request<'_>) -> Result<ExitCode> {
     note!(
         "wrote study.csv, study.json, chart.png, chart.svg and {} error images to {}",
         measured.len(),
-        req.out.display()
+        rayscope::limits::shown_path(req.out)
     );
     let stale = stale_error_images(req.out, &written);
     if !stale.is_empty() {
         note!(
             "note: {} also holds {} of an earlier study that this one does not describe ({}); \
              they are left as they were",
-            req.out.display(),
+            rayscope::limits::shown_path(req.out),
             rayscope::limits::counted(stale.len() as u64, "error image"),
             rayscope::limits::fmt_names(stale.iter().map(String::as_str))
         );
@@ -230,7 +230,7 @@ fn cached_reference(req: &Request<'_>) -> Result<Reference> {
     if let Ok(bytes) = std::fs::read(&path)
         && let Some(image) = decode(&bytes, w, h)
     {
-        note!("reference: {} spp, from {}", req.reference_spp, path.display());
+        note!("reference: {} spp, from {}", req.reference_spp, rayscope::limits::shown_path(&path));
         return Ok(Reference { image, spp: req.reference_spp, sampler });
     }
     note!("reference: rendering {} spp ({}) at {w}x{h}", req.reference_spp, sampler.name());
@@ -487,7 +487,7 @@ pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     }
     note!(
         "wrote stability.csv, stability.json, stability.png/svg, grazing.png/svg and images/ to {}",
-        out.display()
+        rayscope::limits::shown_path(out)
     );
     Ok(ExitCode::SUCCESS)
 }

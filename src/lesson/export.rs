@@ -23,7 +23,7 @@ pub enum ExportError {
     #[error(transparent)]
     Lesson(#[from] LessonError),
     /// Rendering a step's scene failed.
-    #[error("{}:{line}: step {step} `{title}`: {cause}", file.display())]
+    #[error("{}:{line}: step {step} `{title}`: {cause}", crate::limits::shown_path(file))]
     Render {
         /// The lesson file.
         file: PathBuf,
@@ -37,7 +37,7 @@ pub enum ExportError {
         cause: ImageError,
     },
     /// Drawing a step's slide failed.
-    #[error("{}:{line}: step {step} `{title}`: {cause}", file.display())]
+    #[error("{}:{line}: step {step} `{title}`: {cause}", crate::limits::shown_path(file))]
     Slide {
         /// The lesson file.
         file: PathBuf,
@@ -51,7 +51,7 @@ pub enum ExportError {
         cause: SlideError,
     },
     /// The output folder cannot be made or is a file.
-    #[error("cannot export to {}: {}", path.display(), crate::limits::io_words(cause))]
+    #[error("cannot export to {}: {}", crate::limits::shown_path(path), crate::limits::io_words(cause))]
     Folder {
         /// The folder asked for.
         path: PathBuf,
@@ -85,7 +85,7 @@ impl Renders {
     fn get(&mut self, step: &ResolvedStep) -> Result<Arc<Image>, ImageError> {
         let key = format!(
             "{}|{}|{:?}|{}|{:?}|{:?}",
-            step.scene_path.display(),
+            crate::limits::shown_path(&step.scene_path),
             step.max_depth,
             step.size,
             step.samples_per_pixel,

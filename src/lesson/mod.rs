@@ -376,9 +376,10 @@ impl Lesson {
             if let Some((p, why)) =
                 candidates.iter().find_map(|p| crate::scene::not_a_readable_file(p).map(|w| (p, w)))
             {
-                return self.err(name.line, format!("scene `{n}`: {} is {why}", p.display()));
+                return self
+                    .err(name.line, format!("scene `{n}`: {} is {why}", crate::limits::shown_path(p)));
             }
-            let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
+            let tried: Vec<String> = candidates.iter().map(|p| crate::limits::shown_path(p)).collect();
             self.err(name.line, format!("scene `{n}`: no such file (looked for {})", tried.join(" and ")))
         })
     }

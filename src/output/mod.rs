@@ -34,7 +34,7 @@ use temporaries::{Temporaries, create_temp, create_temp_in, discard, put_in_plac
 pub enum OutputError {
     /// Creating, writing or renaming the file failed. (The cause is part of the message,
     /// not a separate `source`, so that error chains do not print it twice.)
-    #[error("cannot write {}: {}", path.display(), crate::limits::io_words(cause))]
+    #[error("cannot write {}: {}", crate::limits::shown_path(path), crate::limits::io_words(cause))]
     Write {
         /// The file asked for.
         path: PathBuf,
@@ -42,7 +42,7 @@ pub enum OutputError {
         cause: io::Error,
     },
     /// The output is one of the run's inputs.
-    #[error("refusing to write {}: it is the {what} this run reads", path.display())]
+    #[error("refusing to write {}: it is the {what} this run reads", crate::limits::shown_path(path))]
     WouldOverwriteInput {
         /// The output asked for.
         path: PathBuf,
@@ -72,7 +72,7 @@ impl Target {
     pub fn display(&self) -> String {
         match self {
             Target::Stdout => "standard output".into(),
-            Target::File(p) => p.display().to_string(),
+            Target::File(p) => crate::limits::shown_path(p),
         }
     }
 }
@@ -119,7 +119,7 @@ impl<W: Write> Write for Watched<W> {
 
 /// Where the symbolic link `path` points, as messages show it (`?` if it cannot be read).
 pub(crate) fn link_target(path: &Path) -> String {
-    std::fs::read_link(path).map_or_else(|_| "?".into(), |t| t.display().to_string())
+    std::fs::read_link(path).map_or_else(|_| "?".into(), |t| crate::limits::shown_path(&t))
 }
 
 /// The folder `path` is in (`.` for a bare name): where its temporary file is made.
@@ -172,7 +172,7 @@ pub fn check_destination(path: &Path) -> Result<(), OutputError> {
     let dir = folder_of(path);
     if !dir.is_dir() {
         let what = if dir.exists() { "is not a folder" } else { "does not exist" };
-        return Err(fail(io::Error::other(format!("its folder {} {what}", dir.display()))));
+        return Err(fail(io::Error::other(format!("its folder {} {what}", crate::limits::shown_path(dir)))));
     }
     destination(path).map(|_| ()).map_err(fail)
 }
@@ -392,7 +392,7 @@ pub fn kept_step_note(path: &Path) -> String {
     format!(
         "note: {} was left as it was: it is not a step or slide this version of rayscope wrote \
          (a file of your own, or an older rayscope's); any that follow it were not removed either",
-        path.display()
+        crate::limits::shown_path(path)
     )
 }
 

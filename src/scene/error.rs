@@ -86,7 +86,7 @@ pub enum SceneError {
     ///
     /// The message includes the cause, which is therefore not also given as the error's
     /// `source()` (a report that prints the chain would say it twice).
-    #[error("cannot read scene file {}: {}", path.display(), crate::limits::io_words(cause))]
+    #[error("cannot read scene file {}: {}", crate::limits::shown_path(path), crate::limits::io_words(cause))]
     Io {
         /// The file.
         path: PathBuf,

@@ -1162,3 +1162,25 @@ fn image_size(path: &Path) -> (u32, u32) {
     let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
     (word(16), word(20))
 }
+
+#[test]
+fn output_paths_and_lesson_names_are_printed_with_control_characters_escaped() {
+    let dir = temp_dir("escaped-names");
+    // A folder that does not exist: the error names it.
+    let missing = dir.join("no\u{1b}[2Jdir").join("x.png");
+    let o = run(&["render", &shadows(), "--width", "16", "-o", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    // A file that is written: the note names it.
+    let written = dir.join("a\u{1b}[31mb\u{202e}.png");
+    let o2 = run(&["render", &shadows(), "--width", "16", "-o", written.to_str().unwrap()]);
+    assert!(o2.status.success(), "{}", text(&o2));
+    assert!(written.is_file());
+    // A lesson that does not exist.
+    let o3 = run(&["lesson", "nonexist\u{1b}[2J"]);
+    assert_eq!(o3.status.code(), Some(1), "{}", text(&o3));
+    for (o, raw) in [(&o, "no\u{1b}[2Jdir"), (&o2, "a\u{1b}[31mb"), (&o3, "nonexist\u{1b}")] {
+        let t = text(o);
+        assert!(!t.contains('\u{1b}') && !t.contains('\u{202e}'), "raw control characters: {t:?}");
+        assert!(t.contains("\\u{1b}"), "{raw:?} not shown escaped: {t}");
+    }
+}

@@ -413,7 +413,7 @@ impl RayscopeUi {
         let rendered =
             crate::render::try_render_with(&self.state.scene, || crate::tracer::NoObserver, &|| {});
         self.status = Some(match rendered.and_then(|r| r.image.save_png(&path)) {
-            Ok(()) => format!("saved {}", path.display()),
+            Ok(()) => format!("saved {}", crate::limits::shown_path(&path)),
             Err(e) => e.to_string(),
         });
     }
@@ -438,7 +438,7 @@ impl RayscopeUi {
                 .map_err(|e| e.to_string())
                 .and_then(|pixmap| {
                     let png = crate::image::encode_pixmap_png(&pixmap)
-                        .map_err(|e| format!("cannot encode {}: {e}", path.display()))?;
+                        .map_err(|e| format!("cannot encode {}: {e}", crate::limits::shown_path(&path)))?;
                     staged.stage(&path, |w| w.write_all(&png)).map_err(|e| e.to_string())
                 });
             if let Err(message) = written {
@@ -451,7 +451,7 @@ impl RayscopeUi {
             Ok(()) => format!(
                 "saved {} to {}",
                 crate::limits::counted(written as u64, "diagram step"),
-                dir.display()
+                crate::limits::shown_path(&dir)
             ),
             Err(e) => e.to_string(),
         });

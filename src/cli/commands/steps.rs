@@ -31,7 +31,7 @@ pub(super) fn write_all(
     if !names_folder && !png && output.extension().is_some() {
         note!(
             "note: {} does not end in .png; the steps are named after it, as {}-NNN.png",
-            output.display(),
+            rayscope::limits::shown_path(output),
             output.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned())
         );
     }
@@ -48,7 +48,7 @@ pub(super) fn write_all(
     // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
     // names the set will take are checked, before any step is drawn.
     let made = rayscope::output::MadeFolders::make(&dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+        .with_context(|| format!("cannot create the folder {}", rayscope::limits::shown_path(&dir)))?;
     rayscope::output::check_destination(&step_path(0))?;
     if gif {
         rayscope::output::check_destination(&gif_path)?;
@@ -92,7 +92,9 @@ pub(super) fn write_all(
         let path = step_path(step);
         staged.stage(&path, |w| w.write_all(&png_bytes(&pixmap)?))?;
         if gif {
-            frames.push(&pixmap).with_context(|| format!("cannot make the GIF {}", gif_path.display()))?;
+            frames.push(&pixmap).with_context(|| {
+                format!("cannot make the GIF {}", rayscope::limits::shown_path(&gif_path))
+            })?;
         }
     }
     if gif {
@@ -105,14 +107,14 @@ pub(super) fn write_all(
     if let (_, Some(kept)) = rayscope::output::remove_stale_steps(step_path, count, &inputs.files) {
         note!("{}", rayscope::output::kept_step_note(&kept));
     }
-    note!("wrote {count} steps to {}", dir.join(format!("{stem}-NNN.png")).display());
+    note!("wrote {count} steps to {}", rayscope::limits::shown_path(&dir.join(format!("{stem}-NNN.png"))));
     if gif {
-        note!("wrote {}", gif_path.display());
+        note!("wrote {}", rayscope::limits::shown_path(&gif_path));
     } else if rayscope::output::holds_gif(&gif_path) {
         // Left as it is (it may be the only copy of an earlier tree), but it is not of this set.
         note!(
             "note: {} is from an earlier run and does not show these steps; add --gif to redraw it, or remove it",
-            gif_path.display()
+            rayscope::limits::shown_path(&gif_path)
         );
     }
     Ok(ExitCode::SUCCESS)
