@@ -44,6 +44,10 @@ impl GifFrames {
         }
         let mut encoder = gif::Encoder::new(out, w, h, &[]).map_err(io::Error::other)?;
         encoder.set_repeat(gif::Repeat::Infinite).map_err(io::Error::other)?;
+        // The mark that lets a later run replace this file (and nothing else of that name).
+        encoder
+            .write_raw_extension(gif::Extension::Comment.into(), &[rayscope::output::GIF_COMMENT])
+            .map_err(io::Error::other)?;
         for frame in &self.frames {
             encoder.write_lzw_pre_encoded_frame(frame).map_err(io::Error::other)?;
         }

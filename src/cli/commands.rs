@@ -102,7 +102,7 @@ impl Inputs {
         Ok(target)
     }
 
-    /// [`Inputs::target`] for a PNG: an existing file there must be a PNG (or empty), so
+    /// [`Inputs::target`] for a PNG: an existing file there must be a PNG rayscope wrote (or empty), so
     /// that a slip of `-o` cannot replace a scene or a note with an image.
     fn png_target(&self, output: &Path) -> Result<Target> {
         let target = self.target(output)?;
@@ -112,14 +112,8 @@ impl Inputs {
             "-o -: refusing to write a PNG image to the terminal; redirect it to a file \
              (`> out.png`) or a program (`| display`), or give a file name with -o"
         );
-        if let Target::File(path) = &target
-            && path.is_file()
-        {
-            anyhow::ensure!(
-                rayscope::output::holds_png_or_nothing(path),
-                "refusing to replace {}: it is not a PNG image; remove it first or choose another name",
-                rayscope::limits::shown_path(path)
-            );
+        if let Target::File(path) = &target {
+            rayscope::output::check_replaceable_png(path)?;
         }
         if let Target::File(path) = &target {
             let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));

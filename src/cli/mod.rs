@@ -86,14 +86,15 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
         rayscope::limits::shown_path(path)
     );
     rayscope::output::check_destination(path)?;
-    rayscope::output::check_replaceable(path)?;
     // Each scene's own inputs too (its environment image, its meshes), so the scenes are
     // read here; a scene that cannot be read is named now rather than after the benchmark.
+    // An input is named as one before any other reason the file is kept.
     for scene_path in scenes {
         let scene = Scene::from_json_file(scene_path)?;
         commands::Inputs::of(Some(scene_path), &scene).refuse(path)?;
     }
-    commands::Inputs::of_files(scenes).refuse(path)
+    commands::Inputs::of_files(scenes).refuse(path)?;
+    Ok(rayscope::output::check_replaceable(path)?)
 }
 
 /// Loads the scene at `path`, or the built-in default, and applies the overrides.

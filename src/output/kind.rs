@@ -11,11 +11,25 @@ use super::OutputError;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(super) enum Kind {
     Empty,
-    Png,
-    Gif,
+    /// A PNG image, and whether rayscope wrote it.
+    Png(Made),
+    /// A GIF, and whether rayscope wrote it.
+    Gif(Made),
     /// Text (a trace, a table, SVG) or anything else, in the format its start shows.
     Text(TextFormat),
 }
+
+/// Who wrote an image: only one rayscope wrote (it carries rayscope's mark: the PNG text
+/// chunk [`PNG_SOFTWARE`](crate::image::PNG_SOFTWARE), the GIF comment [`GIF_COMMENT`]) is
+/// replaced by another, so that a picture of the user's own is never lost to a slip of `-o`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Made {
+    Rayscope,
+    Elsewhere,
+}
+
+/// The comment every GIF rayscope writes carries, as its mark.
+pub const GIF_COMMENT: &[u8] = b"rayscope";
 
 /// The format of a text file, from its start: enough to tell a note from a table.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,6 +53,23 @@ pub(super) enum TextFormat {
     Any,
 }
 
+/// The bytes of rayscope's PNG mark: its `tEXt` chunk's keyword and text.
+fn png_mark() -> Vec<u8> {
+    let (keyword, text) = crate::image::PNG_SOFTWARE;
+    [b"tEXt", keyword.as_bytes(), b"\0", text.as_bytes()].concat()
+}
+
+/// The bytes of rayscope's GIF mark: a comment extension holding [`GIF_COMMENT`].
+fn gif_mark() -> Vec<u8> {
+    [&[0x21, 0xfe, GIF_COMMENT.len() as u8][..], GIF_COMMENT].concat()
+}
+
+/// Whether an image's first bytes hold rayscope's `mark` (each writer puts it right after
+/// the header, well within [`HEAD_BYTES`]).
+fn made(head: &[u8], mark: &[u8]) -> Made {
+    if head.windows(mark.len()).any(|w| w == mark) { Made::Rayscope } else { Made::Elsewhere }
+}
+
 /// How many bytes of a file its kind is read from.
 const HEAD_BYTES: u64 = 256;
 
@@ -54,8 +85,8 @@ impl Kind {
     pub(super) fn from_head(head: &[u8]) -> Kind {
         match head {
             [] => Kind::Empty,
-            [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n', ..] => Kind::Png,
-            [b'G', b'I', b'F', b'8', ..] => Kind::Gif,
+            [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n', ..] => Kind::Png(made(head, &png_mark())),
+            [b'G', b'I', b'F', b'8', ..] => Kind::Gif(made(head, &gif_mark())),
             _ => Kind::Text(TextFormat::of(head)),
         }
     }
@@ -71,6 +102,13 @@ impl Kind {
         if same {
             return Ok(());
         }
+        if matches!((old, new), (Kind::Png(_), Kind::Png(_)) | (Kind::Gif(_), Kind::Gif(_))) {
+            return Err(io::Error::other(format!(
+                "refusing to replace it: it holds {} (it lacks the mark rayscope puts in every image \
+                 it writes, so it may be a picture of your own); remove it first or choose another name",
+                old.words(new)
+            )));
+        }
         Err(io::Error::other(format!(
             "refusing to replace it: it holds {}, and this output is {}; remove it first or choose another name",
             old.words(new),
@@ -82,8 +120,10 @@ impl Kind {
     fn words(&self, other: &Kind) -> String {
         match (self, other) {
             (Kind::Empty, _) => "nothing".into(),
-            (Kind::Png, _) => "a PNG image".into(),
-            (Kind::Gif, _) => "a GIF".into(),
+            (Kind::Png(Made::Elsewhere), Kind::Png(_)) => "a PNG image that rayscope did not write".into(),
+            (Kind::Png(_), _) => "a PNG image".into(),
+            (Kind::Gif(Made::Elsewhere), Kind::Gif(_)) => "a GIF that rayscope did not write".into(),
+            (Kind::Gif(_), _) => "a GIF".into(),
             (Kind::Text(f), Kind::Text(_)) => f.words(),
             (Kind::Text(_), _) => "text or other data".into(),
         }
@@ -142,16 +182,10 @@ impl TextFormat {
     }
 }
 
-/// Whether the file at `path` is a PNG or empty: one a PNG output may replace.
-#[must_use]
-pub fn holds_png_or_nothing(path: &Path) -> bool {
-    matches!(Kind::of(path), Ok(Kind::Png | Kind::Empty))
-}
-
 /// Whether the file at `path` is a GIF (an animation an earlier `--all-steps --gif` wrote).
 #[must_use]
 pub fn holds_gif(path: &Path) -> bool {
-    matches!(Kind::of(path), Ok(Kind::Gif))
+    matches!(Kind::of(path), Ok(Kind::Gif(Made::Rayscope)))
 }
 
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty
@@ -202,13 +236,26 @@ pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
     }
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let new = match ext.as_deref() {
-        Some("png") => Kind::Png,
-        Some("gif") => Kind::Gif,
+        Some("png") => Kind::Png(Made::Rayscope),
+        Some("gif") => Kind::Gif(Made::Rayscope),
         Some("svg") => Kind::Text(TextFormat::Svg),
         _ => Kind::Text(TextFormat::Any),
     };
+    check_as(path, &new)
+}
+
+/// [`check_replaceable`] for a PNG image, whatever the name's extension.
+pub fn check_replaceable_png(path: &Path) -> Result<(), OutputError> {
+    check_as(path, &Kind::Png(Made::Rayscope))
+}
+
+/// Refuses an existing file at `path` that an output of kind `new` may not replace.
+fn check_as(path: &Path, new: &Kind) -> Result<(), OutputError> {
+    if !path.is_file() {
+        return Ok(());
+    }
     Kind::of(path)
-        .and_then(|old| Kind::may_replace(&old, &new))
+        .and_then(|old| Kind::may_replace(&old, new))
         .map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
 }
 
@@ -219,7 +266,11 @@ pub fn check_replaceable_by(path: &Path, start: &[u8]) -> Result<(), OutputError
     if !path.is_file() {
         return Ok(());
     }
-    Kind::of(path)
-        .and_then(|old| Kind::may_replace(&old, &Kind::from_head(start)))
-        .map_err(|cause| OutputError::Write { path: path.to_owned(), cause })
+    // An image rayscope writes carries its mark, whatever `start` shows of it.
+    let new = match Kind::from_head(start) {
+        Kind::Png(_) => Kind::Png(Made::Rayscope),
+        Kind::Gif(_) => Kind::Gif(Made::Rayscope),
+        other => other,
+    };
+    check_as(path, &new)
 }

@@ -19,7 +19,7 @@
 mod kind;
 mod temporaries;
 
-pub use kind::{check_replaceable, check_replaceable_by, holds_gif, holds_png_or_nothing};
+pub use kind::{GIF_COMMENT, check_replaceable, check_replaceable_by, check_replaceable_png, holds_gif};
 pub use temporaries::{MadeFolders, remove_temporary_files, was_interrupted};
 
 use std::fs::OpenOptions;
@@ -375,8 +375,7 @@ pub fn remove_stale_steps(
     for n in first.. {
         let path = step(n);
         let is_png_file = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file())
-            && matches!(Kind::of(&path), Ok(Kind::Png))
-            && crate::image::is_rayscope_png(&path);
+            && matches!(Kind::of(&path), Ok(Kind::Png(kind::Made::Rayscope)));
         if !is_png_file || refuse_inputs(&path, inputs).is_err() || std::fs::remove_file(&path).is_err() {
             let there = std::fs::symlink_metadata(&path).is_ok();
             return (removed, there.then_some(path));

@@ -455,7 +455,7 @@ fn diagram_refuses_a_step_past_the_end_and_a_bad_size() {
         "--step",
         "9999",
         "-o",
-        "/tmp/x.png",
+        std::env::temp_dir().join(format!("rayscope-cli-{}-step.png", std::process::id())).to_str().unwrap(),
     ]);
     assert!(!o.status.success() && text(&o).contains("step 9999 does not exist"), "{}", text(&o));
     let o = rayscope(&["diagram", scene.to_str().unwrap(), "--pixel", "320,200", "--size", "10x10"]);

@@ -670,7 +670,7 @@ fn a_png_never_replaces_a_file_that_is_not_one() {
         let o = bin().args(&args).arg("-o").arg(&notes).output().unwrap();
         assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
         assert!(
-            text(&o).contains("it is not a PNG image; remove it first or choose another name"),
+            text(&o).contains("it holds text or other data, and this output is a PNG image; remove it first"),
             "{}",
             text(&o)
         );
@@ -1182,5 +1182,50 @@ fn output_paths_and_lesson_names_are_printed_with_control_characters_escaped() {
         let t = text(o);
         assert!(!t.contains('\u{1b}') && !t.contains('\u{202e}'), "raw control characters: {t:?}");
         assert!(t.contains("\\u{1b}"), "{raw:?} not shown escaped: {t}");
+    }
+}
+
+#[test]
+fn an_image_rayscope_did_not_write_is_never_replaced_and_one_it_wrote_is() {
+    let dir = temp_dir("foreign-images");
+    // A PNG of the user's own: the shipped environment map, which no rayscope wrote.
+    let photo = dir.join("photo.png");
+    std::fs::copy(scene_path("environment").with_extension("png"), &photo).unwrap();
+    let before = std::fs::read(&photo).unwrap();
+    let p = photo.to_str().unwrap();
+    for args in [
+        vec!["render", &shadows(), "--width", "16", "-o", p],
+        vec!["render", &shadows(), "--width", "16", "--heatmap", "tests", "-o", p],
+        vec!["diagram", &shadows(), "--pixel", "1,1", "-o", p],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains("a PNG image that rayscope did not write"), "{}", text(&o));
+        assert_eq!(std::fs::read(&photo).unwrap(), before, "{args:?}");
+    }
+    // A slide of an export, and a GIF beside the steps.
+    let deck = dir.join("deck");
+    std::fs::create_dir_all(&deck).unwrap();
+    std::fs::copy(&photo, deck.join("step-01.png")).unwrap();
+    let o = run(&["lesson", "01", "--export", deck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert_eq!(std::fs::read(deck.join("step-01.png")).unwrap(), before);
+    let steps = dir.join("steps");
+    std::fs::create_dir_all(&steps).unwrap();
+    std::fs::write(steps.join("d.gif"), b"GIF89a\x01\x00\x01\x00\x00\x00\x00;").unwrap();
+    let o = all_steps(&steps.join("d.png"), true);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("a GIF that rayscope did not write"), "{}", text(&o));
+    // What rayscope wrote carries its mark, and is replaced by the next run.
+    let own = dir.join("own.png");
+    for width in ["16", "24"] {
+        let o = run(&["render", &shadows(), "--width", width, "-o", own.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    assert_eq!(image_size(&own).0, 24);
+    std::fs::remove_file(steps.join("d.gif")).unwrap();
+    for _ in 0..2 {
+        let o = all_steps(&steps.join("d.png"), true);
+        assert!(o.status.success(), "{}", text(&o));
     }
 }
