@@ -290,6 +290,22 @@ pub fn trace(
     })?;
     if let Target::File(path) = &target {
         note!("wrote {}", rayscope::limits::shown_path(path));
+        // A name that promises an image, or the other format, would mislead whoever opens it.
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let what = if json { "a trace as JSON" } else { "a trace as text" };
+        let misleading = match ext.as_deref() {
+            Some("png" | "gif" | "svg" | "jpg" | "jpeg" | "webp" | "bmp" | "tif" | "tiff") => true,
+            Some("json") => !json,
+            Some("txt") => json,
+            _ => false,
+        };
+        if misleading && path.is_file() {
+            note!(
+                "note: {} holds {what}, whatever its name suggests{}",
+                rayscope::limits::shown_path(path),
+                if json { "" } else { " (--format json writes JSON)" }
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -150,7 +150,39 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     if let Some(why) = scene.settings.adaptive_conflict() {
         anyhow::bail!("{}: {why} (pass --sampler stratified or --tolerance off)", scene.name);
     }
+    for note in idle_overrides(overrides, &scene) {
+        io::note!("note: {note}");
+    }
     Ok(scene)
+}
+
+/// The flags given that do nothing in `scene`, with why: as a scene file's field that does
+/// nothing gets a warning, so does a flag.
+fn idle_overrides(overrides: Overrides, scene: &Scene) -> Vec<String> {
+    let name = rayscope::limits::shorten(&scene.name);
+    let mut notes = Vec::new();
+    if let Some(n) = overrides.light_samples.filter(|&n| n > 1)
+        && !scene.lights.iter().any(rayscope::Light::is_area)
+    {
+        notes.push(format!(
+            "--light-samples {n} does nothing: every light of '{name}' is a point, and a point light needs one shadow ray"
+        ));
+    }
+    if let Some(n) = overrides.glossy_samples.filter(|&n| n > 1)
+        && !scene.materials.iter().any(|m| m.roughness > 0.0)
+    {
+        notes.push(format!(
+            "--glossy-samples {n} does nothing: no material of '{name}' has a roughness above 0, so every reflection is a mirror's"
+        ));
+    }
+    if let Some(Tolerance(Some(t))) = overrides.tolerance
+        && scene.settings.samples_per_pixel <= 1
+    {
+        notes.push(format!(
+            "--tolerance {t} does nothing with one sample per pixel: give --spp above 1 for the pixels to stop early"
+        ));
+    }
+    notes
 }
 
 /// Parses the arguments and runs the command.

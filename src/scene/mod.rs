@@ -601,8 +601,19 @@ fn duplicate_materials(src: &str, file: &str) -> Vec<Diagnostic> {
 /// A problem located in `src`; one that refers to another place (a name used twice) says
 /// where that is.
 fn diagnostic(src: &str, file: &str, problem: &build::Problem) -> Diagnostic {
-    let (line, column) = line_column(src, locate(src, &problem.path));
+    let offset = locate(src, &problem.path);
+    let (line, column) = line_column(src, offset);
     let mut message = problem.message.clone();
+    // A number too small for a double reads as 0: blame what the file wrote.
+    if message.ends_with(", got 0") || message.ends_with(", got -0") {
+        let written = parse::number_at(src, offset);
+        if written.bytes().take_while(|b| !matches!(b, b'e' | b'E')).any(|b| (b'1'..=b'9').contains(&b)) {
+            message.push_str(&format!(
+                " ({} in the file, too small for a double, reads as 0)",
+                limits::shorten(written)
+            ));
+        }
+    }
     if let Some(other) = &problem.first {
         let (l, c) = line_column(src, locate(src, other));
         message.push_str(&format!(" (first at {other}, line {l}, column {c})"));

@@ -312,7 +312,7 @@ fn number_char(c: char) -> bool {
 }
 
 /// The number the file has at byte `offset` of `src` (where a value was located), as written.
-fn number_at(src: &str, offset: usize) -> &str {
+pub(super) fn number_at(src: &str, offset: usize) -> &str {
     let rest = src.get(offset..).unwrap_or("");
     &rest[..rest.find(|c: char| !number_char(c)).unwrap_or(rest.len())]
 }

@@ -1229,3 +1229,58 @@ fn an_image_rayscope_did_not_write_is_never_replaced_and_one_it_wrote_is() {
         assert!(o.status.success(), "{}", text(&o));
     }
 }
+
+#[test]
+fn a_trace_under_an_image_name_or_the_other_formats_name_is_pointed_out() {
+    let dir = temp_dir("trace-names");
+    let cases = [
+        ("t.png", true, true),
+        ("t.json", false, true),
+        ("t.txt", true, true),
+        ("u.json", true, false),
+        ("u.txt", false, false),
+    ];
+    for (name, json, noted) in cases {
+        let out = dir.join(name);
+        let format: &[&str] = if json { &["--format", "json"] } else { &[] };
+        let o = bin()
+            .args(["trace", &shadows(), "--pixel", "1,1", "-o", out.to_str().unwrap()])
+            .args(format)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        assert_eq!(
+            text(&o).contains("whatever its name suggests"),
+            noted,
+            "{name} json={json}: {}",
+            text(&o)
+        );
+    }
+}
+
+#[test]
+fn a_flag_that_does_nothing_in_its_scene_gets_a_note() {
+    let dir = temp_dir("idle-flags");
+    let out = dir.join("r.png");
+    let o = out.to_str().unwrap();
+    let render = |extra: &[&str], scene: &str| {
+        bin().args(["render", scene, "--width", "16", "-o", o]).args(extra).output().unwrap()
+    };
+    let soft = scene_path("soft-shadows").to_str().unwrap().to_owned();
+    let glossy = scene_path("glossy").to_str().unwrap().to_owned();
+    for (extra, scene, note) in [
+        (&["--light-samples", "16"][..], &shadows(), Some("--light-samples 16 does nothing")),
+        (&["--glossy-samples", "4"][..], &shadows(), Some("--glossy-samples 4 does nothing")),
+        (&["--tolerance", "0.01"][..], &shadows(), Some("--tolerance 0.01 does nothing")),
+        (&["--light-samples", "4"][..], &soft, None),
+        (&["--glossy-samples", "4"][..], &glossy, None),
+        (&["--tolerance", "0.01", "--spp", "4", "--sampler", "stratified"][..], &shadows(), None),
+    ] {
+        let r = render(extra, scene);
+        assert!(r.status.success(), "{extra:?}: {}", text(&r));
+        match note {
+            Some(words) => assert!(text(&r).contains(words), "{extra:?}: {}", text(&r)),
+            None => assert!(!text(&r).contains("does nothing"), "{extra:?}: {}", text(&r)),
+        }
+    }
+}

@@ -740,3 +740,18 @@ fn a_whole_number_written_with_a_fraction_is_named_so_also_beside_another_error(
     assert!(of("camera.width").contains("the number 640.0 has a fraction or exponent"), "{e:?}");
     assert!(!e.iter().any(|d| d.contains("out of range (shown rounded)")), "{e:?}");
 }
+
+#[test]
+fn a_number_too_small_for_a_double_is_blamed_as_written() {
+    let e = errors(r#"{"objects":[{"type":"sphere","center":[0,0,0],"radius":1e-400}]}"#);
+    assert!(
+        e[0].ends_with("must be > 0, got 0 (1e-400 in the file, too small for a double, reads as 0)"),
+        "{}",
+        e[0]
+    );
+    // A zero written as one is just 0.
+    for zero in ["0", "0.0e5", "-0.0"] {
+        let e = errors(&format!(r#"{{"objects":[{{"type":"sphere","center":[0,0,0],"radius":{zero}}}]}}"#));
+        assert!(!e[0].contains("too small for a double"), "{zero}: {}", e[0]);
+    }
+}
