@@ -580,38 +580,3 @@ mod tests {
         assert_eq!(Target::from_arg(Path::new("./-")), Target::File(PathBuf::from("./-")));
     }
 }
-
-#[cfg(test)]
-mod leftover_tests {
-    use super::*;
-
-    #[test]
-    fn a_killed_runs_old_temporary_files_are_swept_and_nothing_else() {
-        let dir = std::env::temp_dir().join(format!("rayscope-output-leftovers-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        // No process has an id this large (Linux's limit is 2^22).
-        let dead = 4_194_399;
-        let hour_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
-        let make = |name: &str, old: bool| {
-            let path = dir.join(name);
-            let file = std::fs::File::create(&path).unwrap();
-            if old {
-                file.set_modified(hour_ago).unwrap();
-            }
-            path
-        };
-        let swept = make(&format!(".x.png.rayscope-{dead}-0.tmp"), true);
-        let fresh = make(&format!(".y.png.rayscope-{dead}-3.tmp"), false);
-        let mine = make(&format!(".z.png.rayscope-{}-7.tmp", std::process::id()), true);
-        let user = make(".notes.rayscope-1-x.tmp", true);
-        let other = make(&format!("x.png.rayscope-{dead}-0.tmp"), true);
-        write_file(&dir.join("out.txt"), |w| w.write_all(b"hello")).unwrap();
-        let live = std::path::Path::new("/proc/self").exists();
-        assert_eq!(swept.exists(), !live, "an old file of a run that is gone");
-        for kept in [&fresh, &mine, &user, &other] {
-            assert!(kept.exists(), "{}", kept.display());
-        }
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-}

@@ -20,8 +20,6 @@ pub(super) struct Temporaries {
     folders: Vec<PathBuf>,
     /// Set once [`remove_temporary_files`] has run: no new temporary file may be made.
     closed: bool,
-    /// Folders already swept for the leftovers of killed runs ([`sweep_leftovers`]).
-    swept: std::collections::HashSet<PathBuf>,
 }
 
 static TEMPORARIES: LazyLock<Mutex<Temporaries>> = LazyLock::new(Mutex::default);
@@ -121,9 +119,6 @@ pub(super) fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<
         return Err(interrupted());
     }
     let dir = folder_of(path);
-    if live.swept.insert(dir.to_path_buf()) {
-        sweep_leftovers(dir);
-    }
     let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
     // A file name may be 255 bytes long; the temporary one adds about 30, so a long name is
     // cut (at a character boundary) rather than make a legal output name fail.
@@ -140,46 +135,6 @@ pub(super) fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<
             Err(e) => return Err(e),
         }
     }
-}
-
-/// How old a leftover temporary file must be before a later run removes it: a live run
-/// writes its temporary files within moments, so one this old whose run is gone is not
-/// being written.
-const LEFTOVER_AGE: std::time::Duration = std::time::Duration::from_secs(600);
-
-/// Removes from `dir` the temporary files of runs that were killed outright (`kill -9`, a
-/// power cut), which could not remove them themselves: files named as [`create_temp_in`]
-/// names them, `.NAME.rayscope-PID-N.tmp`, whose process no longer exists and which are
-/// older than [`LEFTOVER_AGE`]. Nothing else is touched, and any failure is ignored (the
-/// leftovers only take room). Where processes cannot be looked up (no `/proc`), nothing is
-/// removed.
-fn sweep_leftovers(dir: &Path) {
-    let proc = Path::new("/proc");
-    if !proc.join("self").exists() {
-        return;
-    }
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for entry in entries.flatten() {
-        let name = entry.file_name();
-        let Some(pid) = name.to_str().and_then(leftover_pid) else { continue };
-        let old = entry
-            .metadata()
-            .and_then(|m| m.modified())
-            .is_ok_and(|t| t.elapsed().is_ok_and(|age| age >= LEFTOVER_AGE));
-        if pid != std::process::id() && old && !proc.join(pid.to_string()).exists() {
-            let _ = std::fs::remove_file(entry.path());
-        }
-    }
-}
-
-/// The process id in the name of a temporary file [`create_temp_in`] made, if `name` is one.
-fn leftover_pid(name: &str) -> Option<u32> {
-    let rest = name.strip_prefix('.')?.strip_suffix(".tmp")?;
-    let (_, tail) = rest.rsplit_once(".rayscope-")?;
-    let (pid, n) = tail.split_once('-')?;
-    n.bytes().all(|b| b.is_ascii_digit()).then_some(())?;
-    (!n.is_empty()).then_some(())?;
-    pid.parse().ok()
 }
 
 /// How many bytes of an output's file name its temporary file's name keeps.
