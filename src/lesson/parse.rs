@@ -208,9 +208,12 @@ fn split_key(line: &str) -> Option<(&str, &str)> {
 /// before `:` (or `=`, or a full-width colon) that is a setting's name in another case, with
 /// `-` or a space for `_`, with a letter that is not ASCII, or a likely typo of one
 /// (`max-depth: 0`, `Pixel: 1, 1`, `max_dépth: 0`, `max_depth=0`); or a setting's exact
-/// name followed by a value without the colon (`max_depth 0`, `pixel 320, 240`). A line of
-/// narration right after the settings is not mistaken for one unless it starts like that.
-fn mistyped_setting(line: &str) -> Option<(&'static str, String)> {
+/// name followed by a value without the colon (`max_depth 0`, `pixel 320, 240`). In each
+/// case the value must be one that setting accepts (`settings` are the step's so far, tried
+/// on a copy): narration such as `Tip: press the arrow keys` or `Now: the ray turns` is
+/// narration, and so is a key marked up as Markdown (`**Tip:**`, `- pixel:`).
+fn mistyped_setting(line: &str, settings: &StepSettings, n: usize) -> Option<(&'static str, String)> {
+    let accepts = |key: &str, value: &str| apply_setting(&mut settings.clone(), key, value.trim(), n).is_ok();
     let normal = |key: &str| -> String {
         key.trim()
             .chars()
@@ -224,11 +227,19 @@ fn mistyped_setting(line: &str) -> Option<(&'static str, String)> {
     let keys = KEYS.iter().copied();
     if let Some(at) = line.find([':', '：', '=']) {
         let written = line[..at].trim();
-        if written.is_empty() || written.chars().count() > 24 || written.split_whitespace().count() > 3 {
+        let plain = written.chars().all(|c| c.is_alphabetic() || matches!(c, '-' | '_' | ' '));
+        if !plain
+            || written.is_empty()
+            || written.chars().count() > 24
+            || written.split_whitespace().count() > 3
+        {
             return None;
         }
         let (distance, meant) = crate::limits::likely_typo(&normal(written), keys)?;
         let sep = line[at..].chars().next().unwrap_or(':');
+        if !accepts(meant, &line[at + sep.len_utf8()..]) {
+            return None;
+        }
         let why = if distance == 0 && sep == ':' && written.chars().any(|c| c.is_ascii_uppercase()) {
             "setting keys are lower-case".to_owned()
         } else if distance == 0 && sep != ':' {
@@ -242,7 +253,8 @@ fn mistyped_setting(line: &str) -> Option<(&'static str, String)> {
     let meant = KEYS.iter().copied().find(|k| *k == first)?;
     let rest = rest.trim();
     let value_like = !rest.contains(' ') || rest.chars().all(|c| c.is_ascii_digit() || ", .-".contains(c));
-    value_like.then(|| (meant, format!("`{first} {rest}`: a setting needs a colon: write `{meant}: {rest}`")))
+    (value_like && accepts(meant, rest))
+        .then(|| (meant, format!("`{first} {rest}`: a setting needs a colon: write `{meant}: {rest}`")))
 }
 
 /// The lines as narration text, without leading and trailing blank lines.
@@ -274,7 +286,7 @@ fn parse_step(
     while let Some(&(n, line)) = lines.get(i) {
         let Some((key, value)) = split_key(line) else {
             // `Pixel: 1, 1` or `max-depth: 0` would silently be narration.
-            if let Some((meant, what)) = mistyped_setting(line) {
+            if let Some((meant, what)) = mistyped_setting(line, &settings, n) {
                 errors.push(err(n, what));
                 // Given, if misspelt: no second error that the step lacks it.
                 let _ = given.once(meant, n);

@@ -151,12 +151,36 @@ fn parse_errors_name_the_line() {
 
 #[test]
 fn narration_right_after_the_settings_is_not_taken_for_a_mistyped_setting() {
-    for line in
-        ["Hello world: this is narration.", "Spp matters here.", "The pixel shows it.", "Note: look left."]
-    {
-        let src = format!("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n{line}\n");
-        let lesson = Lesson::from_str(&src, "lessons/ok.md").unwrap_or_else(|e| panic!("{line}: {e}"));
-        assert_eq!(lesson.steps[0].narration, [(7, line.to_owned())], "{line}");
+    let lines = [
+        "Hello world: this is narration.",
+        "Spp matters here.",
+        "The pixel shows it.",
+        "Note: look left.",
+        // Words a setting's name is two edits from, with values that setting would refuse.
+        "Tip: press the arrow keys.",
+        "Step: one more.",
+        "Example: a ray through the glass.",
+        "Samples: many of them.",
+        "Now: the ray turns.",
+        "Shadow: none here.",
+        "Light: the sun.",
+        "Pixel (320, 240): the centre ray.",
+        // Markdown around a setting's name.
+        "`max_depth: 0` switches the recursion off.",
+        "- pixel: the one we explain",
+        "**Tip:** look left.",
+        "spp = 1 gives noise.",
+    ];
+    for line in lines {
+        // Right after a setting, and as the first line of a step without settings.
+        for (src, at) in [
+            (format!("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n{line}\n"), 7),
+            (format!("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n## U\n\n{line}\n"), 10),
+        ] {
+            let lesson = Lesson::from_str(&src, "lessons/ok.md").unwrap_or_else(|e| panic!("{line}: {e}"));
+            let step = lesson.steps.last().unwrap();
+            assert_eq!(step.narration, [(at, line.to_owned())], "{line}");
+        }
     }
 }
 
