@@ -90,16 +90,27 @@ pub fn encode_pixmap_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, png::Enc
     Ok(bytes)
 }
 
-/// Whether the file at `path` is a PNG that rayscope wrote (it carries [`PNG_SOFTWARE`]).
+/// How many bytes from its start a PNG that rayscope wrote holds its mark within: the
+/// `tEXt` chunk comes right after the header and the sRGB chunk, at byte 50.
+pub const PNG_MARK_WITHIN: usize = 256;
+
+/// Whether a PNG file that starts with `head` (its first [`PNG_MARK_WITHIN`] bytes, or
+/// fewer) carries rayscope's mark, the `tEXt` chunk [`PNG_SOFTWARE`]. The one test of
+/// "rayscope wrote this image" for PNGs.
+#[must_use]
+pub fn png_head_has_mark(head: &[u8]) -> bool {
+    let (keyword, text) = PNG_SOFTWARE;
+    let mark = [b"tEXt", keyword.as_bytes(), b"\0", text.as_bytes()].concat();
+    head.starts_with(b"\x89PNG\r\n\x1a\n") && head.windows(mark.len()).any(|w| w == mark)
+}
+
+/// Whether the file at `path` is a PNG that rayscope wrote (see [`png_head_has_mark`]).
 #[must_use]
 pub fn is_rayscope_png(path: &Path) -> bool {
+    let mut head = Vec::with_capacity(PNG_MARK_WITHIN);
     let Ok(file) = std::fs::File::open(path) else { return false };
-    let Ok(reader) = png::Decoder::new(std::io::BufReader::new(file)).read_info() else { return false };
-    reader
-        .info()
-        .uncompressed_latin1_text
-        .iter()
-        .any(|t| t.keyword == PNG_SOFTWARE.0 && t.text.starts_with(PNG_SOFTWARE.1))
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, PNG_MARK_WITHIN as u64), &mut head).is_ok()
+        && png_head_has_mark(&head)
 }
 
 /// The sRGB transfer function applied to a linear value in `[0, 1]` (clamped), as a byte.
@@ -274,6 +285,20 @@ fn encode_message(e: ImageError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_png_rayscope_writes_carries_its_mark_within_the_bytes_read_for_it() {
+        let mut streamed = Vec::new();
+        Image::new(300, 200).write_png(&mut streamed).unwrap();
+        let drawn = encode_pixmap_png(&tiny_skia::Pixmap::new(300, 200).unwrap()).unwrap();
+        for png in [&streamed, &drawn] {
+            assert!(png_head_has_mark(&png[..PNG_MARK_WITHIN.min(png.len())]));
+        }
+        // Without the mark, or not a PNG at all, it is not rayscope's.
+        let unmarked = String::from_utf8_lossy(&drawn).replace("rayscope", "rayscopf");
+        assert!(!png_head_has_mark(unmarked.as_bytes()));
+        assert!(!png_head_has_mark(&drawn[8..]));
+    }
 
     #[test]
     fn srgb_encoding_matches_the_standard_curve() {

@@ -45,7 +45,7 @@ impl SceneSource {
                 Err(_) => Err(format!(
                     "{}: rayscope failed while reading this file (a fault of rayscope's own; please \
                      report it with the file)",
-                    crate::limits::escaped(&p.display().to_string())
+                    crate::limits::shown_path(p)
                 )),
             },
         }

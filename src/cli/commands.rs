@@ -303,7 +303,7 @@ pub fn trace(
             note!(
                 "note: {} holds {what}, whatever its name suggests{}",
                 rayscope::limits::shown_path(path),
-                if json { "" } else { " (--format json writes JSON)" }
+                if ext.as_deref() == Some("json") { " (--format json writes JSON)" } else { "" }
             );
         }
     }

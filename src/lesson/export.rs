@@ -84,13 +84,8 @@ struct Renders {
 impl Renders {
     fn get(&mut self, step: &ResolvedStep) -> Result<Arc<Image>, ImageError> {
         let key = format!(
-            "{}|{}|{:?}|{}|{:?}|{:?}",
-            crate::limits::shown_path(&step.scene_path),
-            step.max_depth,
-            step.size,
-            step.samples_per_pixel,
-            step.sampler,
-            step.lights_on
+            "{:?}|{}|{:?}|{}|{:?}|{:?}",
+            step.scene_path, step.max_depth, step.size, step.samples_per_pixel, step.sampler, step.lights_on
         );
         if let Some(image) = self.done.get(&key) {
             return Ok(Arc::clone(image));

@@ -53,12 +53,6 @@ pub(super) enum TextFormat {
     Any,
 }
 
-/// The bytes of rayscope's PNG mark: its `tEXt` chunk's keyword and text.
-fn png_mark() -> Vec<u8> {
-    let (keyword, text) = crate::image::PNG_SOFTWARE;
-    [b"tEXt", keyword.as_bytes(), b"\0", text.as_bytes()].concat()
-}
-
 /// The bytes of rayscope's GIF mark: a comment extension holding [`GIF_COMMENT`].
 fn gif_mark() -> Vec<u8> {
     [&[0x21, 0xfe, GIF_COMMENT.len() as u8][..], GIF_COMMENT].concat()
@@ -71,7 +65,7 @@ fn made(head: &[u8], mark: &[u8]) -> Made {
 }
 
 /// How many bytes of a file its kind is read from.
-const HEAD_BYTES: u64 = 256;
+const HEAD_BYTES: u64 = crate::image::PNG_MARK_WITHIN as u64;
 
 impl Kind {
     /// The kind of the file at `path`, from its first bytes.
@@ -85,7 +79,13 @@ impl Kind {
     pub(super) fn from_head(head: &[u8]) -> Kind {
         match head {
             [] => Kind::Empty,
-            [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n', ..] => Kind::Png(made(head, &png_mark())),
+            [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n', ..] => {
+                Kind::Png(if crate::image::png_head_has_mark(head) {
+                    Made::Rayscope
+                } else {
+                    Made::Elsewhere
+                })
+            }
             [b'G', b'I', b'F', b'8', ..] => Kind::Gif(made(head, &gif_mark())),
             _ => Kind::Text(TextFormat::of(head)),
         }
@@ -104,8 +104,8 @@ impl Kind {
         }
         if matches!((old, new), (Kind::Png(_), Kind::Png(_)) | (Kind::Gif(_), Kind::Gif(_))) {
             return Err(io::Error::other(format!(
-                "refusing to replace it: it holds {} (it lacks the mark rayscope puts in every image \
-                 it writes, so it may be a picture of your own); remove it first or choose another name",
+                "refusing to replace it: it holds {} (it carries no rayscope mark: a picture of your \
+                 own, or one from a rayscope older than the mark); remove it first or choose another name",
                 old.words(new)
             )));
         }
@@ -120,9 +120,9 @@ impl Kind {
     fn words(&self, other: &Kind) -> String {
         match (self, other) {
             (Kind::Empty, _) => "nothing".into(),
-            (Kind::Png(Made::Elsewhere), Kind::Png(_)) => "a PNG image that rayscope did not write".into(),
+            (Kind::Png(Made::Elsewhere), Kind::Png(_)) => "a PNG image without rayscope's mark".into(),
             (Kind::Png(_), _) => "a PNG image".into(),
-            (Kind::Gif(Made::Elsewhere), Kind::Gif(_)) => "a GIF that rayscope did not write".into(),
+            (Kind::Gif(Made::Elsewhere), Kind::Gif(_)) => "a GIF without rayscope's mark".into(),
             (Kind::Gif(_), _) => "a GIF".into(),
             (Kind::Text(f), Kind::Text(_)) => f.words(),
             (Kind::Text(_), _) => "text or other data".into(),
@@ -185,7 +185,7 @@ impl TextFormat {
 /// Whether the file at `path` is a GIF (an animation an earlier `--all-steps --gif` wrote).
 #[must_use]
 pub fn holds_gif(path: &Path) -> bool {
-    matches!(Kind::of(path), Ok(Kind::Gif(Made::Rayscope)))
+    matches!(Kind::of(path), Ok(Kind::Gif(_)))
 }
 
 /// Refuses to replace the existing file `path` with the written `temp` unless it is empty

@@ -1200,7 +1200,7 @@ fn an_image_rayscope_did_not_write_is_never_replaced_and_one_it_wrote_is() {
     ] {
         let o = run(&args);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
-        assert!(text(&o).contains("a PNG image that rayscope did not write"), "{}", text(&o));
+        assert!(text(&o).contains("a PNG image without rayscope's mark"), "{}", text(&o));
         assert_eq!(std::fs::read(&photo).unwrap(), before, "{args:?}");
     }
     // A slide of an export, and a GIF beside the steps.
@@ -1215,7 +1215,7 @@ fn an_image_rayscope_did_not_write_is_never_replaced_and_one_it_wrote_is() {
     std::fs::write(steps.join("d.gif"), b"GIF89a\x01\x00\x01\x00\x00\x00\x00;").unwrap();
     let o = all_steps(&steps.join("d.png"), true);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("a GIF that rayscope did not write"), "{}", text(&o));
+    assert!(text(&o).contains("a GIF without rayscope's mark"), "{}", text(&o));
     // What rayscope wrote carries its mark, and is replaced by the next run.
     let own = dir.join("own.png");
     for width in ["16", "24"] {
