@@ -181,6 +181,11 @@ pub fn export(
     // The folder is made first, so that a path that cannot be one is named before any
     // work. If the export then fails or is interrupted, the folders it made are removed
     // again (each only while empty), and the user's folders are as they were.
+    // A slide's name that holds what an export may not replace (an image of the user's
+    // own) is named before any work, too.
+    for i in 0..lesson.steps.len() {
+        crate::output::check_replaceable_png(&dir.join(slide_name(i)))?;
+    }
     let made = MadeFolders::make(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
     // Everything is traced and drawn before the first byte is written.
     let slides = slides(lesson, root, progress)?;

@@ -104,8 +104,8 @@ impl Kind {
         }
         if matches!((old, new), (Kind::Png(_), Kind::Png(_)) | (Kind::Gif(_), Kind::Gif(_))) {
             return Err(io::Error::other(format!(
-                "refusing to replace it: it holds {} (it carries no rayscope mark: a picture of your \
-                 own, or one from a rayscope older than the mark); remove it first or choose another name",
+                "refusing to replace it: it holds {} (a picture of your own, or one from a rayscope \
+                 older than its mark); remove it first or choose another name",
                 old.words(new)
             )));
         }

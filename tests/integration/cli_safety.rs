@@ -1209,7 +1209,23 @@ fn an_image_rayscope_did_not_write_is_never_replaced_and_one_it_wrote_is() {
     std::fs::copy(&photo, deck.join("step-01.png")).unwrap();
     let o = run(&["lesson", "01", "--export", deck.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    // Refused before any slide is drawn: no progress was printed.
+    assert!(
+        text(&o)
+            .contains("step-01.png: refusing to replace it: it holds a PNG image without rayscope's mark"),
+        "{}",
+        text(&o)
+    );
+    assert!(!text(&o).contains("slide 1 of"), "{}", text(&o));
     assert_eq!(std::fs::read(deck.join("step-01.png")).unwrap(), before);
+    // A step of --all-steps likewise, before any step is drawn.
+    let step_dir = dir.join("named-steps");
+    std::fs::create_dir_all(&step_dir).unwrap();
+    std::fs::copy(&photo, step_dir.join("d-002.png")).unwrap();
+    let o = all_steps(&step_dir.join("d.png"), false);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("d-002.png: refusing to replace it"), "{}", text(&o));
+    assert!(!step_dir.join("d-000.png").exists(), "a step was written before the refusal");
     let steps = dir.join("steps");
     std::fs::create_dir_all(&steps).unwrap();
     std::fs::write(steps.join("d.gif"), b"GIF89a\x01\x00\x01\x00\x00\x00\x00;").unwrap();

@@ -71,6 +71,13 @@ pub(super) fn write_all(
         refuse_inputs(&gif_path, &inputs.files)
             .context("--gif: the animation would be written over an input")?;
     }
+    // So is a file there that the set could not replace (an image of the user's own).
+    for step in 0..count {
+        rayscope::output::check_replaceable_png(&step_path(step))?;
+    }
+    if gif {
+        rayscope::output::check_replaceable(&gif_path)?;
+    }
     if count > LONG_STEP_SET {
         note!(
             "{count} steps: this writes {count} files and takes a while; --step N draws one, and \
