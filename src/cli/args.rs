@@ -357,40 +357,22 @@ pub(super) fn parse_offset(text: &str) -> Result<rayscope::geometry::Offset, Str
     rayscope::geometry::Offset::parse(text)
 }
 
-/// An entry of `bench --accel`.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AccelListArg {
-    /// Every structure.
-    All,
-    /// Test every object.
-    None,
-    /// Each object's box first.
-    Boxes,
-    /// The bounding volume hierarchy.
-    Bvh,
-    /// The uniform grid.
-    Grid,
-    /// The 4-wide hierarchy.
-    Wide,
-    /// What the scene needs.
-    Auto,
-}
-
-/// The whole list given to `bench --accel`, parsed at once so that an empty item (`bvh,`)
-/// is named as such rather than as a missing value.
+/// The whole list given to `bench --accel`: structures by their `--accel` names, or `all`
+/// for every one, parsed at once so that an empty item (`bvh,`) is named as such rather
+/// than as a missing value. Each structure appears once, in the order first given.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct AccelList(pub(super) Vec<AccelListArg>);
+pub struct AccelList(pub(super) Vec<rayscope::accel::AccelKind>);
 
 pub(super) fn parse_accel_list(text: &str) -> Result<AccelList, String> {
+    use rayscope::accel::AccelKind;
     let names = || {
-        AccelListArg::value_variants()
+        let each = AccelArg::value_variants()
             .iter()
-            .filter_map(|v| v.to_possible_value().map(|p| p.get_name().to_owned()))
-            .collect::<Vec<_>>()
-            .join(", ")
+            .filter_map(|v| v.to_possible_value().map(|p| p.get_name().to_owned()));
+        std::iter::once("all".to_owned()).chain(each).collect::<Vec<_>>().join(", ")
     };
     let items: Vec<&str> = text.split(',').collect();
-    let mut list = Vec::new();
+    let mut list: Vec<AccelKind> = Vec::new();
     for (n, item) in items.iter().enumerate() {
         let item = item.trim();
         if item.is_empty() {
@@ -401,14 +383,23 @@ pub(super) fn parse_accel_list(text: &str) -> Result<AccelList, String> {
                 names()
             ));
         }
-        match AccelListArg::from_str(item, true) {
-            Ok(a) => list.push(a),
-            Err(_) => {
-                return Err(format!(
-                    "'{}' is not a structure (one of: {})",
-                    rayscope::limits::escaped(item),
-                    names()
-                ));
+        let kinds: Vec<AccelKind> = if item.eq_ignore_ascii_case("all") {
+            AccelKind::ALL.to_vec()
+        } else {
+            match AccelArg::from_str(item, true) {
+                Ok(a) => vec![a.into()],
+                Err(_) => {
+                    return Err(format!(
+                        "'{}' is not a structure (one of: {})",
+                        rayscope::limits::escaped(item),
+                        names()
+                    ));
+                }
+            }
+        };
+        for k in kinds {
+            if !list.contains(&k) {
+                list.push(k);
             }
         }
     }
@@ -558,4 +549,28 @@ pub(super) fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     }
     let n = |v: &str| whole::<u32>(v).map_err(|why| format!("{why} (pixel coordinates count from 0)"));
     Ok((n(x)?, n(y)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rayscope::accel::AccelKind;
+
+    #[test]
+    fn an_accel_list_names_each_structure_once_in_the_order_first_given() {
+        let AccelList(all) = parse_accel_list("all").unwrap();
+        assert_eq!(all, AccelKind::ALL.to_vec());
+        let AccelList(list) = parse_accel_list("wide, BVH,all,bvh").unwrap();
+        assert_eq!(&list[..2], &[AccelKind::Wide, AccelKind::Bvh]);
+        assert_eq!(list.len(), AccelKind::ALL.len(), "{list:?}");
+        assert!(AccelKind::ALL.iter().all(|k| list.contains(k)), "{list:?}");
+        let empty = parse_accel_list("bvh,,wide").unwrap_err();
+        assert!(empty.starts_with("item 2 of 3 is empty"), "{empty}");
+        let unknown = parse_accel_list("bvh,quad").unwrap_err();
+        assert!(
+            unknown
+                .starts_with("'quad' is not a structure (one of: all, none, boxes, bvh, grid, wide, auto)"),
+            "{unknown}"
+        );
+    }
 }

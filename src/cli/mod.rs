@@ -253,25 +253,7 @@ pub fn run() -> Result<ExitCode> {
             if let Some(n) = spp {
                 checked("--spp", n, limits::samples)?;
             }
-            if let Some(AccelList(list)) = accel {
-                use rayscope::accel::AccelKind;
-                let mut kinds: Vec<AccelKind> = Vec::new();
-                for a in list {
-                    let add: &[AccelKind] = match a {
-                        AccelListArg::All => &AccelKind::ALL,
-                        AccelListArg::None => &[AccelKind::None],
-                        AccelListArg::Boxes => &[AccelKind::Boxes],
-                        AccelListArg::Bvh => &[AccelKind::Bvh],
-                        AccelListArg::Grid => &[AccelKind::Grid],
-                        AccelListArg::Wide => &[AccelKind::Wide],
-                        AccelListArg::Auto => &[AccelKind::Auto],
-                    };
-                    for k in add {
-                        if !kinds.contains(k) {
-                            kinds.push(*k);
-                        }
-                    }
-                }
+            if let Some(AccelList(kinds)) = accel {
                 if let Some(max) = clouds {
                     anyhow::ensure!(
                         (10..=1_000_000).contains(&max),
