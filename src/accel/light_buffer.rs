@@ -154,9 +154,7 @@ mod tests {
 
     /// The shadow ray from `from` to `light`, as `spawn_ray_to` makes it.
     fn shadow(from: DVec3, light: DVec3) -> Ray {
-        let to = light - from;
-        let distance = to.length();
-        Ray { origin: from, direction: to / distance, t_max: distance, time: 0.0 }
+        crate::geometry::shadow_ray(from, light, DVec3::Y)
     }
 
     /// Whether the plain loop finds something between `ray`'s origin and its end.

@@ -92,14 +92,7 @@ impl Offset {
         match self {
             Offset::Robust => spawn_ray_to(surface, target),
             other => {
-                let origin = other.origin(surface, target - surface.point);
-                let to = target - origin;
-                let distance = to.length();
-                if distance > 0.0 && distance.is_finite() {
-                    Ray { origin, direction: to / distance, t_max: distance, time: 0.0 }
-                } else {
-                    Ray { origin, direction: surface.normal, t_max: 0.0, time: 0.0 }
-                }
+                super::ray::shadow_ray(other.origin(surface, target - surface.point), target, surface.normal)
             }
         }
     }
@@ -231,6 +224,9 @@ mod tests {
         assert!((n - DVec3::new(1.0, -0.5, 0.0)).length() < 1e-15, "to the side the ray leaves by");
         assert_eq!(Offset::Robust.spawn(&s, w), spawn_ray(&s, w));
         let to = Offset::Epsilon(0.5).spawn_to(&s, DVec3::new(1.0, 4.0, 0.0));
-        assert!((to.t_max - 3.5).abs() < 1e-12);
+        assert!(
+            (to.t_max - 3.5 * (1.0 - super::super::SHADOW_EPSILON)).abs() < 1e-12,
+            "stops short of the light"
+        );
     }
 }

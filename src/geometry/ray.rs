@@ -127,19 +127,46 @@ pub fn spawn_ray(surface: &SurfacePoint, direction: DVec3) -> Ray {
     Ray::new(offset_origin(surface, direction), direction)
 }
 
+/// How much of the way to its light a shadow ray falls short: `t_max` is the distance
+/// times `1 − SHADOW_EPSILON`.
+///
+/// A light that lies on a surface (a lamp on the floor, a light on a sphere) meets the
+/// segment to it only at its end, which is not part of the segment. The rounded hit of
+/// that surface falls on either side of the rounded distance, a few ULPs away, and on the
+/// near side it would block the light: shading points would be lit or not at random. So
+/// the segment stops a billionth of its length before the light. The cost is that a
+/// blocker closer to a light than that is not seen (pbrt stops `1e-4` short, in `f32`).
+pub const SHADOW_EPSILON: f64 = 1e-9;
+
 /// Spawns a shadow ray from `surface` towards `target` (a light), with `t_max` set to the
-/// distance to the target, so that objects beyond the light do not block it.
+/// distance to the target less [`SHADOW_EPSILON`] of it, so that neither objects beyond
+/// the light nor a surface the light lies on block it.
 #[inline]
 #[must_use]
 pub fn spawn_ray_to(surface: &SurfacePoint, target: DVec3) -> Ray {
-    let origin = offset_origin(surface, target - surface.point);
+    shadow_ray(offset_origin(surface, target - surface.point), target, surface.normal)
+}
+
+/// How far the target of a shadow ray made by [`shadow_ray`] is from its origin (its
+/// `t_max` before the [`SHADOW_EPSILON`] was taken off), within rounding.
+#[inline]
+#[must_use]
+pub fn target_distance(ray: &Ray) -> f64 {
+    ray.t_max / (1.0 - SHADOW_EPSILON)
+}
+
+/// The shadow ray from `origin` to `target`, stopping [`SHADOW_EPSILON`] short; along
+/// `normal` with `t_max` 0 (no ray at all) when the two points are the same.
+#[inline]
+#[must_use]
+pub fn shadow_ray(origin: DVec3, target: DVec3, normal: DVec3) -> Ray {
     let to_target = target - origin;
     let distance = to_target.length();
     if distance > 0.0 && distance.is_finite() {
-        Ray { origin, direction: to_target / distance, t_max: distance, time: 0.0 }
+        Ray { origin, direction: to_target / distance, t_max: distance * (1.0 - SHADOW_EPSILON), time: 0.0 }
     } else {
         // The light sits on the surface point itself: nothing can lie between them.
-        Ray { origin, direction: surface.normal, t_max: 0.0, time: 0.0 }
+        Ray { origin, direction: normal, t_max: 0.0, time: 0.0 }
     }
 }
 
@@ -164,7 +191,38 @@ mod tests {
     fn shadow_ray_stops_at_the_light() {
         let s = SurfacePoint { point: DVec3::ZERO, normal: DVec3::Y, error: 1e-15 };
         let r = spawn_ray_to(&s, DVec3::new(0.0, 4.0, 0.0));
-        assert!((r.t_max - 4.0).abs() < 1e-9);
+        assert!(r.t_max < 4.0 && r.t_max > 4.0 - 1e-8, "{}", r.t_max);
+        assert!((target_distance(&r) - 4.0).abs() < 1e-14, "{}", target_distance(&r));
         assert!((r.direction - DVec3::Y).length() < 1e-12);
+    }
+
+    #[test]
+    fn a_light_on_a_surface_is_not_blocked_by_it() {
+        use crate::geometry::{Plane, Sphere};
+        let floor = Plane { point: DVec3::ZERO, normal: DVec3::Y };
+        let wall = Plane { point: DVec3::new(0.0, 0.0, -2.0), normal: DVec3::Z };
+        let ball = Sphere { center: DVec3::new(1.5, 0.6, 0.5), radius: 0.5 };
+        let on_floor = DVec3::new(-1.5, 0.0, 1.0);
+        let on_ball = DVec3::new(1.5, 1.1, 0.5);
+        let u = |i: u64, d: u32| crate::sampling::SampleRng::new(i, 3).get(d);
+        let mut rays = 0;
+        for i in 0..20_000 {
+            // Points on the wall, above the floor and above the ball's top.
+            let p = DVec3::new(u(i, 0) * 8.0 - 4.0, 1.2 + u(i, 1) * 3.0, -2.0);
+            let r = ray(&wall, p);
+            let s = wall.surface(&r, wall.intersect(&r).expect("aimed at the wall"));
+            let to_floor_light = spawn_ray_to(&s, on_floor);
+            assert_eq!(floor.intersect(&to_floor_light), None, "{to_floor_light:?}");
+            let to_ball_light = spawn_ray_to(&s, on_ball);
+            assert_eq!(ball.intersect(&to_ball_light), None, "{to_ball_light:?}");
+            rays += 2;
+        }
+        assert_eq!(rays, 40_000);
+    }
+
+    /// A ray from in front of `plane` that hits it at about `p`.
+    fn ray(plane: &crate::geometry::Plane, p: DVec3) -> Ray {
+        let from = p + plane.normal * 5.0 + DVec3::new(0.3, 0.2, 0.0);
+        Ray::new(from, (p - from).normalize())
     }
 }

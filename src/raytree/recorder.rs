@@ -165,7 +165,7 @@ impl Observer for Recorder<'_> {
         self.kept += 1;
         let light_point = light
             .filter(|l| self.scene.lights.get(*l).is_some_and(|l| l.is_area()))
-            .map(|_| ray.at(ray.t_max));
+            .map(|_| ray.at(crate::geometry::target_distance(ray)));
         self.rays.push(RayRecord {
             id,
             parent,

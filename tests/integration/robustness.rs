@@ -297,3 +297,39 @@ mod chosen_methods {
         assert!(e.to_string().contains("unknown value `fast`"), "{e}");
     }
 }
+
+/// A light that lies on a surface (on the floor, on a ball's top) meets its shadow rays
+/// only at their end: with every structure (the light buffer's lists included), no shadow
+/// ray from the wall is blocked by the surface the light lies on. They were blocked at
+/// random by rounding before the rays stopped `SHADOW_EPSILON` short of the light.
+#[test]
+fn a_light_on_a_surface_never_shadows_the_points_it_sees() {
+    for accel in ["none", "bvh", "grid", "wide"] {
+        let s = crate::common::scene(&format!(
+            r#"{{ "camera": {{ "position": [0, 4, 6], "look_at": [0, 4, -2], "fov": 30, "width": 24, "height": 16 }},
+                 "settings": {{ "max_depth": 0, "accel": "{accel}" }},
+                 "lights": [ {{ "position": [-1.5, 0, 1] }}, {{ "position": [1.5, 1.1, 0.5] }} ],
+                 "objects": [ {{ "type": "plane", "normal": [0, 1, 0] }},
+                              {{ "type": "plane", "point": [0, 0, -2], "normal": [0, 0, 1] }},
+                              {{ "type": "sphere", "center": [1.5, 0.6, 0.5], "radius": 0.5 }} ] }}"#
+        ));
+        let mut shadow_rays = 0;
+        for y in 0..16 {
+            for x in 0..24 {
+                let trace = rayscope::trace_pixel(&s, x, y).unwrap();
+                for r in trace.samples.iter().flat_map(|t| &t.rays) {
+                    if r.kind == rayscope::geometry::RayKind::Shadow {
+                        assert!(
+                            r.hit.is_none(),
+                            "{accel}: pixel ({x}, {y}) ray {} blocked: {:?}",
+                            r.id,
+                            r.hit
+                        );
+                        shadow_rays += 1;
+                    }
+                }
+            }
+        }
+        assert!(shadow_rays > 500, "{accel}: {shadow_rays} shadow rays");
+    }
+}
