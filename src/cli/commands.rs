@@ -65,11 +65,7 @@ impl Inputs {
     pub fn of(scene_file: Option<&Path>, scene: &Scene) -> Inputs {
         let mut files: Vec<(PathBuf, &'static str)> =
             scene_file.map(|p| (p.to_owned(), "scene file")).into_iter().collect();
-        let env: Vec<PathBuf> = scene.environment.iter().filter_map(|e| e.source.clone()).collect();
-        files.extend(scene.input_files().into_iter().map(|p| {
-            let what = if env.contains(&p) { "environment image" } else { "mesh (OBJ) file" };
-            (p, what)
-        }));
+        files.extend(scene.labelled_input_files());
         Inputs { files }
     }
 

@@ -183,6 +183,13 @@ pub fn export(
     // again (each only while empty), and the user's folders are as they were.
     // A slide's name that holds what an export may not replace (an image of the user's
     // own) is named before any work, too.
+    // So is an input of the export (an environment image that is an old slide, say) under a
+    // slide's name or the deck's.
+    let inputs = lesson.input_files(root);
+    for i in 0..lesson.steps.len() {
+        crate::output::refuse_inputs(&dir.join(slide_name(i)), &inputs)?;
+    }
+    crate::output::refuse_inputs(&index, &inputs)?;
     for i in 0..lesson.steps.len() {
         crate::output::check_replaceable_png(&dir.join(slide_name(i)))?;
     }
@@ -201,7 +208,7 @@ pub fn export(
     staged.commit()?;
     made.keep();
     // Slides left over from an earlier, longer export (PNG files only).
-    let (_, kept) = crate::output::remove_stale_steps(|i| dir.join(slide_name(i)), slides.len(), &[]);
+    let (_, kept) = crate::output::remove_stale_steps(|i| dir.join(slide_name(i)), slides.len(), &inputs);
     Ok(Exported { slides: paths, index, kept })
 }
 

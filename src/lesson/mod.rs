@@ -339,6 +339,28 @@ impl Lesson {
         self.resolve(i, root).map_err(|mut errors| errors.swap_remove(0))
     }
 
+    /// The files an export of the lesson reads, which none of its outputs may replace: the
+    /// lesson file, the steps' scene files and the files those scenes name (environment
+    /// images, meshes). A step whose scene does not load adds its file only; the export
+    /// names its problem when it gets there.
+    #[must_use]
+    pub fn input_files(&self, root: &Path) -> Vec<(PathBuf, &'static str)> {
+        let mut files = vec![(self.file.clone(), "lesson file")];
+        let mut scenes: Vec<PathBuf> = Vec::new();
+        for step in &self.steps {
+            if let Ok(path) = self.scene_path(&step.settings.scene, root)
+                && !scenes.contains(&path)
+            {
+                if let Ok(scene) = Scene::from_json_file(&path) {
+                    files.extend(scene.labelled_input_files());
+                }
+                files.push((path.clone(), "scene file of a step"));
+                scenes.push(path);
+            }
+        }
+        files
+    }
+
     /// Every problem of the lesson: each step traced, every anchor and placeholder resolved.
     #[must_use]
     pub fn check(&self, root: &Path) -> Vec<LessonError> {

@@ -305,6 +305,15 @@ impl Scene {
         environment.chain(self.mesh_files.iter().cloned()).collect()
     }
 
+    /// [`Scene::input_files`], each with what it is ("environment image", "mesh (OBJ)
+    /// file"), as messages that refuse to replace one name it.
+    #[must_use]
+    pub fn labelled_input_files(&self) -> Vec<(std::path::PathBuf, &'static str)> {
+        let environment = self.environment.iter().filter_map(|e| e.source.clone());
+        let environment = environment.map(|p| (p, "environment image"));
+        environment.chain(self.mesh_files.iter().map(|p| (p.clone(), "mesh (OBJ) file"))).collect()
+    }
+
     /// The colour of a ray that hits nothing: the environment map, or the background.
     #[inline]
     #[must_use]

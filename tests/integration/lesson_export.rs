@@ -157,6 +157,50 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[test]
+fn an_input_of_the_export_under_a_slides_name_is_neither_replaced_nor_removed() {
+    // A scene whose environment image is an old slide of the deck folder it exports to.
+    let root = temp_dir("inputs");
+    let deck = root.join("deck");
+    std::fs::create_dir_all(&deck).unwrap();
+    let mut sky = rayscope::Image::new(8, 4);
+    sky.pixels.iter_mut().for_each(|p| *p = glam::Vec3::new(0.2, 0.4, 0.9));
+    let lesson = |image: &str| {
+        std::fs::write(
+            root.join("env.json"),
+            format!(
+                r#"{{ "camera": {{ "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 32, "height": 24 }},
+                     "environment": {{ "image": "{image}" }},
+                     "objects": [ {{ "type": "sphere", "center": [0, 0, 0], "radius": 1 }} ] }}"#
+            ),
+        )
+        .unwrap();
+        Lesson::from_str(
+            "---\ntitle: Sky\nscene: env.json\n---\n\n## Only\npixel: 16, 12\n\nThe sky.\n",
+            root.join("sky.md"),
+        )
+        .unwrap()
+    };
+    for name in ["step-01.png", "step-02.png"] {
+        sky.save_png(deck.join(name)).unwrap();
+    }
+    let before = std::fs::read(deck.join("step-01.png")).unwrap();
+    // Under the one slide's name: refused before any work, the image as it was.
+    let mut drawn = 0;
+    let e =
+        export(&lesson("deck/step-01.png"), &root, &deck, &mut |_, _| drawn += 1).unwrap_err().to_string();
+    assert!(e.contains("step-01.png") && e.contains("environment image"), "{e}");
+    assert_eq!(drawn, 0);
+    assert_eq!(std::fs::read(deck.join("step-01.png")).unwrap(), before);
+    assert!(!deck.join("index.html").exists());
+    // Under the name of a stale slide after the last: exported, and the image kept and named.
+    let exported = export(&lesson("deck/step-02.png"), &root, &deck, &mut |_, _| {}).unwrap();
+    assert!(deck.join("step-02.png").is_file(), "the environment image was removed as a stale slide");
+    assert_eq!(exported.kept.as_deref(), Some(deck.join("step-02.png").as_path()));
+    assert_ne!(std::fs::read(deck.join("step-01.png")).unwrap(), before, "the slide was written");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
 #[cfg(unix)]
 #[test]
 fn a_dangling_link_in_place_of_the_folder_is_named() {
