@@ -166,7 +166,7 @@ impl CostMap {
     #[must_use]
     pub fn draw_map(&self, metric: Metric) -> Option<Pixmap> {
         let max = f64::from(self.scale(metric));
-        let mut p = Pixmap::new(self.width, self.height)?;
+        let mut p = crate::image::try_pixmap(self.width, self.height)?;
         for (dst, v) in p.pixels_mut().iter_mut().zip(self.values(metric)) {
             let [r, g, b] = colormap(f64::from(v) / max);
             if let Some(px) = tiny_skia::PremultipliedColorU8::from_rgba(r, g, b, 255) {

@@ -94,6 +94,20 @@ pub fn encode_pixmap_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, png::Enc
 /// `tEXt` chunk comes right after the header and the sRGB chunk, at byte 50.
 pub const PNG_MARK_WITHIN: usize = 256;
 
+/// A transparent pixmap of `width` × `height`, or `None` if the size is 0 or its memory
+/// cannot be had. `tiny_skia::Pixmap::new` aborts the program when the allocation fails;
+/// this tries the allocation first, so that a run that asks for too much memory ends with
+/// an error that says so.
+#[must_use]
+pub fn try_pixmap(width: u32, height: u32) -> Option<tiny_skia::Pixmap> {
+    let size = tiny_skia::IntSize::from_wh(width, height)?;
+    let bytes = usize::try_from(u64::from(width) * u64::from(height) * 4).ok()?;
+    let mut data = Vec::new();
+    data.try_reserve_exact(bytes).ok()?;
+    data.resize(bytes, 0);
+    tiny_skia::Pixmap::from_vec(data, size)
+}
+
 /// Whether a PNG file that starts with `head` (its first [`PNG_MARK_WITHIN`] bytes, or
 /// fewer) carries rayscope's mark, the `tEXt` chunk [`PNG_SOFTWARE`]. The one test of
 /// "rayscope wrote this image" for PNGs.
@@ -180,14 +194,37 @@ impl Image {
         self.pixels.get(y as usize * self.width as usize + x as usize).map(|p| p.as_dvec3())
     }
 
-    /// The image as an opaque 8-bit sRGB pixmap.
+    /// The image as an opaque 8-bit sRGB pixmap; `None` if its memory cannot be had (the
+    /// allocation is tried first, so that a failure is an error, not an abort).
     #[must_use]
     pub fn to_pixmap(&self) -> Option<tiny_skia::Pixmap> {
-        let mut pixmap = tiny_skia::Pixmap::new(self.width, self.height)?;
+        let mut pixmap = try_pixmap(self.width, self.height)?;
         let mut rgb = [0; 3];
         for (dst, c) in pixmap.pixels_mut().iter_mut().zip(&self.pixels) {
             srgb_row(std::slice::from_ref(c), &mut rgb);
             *dst = tiny_skia::ColorU8::from_rgba(rgb[0], rgb[1], rgb[2], 255).premultiply();
+        }
+        Some(pixmap)
+    }
+
+    /// The image shrunk to `width` × `height` (each at most the image's), nearest pixel, as
+    /// an opaque 8-bit sRGB pixmap: a large render shown small is never copied whole.
+    /// `None` if a size is 0 or the memory cannot be had.
+    #[must_use]
+    pub fn to_pixmap_shrunk(&self, width: u32, height: u32) -> Option<tiny_skia::Pixmap> {
+        let (width, height) = (width.min(self.width), height.min(self.height));
+        let mut pixmap = try_pixmap(width, height)?;
+        let (sx, sy) = (f64::from(self.width) / f64::from(width), f64::from(self.height) / f64::from(height));
+        let mut rgb = [0; 3];
+        for (y, row) in pixmap.pixels_mut().chunks_exact_mut(width as usize).enumerate() {
+            let from = ((y as f64 + 0.5) * sy) as usize;
+            let from = from.min(self.height as usize - 1) * self.width as usize;
+            for (x, dst) in row.iter_mut().enumerate() {
+                let at = (((x as f64 + 0.5) * sx) as usize).min(self.width as usize - 1);
+                let c = self.pixels.get(from + at).copied().unwrap_or(Vec3::ZERO);
+                srgb_row(std::slice::from_ref(&c), &mut rgb);
+                *dst = tiny_skia::ColorU8::from_rgba(rgb[0], rgb[1], rgb[2], 255).premultiply();
+            }
         }
         Some(pixmap)
     }
@@ -285,6 +322,32 @@ fn encode_message(e: ImageError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shrunk_pixmap_takes_the_nearest_pixel_of_each_cell() {
+        let mut image = Image::new(4, 2);
+        for (i, p) in image.pixels.iter_mut().enumerate() {
+            *p = Vec3::splat(i as f32 / 8.0);
+        }
+        let small = image.to_pixmap_shrunk(2, 1).expect("a pixmap");
+        let full = image.to_pixmap().expect("a pixmap");
+        // Cell centres (1, 1) and (3, 1): pixels 5 and 7 of the row-major image.
+        assert_eq!(small.pixels()[0], full.pixels()[5]);
+        assert_eq!(small.pixels()[1], full.pixels()[7]);
+        let same = image.to_pixmap_shrunk(9, 9).expect("never larger than the image");
+        assert_eq!((same.width(), same.height()), (4, 2));
+        assert_eq!(same.data(), full.data());
+    }
+
+    #[test]
+    fn a_pixmap_too_large_for_memory_is_none_not_an_abort() {
+        // 4 TiB: more than any machine here has, refused by the allocator.
+        assert!(try_pixmap(1 << 20, 1 << 20).is_none());
+        assert!(try_pixmap(0, 5).is_none());
+        let p = try_pixmap(3, 2).expect("a small pixmap");
+        assert_eq!((p.width(), p.height(), p.data().len()), (3, 2, 24));
+        assert!(p.data().iter().all(|&b| b == 0), "transparent, as Pixmap::new makes it");
+    }
 
     #[test]
     fn every_png_rayscope_writes_carries_its_mark_within_the_bytes_read_for_it() {

@@ -19,7 +19,7 @@ pub fn png(w: u32, h: u32, draw: impl FnOnce(Area<'_, BitMapBackend<'_>>) -> Res
     font()?;
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area())?;
-    let mut pixmap = tiny_skia::Pixmap::new(w, h).context("cannot allocate the chart")?;
+    let mut pixmap = rayscope::image::try_pixmap(w, h).context("cannot allocate the chart")?;
     for (dst, src) in pixmap.pixels_mut().iter_mut().zip(rgb.chunks_exact(3)) {
         if let Some(p) = tiny_skia::PremultipliedColorU8::from_rgba(src[0], src[1], src[2], 255) {
             *dst = p;

@@ -117,7 +117,7 @@ fn advance<F: Font, S: ScaleFont<F>>(f: &S, w: &mut f32, prev: &mut Option<ab_gl
 impl Canvas {
     /// A canvas filled with `background`.
     pub fn new(width: u32, height: u32, background: Rgba) -> Option<Canvas> {
-        let mut pixmap = Pixmap::new(width, height)?;
+        let mut pixmap = crate::image::try_pixmap(width, height)?;
         pixmap.fill(tiny_skia::Color::from_rgba8(background[0], background[1], background[2], background[3]));
         let clip = ClipRect::around(f64::from(width), f64::from(height), CLIP_MARGIN);
         Some(Canvas {

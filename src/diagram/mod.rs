@@ -136,6 +136,11 @@ pub enum DiagramError {
         max = crate::limits::MAX_DIAGRAM_SIDE
     )]
     BadSize(u32, u32),
+    /// The memory for the drawing could not be had (the size itself is within the limits).
+    #[error(
+        "cannot allocate the {0}x{1} drawing: not enough memory (give a lower --size, or a smaller render)"
+    )]
+    Allocation(u32, u32),
     /// The render scaled to the diagram's height, and the diagram beside it, make a slide too
     /// wide to draw.
     #[error(
@@ -263,7 +268,7 @@ pub fn draw_with_layout(
     let options = checked(tree, options)?;
     let plane = CrossSection::choose(scene, tree, options.plane);
     draw::draw(scene, tree, None, &plane, &options)
-        .ok_or(DiagramError::BadSize(options.width, options.height))
+        .ok_or(DiagramError::Allocation(options.width, options.height))
 }
 
 /// The options with the step resolved (`usize::MAX`: the last), or what is wrong with them.
@@ -295,7 +300,7 @@ pub fn draw_pixel(
     let options = checked(tree, options)?;
     let plane = CrossSection::choose(scene, tree, options.plane);
     draw::draw(scene, tree, Some(trace), &plane, &options)
-        .ok_or(DiagramError::BadSize(options.width, options.height))
+        .ok_or(DiagramError::Allocation(options.width, options.height))
 }
 
 /// The plane rectangle the automatic framing of `options` fits for sample `sample`
@@ -324,7 +329,7 @@ pub fn side_by_side(
     image: &Image,
     options: &DiagramOptions,
 ) -> Result<Pixmap, DiagramError> {
-    slide_width((image.width, image.height), (options.width, options.height))?;
+    let width = slide_width((image.width, image.height), (options.width, options.height))?;
     let diagram = draw_pixel(scene, trace, sample, options)?.pixmap;
-    slide::beside(image, trace.pixel, &diagram).ok_or(DiagramError::BadSize(options.width, options.height))
+    slide::beside(image, trace.pixel, &diagram).ok_or(DiagramError::Allocation(width, options.height))
 }

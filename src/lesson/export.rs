@@ -79,7 +79,14 @@ pub struct Exported {
 #[derive(Default)]
 struct Renders {
     done: HashMap<String, Arc<Image>>,
+    /// Bytes the renders in `done` hold.
+    bytes: u128,
 }
+
+/// The most the shared renders may hold: past it the older ones are let go (a later step
+/// that shows one renders it again), so that a lesson of many large steps needs the
+/// memory of a few renders, not of all of them.
+const MAX_SHARED_RENDER_BYTES: u128 = 512 << 20;
 
 impl Renders {
     fn get(&mut self, step: &ResolvedStep) -> Result<Arc<Image>, ImageError> {
@@ -90,8 +97,15 @@ impl Renders {
         if let Some(image) = self.done.get(&key) {
             return Ok(Arc::clone(image));
         }
+        let bytes = Image::bytes_for(step.scene.camera.width, step.scene.camera.height);
+        if self.bytes + bytes > MAX_SHARED_RENDER_BYTES {
+            // Let go first, so that the old renders and the new one are never all held.
+            self.done.clear();
+            self.bytes = 0;
+        }
         let image = Arc::new(try_render_with(&step.scene, || NoObserver, &|| {})?.image);
         self.done.insert(key, Arc::clone(&image));
+        self.bytes += bytes;
         Ok(image)
     }
 }

@@ -190,24 +190,18 @@ pub fn draw(step: &ResolvedStep, header: SlideHeader<'_>, image: &Image) -> Resu
     c.rect(MARGIN, TOP - 18.0, width, 2.0, [210, 212, 218, 255]);
 
     // The render, as large as its box allows, the pixel ringed.
-    let render = image.to_pixmap().ok_or(SlideError::Allocation)?;
-    let scale =
-        f64::from(LEFT_WIDTH / render.width() as f32).min(f64::from(RENDER_HEIGHT / render.height() as f32));
-    let rh = (f64::from(render.height()) * scale) as f32;
-    c.rect(
-        MARGIN - 1.0,
-        TOP - 1.0,
-        (f64::from(render.width()) * scale) as f32 + 2.0,
-        rh + 2.0,
-        [200, 200, 206, 255],
-    );
-    diagram::slide::place_render(
+    let (iw, ih) = (image.width.max(1), image.height.max(1));
+    let scale = f64::from(LEFT_WIDTH / iw as f32).min(f64::from(RENDER_HEIGHT / ih as f32));
+    let rh = (f64::from(ih) * scale) as f32;
+    c.rect(MARGIN - 1.0, TOP - 1.0, (f64::from(iw) * scale) as f32 + 2.0, rh + 2.0, [200, 200, 206, 255]);
+    diagram::slide::place_image(
         &mut c,
-        &render,
+        image,
         step.trace.pixel,
         DVec2::new(f64::from(MARGIN), f64::from(TOP)),
         scale,
-    );
+    )
+    .ok_or(SlideError::Allocation)?;
 
     // The diagram of exactly this step.
     let (dx, dy, dw, dh) = DIAGRAM;
