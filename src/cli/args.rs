@@ -171,7 +171,7 @@ pub(super) enum Command {
         lesson: Option<PathBuf>,
         /// Write the lesson as slides to this folder: step-NN.png (1920x1080: render,
         /// diagram, narration) and a self-contained index.html deck.
-        #[arg(long, value_name = "DIR", requires = "lesson")]
+        #[arg(long, value_name = "DIR", requires = "lesson", conflicts_with_all = ["list", "check"])]
         export: Option<PathBuf>,
         /// List the lessons of a folder: file, title, number of steps.
         #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "lessons", conflicts_with = "check")]

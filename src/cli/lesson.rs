@@ -101,8 +101,8 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
 }
 
 /// The lesson file `name` stands for: the path itself, or in `lessons/` the file
-/// `NAME.md`, `NAME` with `.md` added, or the one file whose topic is `NAME`
-/// (`refraction` finds `05-refraction.md`).
+/// `NAME.md`, `NAME` with `.md` added, or the one file whose topic or number is `NAME`
+/// (`refraction`, `05` and `5` find `05-refraction.md`).
 pub fn find(name: &Path) -> Result<PathBuf> {
     if name.is_file() {
         return Ok(name.to_owned());
@@ -128,7 +128,10 @@ pub fn find(name: &Path) -> Result<PathBuf> {
         .filter(|p| {
             let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
             let topic = stem.split_once('-').map_or(stem.as_str(), |(_, t)| t);
-            stem == wanted || topic == wanted || stem.split('-').next() == Some(wanted)
+            let number = stem.split('-').next();
+            // `5` finds `05-…` as `05` does.
+            let same_number = |n: &str| n.parse::<u32>().ok().is_some_and(|n| wanted.parse::<u32>() == Ok(n));
+            stem == wanted || topic == wanted || number == Some(wanted) || number.is_some_and(same_number)
         })
         .collect();
     match matches.as_slice() {

@@ -620,6 +620,25 @@ mod cli {
             assert!(err.contains("'--list [<DIR>]' cannot be used with '--check"), "{err}");
             assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
         }
+        // A lesson's number finds it with or without its leading zero.
+        for name in ["5", "05", "refraction"] {
+            let o = run(&["lesson", name]);
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert!(o.status.success() && out.starts_with("# Refraction"), "{name}: {out}");
+        }
+        // --export beside --list or --check is an error too: it would list or check, and export nothing.
+        let deck = std::env::temp_dir().join(format!("rayscope-no-deck-{}", std::process::id()));
+        let d = deck.to_str().unwrap();
+        for args in
+            [&["lesson", "--export", d, "--list"][..], &["lesson", "--check", "lessons", "--export", d]]
+        {
+            let o = run(args);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+            assert!(err.contains("cannot be used with") && err.contains("'--export <DIR>'"), "{err}");
+            assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+            assert!(!deck.exists());
+        }
     }
 }
 
