@@ -2,7 +2,7 @@
 //! cost of the observer hooks. Every figure is the median of several runs, and every ratio
 //! compares two measurements taken in the same run of the same build.
 
-use super::io::outln;
+use super::io::{note, outln};
 use anyhow::{Context, Result};
 use rayscope::Scene;
 use rayscope::geometry::{Ray, RayKind};
@@ -145,6 +145,17 @@ pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option
     )?;
     outln!("|---|---:|---:|---:|---:|---:|---:|")?;
     if loaded.is_empty() {
+        if scenes.is_empty() {
+            let kind = if spp.is_some() {
+                "sampling scenes (more than 1 sample per pixel)"
+            } else {
+                "Whitted scenes (1 sample per pixel)"
+            };
+            note!(
+                "note: no {kind} in scenes/ here (run from the folder that holds scenes/, or name the scenes): \
+                 benchmarking the built-in default scene"
+            );
+        }
         loaded.push(Scene::builtin_default().with_image_size(width, height));
     }
     let status = Status::new();

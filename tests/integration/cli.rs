@@ -363,6 +363,21 @@ fn a_structure_list_with_an_empty_or_unknown_item_names_it() {
 }
 
 #[test]
+fn bench_without_a_scenes_folder_says_it_benchmarks_the_built_in_scene() {
+    let dir = temp_dir("bench-no-scenes");
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["bench", "--width", "8", "--height", "8", "--runs", "1"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("note: no Whitted scenes (1 sample per pixel) in scenes/ here"), "{err}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("| default |"), "{}", text(&o));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn diagram_all_steps_into_a_folder_writes_inside_it() {
     let dir = temp_dir("steps-folder");
     let scene = scene_path("lecture-2d");
