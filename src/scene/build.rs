@@ -221,6 +221,8 @@ fn objects(
 struct Meshes {
     files: Vec<PathBuf>,
     triangles: usize,
+    /// The OBJ files read so far, each read once however many entries use it.
+    read: std::collections::HashMap<PathBuf, std::rc::Rc<ObjSource>>,
 }
 
 impl Meshes {
@@ -248,9 +250,16 @@ impl Meshes {
             self.files.push(path.clone());
         }
         let file_path = p.key("file");
-        let source = match ObjSource::read(&path) {
-            Ok(source) => source,
-            Err(message) => return ck.error(&file_path, message),
+        let source = match self.read.get(&path) {
+            Some(source) => std::rc::Rc::clone(source),
+            None => match ObjSource::read(&path) {
+                Ok(source) => {
+                    let source = std::rc::Rc::new(source);
+                    self.read.insert(path.clone(), std::rc::Rc::clone(&source));
+                    source
+                }
+                Err(message) => return ck.error(&file_path, message),
+            },
         };
         if self.triangles + source.triangles > limits::MAX_SCENE_MESH_TRIANGLES {
             return ck.error(

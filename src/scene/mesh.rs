@@ -86,6 +86,9 @@ pub(crate) struct ObjSource {
     /// as `vv`, or a free-form curve or surface): how many, and the first one's number and
     /// word. `tobj` would skip them without a word.
     pub unknown: Option<Unknown>,
+    /// What `tobj` made of the text, or why it failed: parsed once, however many scene
+    /// entries place the file.
+    models: std::cell::OnceCell<Result<Vec<tobj::Model>, tobj::LoadError>>,
 }
 
 /// Lines of an OBJ file that were skipped because their first word is not an OBJ statement
@@ -205,7 +208,7 @@ impl ObjSource {
             }
             text.push('\n');
         }
-        Ok(ObjSource { name, text, triangles, unknown })
+        Ok(ObjSource { name, text, triangles, unknown, models: std::cell::OnceCell::new() })
     }
 
     /// Loads the faces and places them with `transform`. Zero-area triangles are counted
@@ -224,16 +227,22 @@ impl ObjSource {
             ignore_points: true,
             ignore_lines: true,
         };
-        let mut reader = std::io::Cursor::new(self.text.as_bytes());
-        let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+        let models = self
+            .models
+            .get_or_init(|| {
+                let mut reader = std::io::Cursor::new(self.text.as_bytes());
+                tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+                    .map(|(models, _)| models)
+            })
+            .as_ref()
             .map_err(|e| {
-                let (line, problem) = self.explain(&e);
+                let (line, problem) = self.explain(e);
                 fail(line, problem)
             })?;
         let mut triangles = Vec::with_capacity(self.triangles);
         let mut degenerate = 0;
         let mut number = 0;
-        for model in &models {
+        for model in models {
             let positions = &model.mesh.positions;
             let vertex = |i: u32| -> Option<DVec3> {
                 let i = usize::try_from(i).ok()?.checked_mul(3)?;

@@ -128,6 +128,26 @@ fn a_quad_loads_into_two_triangles_at_the_transformed_vertices() {
 }
 
 #[test]
+fn one_obj_file_placed_twice_gives_each_entry_its_own_transform() {
+    // The file is read and parsed once for both entries; each is placed by its own transform.
+    let dir = temp_dir("twice");
+    let path = write_scene(
+        &dir,
+        QUAD,
+        r#"{ "type": "mesh", "name": "a", "file": "model.obj", "translate": [10, 0, 0] },
+           { "type": "mesh", "name": "b", "file": "model.obj", "scale": [2, 2, 2] }"#,
+    );
+    let scene = load(&path);
+    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
+    assert_eq!(names, ["a[0]", "a[1]", "b[0]", "b[1]"]);
+    let (v1, v2, v3) = (DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0));
+    let shift = DVec3::new(10.0, 0.0, 0.0);
+    assert_eq!(vertices(&scene, 0), [v1 + shift, v2 + shift, v3 + shift]);
+    assert_eq!(vertices(&scene, 2), [v1 * 2.0, v2 * 2.0, v3 * 2.0]);
+    assert_eq!(scene.input_files(), [dir.join("model.obj")], "the file is one input, however often used");
+}
+
+#[test]
 fn a_cube_loads_into_twelve_outward_facing_triangles_and_unused_lines_are_ignored() {
     let dir = temp_dir("cube");
     let path = write_scene(&dir, CUBE, r#"{ "type": "mesh", "file": "model.obj", "translate": [0, 0, -3] }"#);
