@@ -179,6 +179,12 @@ impl ObjSource {
         let raw = String::from_utf8_lossy(&bytes);
         // A byte-order mark is no part of the first line (tobj would skip that line).
         let raw = raw.strip_prefix('\u{feff}').unwrap_or(&raw);
+        // Lines that end in CR alone (old Mac text) are lines too.
+        let raw: std::borrow::Cow<'_, str> = if raw.contains('\r') && !raw.contains('\n') {
+            raw.replace('\r', "\n").into()
+        } else {
+            raw.into()
+        };
         let mut text = String::with_capacity(raw.len());
         let mut triangles = 0usize;
         let mut unknown: Option<Unknown> = None;
@@ -192,6 +198,20 @@ impl ObjSource {
                         unknown = Some(Unknown { lines: 1, first_line: i + 1, word });
                     }
                 }
+            }
+            if first == Some("v")
+                && let Some(w) = line.split_whitespace().nth(4)
+                && let Ok(w) = w.parse::<f64>()
+                && !w.is_finite()
+            {
+                // tobj divides the position by its weight, and the vertex would be blamed.
+                return Err(format!(
+                    "cannot load OBJ file {name}: line {}: a vertex has the weight w = {}, got `{}` \
+                     (w must be a finite number other than 0, or left out)",
+                    i + 1,
+                    crate::limits::fmt_number(w),
+                    line.trim()
+                ));
             }
             if used(first) {
                 text.push_str(line);

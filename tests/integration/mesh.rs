@@ -128,6 +128,17 @@ fn a_quad_loads_into_two_triangles_at_the_transformed_vertices() {
 }
 
 #[test]
+fn an_obj_whose_lines_end_in_cr_alone_loads() {
+    let dir = temp_dir("cr");
+    let path = write_scene(
+        &dir,
+        &QUAD.replace('\n', "\r"),
+        r#"{ "type": "mesh", "name": "q", "file": "model.obj" }"#,
+    );
+    assert_eq!(load(&path).objects.len(), 2, "the quad's two triangles");
+}
+
+#[test]
 fn one_obj_file_placed_twice_gives_each_entry_its_own_transform() {
     // The file is read and parsed once for both entries; each is placed by its own transform.
     let dir = temp_dir("twice");
@@ -445,6 +456,11 @@ fn obj_parse_errors_name_the_file_and_the_line() {
             "weight",
             "v 0 0 0\nv 1 0 0 0\nv 0 1 0\nf 1 2 3\n",
             "line 2: a vertex has the weight w = 0, got `v 1 0 0 0`",
+        ),
+        (
+            "nan-weight",
+            "v 0 0 0\nv 1 0 0 nan\nv 0 1 0\nf 1 2 3\n",
+            "line 2: a vertex has the weight w = NaN, got `v 1 0 0 nan` (w must be a finite number other than 0, or left out)",
         ),
         (
             "face",
