@@ -67,19 +67,53 @@ fn srgb_to_linear(c: u8) -> f64 {
 }
 
 /// A PNG's size and linear texels (sRGB decoded), its header checked first.
+///
+/// Decoded with the `png` crate's memory limit raised to what the largest map allowed
+/// needs (with its default of 64 MiB a map more than about 7 million texels wide, which
+/// the texel limit allows, is refused as "limits are exceeded"), 16-bit
+/// channels cut to 8 and palettes and grey expanded. A texel that is fully transparent is
+/// black; alpha is otherwise ignored.
 fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
     let (width, height) = png_size(bytes)?;
     crate::limits::environment_texels(width, height)?;
-    let pixmap = tiny_skia::Pixmap::decode_png(bytes).map_err(|e| e.to_string())?;
-    let texels = pixmap
-        .pixels()
-        .iter()
-        .map(|p| {
-            let c = p.demultiply();
-            Color::new(srgb_to_linear(c.red()), srgb_to_linear(c.green()), srgb_to_linear(c.blue()))
-        })
-        .collect();
-    Ok((pixmap.width(), pixmap.height(), texels))
+    // Its buffers hold a few rows of up to 8 bytes a texel besides the image: four times
+    // the largest 16-bit RGBA image allowed bounds them all.
+    let most = crate::limits::MAX_ENVIRONMENT_TEXELS * 8 * 4;
+    let limits = png::Limits { bytes: usize::try_from(most).unwrap_or(usize::MAX) };
+    let mut decoder = png::Decoder::new_with_limits(std::io::Cursor::new(bytes), limits);
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let size = reader.output_buffer_size().ok_or("the decoded image would not fit in memory")?;
+    let mut buf = Vec::new();
+    buf.try_reserve_exact(size).map_err(|_| format!("not enough memory to decode it ({size} bytes)"))?;
+    buf.resize(size, 0);
+    let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    let channels = match info.color_type {
+        png::ColorType::Grayscale => 1,
+        png::ColorType::GrayscaleAlpha => 2,
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        png::ColorType::Indexed => return Err("its palette could not be expanded".into()),
+    };
+    let (w, h) = (info.width as usize, info.height as usize);
+    let mut texels = Vec::new();
+    texels.try_reserve_exact(w * h).map_err(|_| "not enough memory for its texels".to_owned())?;
+    for row in buf.chunks(info.line_size).take(h) {
+        for px in row.chunks_exact(channels).take(w) {
+            let (rgb, alpha) = match channels {
+                1 => ([px[0]; 3], 255),
+                2 => ([px[0]; 3], px[1]),
+                3 => ([px[0], px[1], px[2]], 255),
+                _ => ([px[0], px[1], px[2]], px[3]),
+            };
+            let [r, g, b] = if alpha == 0 { [0; 3] } else { rgb };
+            texels.push(Color::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b)));
+        }
+    }
+    if texels.len() != w * h {
+        return Err(format!("it holds {} of its {} texels", texels.len(), w * h));
+    }
+    Ok((info.width, info.height, texels))
 }
 
 impl Environment {

@@ -255,3 +255,32 @@ fn the_direction_map_shows_every_miss_its_own_direction() {
         );
     }
 }
+
+/// A PNG map whose rows are longer than the PNG decoder's default memory limit (64 MiB)
+/// but within rayscope's texel limit loads ("either side may be longer"), and its texels
+/// are the sRGB values written, decoded.
+#[test]
+fn a_png_map_with_rows_past_the_decoders_default_limit_loads() {
+    // 24,000,000 × 1 texels of 8-bit RGB: a row of 72 MB.
+    let (w, h) = (24_000_000u32, 1u32);
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    for (k, px) in rgb.chunks_exact_mut(3).enumerate() {
+        px.copy_from_slice(&[if (k as u32) < w / 2 { 255 } else { 0 }, 128, 0]);
+    }
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.write_header().unwrap().write_image_data(&rgb).unwrap();
+    drop(rgb);
+    let path = write("wide.png", &bytes);
+    let env = Environment::load(&path, 1.0, 0.0).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!((env.width, env.height), (w, h));
+    // sRGB 128 (of 255) is 0.2158605 linear; 255 is 1.
+    let mid = ((128.0 / 255.0 + 0.055) / 1.055f64).powf(2.4);
+    let first = env.texels[0];
+    assert!((first.x - 1.0).abs() < 1e-6 && (first.y - mid).abs() < 1e-6 && first.z == 0.0, "{first:?}");
+    let last = env.texels[(w * h - 1) as usize];
+    assert!(last.x == 0.0 && (last.y - mid).abs() < 1e-6, "{last:?}");
+}
