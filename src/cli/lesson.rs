@@ -130,7 +130,9 @@ pub fn find(name: &Path) -> Result<PathBuf> {
             let topic = stem.split_once('-').map_or(stem.as_str(), |(_, t)| t);
             let number = stem.split('-').next();
             // `5` finds `05-…` as `05` does.
-            let same_number = |n: &str| n.parse::<u32>().ok().is_some_and(|n| wanted.parse::<u32>() == Ok(n));
+            let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+            let same_number =
+                |n: &str| digits(n) && digits(wanted) && n.parse::<u32>().ok() == wanted.parse::<u32>().ok();
             stem == wanted || topic == wanted || number == Some(wanted) || number.is_some_and(same_number)
         })
         .collect();

@@ -27,13 +27,14 @@ impl Layer for Structure {
         }
         let Some(id) = ctx.options.selected else { return };
         let Some(r) = ctx.tree.rays.get(id) else { return };
-        // The ray as it was queried: a shadow ray ends at its light.
+        // The ray as it was queried: a shadow ray ends where `shadow_ray` ends it, just
+        // short of its light.
         let mut ray = Ray::new(r.origin, r.direction);
         if r.kind == RayKind::Shadow {
             let target =
                 r.light_point.or_else(|| r.light.and_then(|l| ctx.scene.lights.get(l)).map(|l| l.position));
             if let Some(p) = target {
-                ray.t_max = (p - r.origin).length();
+                ray.t_max = crate::geometry::shadow_ray(r.origin, p, r.direction).t_max;
             }
         }
         if let Some(t) = ctx.tree.sample.camera.time {

@@ -69,10 +69,11 @@ fn srgb_to_linear(c: u8) -> f64 {
 /// A PNG's size and linear texels (sRGB decoded), its header checked first.
 ///
 /// Decoded with the `png` crate's memory limit raised to what the largest map allowed
-/// needs (with its default of 64 MiB a map more than about 7 million texels wide, which
-/// the texel limit allows, is refused as "limits are exceeded"), 16-bit
-/// channels cut to 8 and palettes and grey expanded. A texel that is fully transparent is
-/// black; alpha is otherwise ignored.
+/// needs (with its default of 64 MiB, a map whose rows take more than 64 MiB, such as one
+/// 22 million 8-bit RGB texels wide, which the texel limit allows, is refused as "limits
+/// are exceeded"), 16-bit channels cut to 8 and palettes and grey expanded. A texel whose
+/// alpha is 0 once cut to 8 bits is black; alpha is otherwise ignored (the colour is the
+/// colour stored).
 fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
     let (width, height) = png_size(bytes)?;
     crate::limits::environment_texels(width, height)?;
@@ -82,6 +83,10 @@ fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
     let limits = png::Limits { bytes: usize::try_from(most).unwrap_or(usize::MAX) };
     let mut decoder = png::Decoder::new_with_limits(std::io::Cursor::new(bytes), limits);
     decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    // Chunks rayscope does not use are not unpacked: a small file's colour profile or text
+    // could otherwise inflate to the limit above.
+    decoder.set_ignore_iccp_chunk(true);
+    decoder.set_ignore_text_chunk(true);
     let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
     let size = reader.output_buffer_size().ok_or("the decoded image would not fit in memory")?;
     let mut buf = Vec::new();

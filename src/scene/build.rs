@@ -221,8 +221,10 @@ fn objects(
 struct Meshes {
     files: Vec<PathBuf>,
     triangles: usize,
-    /// The OBJ files read so far, each read once however many entries use it.
-    read: std::collections::HashMap<PathBuf, std::rc::Rc<ObjSource>>,
+    /// The OBJ file read last: entries that place the same file one after another read and
+    /// parse it once. Only one is kept, so that a scene of many large files needs the
+    /// memory of one at a time, as it did before.
+    last: Option<(PathBuf, std::rc::Rc<ObjSource>)>,
 }
 
 impl Meshes {
@@ -250,16 +252,20 @@ impl Meshes {
             self.files.push(path.clone());
         }
         let file_path = p.key("file");
-        let source = match self.read.get(&path) {
-            Some(source) => std::rc::Rc::clone(source),
-            None => match ObjSource::read(&path) {
-                Ok(source) => {
-                    let source = std::rc::Rc::new(source);
-                    self.read.insert(path.clone(), std::rc::Rc::clone(&source));
-                    source
+        let source = match &self.last {
+            Some((read, source)) if *read == path => std::rc::Rc::clone(source),
+            _ => {
+                // The file before is let go first.
+                self.last = None;
+                match ObjSource::read(&path) {
+                    Ok(source) => {
+                        let source = std::rc::Rc::new(source);
+                        self.last = Some((path.clone(), std::rc::Rc::clone(&source)));
+                        source
+                    }
+                    Err(message) => return ck.error(&file_path, message),
                 }
-                Err(message) => return ck.error(&file_path, message),
-            },
+            }
         };
         if self.triangles + source.triangles > limits::MAX_SCENE_MESH_TRIANGLES {
             return ck.error(

@@ -179,9 +179,10 @@ impl ObjSource {
         let raw = String::from_utf8_lossy(&bytes);
         // A byte-order mark is no part of the first line (tobj would skip that line).
         let raw = raw.strip_prefix('\u{feff}').unwrap_or(&raw);
-        // Lines that end in CR alone (old Mac text) are lines too.
-        let raw: std::borrow::Cow<'_, str> = if raw.contains('\r') && !raw.contains('\n') {
-            raw.replace('\r', "\n").into()
+        // Lines that end in CR alone (old Mac text, even mixed with CRLF or LF lines) are
+        // lines too.
+        let raw: std::borrow::Cow<'_, str> = if raw.contains('\r') {
+            raw.replace("\r\n", "\n").replace('\r', "\n").into()
         } else {
             raw.into()
         };
@@ -199,7 +200,9 @@ impl ObjSource {
                     }
                 }
             }
+            // `v x y z w`: five words (six or seven are `v x y z r g b`, a colour).
             if first == Some("v")
+                && line.split_whitespace().count() == 5
                 && let Some(w) = line.split_whitespace().nth(4)
                 && let Ok(w) = w.parse::<f64>()
                 && !w.is_finite()

@@ -261,7 +261,8 @@ fn the_direction_map_shows_every_miss_its_own_direction() {
 /// are the sRGB values written, decoded.
 #[test]
 fn a_png_map_with_rows_past_the_decoders_default_limit_loads() {
-    // 24,000,000 × 1 texels of 8-bit RGB: a row of 72 MB.
+    // 24,000,000 × 1 texels of 8-bit RGB: a row of 72 MB, past what the decoder allows by
+    // default (64 MiB for its buffers).
     let (w, h) = (24_000_000u32, 1u32);
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     for (k, px) in rgb.chunks_exact_mut(3).enumerate() {

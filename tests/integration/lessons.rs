@@ -620,11 +620,17 @@ mod cli {
             assert!(err.contains("'--list [<DIR>]' cannot be used with '--check"), "{err}");
             assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
         }
-        // A lesson's number finds it with or without its leading zero.
+        // A lesson's number finds it with or without its leading zero; other spellings do not.
         for name in ["5", "05", "refraction"] {
             let o = run(&["lesson", name]);
             let out = String::from_utf8_lossy(&o.stdout);
             assert!(o.status.success() && out.starts_with("# Refraction"), "{name}: {out}");
+        }
+        for name in ["+5", "0", "99"] {
+            let o = run(&["lesson", name]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+            assert!(err.contains("no such lesson"), "{name}: {err}");
         }
         // --export beside --list or --check is an error too: it would list or check, and export nothing.
         let deck = std::env::temp_dir().join(format!("rayscope-no-deck-{}", std::process::id()));

@@ -130,12 +130,28 @@ fn a_quad_loads_into_two_triangles_at_the_transformed_vertices() {
 #[test]
 fn an_obj_whose_lines_end_in_cr_alone_loads() {
     let dir = temp_dir("cr");
-    let path = write_scene(
-        &dir,
-        &QUAD.replace('\n', "\r"),
-        r#"{ "type": "mesh", "name": "q", "file": "model.obj" }"#,
-    );
-    assert_eq!(load(&path).objects.len(), 2, "the quad's two triangles");
+    let mesh = r#"{ "type": "mesh", "name": "q", "file": "model.obj" }"#;
+    let cr = QUAD.replace('\n', "\r");
+    // CR alone; CR lines after a CRLF header; CR lines ending in one CRLF; CRLF throughout.
+    let (first, rest) = QUAD.split_once('\n').unwrap();
+    for (what, text) in [
+        ("CR", cr.clone()),
+        ("CRLF then CR", format!("{first}\r\n{}", rest.replace('\n', "\r"))),
+        ("CR then CRLF", format!("{}\r\n", cr.trim_end_matches('\r'))),
+        ("CRLF", QUAD.replace('\n', "\r\n")),
+    ] {
+        let path = write_scene(&dir, &text, mesh);
+        assert_eq!(load(&path).objects.len(), 2, "{what}: the quad's two triangles");
+    }
+}
+
+#[test]
+fn a_vertex_with_a_colour_is_not_taken_for_one_with_a_weight() {
+    // `v x y z r g b`: the colour is ignored, whatever it holds.
+    let dir = temp_dir("colour");
+    let obj = "v 0 0 0 nan 0.5 0.5\nv 1 0 0 1 0 0\nv 0 1 0 0 1 0\nf 1 2 3\n";
+    let path = write_scene(&dir, obj, r#"{ "type": "mesh", "name": "c", "file": "model.obj" }"#);
+    assert_eq!(load(&path).objects.len(), 1);
 }
 
 #[test]
@@ -456,6 +472,11 @@ fn obj_parse_errors_name_the_file_and_the_line() {
             "weight",
             "v 0 0 0\nv 1 0 0 0\nv 0 1 0\nf 1 2 3\n",
             "line 2: a vertex has the weight w = 0, got `v 1 0 0 0`",
+        ),
+        (
+            "nan-weight-before-a-colour",
+            "v 0 0 0\nv 1 0 0 nan\nv 0 1 0\nf 1 2 3\nv 1 1 1 1 2 3\n",
+            "line 2: a vertex has the weight w = NaN, got `v 1 0 0 nan` (w must be a finite number other than 0, or left out)",
         ),
         (
             "nan-weight",

@@ -299,8 +299,10 @@ mod chosen_methods {
 }
 
 /// A light that lies on a surface (on the floor, on a ball's top) meets its shadow rays
-/// only at their end: with every structure (the light buffer's lists included), no shadow
-/// ray from the wall is blocked by the surface the light lies on. They were blocked at
+/// only at their end: with every structure, no shadow ray from the wall is blocked by the
+/// surface the light lies on, neither in the recorded trees (which ask each structure for
+/// the nearest blocker) nor in the render's query (`shadow_counted`, which `wide` answers
+/// from the light buffers' lists). They were blocked at
 /// random by rounding before the rays stopped `SHADOW_EPSILON` short of the light.
 #[test]
 fn a_light_on_a_surface_never_shadows_the_points_it_sees() {
@@ -331,5 +333,17 @@ fn a_light_on_a_surface_never_shadows_the_points_it_sees() {
             }
         }
         assert!(shadow_rays > 500, "{accel}: {shadow_rays} shadow rays");
+        let wall = &s.objects[1].shape;
+        for i in 0..2000 {
+            let p = DVec3::new(-4.0 + (i % 50) as f64 * 0.16, 1.5 + (i / 50) as f64 * 0.08, -2.0);
+            let from = p + DVec3::new(0.3, 0.2, 5.0);
+            let ray = Ray::new(from, (p - from).normalize());
+            let surface = wall.surface(&ray, wall.intersect(&ray).expect("aimed at the wall"));
+            for (l, light) in s.lights.iter().enumerate() {
+                let shadow = spawn_ray_to(&surface, light.position);
+                let blocker = s.shadow_counted(&shadow, l, &mut ());
+                assert_eq!(blocker, None, "{accel}: from {:?} to light {l}", surface.point);
+            }
+        }
     }
 }
