@@ -474,7 +474,7 @@ fn obj_parse_errors_name_the_file_and_the_line() {
             "line 2: a vertex has the weight w = 0, got `v 1 0 0 0`",
         ),
         (
-            "nan-weight-before-a-colour",
+            "nan-w-then-colour",
             "v 0 0 0\nv 1 0 0 nan\nv 0 1 0\nf 1 2 3\nv 1 1 1 1 2 3\n",
             "line 2: a vertex has the weight w = NaN, got `v 1 0 0 nan` (w must be a finite number other than 0, or left out)",
         ),
