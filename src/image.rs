@@ -198,13 +198,8 @@ impl Image {
     /// allocation is tried first, so that a failure is an error, not an abort).
     #[must_use]
     pub fn to_pixmap(&self) -> Option<tiny_skia::Pixmap> {
-        let mut pixmap = try_pixmap(self.width, self.height)?;
-        let mut rgb = [0; 3];
-        for (dst, c) in pixmap.pixels_mut().iter_mut().zip(&self.pixels) {
-            srgb_row(std::slice::from_ref(c), &mut rgb);
-            *dst = tiny_skia::ColorU8::from_rgba(rgb[0], rgb[1], rgb[2], 255).premultiply();
-        }
-        Some(pixmap)
+        // At its own size each pixel maps to itself.
+        self.to_pixmap_shrunk(self.width, self.height)
     }
 
     /// The image shrunk to `width` × `height` (each at most the image's), nearest pixel, as
