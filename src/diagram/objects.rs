@@ -31,12 +31,10 @@ impl Layer for Objects {
                     Some(c0 + DVec2::new(0.0, -radius * frame.scale * 0.75))
                 }
                 Section::Line { point, direction } => {
-                    // Drawn from its point both ways to the edge (so not at all if the point
-                    // is out of view), and only if it crosses the view: a line far away has
-                    // no label.
-                    let ends = (frame.exit(*point, *direction), frame.exit(*point, -*direction));
-                    let crosses = frame.chord(*point, *direction).is_some();
-                    if let (Some(a), Some(b), true) = (ends.0, ends.1, crosses) {
+                    // The part of the infinite line inside the view, wherever its anchor
+                    // point lies (a floor's nearest point is often off view while the floor
+                    // crosses it); a line that misses the view has no label.
+                    if let Some((a, b)) = frame.chord(*point, *direction) {
                         c.line(frame.pixel_of(a), frame.pixel_of(b), outline.0, 2.0, None);
                         Some(frame.pixel_of((a * 0.15 + b * 0.85).clamp(frame.min, frame.max)))
                     } else {

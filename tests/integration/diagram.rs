@@ -212,3 +212,38 @@ fn a_click_on_a_drawn_ray_finds_that_ray() {
     assert_eq!(rayscope::diagram::ray_at(&drawing.rays, middle + glam::DVec2::new(0.0, 3.0), 4.0), Some(0));
     assert_eq!(drawing.ray_at(glam::DVec2::new(-50.0, -50.0), 4.0), None, "far from every ray");
 }
+
+#[test]
+fn a_floor_that_crosses_the_view_is_drawn_though_its_nearest_point_is_off_view() {
+    // A floor pixel of `shadows`: the ground's anchor (its point nearest the plane's origin)
+    // lies outside the view, but the ground crosses it at the primary ray's hit.
+    let (s, tree, plane) = plane_of("shadows", 160, 150, PlaneChoice::Incidence);
+    let hit = tree.rays[0].hit.as_ref().expect("the primary ray hits the ground");
+    assert_eq!(hit.object.name.as_deref(), Some("ground"));
+    let ground = &s.objects[hit.object.index].shape;
+    let Section::Line { point, direction } = section(ground, &plane, 0.0) else {
+        panic!("the ground's cut is a line");
+    };
+    let options = DiagramOptions { width: 800, height: 500, ..DiagramOptions::default() };
+    let drawing = rayscope::diagram::draw_with_layout(&s, &tree, &options).unwrap();
+    let (w, h) = (f64::from(drawing.pixmap.width()), f64::from(drawing.pixmap.height()));
+    let inside = |p: glam::DVec2| p.x >= 0.0 && p.y >= 0.0 && p.x < w && p.y < h;
+    assert!(!inside(drawing.to_pixel(point)), "the case under test: the anchor is off view");
+    // Points of the ground's line in view, away from every drawn ray, are ink (but for
+    // the few a label covers).
+    let (at, step) = (plane.project(hit.point), direction.normalize() * (1.0 / drawing.scale));
+    let (mut checked, mut ink) = (0, 0);
+    for k in (-600..=600).step_by(7) {
+        let p = drawing.to_pixel(at + step * f64::from(k));
+        let clear = drawing.rays.iter().all(|r| r.distance_to(p) > 8.0);
+        if !(inside(p) && clear && p.y < h - 60.0) {
+            continue;
+        }
+        let c = drawing.pixmap.pixel(p.x as u32, p.y as u32).unwrap();
+        let light = u32::from(c.red()) + u32::from(c.green()) + u32::from(c.blue());
+        ink += usize::from(light < 3 * 160);
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} points of the line were in view");
+    assert!(ink * 10 >= checked * 8, "the ground line is missing: {ink} of {checked} points are ink");
+}
