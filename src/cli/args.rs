@@ -153,8 +153,9 @@ pub(super) enum Command {
         threads: Option<usize>,
         /// Instead: the stability sweep. The scene is rendered at scales from 1e-6 to 1e6
         /// with the robust ray offset and the naive ones (none, epsilon, normal-epsilon) and
-        /// the naive sphere roots, counting wrong pixels and self-intersections; writes
-        /// stability.csv, stability.json, stability.png and stability.svg.
+        /// the naive sphere roots, counting wrong pixels and self-intersections, then swept
+        /// over grazing angles; writes stability.csv, stability.json, stability.png/svg,
+        /// grazing.png/svg and images/ (each method's render at 1e-5, 1 and 1e5).
         #[arg(long, conflicts_with_all = ["vary", "spp", "runs", "reference_spp"])]
         stability: bool,
         /// The output folder.

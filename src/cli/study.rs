@@ -396,8 +396,9 @@ fn print_comparisons(compared: &[Comparison]) {
 }
 
 /// `rayscope study --stability`: the scale sweep of [`rayscope::study::stability`], written
-/// as `stability.csv`, `stability.json`, `stability.png`, `stability.svg`, and the images
-/// at 10⁻⁵, 1 and 10⁵ in `images/` (for the failure gallery).
+/// as `stability.csv`, `stability.json`, `stability.png`, `stability.svg`, the grazing-angle
+/// sweep as `grazing.png` and `grazing.svg`, and the images at 10⁻⁵, 1 and 10⁵ in `images/`
+/// (for the failure gallery).
 pub fn stability(scene: &Scene, out: &Path) -> Result<ExitCode> {
     use super::study_chart::StabilityChart;
     use rayscope::study::stability::{grazing_angles, methods, scales, sweep, sweep_grazing};

@@ -131,15 +131,15 @@ impl Settings {
         })
     }
 
-    /// Why these settings cannot sample adaptively, if they cannot: the `regular` grid
-    /// fills its rows in order, so stopping after its first samples would see only the top
-    /// of the pixel.
+    /// Why these settings cannot sample adaptively, if they cannot: the `regular` grid has
+    /// no randomness, so each batch would repeat the same points (the centres of the same
+    /// strata) and the error estimate would shrink without the error doing so.
     #[must_use]
     pub fn adaptive_conflict(&self) -> Option<String> {
         (self.adaptive().is_some() && self.sampler() == Sampler::Regular).then(|| {
             "adaptive sampling (a tolerance) needs the random, stratified or sobol sampler: \
-             the regular grid's first samples are its top rows, so a pixel that stops early \
-             would be biased"
+             the regular grid's batches would repeat the same points, so the spread between \
+             them would say nothing about the error"
                 .to_string()
         })
     }
@@ -215,7 +215,9 @@ impl Scene {
             Ok(spec) => spec,
             Err(parse::Unread { error: SceneError::Invalid(mut diagnostics), rest: Some(rest) }) => {
                 // The parts that read are checked for their values in the same run, so that
-                // one `check` lists the problems of both kinds.
+                // one `check` lists the problems of both kinds; so is every material defined
+                // twice (serde keeps only the last, so no part sees it).
+                diagnostics = merged(file, diagnostics, duplicate_materials(src, file));
                 if let Err(problems) = build::build(&rest.spec, &name, base) {
                     let own = |p: &build::Problem| !rest.paths.iter().any(|a| p.path.0.starts_with(&a.0));
                     let values: Vec<build::Problem> = problems.into_iter().filter(own).collect();

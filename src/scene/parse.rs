@@ -60,16 +60,29 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         } else {
             line_column(src, locate(src, &path))
         };
-        // The whole text as JSON, read once for the messages and the part-by-part pass.
-        let whole = serde_json::from_str::<serde_json::Value>(src);
+        // The whole text as JSON, read once for the messages and the part-by-part pass. A
+        // number beyond `f64` stops serde_json reading it: with such numbers masked, the
+        // rest reads, and each of them is named where its part is probed.
+        let mut whole = serde_json::from_str::<serde_json::Value>(src);
+        let masked = match &whole {
+            Err(e) if e.to_string().starts_with("number out of range") => masked_out_of_range(src),
+            _ => None,
+        };
+        if let Some(text) = &masked {
+            whole = serde_json::from_str(text);
+        }
+        let beyond = message == "number out of range";
         let message = match not_a_json_number(src, line, column) {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
             _ => worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok()),
         };
+        // serde stops past the end of such a number; the others found are shown at their
+        // start, as every located value is.
+        let (line, column) = if beyond { line_column(src, locate(src, &path)) } else { (line, column) };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
-        let (mut all, hidden, rest) = other_type_errors(src, file, &first, whole);
+        let (mut all, hidden, rest) = other_type_errors(src, file, &first, whole, masked.is_some());
         all.push(first);
         all.sort_by_key(|d| (d.line, d.column));
         if hidden > 0 {
@@ -97,12 +110,15 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
 /// then no telling where one part ends).
 ///
 /// As for the checks of values, only the first [`limits::MAX_DIAGNOSTICS`] are located
-/// (locating scans the source); the second value is how many more there are.
+/// (locating scans the source); the second value is how many more there are. `masked`:
+/// `whole` was read with the numbers beyond `f64` masked ([`masked_out_of_range`]); a part
+/// holding one is named for it and set aside.
 fn other_type_errors(
     src: &str,
     file: &str,
     first: &Diagnostic,
     whole: serde_json::Result<serde_json::Value>,
+    masked: bool,
 ) -> (Vec<Diagnostic>, usize, Option<Box<SetAside>>) {
     use serde_json::Value;
     let whole = match whole {
@@ -128,31 +144,56 @@ fn other_type_errors(
     let Value::Object(root) = whole.clone() else { return (Vec::new(), 0, None) };
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut hidden = 0;
-    let probe = |value: Value, index: Option<usize>| {
-        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return true };
-        let mut path = convert_path(e.path());
-        // The probe held one element: its index in the file is `index`.
+    // The probe held one element: its index in the file is `index`.
+    let in_file = |mut path: JsonPath, index: Option<usize>| {
         if let (Some(i), Some(Segment::Index(_))) = (index, path.0.get(1)) {
             path.0[1] = Segment::Index(i);
         }
+        path
+    };
+    let mut report = |path: JsonPath, message: &dyn Fn(&str) -> String| {
         let shown = path.to_string();
         if shown == first.path || out.iter().any(|d| d.path == shown) {
-            return false;
+            return;
         }
         if out.len() + 1 >= limits::MAX_DIAGNOSTICS {
             hidden += 1;
-            return false;
+            return;
         }
         let offset = locate(src, &path);
         let (line, column) = line_column(src, offset);
-        let message = e.into_inner().to_string();
-        let message = number_as_written(&message, number_at(src, offset)).unwrap_or(message);
+        let message = message(number_at(src, offset));
         out.push(Diagnostic {
             file: file.into(),
             line,
             column,
             path: shown,
             message: worded(&message, &path, Some(&whole)),
+        });
+    };
+    let probe = |value: Value, index: Option<usize>| {
+        let mut beyond = Vec::new();
+        if masked {
+            masked_paths(&value, JsonPath::default(), &mut beyond);
+        }
+        // Spaces the file itself wrote (a name of spaces) are left to the other checks.
+        beyond.retain_mut(|path| {
+            *path = in_file(std::mem::take(path), index);
+            number_at(src, locate(src, path)).parse::<f64>().is_ok_and(f64::is_infinite)
+        });
+        if !beyond.is_empty() {
+            for path in beyond {
+                report(path, &|token| {
+                    number_as_written("number out of range", token)
+                        .unwrap_or_else(|| "number out of range".into())
+                });
+            }
+            return false;
+        }
+        let Err(e) = serde_path_to_error::deserialize::<_, SceneSpec>(value) else { return true };
+        let message = e.inner().to_string();
+        report(in_file(convert_path(e.path()), index), &|token| {
+            number_as_written(&message, token).unwrap_or_else(|| message.clone())
         });
         false
     };
@@ -304,6 +345,60 @@ fn char_column(src: &str, line: usize, byte_column: usize) -> usize {
         end += 1;
     }
     text[..end].chars().count().max(1)
+}
+
+/// `src` with each number too large for `f64` (`1e400`: serde_json stops reading the whole
+/// text there) written as a string of spaces of the same length, so that the rest reads and
+/// every byte offset, line and column stays as it was; `None` if there is none.
+fn masked_out_of_range(src: &str) -> Option<String> {
+    let bytes = src.as_bytes();
+    let mut out = bytes.to_vec();
+    let (mut i, mut any) = (0, false);
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+            }
+            b'-' | b'0'..=b'9' => {
+                let token = number_at(src, i);
+                // The shortest such number (`2e308`) has five characters: room for the quotes.
+                if token.len() >= 5 && token.parse::<f64>().is_ok_and(f64::is_infinite) {
+                    let end = i + token.len() - 1;
+                    out[i] = b'"';
+                    out[i + 1..end].fill(b' ');
+                    out[end] = b'"';
+                    any = true;
+                }
+                i += token.len().max(1);
+            }
+            _ => i += 1,
+        }
+    }
+    // ASCII replaced by ASCII: still UTF-8.
+    any.then(|| String::from_utf8(out).ok()).flatten()
+}
+
+/// The paths in `value` of the numbers [`masked_out_of_range`] wrote as spaces.
+fn masked_paths(value: &serde_json::Value, at: JsonPath, out: &mut Vec<JsonPath>) {
+    use serde_json::Value;
+    match value {
+        Value::String(s) if s.len() >= 3 && s.bytes().all(|b| b == b' ') => out.push(at),
+        Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                masked_paths(v, at.index(i), out);
+            }
+        }
+        Value::Object(members) => {
+            for (k, v) in members {
+                masked_paths(v, at.key(k), out);
+            }
+        }
+        _ => {}
+    }
 }
 
 /// Whether `c` can be part of a JSON number.

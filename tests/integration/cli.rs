@@ -213,7 +213,8 @@ fn adaptive_sampling_from_the_command_line() {
     let o = rayscope(
         &[&args[..], &["--sampler", "regular", "--tolerance", "0.01", "-o", out.to_str().unwrap()]].concat(),
     );
-    assert!(!o.status.success() && text(&o).contains("regular grid"), "{}", text(&o));
+    let why = "the regular grid's batches would repeat the same points";
+    assert!(!o.status.success() && text(&o).contains(why), "{}", text(&o));
 }
 
 #[test]

@@ -352,9 +352,52 @@ fn a_material_defined_twice_is_an_error_at_its_second_definition() {
     let src = "{ \"materials\": {\n    \"glass\": { \"ior\": 1.5 },\n    \"red\": {},\n    \"glass\": { \"ior\": 1.3 } } }";
     let e = errors(src);
     assert_eq!(e, ["bad.json: line 4, column 5: materials.glass: defined twice (first at line 2, column 5)"]);
-    // Listed with the other problems.
+    // Listed with the other problems, of values and of shapes.
     let e = errors(&src.replace("\"red\": {}", "\"red\": { \"ior\": -1 }"));
     assert_eq!(e.len(), 2, "{e:?}");
+    let e = errors(&src.replace("\"red\": {}", "\"red\": { \"color\": [1, 1] }"));
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].ends_with("materials.red.color: expected 3 numbers [r, g, b], got 2"), "{e:?}");
+    assert!(e[1].ends_with("materials.glass: defined twice (first at line 2, column 5)"), "{e:?}");
+}
+
+#[test]
+fn numbers_too_large_for_a_double_do_not_hide_the_other_problems() {
+    let src = r#"{
+  "camera": { "position": [0, 0, 5], "aperture": -1e999 },
+  "materials": { "m": { "color": [1, 1e400, 1] } },
+  "lights": [ { "position": [0, 5, 0], "intensity": -1 }, { "position": [0, 5, 1e309] } ],
+  "objects": [
+    { "type": "sphere", "name": "   ", "center": [0, 0, 0], "radius": 1, "material": "m" },
+    { "type": "sphere", "center": [0, 0, 0], "radius": 2e308 },
+    { "type": "sphere", "center": [0, 0, 0], "radius": -1, "material": "nope" }
+  ]
+}"#;
+    let e = errors(src);
+    let range = "is out of range: numbers must be within ±1.7976931348623157e308";
+    let at = |line: usize, what: &str| {
+        format!(
+            "bad.json: line {line}, column {}",
+            src.lines().nth(line - 1).unwrap().find(what).unwrap() + 1
+        )
+    };
+    assert_eq!(
+        e,
+        [
+            format!("{}: camera.aperture: the number -1e999 {range}", at(2, "-1e999")),
+            format!("{}: materials.m.color[1]: the number 1e400 {range}", at(3, "1e400")),
+            format!("{}: lights[0].intensity: must be ≥ 0, got -1", at(4, "-1 }")),
+            format!("{}: lights[1].position[2]: the number 1e309 {range}", at(4, "1e309")),
+            // Spaces the file wrote are its own, not a number masked.
+            format!(
+                "{}: objects[0].name: must not be empty or only spaces (leave the name out instead)",
+                at(6, "\"   \"")
+            ),
+            format!("{}: objects[1].radius: the number 2e308 {range}", at(7, "2e308")),
+            format!("{}: objects[2].radius: must be > 0, got -1", at(8, "-1")),
+            format!("{}: objects[2].material: no material named `nope` (known: m)", at(8, "\"nope\"")),
+        ],
+    );
 }
 
 #[test]
