@@ -132,11 +132,13 @@ fn step_focus(
             None => start + dir.normalize_or_zero() * reach,
         }
     };
-    let own = end_of(r, 0.12 * extent, 0.5 * extent);
+    // The ray whole, up to what it meets: the step is about that hit (a floor far ahead
+    // included).
+    let own = end_of(r, 0.12 * extent, f64::INFINITY);
     let length = (own - p(r.origin)).length();
     // Context around the current ray: a little of where it came from and of what it spawned,
     // in proportion to its own length.
-    let context = (2.0 * length).max(0.1 * extent);
+    let context = (2.0 * length).max(0.1 * extent).min(extent);
     let mut pts = vec![p(r.origin), own];
     if let Some(parent) = r.parent.and_then(|i| tree.rays.get(i)) {
         let back = p(parent.origin) - p(r.origin);

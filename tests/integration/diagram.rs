@@ -247,3 +247,33 @@ fn a_floor_that_crosses_the_view_is_drawn_though_its_nearest_point_is_off_view()
     assert!(checked >= 20, "only {checked} points of the line were in view");
     assert!(ink * 10 >= checked * 8, "the ground line is missing: {ink} of {checked} points are ink");
 }
+
+#[test]
+fn framed_on_its_step_a_ray_is_shown_up_to_what_it_meets() {
+    // A floor pixel whose primary ray is long beside the tree's other rays: at each step
+    // about a ray that has found its hit, that hit is in view, whatever the diagram's shape.
+    let s = shipped("shadows", 640, 480);
+    let tree = trace_pixel(&s, 540, 290).unwrap().into_tree();
+    let plane = CrossSection::choose(&s, &tree, PlaneChoice::Incidence);
+    for (width, height) in [(1280, 800), (500, 800)] {
+        for step in 1..step_count(&tree) {
+            let options = DiagramOptions {
+                step,
+                width,
+                height,
+                framing: rayscope::diagram::Framing::Step,
+                ..DiagramOptions::default()
+            };
+            let drawing = rayscope::diagram::draw_with_layout(&s, &tree, &options).unwrap();
+            let Some(event) = tree.events.get(step - 1) else { continue };
+            let rayscope::raytree::Event::Hit { ray, .. } = event else { continue };
+            let hit = tree.rays[*ray].hit.as_ref().unwrap();
+            let p = drawing.to_pixel(plane.project(hit.point));
+            let (w, h) = (f64::from(width), f64::from(height));
+            assert!(
+                p.x >= 0.0 && p.y >= 0.0 && p.x < w && p.y < h,
+                "{width}x{height} step {step}: hit at {p}"
+            );
+        }
+    }
+}
