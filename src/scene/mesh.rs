@@ -150,6 +150,34 @@ fn known(first_word: Option<&str>) -> bool {
     }
 }
 
+/// `raw` with OBJ's line continuations joined (a line ending in `\` goes on in the next),
+/// each joined line followed by a blank line for every line joined to it, so that the
+/// lines after it keep their numbers and the joined one has its first line's.
+fn joined_continuations(raw: &str) -> std::borrow::Cow<'_, str> {
+    if !raw.contains('\\') {
+        return raw.into();
+    }
+    let mut out = String::with_capacity(raw.len() + 1);
+    let mut owed = 0;
+    for line in raw.split('\n') {
+        if let Some(head) = line.trim_end().strip_suffix('\\') {
+            out.push_str(head);
+            out.push(' ');
+            owed += 1;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+            out.extend(std::iter::repeat_n('\n', owed));
+            owed = 0;
+        }
+    }
+    // A continuation at the very end: its lines end there.
+    out.extend(std::iter::repeat_n('\n', owed));
+    // `split` gave one piece more than the text has line ends.
+    out.pop();
+    out.into()
+}
+
 /// Counts the words of a line after its first.
 fn arguments(line: &str) -> usize {
     line.split_whitespace().count().saturating_sub(1)
@@ -186,11 +214,20 @@ impl ObjSource {
         } else {
             raw.into()
         };
+        let raw = joined_continuations(&raw);
         let mut text = String::with_capacity(raw.len());
         let mut triangles = 0usize;
         let mut unknown: Option<Unknown> = None;
         for (i, line) in raw.split('\n').enumerate() {
             let first = line.split_whitespace().next();
+            // A comment after a statement's numbers (`f 1 2 3 # a triangle`): tobj would
+            // read `#` as a number. Names (`o`, `g`, `usemtl`) are left whole.
+            let line = match line.find('#') {
+                Some(at) if matches!(first, Some("v" | "vt" | "vn" | "vp" | "f" | "l" | "p" | "s")) => {
+                    &line[..at]
+                }
+                _ => line,
+            };
             if !known(first) {
                 match &mut unknown {
                     Some(u) => u.lines += 1,

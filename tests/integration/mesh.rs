@@ -146,6 +146,21 @@ fn an_obj_whose_lines_end_in_cr_alone_loads() {
 }
 
 #[test]
+fn comments_after_numbers_and_continued_lines_read_as_obj_means_them() {
+    let dir = temp_dir("cont");
+    let mesh = r#"{ "type": "mesh", "name": "q", "file": "model.obj", "material": "glass" }"#;
+    let obj = "v 0 0 0 # origin\nv 1 0 0\t#x\nv 1 1 0\nv 0 1 \\\n  0\nf 1 2 \\\n 3 \\\n 4 # the quad\n";
+    let path = write_scene(&dir, obj, mesh);
+    let scene = load(&path);
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    assert_eq!(vertices(&scene, 0), [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0)]);
+    assert_eq!(vertices(&scene, 1), [DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]);
+    // A line after continued ones keeps its number in errors.
+    let (e, _) = mesh_error("cont-err", &format!("{obj}f 1 2 x\n"), mesh);
+    assert!(e.contains("line 9: a face must be"), "{e}");
+}
+
+#[test]
 fn a_vertex_with_a_colour_is_not_taken_for_one_with_a_weight() {
     // `v x y z r g b`: the colour is ignored, whatever it holds.
     let dir = temp_dir("colour");
