@@ -278,6 +278,44 @@ fn loading_a_broken_scene_in_the_ui_shows_the_error_and_keeps_the_scene() {
 }
 
 #[test]
+fn the_export_menu_stays_open_to_type_its_folder() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    // A real click into the field, as a user makes: it must not close the menu.
+    let field = h.get_by_role_and_label(egui::accesskit::Role::TextInput, "folder").rect().center();
+    click(&mut h, field);
+    assert!(h.query_by_label("Save render (PNG)").is_some(), "the menu closed on a click into its field");
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "folder").type_text("/out");
+    h.run();
+    assert_eq!(h.state().export_dir, "./out");
+    assert!(h.query_by_label("Save render (PNG)").is_some());
+}
+
+#[test]
+fn the_bar_forgets_notes_and_a_typed_path_that_were_about_another_scene() {
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
+    ui.open_path = "/tmp/watched.json".into();
+    ui.status = Some("reloaded watched.json".into());
+    ui.dispatch(Command::LoadScene(SceneSource::File(scene_path("shadows"))));
+    assert_eq!((ui.open_path.as_str(), ui.status.as_deref()), ("", None));
+    // A path typed and opened stays in its field.
+    let typed = scene_path("soft-shadows");
+    ui.open_path = typed.to_str().unwrap().to_owned();
+    ui.dispatch(Command::LoadScene(SceneSource::File(typed.clone())));
+    assert_eq!(ui.open_path, typed.to_str().unwrap());
+    // Export's request for a pixel goes once one is picked; other notes stay.
+    ui.status = Some("pick a pixel first".into());
+    ui.dispatch(Command::PickPixel(10, 10));
+    assert_eq!(ui.status, None);
+    ui.status = Some("wrote render.png".into());
+    ui.dispatch(Command::PickPixel(11, 10));
+    assert_eq!(ui.status.as_deref(), Some("wrote render.png"));
+}
+
+#[test]
 fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let path = temp_scene(
         "watch",

@@ -40,6 +40,9 @@ pub fn lessons_of(dir: &Path) -> Vec<(PathBuf, String)> {
         .collect()
 }
 
+/// What Export says when there is no pixel to draw.
+const PICK_FIRST: &str = "pick a pixel first";
+
 /// The whole debugger UI: one struct, so tests drive exactly what the window runs.
 pub struct RayscopeUi {
     /// The state; change it only through [`RayscopeUi::dispatch`].
@@ -113,6 +116,17 @@ impl RayscopeUi {
     /// Applies a command, then what follows from it outside the state (file watching).
     pub fn dispatch(&mut self, command: Command) {
         let reload = matches!(command, Command::LoadScene(_));
+        if let Command::LoadScene(source) = &command {
+            // The bar's note was about the scene before; a path typed for another scene
+            // than the one now chosen would read as the scene shown.
+            self.status = None;
+            if source.path() != Some(Path::new(self.open_path.trim())) {
+                self.open_path.clear();
+            }
+        }
+        if matches!(command, Command::PickPixel(..)) && self.status.as_deref() == Some(PICK_FIRST) {
+            self.status = None;
+        }
         self.state.apply(command);
         if reload {
             self.rewatch();
@@ -422,7 +436,7 @@ impl RayscopeUi {
     /// and land together, so a failure part way leaves what the folder held before.
     fn export_diagram(&mut self, all: bool) {
         let Some(pick) = &self.state.pick else {
-            self.status = Some("pick a pixel first".into());
+            self.status = Some(PICK_FIRST.into());
             return;
         };
         let stem = format!("{}-{}-{}", self.state.scene.name, pick.pixel.0, pick.pixel.1);

@@ -93,19 +93,25 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
         }
         ui.separator();
 
-        ui.menu_button("Export", |ui| {
+        // A click inside (into the folder field) keeps the menu open; a save closes it.
+        let config = egui::containers::menu::MenuConfig::new()
+            .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+        egui::containers::menu::MenuButton::new("Export").config(config).ui(ui, |ui| {
             ui.horizontal(|ui| {
-                ui.label("folder");
-                ui.text_edit_singleline(&mut app.export_dir);
+                let label = ui.label("folder");
+                ui.text_edit_singleline(&mut app.export_dir).labelled_by(label.id);
             });
             if ui.button("Save render (PNG)").clicked() {
                 app.export_render();
+                ui.close();
             }
             if ui.button("Save diagram step (PNG)").clicked() {
                 app.export_diagram(false);
+                ui.close();
             }
             if ui.button("Save all diagram steps (PNG)").clicked() {
                 app.export_diagram(true);
+                ui.close();
             }
         });
         if let Some(status) = &app.status {
