@@ -551,14 +551,18 @@ impl AppState {
         match self.pick.as_ref().map(|p| p.pixel) {
             Some((x, y)) if x < self.scene.camera.width && y < self.scene.camera.height => {
                 let (step, selected) = (self.step, self.selected);
+                let at_end = step >= self.last_step();
+                let shape = |p: &Pick| (p.tree().rays.len(), p.tree().events.len());
+                let old_shape = self.pick.as_ref().map(shape);
                 self.pick_pixel(x, y);
-                // Keep the user's place in the timeline where the new tree allows it.
-                if step < self.last_step() {
+                // Keep the user's place in the timeline where the new tree allows it: the end
+                // stays the end; another step keeps its number, with the ray of its event.
+                // A ray chosen by hand stays chosen only in a tree of the same shape (another
+                // structure, a colour): in another tree its number names another ray.
+                if !at_end && step < self.last_step() {
                     self.step_to(step);
-                    if let Some(s) =
-                        selected.filter(|s| self.pick.as_ref().is_some_and(|p| *s < p.tree().rays.len()))
-                    {
-                        self.selected = Some(s);
+                    if old_shape == self.pick.as_ref().map(shape) {
+                        self.selected = selected;
                     }
                 }
             }

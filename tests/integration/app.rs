@@ -109,6 +109,31 @@ fn live_settings_retrace_the_picked_pixel() {
 }
 
 #[test]
+fn after_a_retrace_the_step_and_the_selected_ray_still_agree() {
+    let mut s = mirror_glass();
+    s.apply(Command::PickPixel(287, 177));
+    // At the end: the end of the new tree, whatever its length.
+    s.apply(Command::SetMaxDepth(1));
+    s.apply(Command::SetMaxDepth(5));
+    assert_eq!((s.step, s.selected), (s.last_step(), Some(0)));
+    // A tree of the same shape (another structure) keeps a ray chosen by hand.
+    s.apply(Command::SelectRay(2));
+    let before = (s.step, s.selected);
+    assert!(before.0 < s.last_step());
+    s.apply(Command::SetAccel(rayscope::accel::AccelKind::Grid));
+    assert_eq!((s.step, s.selected), before);
+    // Part way in another tree: the same step, with the ray of its event, not the old number.
+    let mut s = AppState::new(SceneSource::File(scene_path("shadows")));
+    s.apply(Command::PickPixel(320, 300));
+    s.apply(Command::SelectRay(1));
+    let step = s.step;
+    s.apply(Command::SetLight(0, false));
+    let events = &s.pick.as_ref().unwrap().tree().events;
+    assert!(events.len() > step && step > 0);
+    assert_eq!((s.step, s.selected), (step, Some(events[step - 1].ray())));
+}
+
+#[test]
 fn switching_a_light_off_rebuilds_the_light_buffers_for_the_lights_left() {
     // The bunny scene has two point lights and enough triangles for the wide structure.
     let mut s = AppState::new(SceneSource::File(scene_path("bunny")));
@@ -196,6 +221,23 @@ fn click_render_centre(h: &mut Harness<'static, RayscopeUi>) {
     wait_for_render(h);
     let centre = h.get_by_label("Render").rect().center();
     click(h, centre);
+}
+
+#[test]
+fn the_render_stays_where_it_is_when_a_pixel_and_a_ray_are_picked() {
+    let mut h = harness();
+    wait_for_render(&mut h);
+    let before = h.get_by_label("Render").rect();
+    // A glass pixel: a deep tree with long titles.
+    let at = before.min + (before.max - before.min) * egui::vec2(287.0 / 640.0, 177.0 / 480.0);
+    click(&mut h, at);
+    assert!(h.state().state.pick.is_some());
+    assert_eq!(h.get_by_label("Render").rect(), before, "the tree panel widened");
+    let deepest =
+        h.state().state.pick.as_ref().unwrap().tree().rays.iter().max_by_key(|r| r.depth).unwrap().id;
+    h.state_mut().dispatch(Command::SelectRay(deepest));
+    h.run();
+    assert_eq!(h.get_by_label("Render").rect(), before, "the details widened the panel");
 }
 
 #[test]

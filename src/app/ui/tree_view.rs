@@ -75,13 +75,16 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
         );
     }
     let height = ui.available_height();
-    egui::ScrollArea::vertical().id_salt("tree-scroll").max_height(height * 0.55).show(ui, |ui| {
+    // Both ways: a deep tree's titles scroll sideways rather than widen the panel, which
+    // would move the render under the pointer.
+    let scroll = || egui::ScrollArea::both().auto_shrink([false, true]);
+    scroll().id_salt("tree-scroll").max_height(height * 0.55).show(ui, |ui| {
         if let Some(root) = tree.rays.first() {
             node(state, tree, root, ui, &mut command);
         }
     });
     ui.separator();
-    egui::ScrollArea::vertical().id_salt("details-scroll").show(ui, |ui| {
+    scroll().id_salt("details-scroll").show(ui, |ui| {
         if let Some(r) = state.selected.and_then(|id| tree.rays.get(id)) {
             details(&state.scene, tree, r, ui);
         }
