@@ -191,7 +191,8 @@ impl DiagramView {
             },
             view: None,
             legend: if presenting { crate::diagram::LegendMode::Compact } else { state.legend },
-            text_scale: 1.0,
+            // Presenter mode magnifies the whole drawing instead.
+            text_scale: if presenting { 1.0 } else { text_scale(ph, ppp) },
             structure: state.show_structure,
         };
         let now = ui.input(|i| i.time);
@@ -289,5 +290,35 @@ impl DiagramView {
             }
         }
         command
+    }
+}
+
+/// The diagram's text magnification for a view drawn `pixels` high at `ppp` pixels a point:
+/// its labels are 14 points high, as the rest of the UI's text is sized in points, so "UI size
+/// +" makes them larger on screen, as it does every other text (at most a 25th of the view's
+/// height, or 11 pixels, so that a small view is not all labels). The diagram alone sizes its labels by
+/// the image's height in pixels, which suits an exported image of any size.
+fn text_scale(pixels: u32, ppp: f32) -> f64 {
+    let drawn = (f64::from(pixels) / 50.0).clamp(11.0, 18.0);
+    (14.0 * f64::from(ppp)).min((f64::from(pixels) / 25.0).max(11.0)) / drawn
+}
+
+#[cfg(test)]
+mod tests {
+    use super::text_scale;
+
+    #[test]
+    fn labels_grow_on_screen_with_the_ui_size() {
+        // The diagram's font in pixels (its own rule, times the magnification), for a window
+        // 900 pixels high whose diagram takes 700 points at 100%: fewer points as the UI grows.
+        let font = |ppp: f32| {
+            let pixels = 700;
+            (f64::from(pixels) / 50.0).clamp(11.0, 18.0) * text_scale(pixels, ppp)
+        };
+        assert!((text_scale(700, 1.0) - 1.0).abs() < 1e-12, "100% draws as before");
+        assert!(font(1.5) > font(1.0) * 1.4, "{} against {}", font(1.5), font(1.0));
+        assert!(font(2.0) > font(1.5));
+        // A small view keeps room for its rays.
+        assert!((f64::from(200u32) / 50.0).clamp(11.0, 18.0) * text_scale(200, 2.0) <= 11.0 + 1e-9);
     }
 }
