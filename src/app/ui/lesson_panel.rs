@@ -83,7 +83,13 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui, size: f32) {
     });
     ui.label(RichText::new(&step_title).size(size * 1.25).strong());
     ui.separator();
-    egui::ScrollArea::vertical().auto_shrink([false, true]).show(ui, |ui| {
+    let shown = app.state.lesson.as_ref().map(|s| (s.lesson.file.clone(), s.index));
+    let mut text = egui::ScrollArea::vertical().auto_shrink([false, true]);
+    if app.lesson_text_shown != shown {
+        text = text.vertical_scroll_offset(0.0);
+        app.lesson_text_shown = shown;
+    }
+    text.show(ui, |ui| {
         let Some(session) = &app.state.lesson else { return };
         if let Some(error) = &session.error {
             ui.colored_label(Color32::from_rgb(170, 30, 30), format!("This step does not resolve: {error}"));

@@ -63,6 +63,9 @@ pub struct RayscopeUi {
     fullscreen: bool,
     /// Presenter mode as last drawn (entering or leaving it changes full screen).
     was_presenting: bool,
+    /// The lesson (file) and step whose text was last shown: a new one starts at its top,
+    /// whatever scroll offset egui kept, from this run or a saved one.
+    lesson_text_shown: Option<(PathBuf, usize)>,
     /// The theme to go back to when presenter mode ends.
     desk_visuals: Option<egui::Visuals>,
     render: RenderView,
@@ -98,6 +101,7 @@ impl RayscopeUi {
             lessons: scenes_dir.parent().map(|root| lessons_of(&root.join("lessons"))).unwrap_or_default(),
             fullscreen: false,
             was_presenting: false,
+            lesson_text_shown: None,
             desk_visuals: None,
             render: RenderView::default(),
             diagram: DiagramView::default(),
