@@ -638,6 +638,19 @@ fn the_heatmap_replaces_the_render_and_a_click_on_it_traces_the_pixel() {
     assert!(h.query_all_by_label_contains("Heatmap: box + primitive tests per pixel").count() > 0);
     click_render_centre(&mut h);
     assert_eq!(h.state().state.pick.as_ref().map(|p| p.pixel), Some((320, 240)));
+    // Over the heatmap the read-out gives the pixel's tests, as the heatmap counts them.
+    let centre = h.get_by_label("Render").rect().center();
+    h.event(egui::Event::PointerMoved(centre));
+    h.run();
+    let costs = rayscope::heatmap::CostMap::of(&h.state().state.scene);
+    let cost = costs.get(320, 240).unwrap();
+    let words = format!(
+        "pixel (320, 240): {} tests ({} boxes, {} primitives)",
+        cost.tests(),
+        cost.boxes_tested,
+        cost.primitives_tested
+    );
+    assert!(h.query_all_by_label_contains(&words).count() > 0, "no read-out `{words}`");
 }
 
 #[test]

@@ -6,8 +6,8 @@ use crate::app::worker::Pass;
 use crate::{Color, Image};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 
-/// A drawn heatmap and the top of its scale.
-type HeatImage = (egui::ColorImage, u32);
+/// A drawn heatmap, the top of its scale, and the costs it shows (for the hover read-out).
+type HeatImage = (egui::ColorImage, u32, crate::heatmap::CostMap);
 
 pub(super) struct RenderView {
     texture: Option<egui::TextureHandle>,
@@ -20,8 +20,8 @@ pub(super) struct RenderView {
     center: Vec2,
     /// Milliseconds of each pass of the current version, coarse first.
     pass_ms: Vec<f64>,
-    /// The heatmap of a scene version, once computed, with its scale.
-    heat: Option<(u64, egui::TextureHandle, u32)>,
+    /// The heatmap of a scene version, once computed, with its scale and costs.
+    heat: Option<(u64, egui::TextureHandle, u32, crate::heatmap::CostMap)>,
     /// A heatmap being computed on a thread of its own.
     heat_job: Option<(u64, std::sync::mpsc::Receiver<Option<HeatImage>>)>,
 }
@@ -77,7 +77,7 @@ impl RenderView {
     }
 
     pub(super) fn heatmap_ready(&self, version: u64) -> bool {
-        self.heat.as_ref().is_some_and(|(v, _, _)| *v == version)
+        self.heat.as_ref().is_some_and(|(v, ..)| *v == version)
     }
 
     pub(super) fn is_complete(&self, version: u64) -> bool {
@@ -98,12 +98,12 @@ impl RenderView {
         {
             let v = *v;
             self.heat_job = None;
-            if let Some((image, scale)) = done {
+            if let Some((image, scale, costs)) = done {
                 let texture = ctx.load_texture("heatmap", image, egui::TextureOptions::NEAREST);
-                self.heat = Some((v, texture, scale));
+                self.heat = Some((v, texture, scale, costs));
             }
         }
-        let ready = self.heat.as_ref().filter(|(v, _, _)| *v == version).map(|(_, _, s)| *s);
+        let ready = self.heat.as_ref().filter(|(v, ..)| *v == version).map(|(_, _, s, _)| *s);
         let running = self.heat_job.as_ref().is_some_and(|(v, _)| *v == version);
         if state.show_heatmap && ready.is_none() && !running {
             let (tx, rx) = std::sync::mpsc::channel();
@@ -117,7 +117,8 @@ impl RenderView {
                         [p.width() as usize, p.height() as usize],
                         p.data(),
                     );
-                    Some((image, map.scale(metric)))
+                    let scale = map.scale(metric);
+                    Some((image, scale, map))
                 });
                 let _ = tx.send(done);
                 ctx.request_repaint();
@@ -173,7 +174,7 @@ impl RenderView {
         let uv = self.view_uv();
         let painter = ui.painter_at(rect);
         let heat =
-            self.heat.as_ref().filter(|(v, _, _)| state.show_heatmap && *v == version).map(|(_, t, _)| t);
+            self.heat.as_ref().filter(|(v, ..)| state.show_heatmap && *v == version).map(|(_, t, ..)| t);
         match heat.or(self.texture.as_ref()) {
             Some(t) => {
                 painter.image(t.id(), rect, uv, Color32::WHITE);
@@ -261,10 +262,24 @@ impl RenderView {
                 let c = img
                     .get((x as u32 / d).min(img.width - 1), (y as u32 / d).min(img.height - 1))
                     .unwrap_or(Color::ZERO);
-                format!(
-                    "pixel ({}, {}): ({:.3}, {:.3}, {:.3})   zoom {:.1}×",
-                    x as u32, y as u32, c.x, c.y, c.z, self.zoom
-                )
+                // Over the heatmap, what it shows: the pixel's tests.
+                let shown =
+                    self.heat.as_ref().filter(|(v, ..)| state.show_heatmap && *v == state.scene_version);
+                match shown.and_then(|(.., costs)| costs.get(x as u32, y as u32)) {
+                    Some(cost) => format!(
+                        "pixel ({}, {}): {} tests ({} boxes, {} primitives)   zoom {:.1}×",
+                        x as u32,
+                        y as u32,
+                        cost.tests(),
+                        cost.boxes_tested,
+                        cost.primitives_tested,
+                        self.zoom
+                    ),
+                    None => format!(
+                        "pixel ({}, {}): ({:.3}, {:.3}, {:.3})   zoom {:.1}×",
+                        x as u32, y as u32, c.x, c.y, c.z, self.zoom
+                    ),
+                }
             }
             _ => format!(
                 "zoom {:.1}× (scroll to zoom, drag to pan, double-click to reset, click to trace)",
