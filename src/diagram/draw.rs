@@ -337,7 +337,7 @@ pub(super) fn draw(
     let mut c = Canvas::new(width, height, BACKGROUND)?;
     let (w, h) = (f64::from(width), f64::from(height));
     let text_scale = if options.text_scale.is_finite() { options.text_scale.clamp(0.5, 4.0) } else { 1.0 };
-    let font = ((h / 50.0).clamp(11.0, 18.0) * text_scale) as f32;
+    let font = (super::label_size(height) * text_scale) as f32;
     // The caption: one line, or two when it is too long for one (the second cut short with
     // an ellipsis only if even two lines cannot hold it).
     let words = format!("Step {step}/{}: {}", tree.events.len(), caption(scene, tree, step));

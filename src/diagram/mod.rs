@@ -67,6 +67,13 @@ pub struct DiagramOptions {
     pub structure: bool,
 }
 
+/// The height in pixels of a diagram's labels at [`DiagramOptions::text_scale`] 1, for an
+/// image `height` pixels high: a 50th of it, from 11 to 18 pixels.
+#[must_use]
+pub fn label_size(height: u32) -> f64 {
+    (f64::from(height) / 50.0).clamp(11.0, 18.0)
+}
+
 /// What the diagram's automatic framing fits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Framing {

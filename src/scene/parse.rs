@@ -172,21 +172,19 @@ fn other_type_errors(
         });
     };
     let probe = |value: Value, index: Option<usize>| {
-        let mut beyond = Vec::new();
+        let mut masks = Vec::new();
         if masked {
-            masked_paths(&value, JsonPath::default(), &mut beyond);
+            masked_paths(&value, JsonPath::default(), &mut masks);
         }
         // Spaces the file itself wrote (a name of spaces) are left to the other checks.
-        beyond.retain_mut(|path| {
-            *path = in_file(std::mem::take(path), index);
-            number_at(src, locate(src, path)).parse::<f64>().is_ok_and(f64::is_infinite)
-        });
+        let beyond: Vec<JsonPath> = masks
+            .into_iter()
+            .map(|path| in_file(path, index))
+            .filter(|path| beyond_f64(number_at(src, locate(src, path))))
+            .collect();
         if !beyond.is_empty() {
             for path in beyond {
-                report(path, &|token| {
-                    number_as_written("number out of range", token)
-                        .unwrap_or_else(|| "number out of range".into())
-                });
+                report(path, &out_of_range);
             }
             return false;
         }
@@ -366,7 +364,7 @@ fn masked_out_of_range(src: &str) -> Option<String> {
             b'-' | b'0'..=b'9' => {
                 let token = number_at(src, i);
                 // The shortest such number (`2e308`) has five characters: room for the quotes.
-                if token.len() >= 5 && token.parse::<f64>().is_ok_and(f64::is_infinite) {
+                if token.len() >= 5 && beyond_f64(token) {
                     let end = i + token.len() - 1;
                     out[i] = b'"';
                     out[i + 1..end].fill(b' ');
@@ -436,12 +434,19 @@ fn number_as_written(message: &str, token: &str) -> Option<String> {
         return Some(format!("{}{words}{tail}", &message[..at]));
     }
     if message == "number out of range" && token.bytes().any(|b| b.is_ascii_digit()) {
-        return Some(format!(
-            "the number {} is out of range: numbers must be within ±1.7976931348623157e308",
-            shorten(token)
-        ));
+        return Some(out_of_range(token));
     }
     None
+}
+
+/// Whether `token`, a number as written, is beyond the range of `f64` (`1e400`).
+fn beyond_f64(token: &str) -> bool {
+    token.parse::<f64>().is_ok_and(f64::is_infinite)
+}
+
+/// The words for a number beyond the range of `f64`, as written (`token`).
+fn out_of_range(token: &str) -> String {
+    format!("the number {} is out of range: numbers must be within ±1.7976931348623157e308", shorten(token))
 }
 
 /// serde's words for a number, or for what stands where a value should, put by what the

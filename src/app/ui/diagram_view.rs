@@ -294,31 +294,29 @@ impl DiagramView {
 }
 
 /// The diagram's text magnification for a view drawn `pixels` high at `ppp` pixels a point:
-/// its labels are 14 points high, as the rest of the UI's text is sized in points, so "UI size
-/// +" makes them larger on screen, as it does every other text (at most a 25th of the view's
-/// height, or 11 pixels, so that a small view is not all labels). The diagram alone sizes its labels by
-/// the image's height in pixels, which suits an exported image of any size.
+/// its labels are 14 points high, as the rest of the UI's text is sized in points, so "UI
+/// size +" makes them larger on screen, as it does every other text (at most a 25th of the
+/// view's height, or 11 pixels, so that a small view is not all labels). The diagram alone
+/// sizes its labels by the image's height ([`crate::diagram::label_size`]), which suits an
+/// exported image of any size.
 fn text_scale(pixels: u32, ppp: f32) -> f64 {
-    let drawn = (f64::from(pixels) / 50.0).clamp(11.0, 18.0);
-    (14.0 * f64::from(ppp)).min((f64::from(pixels) / 25.0).max(11.0)) / drawn
+    let wanted = (14.0 * f64::from(ppp)).min((f64::from(pixels) / 25.0).max(11.0));
+    wanted / crate::diagram::label_size(pixels)
 }
 
 #[cfg(test)]
 mod tests {
     use super::text_scale;
+    use crate::diagram::label_size;
 
     #[test]
     fn labels_grow_on_screen_with_the_ui_size() {
-        // The diagram's font in pixels (its own rule, times the magnification), for a window
-        // 900 pixels high whose diagram takes 700 points at 100%: fewer points as the UI grows.
-        let font = |ppp: f32| {
-            let pixels = 700;
-            (f64::from(pixels) / 50.0).clamp(11.0, 18.0) * text_scale(pixels, ppp)
-        };
+        // The diagram's font in pixels for a view 700 pixels high, at each UI size.
+        let font = |ppp: f32| label_size(700) * text_scale(700, ppp);
         assert!((text_scale(700, 1.0) - 1.0).abs() < 1e-12, "100% draws as before");
         assert!(font(1.5) > font(1.0) * 1.4, "{} against {}", font(1.5), font(1.0));
         assert!(font(2.0) > font(1.5));
         // A small view keeps room for its rays.
-        assert!((f64::from(200u32) / 50.0).clamp(11.0, 18.0) * text_scale(200, 2.0) <= 11.0 + 1e-9);
+        assert!(label_size(200) * text_scale(200, 2.0) <= 11.0 + 1e-9);
     }
 }

@@ -83,11 +83,11 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui, size: f32) {
     });
     ui.label(RichText::new(&step_title).size(size * 1.25).strong());
     ui.separator();
-    let shown = app.state.lesson.as_ref().map(|s| (s.lesson.file.clone(), s.index));
     let mut text = egui::ScrollArea::vertical().auto_shrink([false, true]);
-    if app.lesson_text_shown != shown {
+    let now = app.state.lesson.as_ref().map(|s| (&s.lesson.file, s.index));
+    if app.lesson_text_shown.as_ref().map(|(f, i)| (f, *i)) != now {
         text = text.vertical_scroll_offset(0.0);
-        app.lesson_text_shown = shown;
+        app.lesson_text_shown = now.map(|(f, i)| (f.clone(), i));
     }
     text.show(ui, |ui| {
         let Some(session) = &app.state.lesson else { return };

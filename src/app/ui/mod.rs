@@ -119,15 +119,17 @@ impl RayscopeUi {
 
     /// Applies a command, then what follows from it outside the state (file watching).
     pub fn dispatch(&mut self, command: Command) {
-        let reload = matches!(command, Command::LoadScene(_));
-        if let Command::LoadScene(source) = &command {
+        let reload = if let Command::LoadScene(source) = &command {
             // The bar's note was about the scene before; a path typed for another scene
             // than the one now chosen would read as the scene shown.
             self.status = None;
             if source.path() != Some(Path::new(self.open_path.trim())) {
                 self.open_path.clear();
             }
-        }
+            true
+        } else {
+            false
+        };
         if matches!(command, Command::PickPixel(..)) && self.status.as_deref() == Some(PICK_FIRST) {
             self.status = None;
         }

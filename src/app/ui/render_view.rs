@@ -9,6 +9,16 @@ use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 /// A drawn heatmap, the top of its scale, and the costs it shows (for the hover read-out).
 type HeatImage = (egui::ColorImage, u32, crate::heatmap::CostMap);
 
+/// The heatmap of one scene version, ready to show.
+struct Heat {
+    version: u64,
+    texture: egui::TextureHandle,
+    /// The top of its scale (tests per pixel).
+    scale: u32,
+    /// The costs it shows, for the hover read-out.
+    costs: crate::heatmap::CostMap,
+}
+
 pub(super) struct RenderView {
     texture: Option<egui::TextureHandle>,
     version: Option<u64>,
@@ -20,8 +30,8 @@ pub(super) struct RenderView {
     center: Vec2,
     /// Milliseconds of each pass of the current version, coarse first.
     pass_ms: Vec<f64>,
-    /// The heatmap of a scene version, once computed, with its scale and costs.
-    heat: Option<(u64, egui::TextureHandle, u32, crate::heatmap::CostMap)>,
+    /// The heatmap of a scene version, once computed.
+    heat: Option<Heat>,
     /// A heatmap being computed on a thread of its own.
     heat_job: Option<(u64, std::sync::mpsc::Receiver<Option<HeatImage>>)>,
 }
@@ -77,7 +87,12 @@ impl RenderView {
     }
 
     pub(super) fn heatmap_ready(&self, version: u64) -> bool {
-        self.heat.as_ref().is_some_and(|(v, ..)| *v == version)
+        self.heat.as_ref().is_some_and(|h| h.version == version)
+    }
+
+    /// The heatmap to show instead of the render: asked for, and of the scene as it is.
+    fn shown_heat(&self, state: &AppState) -> Option<&Heat> {
+        self.heat.as_ref().filter(|h| state.show_heatmap && h.version == state.scene_version)
     }
 
     pub(super) fn is_complete(&self, version: u64) -> bool {
@@ -100,10 +115,10 @@ impl RenderView {
             self.heat_job = None;
             if let Some((image, scale, costs)) = done {
                 let texture = ctx.load_texture("heatmap", image, egui::TextureOptions::NEAREST);
-                self.heat = Some((v, texture, scale, costs));
+                self.heat = Some(Heat { version: v, texture, scale, costs });
             }
         }
-        let ready = self.heat.as_ref().filter(|(v, ..)| *v == version).map(|(_, _, s, _)| *s);
+        let ready = self.heat.as_ref().filter(|h| h.version == version).map(|h| h.scale);
         let running = self.heat_job.as_ref().is_some_and(|(v, _)| *v == version);
         if state.show_heatmap && ready.is_none() && !running {
             let (tx, rx) = std::sync::mpsc::channel();
@@ -139,7 +154,6 @@ impl RenderView {
             (true, d) => format!("Render {w}×{h}: pass 1/{d}…"),
             (false, _) => format!("Render {w}×{h}: rendering…"),
         };
-        let version = state.scene_version;
         let heat_ready = self.heatmap(state, ui.ctx());
         let status = match (state.show_heatmap, heat_ready) {
             (true, Some(scale)) => {
@@ -173,8 +187,7 @@ impl RenderView {
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Render"));
         let uv = self.view_uv();
         let painter = ui.painter_at(rect);
-        let heat =
-            self.heat.as_ref().filter(|(v, ..)| state.show_heatmap && *v == version).map(|(_, t, ..)| t);
+        let heat = self.shown_heat(state).map(|h| &h.texture);
         match heat.or(self.texture.as_ref()) {
             Some(t) => {
                 painter.image(t.id(), rect, uv, Color32::WHITE);
@@ -263,9 +276,7 @@ impl RenderView {
                     .get((x as u32 / d).min(img.width - 1), (y as u32 / d).min(img.height - 1))
                     .unwrap_or(Color::ZERO);
                 // Over the heatmap, what it shows: the pixel's tests.
-                let shown =
-                    self.heat.as_ref().filter(|(v, ..)| state.show_heatmap && *v == state.scene_version);
-                match shown.and_then(|(.., costs)| costs.get(x as u32, y as u32)) {
+                match self.shown_heat(state).and_then(|h| h.costs.get(x as u32, y as u32)) {
                     Some(cost) => format!(
                         "pixel ({}, {}): {} tests ({} boxes, {} primitives)   zoom {:.1}×",
                         x as u32,
