@@ -534,19 +534,7 @@ impl AppState {
         if scene.settings.accel != self.settings.accel {
             scene = scene.with_accel(self.settings.accel);
         }
-        scene.lights = self
-            .loaded
-            .lights
-            .iter()
-            .zip(&self.settings.lights_on)
-            .filter(|(_, on)| **on)
-            .map(|(l, _)| l.clone())
-            .collect();
-        // The light buffers follow the lights by index.
-        if scene.lights.len() != self.loaded.lights.len() {
-            scene.rebuild_light_buffers();
-        }
-        self.scene = scene;
+        self.scene = scene.with_lights_on(&self.settings.lights_on);
         self.scene_version += 1;
         match self.pick.as_ref().map(|p| p.pixel) {
             Some((x, y)) if x < self.scene.camera.width && y < self.scene.camera.height => {

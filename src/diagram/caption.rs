@@ -8,13 +8,6 @@ fn rgb(c: crate::Color) -> String {
     format!("({:.3}, {:.3}, {:.3})", c.x, c.y, c.z)
 }
 
-fn light_name(scene: &Scene, i: usize) -> String {
-    match scene.lights.get(i).and_then(|l| l.name.as_deref()) {
-        Some(n) => format!("light {i} '{n}'"),
-        None => format!("light {i}"),
-    }
-}
-
 fn capitalised(s: &str) -> String {
     let mut chars = s.chars();
     chars.next().map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
@@ -36,7 +29,7 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
             (RayKind::Primary, _) => format!("Primary ray #{id} leaves the eye through pixel ({x}, {y})."),
             (RayKind::Shadow, Some(p)) => format!(
                 "Shadow ray #{id} leaves the hit of ray #{p} towards {}.",
-                light_name(scene, ray(id).light.unwrap_or(0))
+                scene.light_label(ray(id).light.unwrap_or(0))
             ),
             (kind, Some(p)) => format!(
                 "{} ray #{id} leaves {} (weight {:.3}).",
@@ -67,15 +60,15 @@ pub fn caption(scene: &Scene, tree: &RayTree, step: usize) -> String {
         Event::ShadowTest { ray: id, light, blocked_by } => match blocked_by {
             Some(o) => format!(
                 "Shadow ray to {} is blocked by {} at t = {}: only its ambient share is left.",
-                light_name(scene, light),
+                scene.light_label(light),
                 scene.object_label(o),
                 t_text(ray(id).hit.as_ref().map_or(0.0, |h| h.t))
             ),
-            None => format!("Shadow ray #{id} reaches {}: it lights the point.", light_name(scene, light)),
+            None => format!("Shadow ray #{id} reaches {}: it lights the point.", scene.light_label(light)),
         },
         Event::LightBehind { ray: id, light, n_dot_l } => format!(
             "{} is behind the surface ray #{id} hit (n·l = {n_dot_l:.3}): it cannot light that point, so no shadow ray is cast to it.",
-            capitalised(&light_name(scene, light))
+            capitalised(&scene.light_label(light))
         ),
         Event::FresnelSplit { ray: id, reflectance, transmittance, total_internal_reflection } => {
             let f = ray(id).fresnel;

@@ -30,7 +30,7 @@ impl Layer for Lights {
             ctx.canvas.circle(at, 9.0, Some([255, 220, 60, 255]), Some((col, 3.0)));
             let off =
                 if d.abs() > ctx.tolerance { format!(" ({:.2} off plane)", d.abs()) } else { String::new() };
-            let name = l.name.as_deref().map_or(format!("light {i}"), |n| format!("light {i} '{n}'"));
+            let name = scene.light_label(i);
             ctx.canvas.queue_label(at, &format!("{name}{off}"), font, INK, 1);
         }
     }

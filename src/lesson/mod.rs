@@ -468,8 +468,7 @@ impl Lesson {
         if let Some(kind) = s.accel {
             scene = scene.with_accel(kind);
         }
-        scene.lights =
-            loaded.lights.iter().zip(&lights_on).filter(|(_, on)| **on).map(|(l, _)| l.clone()).collect();
+        let scene = scene.with_lights_on(&lights_on);
         // Without a pixel, its trace or the sample asked for, the rest cannot be resolved.
         let Some(pixel) = &s.pixel else {
             errors.push(LessonError::new(&self.file, step.line, "no `pixel: X, Y` given".into()));

@@ -148,6 +148,7 @@ pub(crate) fn build(
         settings,
         environment,
         lights,
+        light_numbers: Vec::new(),
         materials,
         objects,
         warnings: Vec::new(),

@@ -160,6 +160,11 @@ pub struct Scene {
     pub environment: Option<Environment>,
     /// Lights.
     pub lights: Vec<Light>,
+    /// Each light's number in the scene file, by index in `lights`, once some lights were
+    /// switched off ([`Scene::with_lights_on`]); empty while `lights` is the file's list.
+    /// Labels ([`Scene::light_label`]) use it, so a light keeps its number while others
+    /// are off.
+    pub light_numbers: Vec<usize>,
     /// Materials: named ones in name order, then inline ones.
     pub materials: Vec<Material>,
     /// Objects, in file order (their index is the object id in ray trees).
@@ -495,6 +500,42 @@ impl Scene {
             }
         }
         self.intersect_counted(ray, cost)
+    }
+
+    /// The scene with only the lights `on` marks true, by index in `lights` (a light with
+    /// no entry stays on). Each light kept keeps its number in the file for labels
+    /// ([`Scene::light_number`]), and its light buffer: a buffer depends only on its own
+    /// light and the objects.
+    #[must_use]
+    pub fn with_lights_on(mut self, on: &[bool]) -> Scene {
+        let kept: Vec<usize> =
+            (0..self.lights.len()).filter(|&i| on.get(i).copied().unwrap_or(true)).collect();
+        if kept.len() == self.lights.len() {
+            return self;
+        }
+        self.light_numbers = kept.iter().map(|&i| self.light_number(i)).collect();
+        self.lights = kept.iter().map(|&i| self.lights[i].clone()).collect();
+        let mut buffers = std::mem::take(&mut self.light_buffers);
+        self.light_buffers = kept.iter().map(|&i| buffers.get_mut(i).and_then(Option::take)).collect();
+        self
+    }
+
+    /// The number in the scene file of light `index` of `lights`: `index` itself unless
+    /// lights were switched off ([`Scene::with_lights_on`]).
+    #[must_use]
+    pub fn light_number(&self, index: usize) -> usize {
+        self.light_numbers.get(index).copied().unwrap_or(index)
+    }
+
+    /// How the debugger names light `index` of `lights`: `light N 'name'` (or `light N`),
+    /// with `N` its number in the scene file.
+    #[must_use]
+    pub fn light_label(&self, index: usize) -> String {
+        let n = self.light_number(index);
+        match self.lights.get(index).and_then(|l| l.name.as_deref()) {
+            Some(name) => format!("light {n} '{name}'"),
+            None => format!("light {n}"),
+        }
     }
 
     /// How the debugger names an object: its name, or its type and index.

@@ -273,6 +273,20 @@ fn next_advances_the_step_and_changes_the_caption() {
     h.key_press(egui::Key::ArrowRight);
     h.run();
     assert_eq!(h.state().state.step, 2, "→ steps too");
+    // Two presses that arrive in one frame (a clicker's quick double step) are two steps.
+    for _ in 0..2 {
+        for pressed in [true, false] {
+            h.input_mut().events.push(egui::Event::Key {
+                key: egui::Key::ArrowRight,
+                physical_key: None,
+                pressed,
+                repeat: false,
+                modifiers: egui::Modifiers::NONE,
+            });
+        }
+    }
+    h.step();
+    assert_eq!(h.state().state.step, 4, "two presses in one frame");
 }
 
 #[test]
@@ -663,4 +677,19 @@ fn the_tree_panel_says_what_rayscope_decided_and_why() {
     h.get_by_label_contains("under 12, so testing each one costs less");
     h.get_by_label_contains("path: Whitted");
     h.get_by_label_contains("methods: robust");
+}
+
+#[test]
+fn with_a_light_off_the_tree_and_captions_name_the_others_by_their_file_numbers() {
+    // shadows.json: light 0 'warm' and light 1 'cool'.
+    let mut s = AppState::new(SceneSource::File(scene_path("shadows")));
+    s.apply(Command::SetLight(0, false));
+    s.apply(Command::PickPixel(320, 300));
+    let tree = s.pick.as_ref().unwrap().tree().clone();
+    let shadow = tree.rays.iter().find(|r| r.kind == RayKind::Shadow).expect("a shadow ray to 'cool'");
+    let title = rayscope::app::ray_title(&s.scene, shadow);
+    assert!(title.contains("light 1 'cool'") || title.contains("blocked"), "{title}");
+    let step = 1 + tree.events.iter().position(|e| e.ray() == shadow.id).unwrap();
+    let caption = rayscope::diagram::caption(&s.scene, &tree, step);
+    assert!(caption.contains("light 1 'cool'") && !caption.contains("light 0"), "{caption}");
 }

@@ -205,3 +205,37 @@ fn a_light_behind_the_surface_gets_no_shadow_ray_and_leaves_its_ambient_share() 
     let image = rayscope::render::render(&scene);
     assert_eq!(image.get(0, 0).unwrap(), trace.color.as_vec3().as_dvec3());
 }
+
+#[test]
+fn a_light_switched_off_is_gone_and_the_others_keep_their_numbers() {
+    // Three unnamed point lights around a floor, and a sphere so the scene is `wide`
+    // enough for light buffers to matter.
+    let json = |lights: &str| {
+        format!(
+            r#"{{ "camera": {{ "position": [0, 6, 6], "look_at": [0, 0, 0], "width": 24, "height": 16 }},
+                 "settings": {{ "accel": "wide" }},
+                 "lights": [ {lights} ],
+                 "objects": [ {{ "type": "plane", "normal": [0, 1, 0] }},
+                              {{ "type": "sphere", "center": [0, 1, 0], "radius": 1 }} ] }}"#
+        )
+    };
+    let (a, b, c) = (
+        r#"{ "position": [-4, 5, 2] }"#,
+        r#"{ "position": [4, 5, 2], "name": "cool" }"#,
+        r#"{ "position": [0, 7, -3] }"#,
+    );
+    let full = scene(&json(&format!("{a}, {b}, {c}")));
+    let off = full.clone().with_lights_on(&[false, true, true]);
+    assert_eq!(off.lights.len(), 2);
+    assert_eq!((off.light_label(0), off.light_label(1)), ("light 1 'cool'".into(), "light 2".into()));
+    // Switching another off counts from the scene file, not from the lights left.
+    let only_2 = off.clone().with_lights_on(&[false, true]);
+    assert_eq!(only_2.light_label(0), "light 2");
+    assert_eq!(full.light_label(2), "light 2", "with every light on, numbers are indices");
+    // The image is the scene written without the light, bit for bit (the buffers kept
+    // belong to the lights kept).
+    let written = scene(&json(&format!("{b}, {c}")));
+    assert_eq!(rayscope::render(&off), rayscope::render(&written));
+    assert_eq!(rayscope::render(&only_2), rayscope::render(&scene(&json(c))));
+    assert_eq!(off.light_buffers.len(), 2);
+}

@@ -391,7 +391,17 @@ impl RayscopeUi {
             Key::F5,
             Key::Escape,
         ];
-        let pressed: Vec<Key> = ctx.input(|i| keys.into_iter().filter(|k| i.key_pressed(*k)).collect());
+        // Every press in the order it came, so two presses in one frame (a clicker's quick
+        // double step) are two steps.
+        let pressed: Vec<Key> = ctx.input(|i| {
+            i.events
+                .iter()
+                .filter_map(|e| match e {
+                    egui::Event::Key { key, pressed: true, .. } if keys.contains(key) => Some(*key),
+                    _ => None,
+                })
+                .collect()
+        });
         for key in pressed {
             if let Some(command) = self.key_command(key) {
                 self.dispatch(command);

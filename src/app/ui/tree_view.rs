@@ -21,7 +21,9 @@ pub fn ray_title(scene: &Scene, r: &RayRecord) -> String {
         (Some(h), crate::geometry::RayKind::Shadow) => {
             format!("blocked by {} t={:.3}", scene.object_label(h.object.index), h.t)
         }
-        (None, crate::geometry::RayKind::Shadow) => format!("reaches light {}", r.light.unwrap_or(0)),
+        (None, crate::geometry::RayKind::Shadow) => {
+            format!("reaches {}", scene.light_label(r.light.unwrap_or(0)))
+        }
         (Some(h), _) => format!("t={:.3} {}", h.t, scene.object_label(h.object.index)),
         (None, _) => "miss".into(),
     };
@@ -153,7 +155,7 @@ fn details(scene: &Scene, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui) {
             None => row("hit", "none".into()),
         }
         if let Some(l) = r.light {
-            row("light", format!("{l}"));
+            row("light", scene.light_label(l));
         }
         if let Some(f) = &r.fresnel {
             row("n1 / n2", format!("{} / {}", f.n1, f.n2));
@@ -167,7 +169,7 @@ fn details(scene: &Scene, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui) {
         for (_, light, n_dot_l) in
             tree.events.iter().filter_map(crate::raytree::Event::light_behind).filter(|b| b.0 == r.id)
         {
-            row("light behind", format!("light {light} (n·l = {n_dot_l:.4}): no shadow ray"));
+            row("light behind", format!("{} (n·l = {n_dot_l:.4}): no shadow ray", scene.light_label(light)));
         }
         if let Some(local) = r.local {
             row("local colour", rgb(local));
