@@ -76,37 +76,54 @@ pub struct Exported {
 }
 
 /// Renders shared between steps that show the same scene with the same settings.
-#[derive(Default)]
 struct Renders {
-    done: HashMap<String, Arc<Image>>,
+    /// The most the renders may hold, in bytes ([`MAX_SHARED_RENDER_BYTES`]).
+    limit: u128,
+    /// Each render with its key and size, the one used longest ago first.
+    done: Vec<(String, Arc<Image>, u128)>,
     /// Bytes the renders in `done` hold.
     bytes: u128,
 }
 
-/// The most the shared renders may hold: past it the older ones are let go (a later step
-/// that shows one renders it again), so that a lesson of many large steps needs the
-/// memory of a few renders, not of all of them.
+/// The most the shared renders may hold: past it the ones used longest ago are let go (a
+/// later step that shows one renders it again), so that a lesson of many large steps needs
+/// the memory of a few renders, not of all of them, and steps that come back to a render
+/// still find it.
 const MAX_SHARED_RENDER_BYTES: u128 = 512 << 20;
 
 impl Renders {
+    fn new(limit: u128) -> Renders {
+        Renders { limit, done: Vec::new(), bytes: 0 }
+    }
+
     fn get(&mut self, step: &ResolvedStep) -> Result<Arc<Image>, ImageError> {
         let key = format!(
             "{:?}|{}|{:?}|{}|{:?}|{:?}",
             step.scene_path, step.max_depth, step.size, step.samples_per_pixel, step.sampler, step.lights_on
         );
-        if let Some(image) = self.done.get(&key) {
-            return Ok(Arc::clone(image));
+        if let Some(i) = self.done.iter().position(|(k, ..)| *k == key) {
+            // Used again: now the newest.
+            let entry = self.done.remove(i);
+            let image = Arc::clone(&entry.1);
+            self.done.push(entry);
+            return Ok(image);
         }
         let bytes = Image::bytes_for(step.scene.camera.width, step.scene.camera.height);
-        if self.bytes + bytes > MAX_SHARED_RENDER_BYTES {
-            // Let go first, so that the old renders and the new one are never all held.
-            self.done.clear();
-            self.bytes = 0;
+        // Let go first, so that the old renders and the new one are never all held.
+        while self.bytes + bytes > self.limit && !self.done.is_empty() {
+            let (_, _, freed) = self.done.remove(0);
+            self.bytes -= freed;
         }
         let image = Arc::new(try_render_with(&step.scene, || NoObserver, &|| {})?.image);
-        self.done.insert(key, Arc::clone(&image));
+        self.done.push((key, Arc::clone(&image), bytes));
         self.bytes += bytes;
         Ok(image)
+    }
+
+    /// The keys held, the one used longest ago first.
+    #[cfg(test)]
+    fn keys(&self) -> Vec<&str> {
+        self.done.iter().map(|(k, ..)| k.as_str()).collect()
     }
 }
 
@@ -123,7 +140,7 @@ pub fn slides(
     root: &Path,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
-    let mut renders = Renders::default();
+    let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let mut out = Vec::with_capacity(lesson.len());
     for i in 0..lesson.len() {
@@ -328,3 +345,37 @@ const SCRIPT: &str = r"(function () {
   show(isNaN(start) ? 0 : start - 1);
 })();
 ";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_renders_let_go_of_the_one_used_longest_ago() {
+        // Three steps, each its own render (sizes A, B, C); room for two of them.
+        let src = "---\ntitle: t\nscene: default\n---\n\n\
+                   ## a\npixel: 1, 1\nwidth: 16\nheight: 12\n\n## b\nwidth: 20\nheight: 15\n\n\
+                   ## c\nwidth: 24\nheight: 18\n";
+        let lesson = Lesson::from_str(src, "cache.md").unwrap();
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let step = |i| lesson.resolve_step(i, root).unwrap();
+        let (a, b, c) = (step(0), step(1), step(2));
+        let size = |s: &ResolvedStep| Image::bytes_for(s.scene.camera.width, s.scene.camera.height);
+        let mut renders = Renders::new(size(&b) + size(&c));
+        let first_a = renders.get(&a).unwrap();
+        renders.get(&b).unwrap();
+        assert!(renders.keys()[1].contains("(20, 15)"), "{:?}", renders.keys());
+        // A is used again, so B is now the oldest, and C makes room by letting B go.
+        assert!(Arc::ptr_eq(&first_a, &renders.get(&a).unwrap()), "A is shared, not rendered again");
+        renders.get(&c).unwrap();
+        assert_eq!(renders.keys().len(), 2);
+        assert!(Arc::ptr_eq(&first_a, &renders.get(&a).unwrap()), "A, used recently, is kept");
+        assert!(renders.keys().iter().all(|k| !k.contains("(20, 15)")), "B went: {:?}", renders.keys());
+        assert!(renders.bytes <= renders.limit);
+        // A render larger than the limit is still made, alone.
+        let mut tight = Renders::new(size(&a) - 1);
+        tight.get(&a).unwrap();
+        tight.get(&b).unwrap();
+        assert_eq!(tight.keys().len(), 1);
+    }
+}
