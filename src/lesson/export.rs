@@ -11,7 +11,6 @@ use crate::output::{MadeFolders, OutputError, StagedFiles};
 use crate::render::try_render_with;
 use crate::tracer::NoObserver;
 use base64::Engine;
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

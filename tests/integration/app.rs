@@ -578,6 +578,19 @@ fn a_guess_is_scored_against_the_true_ray_and_the_ray_is_revealed() {
 }
 
 #[test]
+fn beside_a_lesson_the_diagram_is_at_least_as_wide_as_the_render() {
+    let mut h = harness();
+    h.run();
+    let width = |h: &Harness<'static, RayscopeUi>, label: &str| h.get_by_label(label).rect().width();
+    h.get_by_label("Lessons").click();
+    h.run();
+    h.get_by_label("Refraction — Snell's law and total internal reflection").click();
+    h.run();
+    let (render, diagram) = (width(&h, "Render"), width(&h, "Cross-section diagram"));
+    assert!(diagram >= render, "diagram {diagram} wide, render {render}, at 1400x860 beside the lesson");
+}
+
+#[test]
 fn in_the_ui_next_three_times_changes_narration_step_and_diagram() {
     let mut h = harness();
     h.run();

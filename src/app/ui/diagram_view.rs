@@ -250,13 +250,17 @@ impl DiagramView {
                     magenta,
                 );
             } else if predicting {
-                painter.text(
-                    rect.center_top() + egui::vec2(0.0, 40.0),
-                    egui::Align2::CENTER_TOP,
+                // Wrapped to the view's width, on a pale band so it reads over the drawing.
+                let galley = ui.painter().layout(
                     format!("Where will ray {} go? Click where you think it goes.", p.ray),
                     egui::FontId::proportional(if presenting { 30.0 } else { 18.0 }),
                     Color32::from_rgb(200, 30, 120),
+                    (rect.width() - 24.0).max(40.0),
                 );
+                let at = rect.center_top() + egui::vec2(-galley.size().x / 2.0, 40.0);
+                let band = egui::Rect::from_min_size(at, galley.size()).expand(6.0);
+                painter.rect_filled(band, 4.0, Color32::from_rgba_unmultiplied(255, 255, 255, 220));
+                painter.galley(at, galley, Color32::from_rgb(200, 30, 120));
             }
         }
         if self.is_moving() {

@@ -236,18 +236,21 @@ impl RayscopeUi {
             }
         });
         if self.state.lesson.is_some() {
-            egui::Panel::right("lesson").resizable(true).default_size(340.0).show(ui, |ui| {
+            egui::Panel::right("lesson").resizable(true).default_size(320.0).show(ui, |ui| {
                 lesson_panel::show(self, ui, 16.0);
             });
         }
         let mut commands = Vec::new();
         egui::CentralPanel::default().show(ui, |ui| {
             // The render takes the width its aspect ratio needs at the full height (at most
-            // half), the diagram the rest: no empty band under a wide render.
+            // 58% of the width), the diagram the rest: no empty band under a wide render.
+            // Beside a lesson or a study, whose side panel narrows the middle, the render
+            // keeps at most 45%, so that the diagram the narration talks about stays wider.
             let avail = ui.available_size();
             let cam = &self.state.scene.camera;
             let aspect = cam.width as f32 / cam.height.max(1) as f32;
-            let render_w = (avail.x * 0.58).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
+            let share = if self.state.lesson.is_some() || self.state.study.open { 0.45 } else { 0.58 };
+            let render_w = (avail.x * share).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
             let top_down = egui::Layout::top_down(egui::Align::Min);
             ui.horizontal_top(|ui| {
                 ui.allocate_ui_with_layout(egui::vec2(render_w, avail.y), top_down, |ui| {
