@@ -171,17 +171,30 @@ fn other_type_errors(
             message: worded(&message, &path, Some(&whole)),
         });
     };
+    // Masked values past the most that are listed: counted, never located, since each
+    // `locate` reads the file from its start (a file of 100,000 `1e999`s took minutes).
+    let mut unplaced = 0;
+    let mut placed = 0;
     let probe = |value: Value, index: Option<usize>| {
         let mut masks = Vec::new();
         if masked {
             masked_paths(&value, JsonPath::default(), &mut masks);
         }
         // Spaces the file itself wrote (a name of spaces) are left to the other checks.
-        let beyond: Vec<JsonPath> = masks
-            .into_iter()
-            .map(|path| in_file(path, index))
-            .filter(|path| beyond_f64(number_at(src, locate(src, path))))
-            .collect();
+        let mut beyond = Vec::new();
+        let mut uncounted = false;
+        for path in masks.into_iter().map(|path| in_file(path, index)) {
+            if placed >= limits::MAX_DIAGNOSTICS {
+                unplaced += 1;
+                uncounted = true;
+            } else if beyond_f64(number_at(src, locate(src, &path))) {
+                placed += 1;
+                beyond.push(path);
+            }
+        }
+        if uncounted && beyond.is_empty() {
+            return false;
+        }
         if !beyond.is_empty() {
             for path in beyond {
                 report(path, &out_of_range);
@@ -199,7 +212,7 @@ fn other_type_errors(
     let rest = serde_json::from_value::<SceneSpec>(Value::Object(rest))
         .ok()
         .map(|spec| Box::new(SetAside { spec, paths: aside }));
-    (out, hidden, rest)
+    (out, hidden + unplaced, rest)
 }
 
 /// Offers each part of the scene document `root` that reads on its own (each light, each

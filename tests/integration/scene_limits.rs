@@ -616,3 +616,29 @@ fn twenty_thousand_bad_objects_give_a_quick_capped_list_of_problems() {
         format!("and {} more like these, not shown", 20_000 - rayscope::limits::MAX_DIAGNOSTICS)
     );
 }
+
+#[test]
+fn numbers_beyond_f64_past_the_listed_ones_are_counted_not_placed() {
+    // 20,000 of them in one list and one in each of 3,000 objects: each listed one is
+    // placed at its token, and the rest counted in the last line (placing each read the
+    // file from its start, minutes for a file of this kind).
+    let numbers = vec!["1e999"; 20_000].join(",");
+    let objects = vec![r#"{"type": "sphere", "center": [0, 0, -1e999], "radius": 1}"#; 3_000].join(",");
+    let src = format!(r#"{{"background": [{numbers}], "objects": [{objects}]}}"#);
+    let err = rayscope::Scene::from_json_str(&src, "huge.json").unwrap_err();
+    let diagnostics = err.diagnostics();
+    assert_eq!(diagnostics.len(), rayscope::limits::MAX_DIAGNOSTICS + 1);
+    assert_eq!(diagnostics[0].path, "background[0]");
+    assert_eq!((diagnostics[0].line, diagnostics[0].column), (1, 17));
+    assert_eq!(diagnostics[5].path, "background[5]");
+    assert!(
+        diagnostics[0].message.contains("the number 1e999 is out of range"),
+        "{}",
+        diagnostics[0].message
+    );
+    let last = diagnostics.last().unwrap();
+    assert_eq!(
+        last.message,
+        format!("and {} more like these, not shown", 23_000 - rayscope::limits::MAX_DIAGNOSTICS)
+    );
+}
