@@ -196,6 +196,11 @@ pub fn export(
     }
     // An index.html that this program did not write is the user's: never replace it.
     let index = dir.join("index.html");
+    if index.is_dir() {
+        return Err(folder_error(
+            "it holds a folder named index.html, where the deck goes; export to another folder".into(),
+        ));
+    }
     if index.exists() {
         // The mark is in the head: the first few kilobytes tell.
         let mut head = Vec::new();

@@ -251,6 +251,10 @@ pub fn check_replaceable_png(path: &Path) -> Result<(), OutputError> {
 
 /// Refuses an existing file at `path` that an output of kind `new` may not replace.
 fn check_as(path: &Path, new: &Kind) -> Result<(), OutputError> {
+    // What can never be written (a folder, a link) is named before any work too.
+    if path.symlink_metadata().is_ok() {
+        super::destination(path).map_err(|cause| OutputError::Write { path: path.to_owned(), cause })?;
+    }
     if !path.is_file() {
         return Ok(());
     }

@@ -27,6 +27,13 @@ pub(super) fn write_all(
     // `-o steps/` or `-o steps` (a folder): the steps go inside it, as diagram-NNN.png.
     let names_folder =
         output.is_dir() || output.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR);
+    // A device or pipe can take one image, not a set named after it (`/dev/null-000.png`).
+    if !names_folder && output.exists() && !output.is_file() {
+        bail!(
+            "--all-steps: {} is not a file but a device or pipe, and the steps are files named after -o; give a name such as steps.png, or a folder",
+            rayscope::limits::shown_path(output)
+        );
+    }
     let png = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if !names_folder && !png && output.extension().is_some() {
         note!(
@@ -43,7 +50,10 @@ pub(super) fn write_all(
             output.file_stem().map_or("diagram".into(), |s| s.to_string_lossy().into_owned()),
         )
     };
-    let step_path = |step: usize| dir.join(format!("{stem}-{step:03}.png"));
+    let count = diagram::step_count(tree);
+    // Three digits, or as many as the last step needs, so that the names sort in step order.
+    let digits = (count.saturating_sub(1).max(1).ilog10() as usize + 1).max(3);
+    let step_path = |step: usize| dir.join(format!("{stem}-{step:0digits$}.png"));
     let gif_path = dir.join(format!("{stem}.gif"));
     // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
     // names the set will take are checked, before any step is drawn.
@@ -53,7 +63,6 @@ pub(super) fn write_all(
     if gif {
         rayscope::output::check_destination(&gif_path)?;
     }
-    let count = diagram::step_count(tree);
     if gif && count > crate::cli::animation::MAX_GIF_FRAMES {
         bail!(
             "--gif: this tree has {count} steps, and a GIF animates at most {} (at 0.9 s a step); \
@@ -114,7 +123,10 @@ pub(super) fn write_all(
     if let (_, Some(kept)) = rayscope::output::remove_stale_steps(step_path, count, &inputs.files) {
         note!("{}", rayscope::output::kept_step_note(&kept));
     }
-    note!("wrote {count} steps to {}", rayscope::limits::shown_path(&dir.join(format!("{stem}-NNN.png"))));
+    note!(
+        "wrote {count} steps to {}",
+        rayscope::limits::shown_path(&dir.join(format!("{stem}-{}.png", "N".repeat(digits))))
+    );
     if gif {
         note!("wrote {}", rayscope::limits::shown_path(&gif_path));
     } else if rayscope::output::holds_gif(&gif_path) {

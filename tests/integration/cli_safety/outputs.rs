@@ -627,3 +627,71 @@ fn a_trace_under_an_image_name_or_the_other_formats_name_is_pointed_out() {
         );
     }
 }
+
+#[test]
+fn a_folder_under_a_later_name_of_a_set_and_a_device_as_its_pattern_are_refused_before_any_work() {
+    let dir = temp_dir("set-folders");
+    // A folder where step 3 of --all-steps would go: named before any step is drawn.
+    std::fs::create_dir_all(dir.join("d-003.png")).unwrap();
+    let o = all_steps(&dir.join("d.png"), false);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("d-003.png: it is a folder"), "{}", text(&o));
+    assert!(!dir.join("d-000.png").exists(), "a step was written before the refusal");
+    // The same for a slide of an export, and for the deck's index.html.
+    let deck = dir.join("deck");
+    std::fs::create_dir_all(deck.join("step-02.png")).unwrap();
+    let o = run(&["lesson", "01", "--export", deck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("step-02.png: it is a folder"), "{}", text(&o));
+    assert!(!text(&o).contains("slide 1 of") && !deck.join("step-01.png").exists(), "{}", text(&o));
+    let deck = dir.join("deck2");
+    std::fs::create_dir_all(deck.join("index.html")).unwrap();
+    let o = run(&["lesson", "01", "--export", deck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("a folder named index.html"), "{}", text(&o));
+    // A device can take one image, not a set named after it.
+    let o = all_steps(Path::new("/dev/null"), false);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("/dev/null is not a file but a device or pipe"), "{}", text(&o));
+    assert!(!Path::new("/dev/null-000.png").exists());
+}
+
+#[test]
+fn a_set_of_more_than_a_thousand_steps_is_named_to_sort_in_step_order() {
+    // Glass between two mirrors at depth 10: pixel (8, 8) has more than 1,000 steps.
+    let dir = temp_dir("many-steps");
+    let scene = dir.join("deep.json");
+    std::fs::write(
+        &scene,
+        r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
+             "settings": { "max_depth": 10, "cutoff": 0 },
+             "lights": [ { "position": [0, 3, 0] } ],
+             "objects": [
+               { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
+               { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
+               { "type": "sphere", "center": [0, 0, -2], "radius": 1,
+                 "material": { "transparency": 1, "ior": 1.5, "reflective": 0.2 } } ] }"#,
+    )
+    .unwrap();
+    let out = dir.join("s");
+    let o = bin()
+        .args(["diagram", scene.to_str().unwrap(), "--pixel", "8,8", "--size", "64x64", "--all-steps", "-o"])
+        .arg(out.join("d.png"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let count = names.len();
+    assert!(count > 1000, "{count} steps");
+    let expected: Vec<String> = (0..count).map(|i| format!("d-{i:04}.png")).collect();
+    assert_eq!(names, expected, "sorted by name is sorted by step");
+    assert!(
+        text(&o).contains(&format!("wrote {count} steps to")) && text(&o).contains("d-NNNN.png"),
+        "{}",
+        text(&o)
+    );
+}
