@@ -30,10 +30,16 @@ pub fn refract(u: DVec3, n: DVec3, n1: f64, n2: f64) -> Option<(DVec3, f64)> {
 /// Schlick's approximation of the Fresnel reflectance:
 /// `R = R0 + (1 − R0)(1 − cos θ)⁵` with `R0 = ((n1 − n2)/(n1 + n2))²`, where `θ` is the
 /// incident angle when `n1 ≤ n2` and the transmitted angle when `n1 > n2`. Under total
-/// internal reflection (`cos_t` is `None`) `R = 1`.
+/// internal reflection (`cos_t` is `None`) `R = 1`. Between equal indices `R = 0` at every
+/// angle, as the exact Fresnel equations give: nothing there reflects light, though the
+/// formula alone would give `(1 − cos θ)⁵` (two touching glasses of one index would show a
+/// seam at grazing angles).
 #[must_use]
 pub fn schlick(n1: f64, n2: f64, cos_i: f64, cos_t: Option<f64>) -> f64 {
     let Some(cos_t) = cos_t else { return 1.0 };
+    if n1 == n2 {
+        return 0.0;
+    }
     let r0 = ((n1 - n2) / (n1 + n2)).powi(2);
     let cos = if n1 <= n2 { cos_i } else { cos_t };
     let x = (1.0 - cos.clamp(0.0, 1.0)).powi(5);
@@ -133,6 +139,13 @@ impl Fresnel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn between_equal_indices_nothing_is_reflected_at_any_angle() {
+        for cos in [1.0, 0.5, 0.0179, 0.0] {
+            assert_eq!(schlick(1.5, 1.5, cos, Some(cos)), 0.0, "cos θ = {cos}");
+        }
+    }
 
     #[test]
     fn reflection_keeps_the_angle() {

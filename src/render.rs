@@ -256,19 +256,21 @@ mod tests {
     use crate::tracer::Stop;
 
     /// The hardening issue's scene: six nested glass spheres, depth 64, no cutoff, so a
-    /// full tree would have about 2^64 rays.
+    /// full tree would have about 2^64 rays. Their indices alternate, so that every surface
+    /// splits the ray (between equal indices nothing is reflected).
     const DEEP_GLASS: &str = r#"{
         "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "width": 4, "height": 3 },
         "settings": { "max_depth": 64, "cutoff": 0 },
         "lights": [ { "position": [5, 5, 5] } ],
-        "materials": { "glass": { "color": [1, 1, 1], "transparency": 0.9, "reflective": 0.9, "ior": 1.5 } },
+        "materials": { "glass": { "color": [1, 1, 1], "transparency": 0.9, "reflective": 0.9, "ior": 1.5 },
+                       "flint": { "color": [1, 1, 1], "transparency": 0.9, "reflective": 0.9, "ior": 1.7 } },
         "objects": [
             { "type": "sphere", "center": [0, 0, 0], "radius": 1.0, "material": "glass" },
-            { "type": "sphere", "center": [0, 0, 0], "radius": 1.1, "material": "glass" },
+            { "type": "sphere", "center": [0, 0, 0], "radius": 1.1, "material": "flint" },
             { "type": "sphere", "center": [0, 0, 0], "radius": 1.2, "material": "glass" },
-            { "type": "sphere", "center": [0, 0, 0], "radius": 1.3, "material": "glass" },
+            { "type": "sphere", "center": [0, 0, 0], "radius": 1.3, "material": "flint" },
             { "type": "sphere", "center": [0, 0, 0], "radius": 1.4, "material": "glass" },
-            { "type": "sphere", "center": [0, 0, 0], "radius": 1.5, "material": "glass" }
+            { "type": "sphere", "center": [0, 0, 0], "radius": 1.5, "material": "flint" }
         ]
     }"#;
 
