@@ -72,6 +72,37 @@ pub const DEFAULT_RAYS_PER_SAMPLE: u64 = 4096;
 /// Largest `settings.ray_budget`.
 pub const MAX_RAY_BUDGET: u64 = 100_000_000;
 
+/// Camera rays past which a render is warned about before it starts: at the few million
+/// rays a second a core traces, ten billion is most of an hour on two cores.
+pub const LONG_RENDER_CAMERA_RAYS: u64 = 10_000_000_000;
+
+/// A warning for a legal but very long render: `width × height × samples` camera rays, if
+/// that is more than [`LONG_RENDER_CAMERA_RAYS`], with how long that takes at
+/// 5 million rays a second on `threads` threads (a rough figure; shadow and reflected rays
+/// only add to it). `None` for renders of ordinary size.
+#[must_use]
+pub fn long_render_warning(width: u32, height: u32, samples: u32, threads: usize) -> Option<String> {
+    let rays = u64::from(width) * u64::from(height) * u64::from(samples);
+    if rays <= LONG_RENDER_CAMERA_RAYS {
+        return None;
+    }
+    let seconds = rays as f64 / (5e6 * threads.max(1) as f64);
+    let time = if seconds < 2.0 * 3600.0 {
+        format!("{:.0} minutes", seconds / 60.0)
+    } else if seconds < 2.0 * 86400.0 {
+        format!("{:.0} hours", seconds / 3600.0)
+    } else {
+        format!("{:.0} days", seconds / 86400.0)
+    };
+    Some(format!(
+        "{width}x{height} pixels at {} make {rays:.3e} camera rays before any shadow or reflected \
+         ray: at least {time} on {}; lower the size or the samples per pixel for a quicker look",
+        counted(samples, "sample"),
+        counted(threads.max(1) as u64, "thread"),
+        rays = rays as f64
+    ))
+}
+
 fn between<T: PartialOrd + std::fmt::Display>(value: T, min: T, max: T, unit: &str) -> Result<T, String> {
     if value < min || value > max {
         Err(format!("must be between {min} and {max}{unit}, got {value}"))
@@ -577,6 +608,16 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn only_renders_of_more_than_ten_billion_camera_rays_are_warned_about() {
+        // 4K at 256 samples: 2.1e9 camera rays, a long but ordinary render.
+        assert_eq!(long_render_warning(3840, 2160, 256, 2), None);
+        let w = long_render_warning(16384, 16384, 16384, 2).expect("4.4e12 camera rays");
+        assert!(w.contains("4.398e12 camera rays") && w.contains("5 days on 2 threads"), "{w}");
+        let w = long_render_warning(10_000, 10_000, 101, 1).expect("just past the limit");
+        assert!(w.contains("34 minutes on 1 thread"), "{w}");
+    }
 
     #[test]
     fn each_check_accepts_its_range_and_names_it_otherwise() {

@@ -169,8 +169,21 @@ fn emit(target: &Target, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -
     })
 }
 
+/// Warns before a render that will take very long (see
+/// [`rayscope::limits::long_render_warning`]).
+fn warn_if_long(scene: &Scene) {
+    let c = &scene.camera;
+    let threads = rayon::current_num_threads();
+    if let Some(w) =
+        rayscope::limits::long_render_warning(c.width, c.height, scene.settings.samples_per_pixel, threads)
+    {
+        note!("warning: {w}");
+    }
+}
+
 pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode> {
     let target = inputs.png_target(output)?;
+    warn_if_long(scene);
     let progress = RowProgress::new(scene.camera.height);
     let start = Instant::now();
     let rendered = try_render_with(scene, || NoObserver, &|| progress.row_done())?;
@@ -215,6 +228,7 @@ pub fn heatmap(
     let target = inputs.png_target(output)?;
     // The map is drawn at the image size plus a colour bar; refuse what cannot be allocated.
     drop(rayscope::Image::try_new(scene.camera.width + 150, scene.camera.height.max(120))?);
+    warn_if_long(scene);
     let start = Instant::now();
     let map = rayscope::heatmap::CostMap::try_of(scene)?;
     let pixmap = map.draw(metric).context("cannot allocate the heatmap image")?;

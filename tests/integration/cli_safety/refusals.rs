@@ -357,3 +357,26 @@ fn a_flag_that_does_nothing_in_its_scene_gets_a_note() {
         }
     }
 }
+
+#[test]
+fn a_render_of_days_is_warned_about_before_it_starts() {
+    // 4096x4096 at 1024 samples: 1.7e10 camera rays. The warning comes first; the run is
+    // then stopped.
+    let mut child = bin()
+        .args(["render", &shadows(), "--width", "4096", "--height", "4096", "--spp", "1024", "-o"])
+        .arg(temp_dir("long-render").join("long.png"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stderr.take().unwrap()), &mut first)
+        .unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        first.starts_with("warning: 4096x4096 pixels at 1024 samples make 1.718e10 camera rays"),
+        "{first}"
+    );
+    assert!(first.contains("lower the size or the samples per pixel"), "{first}");
+}
