@@ -72,6 +72,15 @@ pub const DEFAULT_RAYS_PER_SAMPLE: u64 = 4096;
 /// Largest `settings.ray_budget`.
 pub const MAX_RAY_BUDGET: u64 = 100_000_000;
 
+/// The other side of an image whose side `a` is given, by the aspect ratio `a0 : b0` of
+/// the scene (`b0` is the other side of the scene's image), rounded to the nearest pixel
+/// and at least 1. `Err` with the side it would be, past [`MAX_IMAGE_SIDE`]: an error, not
+/// a silently squashed image.
+pub fn side_by_aspect(a: u32, b0: u32, a0: u32) -> Result<u32, u64> {
+    let side = ((u64::from(a) * u64::from(b0) + u64::from(a0) / 2) / u64::from(a0).max(1)).max(1);
+    u32::try_from(side).ok().filter(|&s| s <= MAX_IMAGE_SIDE).ok_or(side)
+}
+
 /// Camera rays past which a render is warned about before it starts: at the few million
 /// rays a second a core traces, ten billion is most of an hour on two cores.
 pub const LONG_RENDER_CAMERA_RAYS: u64 = 10_000_000_000;

@@ -36,14 +36,13 @@ fn image_size(overrides: Overrides, (w0, h0): (u32, u32)) -> Result<(u32, u32)> 
     // The other side, by the scene's aspect ratio; one past the limit is an error, not a
     // silently squashed image.
     let scaled = |a: u32, b0: u32, a0: u32, (given, other): (&str, &str)| -> Result<u32> {
-        let side = ((u64::from(a) * u64::from(b0) + u64::from(a0) / 2) / u64::from(a0).max(1)).max(1);
-        let max = u64::from(limits::MAX_IMAGE_SIDE);
-        anyhow::ensure!(
-            side <= max,
-            "{given} {a}: the scene's aspect ratio ({w0}x{h0}) makes the {other} {side}, more than the \
-             limit of {max}; give --{other} too, or a smaller {given}",
-        );
-        Ok(u32::try_from(side).unwrap_or(limits::MAX_IMAGE_SIDE))
+        limits::side_by_aspect(a, b0, a0).map_err(|side| {
+            anyhow::anyhow!(
+                "{given} {a}: the scene's aspect ratio ({w0}x{h0}) makes the {other} {side}, more than the \
+                 limit of {}; give --{other} too, or a smaller {given}",
+                limits::MAX_IMAGE_SIDE
+            )
+        })
     };
     Ok(match (width, height) {
         (Some(w), Some(h)) => (w, h),

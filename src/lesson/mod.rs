@@ -415,20 +415,32 @@ impl Lesson {
         let loaded = Scene::from_json_file(&scene_path)
             .map_err(|e| self.err(s.scene.line, format!("scene `{}`: {e}", s.scene.value)))?;
         let (w0, h0) = (loaded.camera.width, loaded.camera.height);
-        let scaled = |a: u32, b0: u32, a0: u32| {
-            let side = (u64::from(a) * u64::from(b0) + u64::from(a0) / 2) / u64::from(a0).max(1);
-            u32::try_from(side.clamp(1, u64::from(crate::limits::MAX_IMAGE_SIDE)))
-                .unwrap_or(crate::limits::MAX_IMAGE_SIDE)
-        };
-        let size = match (s.width.as_ref().map(|w| w.value), s.height.as_ref().map(|h| h.value)) {
-            (Some(w), Some(h)) => (w, h),
-            (Some(w), None) => (w, scaled(w, h0, w0)),
-            (None, Some(h)) => (scaled(h, w0, h0), h),
-            (None, None) => (w0, h0),
-        };
         // Problems that do not stop the step being traced are gathered, so that one check
         // lists them with the ones found later.
         let mut errors = Vec::new();
+        // The other side by the scene's aspect ratio, as `render --width` finds it; past the
+        // limit an error at the setting's line (the step is traced at the limit).
+        let mut scaled = |a: &Spanned<u32>, b0: u32, a0: u32, (given, other): (&str, &str)| {
+            crate::limits::side_by_aspect(a.value, b0, a0).unwrap_or_else(|side| {
+                errors.push(LessonError::new(
+                    &self.file,
+                    a.line,
+                    format!(
+                        "{given}: {}: the scene's aspect ratio ({w0}x{h0}) makes the {other} {side}, more \
+                         than the limit of {}; give `{other}` too, or a smaller {given}",
+                        a.value,
+                        crate::limits::MAX_IMAGE_SIDE
+                    ),
+                ));
+                crate::limits::MAX_IMAGE_SIDE
+            })
+        };
+        let size = match (&s.width, &s.height) {
+            (Some(w), Some(h)) => (w.value, h.value),
+            (Some(w), None) => (w.value, scaled(w, h0, w0, ("width", "height"))),
+            (None, Some(h)) => (scaled(h, w0, h0, ("height", "width")), h.value),
+            (None, None) => (w0, h0),
+        };
         let mut lights_on = vec![true; loaded.lights.len()];
         if let Some(l) = &s.lights {
             let (list, on) = match &l.value {

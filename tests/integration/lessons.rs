@@ -720,3 +720,24 @@ fn the_acceleration_lesson_shows_each_structure_cost_on_one_hit() {
         steps[0].narration
     );
 }
+
+#[test]
+fn a_size_whose_other_side_passes_the_limit_is_an_error_at_its_line_as_render_width_is() {
+    // A scene 1 pixel wide and 16384 high: `width: 2` would make it 32768 high.
+    let root = std::env::temp_dir().join(format!("rayscope-lesson-aspect-{}", std::process::id()));
+    std::fs::create_dir_all(root.join("scenes")).unwrap();
+    std::fs::write(root.join("scenes").join("tall.json"), r#"{ "camera": { "width": 1, "height": 16384 } }"#)
+        .unwrap();
+    let src = lesson("tall", "pixel: 0, 0\nwidth: 2", "");
+    let e = Lesson::from_str(&src, "lessons/test.md").unwrap().resolve_step(0, &root).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "lessons/test.md:8: width: 2: the scene's aspect ratio (1x16384) makes the height 32768, more than \
+         the limit of 16384; give `height` too, or a smaller width"
+    );
+    // Within the limit the other side follows the aspect ratio, as before.
+    let src = lesson("tall", "pixel: 0, 0\nheight: 8000", "");
+    let step = Lesson::from_str(&src, "lessons/test.md").unwrap().resolve_step(0, &root).unwrap();
+    assert_eq!(step.size, (1, 8000));
+    std::fs::remove_dir_all(&root).unwrap();
+}
