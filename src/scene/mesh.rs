@@ -194,14 +194,7 @@ impl ObjSource {
             .map_err(|e| format!("cannot read OBJ file {name}: {}", crate::limits::io_words(&e)))?;
         // UTF-16 text (a byte-order mark, or a zero byte after the first character) reads
         // as nothing but unknown lines: say what it is instead.
-        let utf16 = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
-            Some("it starts with a UTF-16 byte-order mark")
-        } else if bytes.first() == Some(&0) || bytes.get(1) == Some(&0) {
-            Some("it has a zero byte at its start, as UTF-16 text or binary data has")
-        } else {
-            None
-        };
-        if let Some(why) = utf16 {
+        if let Some(why) = crate::scene::utf16_start(&bytes) {
             return Err(format!("cannot load OBJ file {name}: {why}; save it as UTF-8 or ASCII text"));
         }
         let raw = String::from_utf8_lossy(&bytes);

@@ -603,7 +603,29 @@ fn within_reach(ray: &Ray) -> Ray {
 }
 
 /// The text of a scene file, or an error at the first byte that is not UTF-8.
+/// Why `bytes` look like UTF-16 text (a byte-order mark, or a zero byte among the first
+/// two, as UTF-16 text or binary data has), which a text format read as UTF-8 should say
+/// rather than report what the bytes then seem to be.
+pub(crate) fn utf16_start(bytes: &[u8]) -> Option<&'static str> {
+    if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+        Some("it starts with a UTF-16 byte-order mark")
+    } else if bytes.first() == Some(&0) || bytes.get(1) == Some(&0) {
+        Some("it has a zero byte at its start, as UTF-16 text or binary data has")
+    } else {
+        None
+    }
+}
+
 fn utf8(bytes: Vec<u8>, file: &str) -> Result<String, SceneError> {
+    if let Some(why) = utf16_start(&bytes) {
+        return Err(SceneError::Invalid(vec![Diagnostic {
+            file: file.into(),
+            line: 1,
+            column: 1,
+            path: "(root)".into(),
+            message: format!("the file is not UTF-8 text: {why}; save it as UTF-8"),
+        }]));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
         let bytes = e.as_bytes();

@@ -798,3 +798,25 @@ fn a_number_too_small_for_a_double_is_blamed_as_written() {
         assert!(!e[0].contains("too small for a double"), "{zero}: {}", e[0]);
     }
 }
+
+#[test]
+fn a_scene_saved_as_utf16_is_named_as_such() {
+    let dir = std::env::temp_dir().join(format!("rayscope-utf16-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = r#"{ "camera": { "width": 4, "height": 3 } }"#;
+    let le: Vec<u8> = text.encode_utf16().flat_map(u16::to_le_bytes).collect();
+    let with_bom = [&[0xff, 0xfe][..], &le].concat();
+    for (name, bytes, why) in [
+        ("bom.json", with_bom, "it starts with a UTF-16 byte-order mark"),
+        ("plain.json", le, "it has a zero byte at its start"),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let e = Scene::from_json_file(&path).unwrap_err();
+        let d = &e.diagnostics()[0];
+        assert_eq!((d.line, d.column), (1, 1));
+        assert!(d.message.starts_with(&format!("the file is not UTF-8 text: {why}")), "{}", d.message);
+        assert!(d.message.ends_with("save it as UTF-8"), "{}", d.message);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
