@@ -83,6 +83,15 @@ impl Inputs {
                 "-o {}: it is a folder; give the name of a file",
                 rayscope::limits::shown_path(path)
             );
+            // `-o new/`: a folder by its spelling, and one that does not exist.
+            anyhow::ensure!(
+                !path.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR),
+                "-o {}: it names a folder (it ends in {}), and there is none; give the name of a file, \
+                 such as {}",
+                rayscope::limits::shown_path(path),
+                std::path::MAIN_SEPARATOR,
+                rayscope::limits::shown_path(&path.join("out.png"))
+            );
             rayscope::output::check_destination(path)?;
         }
         Ok(target)

@@ -380,3 +380,19 @@ fn a_render_of_days_is_warned_about_before_it_starts() {
     );
     assert!(first.contains("lower the size or the samples per pixel"), "{first}");
 }
+
+#[test]
+fn an_output_spelled_as_a_folder_that_does_not_exist_is_named_as_such() {
+    let dir = temp_dir("new-folder");
+    let out = format!("{}/", dir.join("new").display());
+    for args in [
+        vec!["render", &shadows(), "--width", "16", "-o", &out],
+        vec!["trace", &shadows(), "--pixel", "1,1", "-o", &out],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains("it names a folder (it ends in /), and there is none"), "{}", text(&o));
+        assert!(!text(&o).contains("does not end in .png"), "{}", text(&o));
+    }
+    assert!(!dir.join("new").exists());
+}
