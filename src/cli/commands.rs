@@ -380,6 +380,11 @@ fn png_bytes(pixmap: &tiny_skia::Pixmap) -> io::Result<Vec<u8>> {
 }
 
 pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output: &Path) -> Result<ExitCode> {
+    anyhow::ensure!(
+        !(req.whole_scene && matches!(req.frame, super::args::FrameArg::Step)),
+        "--whole-scene and --frame step ask for two framings (every object, or what the step is \
+         about); give one of them"
+    );
     let target = if req.all_steps { inputs.pattern_target(output)? } else { inputs.png_target(output)? };
     let trace = trace_arg(scene, req.pixel)?;
     let tree = sample_of(&trace, req.sample)?;

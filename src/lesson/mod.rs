@@ -303,8 +303,19 @@ impl Lesson {
         })?;
         let src = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
-            let line = e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count() + 1;
-            vec![LessonError::new(path, line, format!("the lesson is not UTF-8 text (byte {at})"))]
+            let before = &e.as_bytes()[..at];
+            let line = before.iter().filter(|b| **b == b'\n').count() + 1;
+            // The column in characters, as an editor counts it (the bytes before are UTF-8).
+            let start = before.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
+            let column = std::str::from_utf8(&before[start..]).map_or(0, |s| s.chars().count()) + 1;
+            let byte = e.as_bytes()[at];
+            vec![LessonError::new(
+                path,
+                line,
+                format!(
+                    "the lesson is not UTF-8 text: byte 0x{byte:02X} at column {column} is not valid UTF-8"
+                ),
+            )]
         })?;
         let src = src.strip_prefix('\u{feff}').unwrap_or(&src);
         Lesson::from_str_all(src, path)

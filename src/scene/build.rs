@@ -522,10 +522,21 @@ fn rect(ck: &mut Checker, l: &LightSpec, p: &JsonPath) -> LightArea {
     match (ck.point(&p.key("u"), u), ck.point(&p.key("v"), v)) {
         (Some(eu), Some(ev)) => {
             if eu.cross(ev).length_squared() == 0.0 {
+                // Edges neither zero nor parallel whose area still rounds to 0 are too small.
+                // (Scaled by their largest component first: their lengths underflow too.)
+                let scaled = |e: DVec3| e / e.abs().max_element();
+                let tiny = eu != DVec3::ZERO
+                    && ev != DVec3::ZERO
+                    && scaled(eu).cross(scaled(ev)).length_squared() > 0.0;
+                let why = if tiny {
+                    "; they are not parallel, but so short that the area they span rounds to 0: make them longer"
+                } else {
+                    ""
+                };
                 ck.error(
                     &p.key("v"),
                     format!(
-                        "the edges u and v must span an area, got u = {} and v = {}",
+                        "the edges u and v must span an area, got u = {} and v = {}{why}",
                         fmt_vector(u),
                         fmt_vector(v)
                     ),

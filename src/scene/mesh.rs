@@ -246,6 +246,29 @@ impl ObjSource {
                     line.trim()
                 ));
             }
+            // A finite weight near 0 moves the vertex out of range: the line that wrote it,
+            // and its weight, are named, not the position tobj makes of them.
+            if first == Some("v")
+                && line.split_whitespace().count() == 5
+                && let Some(words) = line
+                    .split_whitespace()
+                    .skip(1)
+                    .map(|w| w.parse::<f64>().ok())
+                    .collect::<Option<Vec<f64>>>()
+                && let [x, y, z, w] = words[..]
+                && w != 0.0
+                && let Some(problem) =
+                    [x / w, y / w, z / w].into_iter().find_map(|c| crate::limits::coordinate(c).err())
+            {
+                return Err(format!(
+                    "cannot load OBJ file {name}: line {}: `{}` is divided by its weight w = {}, which puts \
+                     it at {}: a coordinate {problem}",
+                    i + 1,
+                    shorten(line.trim()),
+                    crate::limits::fmt_number(w),
+                    crate::limits::fmt_vector([x / w, y / w, z / w])
+                ));
+            }
             if used(first) {
                 text.push_str(line);
                 if first == Some("f") {

@@ -245,7 +245,17 @@ fn a_lesson_path_that_is_not_a_text_file_is_an_error_not_a_hang() {
     let path = dir.join("01-binary.md");
     std::fs::write(&path, b"---\ntitle: T\n\xff\xfe\n").unwrap();
     let e = Lesson::from_file(&path).unwrap_err();
-    assert_eq!((e.line, e.what.as_str()), (3, "the lesson is not UTF-8 text (byte 13)"));
+    assert_eq!(
+        (e.line, e.what.as_str()),
+        (3, "the lesson is not UTF-8 text: byte 0xFF at column 1 is not valid UTF-8")
+    );
+    // The column counts characters, as an editor does: `é` is one.
+    std::fs::write(&path, [&b"---\ntitle: T\nscene: \xc3\xa9"[..], b"\xff\n"].concat()).unwrap();
+    let e = Lesson::from_file(&path).unwrap_err();
+    assert_eq!(
+        (e.line, e.what.as_str()),
+        (3, "the lesson is not UTF-8 text: byte 0xFF at column 9 is not valid UTF-8")
+    );
     // An escape sequence in a lesson is refused where it is, before any of it is echoed.
     std::fs::write(&path, "---\ntitle: T\nscene: \u{1b}[2Jlecture-2d\n---\n").unwrap();
     let e = Lesson::from_file(&path).unwrap_err();

@@ -567,6 +567,26 @@ fn vertices_out_of_range_after_the_transform_are_named_by_line() {
 }
 
 #[test]
+fn a_weight_that_puts_a_vertex_out_of_range_is_named_as_the_file_wrote_it() {
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0 1e-300\nf 1 2 3\n";
+    let (e, _) = mesh_error("tiny-weight", obj, r#"{ "type": "mesh", "file": "model.obj" }"#);
+    assert!(
+        e.ends_with(
+            "line 3: `v 0 1 0 1e-300` is divided by its weight w = 1e-300, which puts it at \
+             [0, 9.999999999999999e299, 0]: a coordinate must be between -1e9 and 1e9, got 9.999999999999999e299"
+        ),
+        "{e}"
+    );
+    // A weight of 0 keeps its own message; an ordinary weight divides as the format says.
+    let (e, _) = mesh_error(
+        "zero-weight",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0 0\nf 1 2 3\n",
+        r#"{ "type": "mesh", "file": "model.obj" }"#,
+    );
+    assert!(e.ends_with("line 3: a vertex has the weight w = 0, got `v 0 1 0 0`"), "{e}");
+}
+
+#[test]
 fn a_mesh_over_the_triangle_limit_is_refused_at_the_line_that_passes_it() {
     let limit = rayscope::limits::MAX_MESH_TRIANGLES;
     // One polygon of limit + 3 vertices: limit + 1 triangles, refused before it is parsed.

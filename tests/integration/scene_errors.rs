@@ -332,6 +332,23 @@ fn echoed_values_are_short() {
 }
 
 #[test]
+fn a_rect_light_too_small_for_its_area_to_be_a_number_is_told_so() {
+    let e = errors(
+        r#"{ "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [1e-200, 0, 0], "v": [0, 0, 1e-200] } ] }"#,
+    );
+    assert!(
+        e[0].contains("must span an area") && e[0].contains("so short that the area they span rounds to 0"),
+        "{}",
+        e[0]
+    );
+    // Parallel edges are not called short.
+    let e = errors(
+        r#"{ "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [4, 0, 0] } ] }"#,
+    );
+    assert!(!e[0].contains("so short"), "{}", e[0]);
+}
+
+#[test]
 fn vectors_print_as_json_arrays() {
     let e = errors(
         r#"{ "lights": [ { "type": "rect", "position": [0, 4, 0], "u": [2, 0, 0], "v": [4, 0, 0] } ] }"#,

@@ -396,3 +396,26 @@ fn an_output_spelled_as_a_folder_that_does_not_exist_is_named_as_such() {
     }
     assert!(!dir.join("new").exists());
 }
+
+#[test]
+fn two_framings_at_once_are_refused_by_name() {
+    let dir = temp_dir("two-framings");
+    let out = dir.join("d.png");
+    let o = run(&[
+        "diagram",
+        &shadows(),
+        "--pixel",
+        "10,10",
+        "--whole-scene",
+        "--frame",
+        "step",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("--whole-scene and --frame step ask for two framings"), "{}", text(&o));
+    assert!(!out.exists());
+    // Each alone is fine, and so is --whole-scene with the tree's framing.
+    let o = run(&["diagram", &shadows(), "--pixel", "10,10", "--whole-scene", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+}
