@@ -147,7 +147,21 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
         scene.settings.glossy_samples = n;
     }
     if let Some(why) = scene.settings.adaptive_conflict() {
-        anyhow::bail!("{}: {why} (pass --sampler stratified or --tolerance off)", scene.name);
+        // Where each side of the conflict came from: a flag, or the scene file.
+        let file = path.map_or_else(|| "the built-in scene".to_owned(), |p| limits::shown_path(p));
+        let sampler = if overrides.sampler.is_some() {
+            "--sampler regular".to_owned()
+        } else {
+            format!("settings.sampler \"regular\" in {file}")
+        };
+        let tolerance = match overrides.tolerance {
+            Some(Tolerance(Some(t))) => format!("--tolerance {}", limits::fmt_number(t)),
+            _ => format!(
+                "settings.tolerance {} in {file}",
+                scene.settings.tolerance.map_or_else(String::new, limits::fmt_number)
+            ),
+        };
+        anyhow::bail!("{sampler} with {tolerance}: {why} (pass --sampler stratified or --tolerance off)");
     }
     for note in idle_overrides(overrides, &scene) {
         io::note!("note: {note}");

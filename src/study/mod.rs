@@ -316,6 +316,12 @@ pub fn configured(scene: &Scene, value: Value, spp: u32) -> Result<Scene, StudyE
     let mut s = value.apply(scene.clone());
     s.settings.samples_per_pixel = spp;
     if let Some(why) = s.settings.adaptive_conflict() {
+        // The regular sampler is the scene's (a study varies the tolerance, not both).
+        let why = if scene.settings.sampler == Some(crate::sampling::Sampler::Regular) {
+            format!("{why}; the scene's settings.sampler is \"regular\"")
+        } else {
+            why
+        };
         return Err(StudyError::Configuration { method: value.label(), why });
     }
     Ok(s)

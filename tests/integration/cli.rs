@@ -215,6 +215,28 @@ fn adaptive_sampling_from_the_command_line() {
     );
     let why = "the regular grid's batches would repeat the same points";
     assert!(!o.status.success() && text(&o).contains(why), "{}", text(&o));
+    assert!(text(&o).contains("--sampler regular with --tolerance 0.01:"), "{}", text(&o));
+    // A tolerance from the scene file is named with the file it is in.
+    let scene = dir.join("tolerant.json");
+    let json = std::fs::read_to_string(&shadows).unwrap().replacen(
+        '{',
+        "{ \"settings\": { \"tolerance\": 0.02, \"samples_per_pixel\": 16 },",
+        1,
+    );
+    std::fs::write(&scene, json).unwrap();
+    let o = rayscope(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--width",
+        "16",
+        "--sampler",
+        "regular",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success() && text(&o).contains(why), "{}", text(&o));
+    assert!(text(&o).contains("--sampler regular with settings.tolerance 0.02 in "), "{}", text(&o));
+    assert!(text(&o).contains("tolerant.json"), "{}", text(&o));
 }
 
 #[test]

@@ -110,6 +110,24 @@ fn the_pareto_front_keeps_the_undominated_points() {
 }
 
 #[test]
+fn a_tolerance_against_the_scenes_regular_sampler_names_the_scenes_setting() {
+    let mut regular = penumbra();
+    regular.settings.sampler = Some(Sampler::Regular);
+    let e = rayscope::study::configured(&regular, Value::Tolerance(Some(0.01)), 16).unwrap_err().to_string();
+    assert!(
+        e.contains("repeat the same points") && e.contains("the scene's settings.sampler is \"regular\""),
+        "{e}"
+    );
+    // A sampler varied to regular with the scene's own (random) sampler says nothing of it.
+    let mut tolerant = penumbra();
+    tolerant.settings.sampler = Some(Sampler::Random);
+    tolerant.settings.tolerance = Some(0.01);
+    let e =
+        rayscope::study::configured(&tolerant, Value::Sampler(Sampler::Regular), 16).unwrap_err().to_string();
+    assert!(e.contains("repeat the same points") && !e.contains("the scene's settings.sampler"), "{e}");
+}
+
+#[test]
 fn vary_names_its_problem() {
     assert!(Vary::parse("sampler=random,sobol").is_ok());
     assert_eq!(Vary::parse("max_depth=1,5").unwrap().values, [Value::MaxDepth(1), Value::MaxDepth(5)]);
