@@ -148,7 +148,7 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     }
     if let Some(why) = scene.settings.adaptive_conflict() {
         // Where each side of the conflict came from: a flag, or the scene file.
-        let file = path.map_or_else(|| "the built-in scene".to_owned(), |p| limits::shown_path(p));
+        let file = path.map_or_else(|| "the built-in scene".to_owned(), limits::shown_path);
         let sampler = if overrides.sampler.is_some() {
             "--sampler regular".to_owned()
         } else {
