@@ -188,8 +188,9 @@ pub fn show(file: &Path, root: Option<&Path>) -> Result<ExitCode> {
     let lesson = Lesson::from_file(file)?;
     let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
     outln!("# {}", lesson.title)?;
+    let mut scenes = rayscope::lesson::LoadedScenes::default();
     for i in 0..lesson.len() {
-        let step = lesson.resolve_step(i, &root)?;
+        let step = lesson.resolve_step_with(i, &root, &mut scenes)?;
         if let Some(intro) = &step.intro {
             outln!("\n{intro}")?;
         }

@@ -142,8 +142,9 @@ pub fn slides(
     let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let mut out = Vec::with_capacity(lesson.len());
+    let mut scenes = super::LoadedScenes::default();
     for i in 0..lesson.len() {
-        let step = lesson.resolve_step(i, root)?;
+        let step = lesson.resolve_step_with(i, root, &mut scenes)?;
         let at = |step: &ResolvedStep| {
             (lesson.file.clone(), lesson.steps[i].line, step.index + 1, step.title.clone())
         };

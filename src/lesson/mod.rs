@@ -347,7 +347,19 @@ impl Lesson {
 
     /// Traces step `i` (scenes found under `root`) and resolves its anchor and placeholders.
     pub fn resolve_step(&self, i: usize, root: &Path) -> Result<ResolvedStep, LessonError> {
-        self.resolve(i, root).map_err(|mut errors| errors.swap_remove(0))
+        self.resolve_step_with(i, root, &mut LoadedScenes::default())
+    }
+
+    /// [`Lesson::resolve_step`] with the scenes already loaded by earlier steps in `scenes`,
+    /// so that a run over every step loads each scene once (a large mesh took seconds a
+    /// step to load again).
+    pub fn resolve_step_with(
+        &self,
+        i: usize,
+        root: &Path,
+        scenes: &mut LoadedScenes,
+    ) -> Result<ResolvedStep, LessonError> {
+        self.resolve(i, root, scenes).map_err(|mut errors| errors.swap_remove(0))
     }
 
     /// The files an export of the lesson reads, which none of its outputs may replace: the
@@ -376,8 +388,9 @@ impl Lesson {
     #[must_use]
     pub fn check(&self, root: &Path) -> Vec<LessonError> {
         let mut all = Vec::new();
+        let mut scenes = LoadedScenes::default();
         for i in 0..self.steps.len() {
-            if let Err(mut errors) = self.resolve(i, root) {
+            if let Err(mut errors) = self.resolve(i, root, &mut scenes) {
                 // A step's problems in line order (those that let it be traced come first).
                 errors.sort_by_key(|e| e.line);
                 all.extend(errors);
@@ -417,13 +430,19 @@ impl Lesson {
         })
     }
 
-    fn resolve(&self, i: usize, root: &Path) -> Result<ResolvedStep, Vec<LessonError>> {
+    fn resolve(
+        &self,
+        i: usize,
+        root: &Path,
+        scenes: &mut LoadedScenes,
+    ) -> Result<ResolvedStep, Vec<LessonError>> {
         let Some(step) = self.steps.get(i) else {
             return Err(self.err(1, format!("no step {i}: the lesson has {} steps", self.steps.len())));
         };
         let s = &step.settings;
         let scene_path = self.scene_path(&s.scene, root)?;
-        let loaded = Scene::from_json_file(&scene_path)
+        let loaded = scenes
+            .get(&scene_path)
             .map_err(|e| self.err(s.scene.line, format!("scene `{}`: {e}", s.scene.value)))?;
         let (w0, h0) = (loaded.camera.width, loaded.camera.height);
         // Problems that do not stop the step being traced are gathered, so that one check
@@ -610,5 +629,27 @@ impl Lesson {
             trace,
             scene,
         })
+    }
+}
+
+/// The scenes a run over a lesson's steps has loaded, by path, each loaded once (or its
+/// error kept), as [`Lesson::resolve_step_with`] uses them. Hold one for one run: a scene
+/// file changed on disk meanwhile is not read again.
+#[derive(Default)]
+pub struct LoadedScenes {
+    loaded: Vec<(PathBuf, Result<Scene, String>)>,
+}
+
+impl LoadedScenes {
+    /// The scene at `path`, loaded the first time it is asked for.
+    fn get(&mut self, path: &Path) -> Result<&Scene, String> {
+        let i = match self.loaded.iter().position(|(p, _)| p == path) {
+            Some(i) => i,
+            None => {
+                self.loaded.push((path.to_owned(), Scene::from_json_file(path).map_err(|e| e.to_string())));
+                self.loaded.len() - 1
+            }
+        };
+        self.loaded[i].1.as_ref().map_err(Clone::clone)
     }
 }

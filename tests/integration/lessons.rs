@@ -741,3 +741,21 @@ fn a_size_whose_other_side_passes_the_limit_is_an_error_at_its_line_as_render_wi
     assert_eq!(step.size, (1, 8000));
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+#[test]
+fn a_run_over_the_steps_loads_each_scene_once() {
+    let root = std::env::temp_dir().join(format!("rayscope-lesson-once-{}", std::process::id()));
+    std::fs::create_dir_all(root.join("scenes")).unwrap();
+    let scene = root.join("scenes").join("once.json");
+    std::fs::write(&scene, r#"{ "camera": { "width": 8, "height": 6 } }"#).unwrap();
+    let src = "---\ntitle: T\nscene: once\n---\n\n## a\npixel: 1, 1\n\n## b\npixel: 2, 2\n";
+    let lesson = Lesson::from_str(src, "lessons/once.md").unwrap();
+    let mut scenes = rayscope::lesson::LoadedScenes::default();
+    lesson.resolve_step_with(0, &root, &mut scenes).unwrap();
+    // Changed on disk, the scene is still the one the run loaded.
+    std::fs::write(&scene, r#"{ "camera": { "width": 4, "height": 3 } }"#).unwrap();
+    let step = lesson.resolve_step_with(1, &root, &mut scenes).unwrap();
+    assert_eq!((step.pixel, step.size), ((2, 2), (8, 6)));
+    assert_eq!(lesson.resolve_step(1, &root).unwrap().size, (4, 3), "a fresh run reads the file again");
+    std::fs::remove_dir_all(&root).unwrap();
+}
