@@ -407,6 +407,12 @@ impl Lesson {
     /// ending in `.json` relative to `root`.
     fn scene_path(&self, name: &Spanned<String>, root: &Path) -> Result<PathBuf, Vec<LessonError>> {
         let n = &name.value;
+        if n.trim().is_empty() {
+            return Err(self.err(
+                name.line,
+                "`scene:` is empty: name the scene (a file of scenes/, such as `default`)".into(),
+            ));
+        }
         let mut candidates = if n.ends_with(".json") {
             vec![root.join(n)]
         } else {

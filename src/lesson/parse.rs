@@ -45,6 +45,7 @@ pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonErro
         .map(|p| p + 1)
         .ok_or_else(|| vec![err(1, "the front matter has no closing `---` line".into())])?;
     let (mut title, mut lecture, mut scene) = (None, None, None);
+    let mut title_line = 1;
     let mut given = Given::default();
     for &(n, line) in &lines[1..close] {
         if line.trim().is_empty() {
@@ -75,7 +76,10 @@ pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonErro
         }
         let value = value.to_owned();
         match key {
-            "title" => title = Some(value),
+            "title" => {
+                title = Some(value);
+                title_line = n;
+            }
             "lecture" => lecture = Some(value),
             "scene" => scene = Some(Spanned { value, line: n }),
             _ => {
@@ -86,8 +90,13 @@ pub(super) fn parse_all(src: &str, file: &Path) -> Result<Lesson, Vec<LessonErro
             }
         }
     }
+    let given_title = title.is_some();
     let title = title.filter(|t| !t.is_empty()).unwrap_or_else(|| {
-        errors.push(err(1, "the front matter has no `title`".into()));
+        errors.push(if given_title {
+            err(title_line, "`title:` is empty: give the lesson's title".into())
+        } else {
+            err(1, "the front matter has no `title`".into())
+        });
         String::new()
     });
     // Without a scene the steps are still read, for their own problems.
@@ -176,6 +185,9 @@ fn is_heading(line: &str) -> bool {
 fn near_heading(line: &str) -> Option<String> {
     let trimmed = line.trim_start();
     let shown = crate::limits::escaped(trimmed.trim_end());
+    if line.trim_end() == "##" {
+        return Some("`##` is a step heading without a title: write `## ` and the step's title".into());
+    }
     if trimmed.starts_with("## ") && trimmed.len() < line.len() {
         return Some(format!("`{shown}` is indented: a step heading starts the line with `## `"));
     }

@@ -73,6 +73,12 @@ fn front_matter_steps_inheritance_questions_and_lines() {
 fn parse_errors_name_the_line() {
     let cases: &[(&str, usize, &str)] = &[
         ("---\ntitle: T\n---\n## S\npixel: 1, 1\n", 1, "no `scene`"),
+        ("---\nlecture: L\ntitle:\nscene: x\n---\n## S\npixel: 1, 1\n", 3, "`title:` is empty"),
+        (
+            "---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\n\n##\n",
+            8,
+            "`##` is a step heading without a title",
+        ),
         ("---\ntitle: T\nscene: x\ncolour: red\n---\n## S\npixel: 1, 1\n", 4, "unknown front matter key"),
         ("---\ntitle: T\nscene: x\n---\n## S\nshow: last\n", 5, "first step needs a `pixel"),
         ("---\ntitle: T\nscene: x\n---\n## S\npixel: 1, 1\nshow: ray nine hit\n", 7, "not a ray number"),
@@ -381,6 +387,11 @@ fn placeholder_errors_name_file_line_and_placeholder() {
 
 #[test]
 fn scene_pixel_sample_lights_and_highlight_errors() {
+    let e = resolve("", "pixel: 1, 1", "").unwrap_err();
+    assert_eq!(
+        (e.line, e.what.as_str()),
+        (3, "`scene:` is empty: name the scene (a file of scenes/, such as `default`)")
+    );
     let e = resolve("no-such-scene", "pixel: 1, 1", "").unwrap_err();
     assert_eq!(e.line, 3, "{e}");
     assert!(e.what.contains("scene `no-such-scene`: no such file"), "{e}");
