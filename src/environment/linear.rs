@@ -117,6 +117,15 @@ fn describe(e: &image::ImageError) -> String {
             format!("{e} (the limit is {MAX_ENVIRONMENT_TEXELS} texels in all, as many as 8192 × 4096)")
         }
         image::ImageError::Decoding(_) => decoding_words(&e.to_string()),
+        // The HDR decoder reads rows top to bottom only (`-Y H +X W`).
+        image::ImageError::Unsupported(_) if e.to_string().contains("Orientation") => {
+            let text = e.to_string();
+            let given = text.split("Orientation").nth(1).map_or("", str::trim);
+            format!(
+                "its header's size line gives the orientation `{given}`, which cannot be read: \
+                 only `-Y H +X W` (rows from the top, texels from the left) can"
+            )
+        }
         _ => e.to_string(),
     }
 }
@@ -132,7 +141,7 @@ fn decoding_words(message: &str) -> String {
         }
         // The HDR decoder's words for a size in its header that does not parse.
         other if other.contains("dimension value") => {
-            "a size in its header (the `-Y H +X W` line) is not a whole number".into()
+            "a size in its header (the `-Y H +X W` line) is not a whole number above 0".into()
         }
         other => format!("it is damaged or not in this format ({other})"),
     }

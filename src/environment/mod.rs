@@ -66,6 +66,22 @@ fn srgb_to_linear(c: u8) -> f64 {
     if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
 }
 
+/// The PNG decoder's error in words: a damaged chunk is named as such rather than printed
+/// as the decoder's internal description of it.
+fn png_words(e: &png::DecodingError) -> String {
+    let text = e.to_string();
+    match e {
+        png::DecodingError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            "the file is cut short".into()
+        }
+        _ if text.contains("ChunkType") => {
+            let what = text.split(':').next().unwrap_or("a bad chunk").trim().to_lowercase();
+            format!("it is damaged: {what} (a part of the PNG file that the format does not know)")
+        }
+        _ => text,
+    }
+}
+
 /// A PNG's size and linear texels (sRGB decoded), its header checked first.
 ///
 /// Decoded with the `png` crate's memory limit raised to what the largest map allowed
@@ -87,12 +103,12 @@ fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
     // could otherwise inflate to the limit above.
     decoder.set_ignore_iccp_chunk(true);
     decoder.set_ignore_text_chunk(true);
-    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let mut reader = decoder.read_info().map_err(|e| png_words(&e))?;
     let size = reader.output_buffer_size().ok_or("the decoded image would not fit in memory")?;
     let mut buf = Vec::new();
     buf.try_reserve_exact(size).map_err(|_| format!("not enough memory to decode it ({size} bytes)"))?;
     buf.resize(size, 0);
-    let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    let info = reader.next_frame(&mut buf).map_err(|e| png_words(&e))?;
     let channels = match info.color_type {
         png::ColorType::Grayscale => 1,
         png::ColorType::GrayscaleAlpha => 2,

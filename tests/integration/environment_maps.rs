@@ -172,6 +172,47 @@ fn truncated_and_corrupt_maps_are_errors_naming_the_file_and_the_path() {
 }
 
 #[test]
+fn headers_and_chunks_the_decoders_cannot_read_are_put_in_words() {
+    let header =
+        |size: &str| [&b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n"[..], size.as_bytes(), &[0x80; 64]].concat();
+    let e = errors_of("negative.hdr", &header("-Y -5 +X 10\n"));
+    assert!(e[0].ends_with("is not a whole number above 0"), "{}", e[0]);
+    let e = errors_of("sideways.hdr", &header("+X 2 -Y 2\n"));
+    assert!(
+        e[0].contains("gives the orientation `+X -Y`, which cannot be read: only `-Y H +X W`"),
+        "{}",
+        e[0]
+    );
+    // A PNG whose image-data chunk is misnamed: no decoder internals (`ChunkType { … }`).
+    let chunk = |kind: &[u8], data: &[u8]| {
+        let mut c = (data.len() as u32).to_be_bytes().to_vec();
+        c.extend_from_slice(kind);
+        c.extend_from_slice(data);
+        c.extend_from_slice(&crc32(&[kind, data].concat()).to_be_bytes());
+        c
+    };
+    let ihdr = [0, 0, 0, 2, 0, 0, 0, 2, 8, 2, 0, 0, 0];
+    let png =
+        [&b"\x89PNG\r\n\x1a\n"[..], &chunk(b"IHDR", &ihdr), &chunk(b"IDA\0", &[0; 8]), &chunk(b"IEND", &[])]
+            .concat();
+    let e = errors_of("misnamed.png", &png);
+    assert!(e[0].contains("misnamed.png: it is damaged: unrecognized critical chunk"), "{}", e[0]);
+    assert!(!e[0].contains("ChunkType"), "{}", e[0]);
+}
+
+/// The CRC-32 of PNG chunks (ISO 3309), bit by bit.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = 0xffff_ffffu32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 { (crc >> 1) ^ 0xedb8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}
+
+#[test]
 fn a_header_claiming_a_huge_map_is_refused_before_decoding() {
     let bomb = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 30000 +X 30000\n".to_vec();
     let start = std::time::Instant::now();
