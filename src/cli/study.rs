@@ -92,8 +92,9 @@ fn check_outputs(out: &Path, starts: &[(&str, &[u8])]) -> Result<()> {
 pub fn make_folder(out: &Path, subfolder: &str) -> Result<rayscope::output::MadeFolders> {
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
-        "-o {}: it is a file; study writes its results into a folder (give a folder's path)",
-        rayscope::limits::shown_path(out)
+        "-o {}: it is {}; study writes its results into a folder (give a folder's path)",
+        rayscope::limits::shown_path(out),
+        if out.is_file() { "a file" } else { "a device or pipe, not a folder" }
     );
     let dir = out.join(subfolder);
     anyhow::ensure!(

@@ -206,6 +206,9 @@ fn study_and_bench_never_write_over_their_inputs() {
     let o = bin().arg("study").arg(scene_path("shadows")).args(args).arg("-o").arg(&file).output().unwrap();
     assert!(text(&o).contains("it is a file; study writes its results into a folder"), "{}", text(&o));
     assert_eq!(std::fs::read(&file).unwrap(), b"mine");
+    let o =
+        bin().arg("study").arg(scene_path("shadows")).args(args).args(["-o", "/dev/full"]).output().unwrap();
+    assert!(text(&o).contains("-o /dev/full: it is a device or pipe, not a folder"), "{}", text(&o));
     let other = dir.join("other");
     std::fs::create_dir_all(&other).unwrap();
     std::fs::write(other.join("cache"), b"mine").unwrap();
