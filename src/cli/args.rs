@@ -93,10 +93,12 @@ pub(super) enum Command {
         /// Scene files (default: the shipped one-sample scenes, or with --spp the shipped
         /// sampled ones).
         scenes: Vec<PathBuf>,
-        /// Image width.
+        /// Image width. Every scene is measured at --width × --height, whatever its own
+        /// size and aspect ratio, so that their figures compare (unlike render, the other
+        /// side does not follow the scene's aspect ratio).
         #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, default_value_t = 1024)]
         width: u32,
-        /// Image height.
+        /// Image height (see --width).
         #[arg(long, allow_negative_numbers = true, value_parser = whole::<u32>, default_value_t = 768)]
         height: u32,
         /// Timed runs per measurement (the median is reported).
