@@ -49,17 +49,24 @@ pub fn all_steps(out: &Path, gif: bool) -> Output {
 /// `deep.json` in `dir`: glass between two mirrors at depth 64 without a cutoff, whose
 /// centre pixel (8, 8) has a tree of thousands of steps.
 pub fn deep_scene(dir: &Path) -> PathBuf {
+    mirrored_glass(dir, 64)
+}
+
+/// `deep.json` in `dir`: glass between two mirrors at `max_depth` without a cutoff (at depth
+/// 10 the centre pixel (8, 8) has 1,152 events).
+pub fn mirrored_glass(dir: &Path, max_depth: u32) -> PathBuf {
     let scene = dir.join("deep.json");
     std::fs::write(
         &scene,
         r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
-             "settings": { "max_depth": 64, "cutoff": 0 },
+             "settings": { "max_depth": MAX_DEPTH, "cutoff": 0 },
              "lights": [ { "position": [0, 3, 0] } ],
              "objects": [
                { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
                { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
                { "type": "sphere", "center": [0, 0, -2], "radius": 1, "material": { "transparency": 1, "reflective": 1, "ior": 1.5 } }
-             ] }"#,
+             ] }"#
+            .replace("MAX_DEPTH", &max_depth.to_string()),
     )
     .unwrap();
     scene

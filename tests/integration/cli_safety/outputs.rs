@@ -663,19 +663,7 @@ fn a_folder_under_a_later_name_of_a_set_and_a_device_as_its_pattern_are_refused_
 fn a_set_of_more_than_a_thousand_steps_is_named_to_sort_in_step_order() {
     // Glass between two mirrors at depth 10: pixel (8, 8) has more than 1,000 steps.
     let dir = temp_dir("many-steps");
-    let scene = dir.join("deep.json");
-    std::fs::write(
-        &scene,
-        r#"{ "camera": { "position": [0, 0, 0], "look_at": [0, 0, -1], "width": 16, "height": 16 },
-             "settings": { "max_depth": 10, "cutoff": 0 },
-             "lights": [ { "position": [0, 3, 0] } ],
-             "objects": [
-               { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "material": { "reflective": 1 } },
-               { "type": "plane", "point": [0, 0, 4], "normal": [0, 0, -1], "material": { "reflective": 1 } },
-               { "type": "sphere", "center": [0, 0, -2], "radius": 1,
-                 "material": { "transparency": 1, "ior": 1.5, "reflective": 0.2 } } ] }"#,
-    )
-    .unwrap();
+    let scene = mirrored_glass(&dir, 10);
     let out = dir.join("s");
     let o = bin()
         .args(["diagram", scene.to_str().unwrap(), "--pixel", "8,8", "--size", "64x64", "--all-steps", "-o"])
