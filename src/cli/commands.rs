@@ -85,7 +85,7 @@ impl Inputs {
             );
             // `-o new/`: a folder by its spelling, and one that does not exist.
             anyhow::ensure!(
-                !path.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR),
+                !rayscope::output::spelled_as_folder(path),
                 "-o {}: it names a folder (it ends in {}), and there is none; give the name of a file, \
                  such as {}",
                 rayscope::limits::shown_path(path),

@@ -164,6 +164,13 @@ fn destination(path: &Path) -> io::Result<Destination> {
     Ok(if kind.is_file() { Destination::File } else { Destination::Special })
 }
 
+/// Whether `path` is written as a folder's (`steps/`: it ends in the path separator),
+/// whether or not there is one.
+#[must_use]
+pub fn spelled_as_folder(path: &Path) -> bool {
+    path.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR)
+}
+
 /// Whether `path` can be an output at all (not a folder, not a symbolic link to a file), so
 /// that a command can say so before any work.
 pub fn check_destination(path: &Path) -> Result<(), OutputError> {

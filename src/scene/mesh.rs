@@ -230,44 +230,38 @@ impl ObjSource {
                     }
                 }
             }
-            // `v x y z w`: five words (six or seven are `v x y z r g b`, a colour).
-            if first == Some("v")
-                && line.split_whitespace().count() == 5
-                && let Some(w) = line.split_whitespace().nth(4)
-                && let Ok(w) = w.parse::<f64>()
-                && !w.is_finite()
-            {
-                // tobj divides the position by its weight, and the vertex would be blamed.
-                return Err(format!(
-                    "cannot load OBJ file {name}: line {}: a vertex has the weight w = {}, got `{}` \
-                     (w must be a finite number other than 0, or left out)",
-                    i + 1,
-                    crate::limits::fmt_number(w),
-                    line.trim()
-                ));
-            }
-            // A finite weight near 0 moves the vertex out of range: the line that wrote it,
-            // and its weight, are named, not the position tobj makes of them.
-            if first == Some("v")
-                && line.split_whitespace().count() == 5
-                && let Some(words) = line
-                    .split_whitespace()
-                    .skip(1)
-                    .map(|w| w.parse::<f64>().ok())
-                    .collect::<Option<Vec<f64>>>()
-                && let [x, y, z, w] = words[..]
-                && w != 0.0
-                && let Some(problem) =
-                    [x / w, y / w, z / w].into_iter().find_map(|c| crate::limits::coordinate(c).err())
-            {
-                return Err(format!(
-                    "cannot load OBJ file {name}: line {}: `{}` is divided by its weight w = {}, which puts \
-                     it at {}: a coordinate {problem}",
-                    i + 1,
-                    shorten(line.trim()),
-                    crate::limits::fmt_number(w),
-                    crate::limits::fmt_vector([x / w, y / w, z / w])
-                ));
+            // `v x y z w`: five words (six or seven are `v x y z r g b`, a colour). tobj
+            // divides the position by its weight and would blame the vertex it makes of
+            // them: the line and its weight are named instead.
+            if first == Some("v") && line.split_whitespace().count() == 5 {
+                let mut numbers = line.split_whitespace().skip(1).map(|w| w.parse::<f64>().ok());
+                let [x, y, z, w]: [Option<f64>; 4] = std::array::from_fn(|_| numbers.next().flatten());
+                if let Some(w) = w.filter(|w| !w.is_finite()) {
+                    return Err(format!(
+                        "cannot load OBJ file {name}: line {}: a vertex has the weight w = {}, got `{}` \
+                         (w must be a finite number other than 0, or left out)",
+                        i + 1,
+                        crate::limits::fmt_number(w),
+                        line.trim()
+                    ));
+                }
+                // A finite weight near 0 moves the vertex out of range (w = 0 is tobj's error).
+                if let (Some(x), Some(y), Some(z), Some(w)) = (x, y, z, w)
+                    && w != 0.0
+                {
+                    let placed = [x / w, y / w, z / w];
+                    if let Some(problem) = placed.into_iter().find_map(|c| crate::limits::coordinate(c).err())
+                    {
+                        return Err(format!(
+                            "cannot load OBJ file {name}: line {}: `{}` is divided by its weight w = {}, \
+                             which puts it at {}: a coordinate {problem}",
+                            i + 1,
+                            shorten(line.trim()),
+                            crate::limits::fmt_number(w),
+                            crate::limits::fmt_vector(placed)
+                        ));
+                    }
+                }
             }
             if used(first) {
                 text.push_str(line);

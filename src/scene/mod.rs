@@ -502,8 +502,9 @@ impl Scene {
         self.intersect_counted(ray, cost)
     }
 
-    /// The scene with only the lights `on` marks true, by index in `lights` (a light with
-    /// no entry stays on). Each light kept keeps its number in the file for labels
+    /// The scene with only the lights `on` marks true, by index in `lights` as they are now
+    /// (after an earlier call, the lights left; a light with no entry stays on). Each light
+    /// kept keeps its number in the file for labels
     /// ([`Scene::light_number`]), and its light buffer: a buffer depends only on its own
     /// light and the objects.
     #[must_use]

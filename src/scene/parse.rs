@@ -181,21 +181,17 @@ fn other_type_errors(
             masked_paths(&value, JsonPath::default(), &mut masks);
         }
         // Spaces the file itself wrote (a name of spaces) are left to the other checks.
-        let mut beyond = Vec::new();
-        let mut uncounted = false;
+        let (mut beyond, mut counted) = (Vec::new(), 0);
         for path in masks.into_iter().map(|path| in_file(path, index)) {
             if placed >= limits::MAX_DIAGNOSTICS {
-                unplaced += 1;
-                uncounted = true;
+                counted += 1;
             } else if beyond_f64(number_at(src, locate(src, &path))) {
                 placed += 1;
                 beyond.push(path);
             }
         }
-        if uncounted && beyond.is_empty() {
-            return false;
-        }
-        if !beyond.is_empty() {
+        unplaced += counted;
+        if !beyond.is_empty() || counted > 0 {
             for path in beyond {
                 report(path, &out_of_range);
             }

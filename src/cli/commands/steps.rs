@@ -25,12 +25,12 @@ pub(super) fn write_all(
     draw_one: &dyn Fn(&DiagramOptions) -> Result<tiny_skia::Pixmap>,
 ) -> Result<ExitCode> {
     // `-o steps/` or `-o steps` (a folder): the steps go inside it, as diagram-NNN.png.
-    let names_folder =
-        output.is_dir() || output.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR);
+    let names_folder = output.is_dir() || rayscope::output::spelled_as_folder(output);
     // A device or pipe can take one image, not a set named after it (`/dev/null-000.png`).
     if !names_folder && output.exists() && !output.is_file() {
         bail!(
-            "--all-steps: {} is not a file but a device or pipe, and the steps are files named after -o; give a name such as steps.png, or a folder",
+            "--all-steps: {} is not a file but a device or pipe, and the steps are files named \
+             after -o; give a name such as steps.png, or a folder",
             rayscope::limits::shown_path(output)
         );
     }
@@ -52,7 +52,7 @@ pub(super) fn write_all(
     };
     let count = diagram::step_count(tree);
     // Three digits, or as many as the last step needs, so that the names sort in step order.
-    let digits = (count.saturating_sub(1).max(1).ilog10() as usize + 1).max(3);
+    let digits = count.saturating_sub(1).to_string().len().max(3);
     let step_path = |step: usize| dir.join(format!("{stem}-{step:0digits$}.png"));
     let gif_path = dir.join(format!("{stem}.gif"));
     // The folder of the set is made (as `lesson --export` and `study` make theirs), and the
