@@ -59,6 +59,7 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
         return Ok(ExitCode::FAILURE);
     }
     let (mut steps, mut problems, mut failing) = (0, 0, 0);
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
     for file in &files {
         let before = problems;
         match Lesson::from_file_all(file) {
@@ -68,7 +69,11 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
                 // A scene that is missing fails every step that shows it, with the same
                 // words: say it once, and count it once.
                 let mut said: Vec<String> = Vec::new();
-                for e in lesson.check(&root) {
+                let (errors, warnings) = lesson.check_with_warnings(&root, threads);
+                for w in warnings {
+                    note!("warning: {w}");
+                }
+                for e in errors {
                     let line = e.to_string();
                     if !said.contains(&line) {
                         note!("error: {line}");

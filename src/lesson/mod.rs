@@ -188,6 +188,9 @@ pub struct ResolvedStep {
     pub size: (u32, u32),
     /// Samples per pixel used.
     pub samples_per_pixel: u32,
+    /// The line that set the size or samples of the step's render (`spp:`, else `width:`
+    /// or `height:`, else the step's heading), where a warning about them points.
+    pub render_line: usize,
     /// The sampler override, if any.
     pub sampler: Option<Sampler>,
     /// The acceleration structure override, if any.
@@ -220,6 +223,15 @@ pub struct ResolvedStep {
 }
 
 impl ResolvedStep {
+    /// A warning if the step's image, at its size and samples per pixel, would take very
+    /// long on `threads` threads (past 10¹⁰ camera rays), as `render` warns
+    /// ([`limits::long_render_warning`](crate::limits::long_render_warning)).
+    #[must_use]
+    pub fn long_render_warning(&self, threads: usize) -> Option<String> {
+        let (w, h) = self.size;
+        crate::limits::long_render_warning(w, h, self.samples_per_pixel, threads)
+    }
+
     /// The tree of the sample shown.
     #[must_use]
     pub fn tree(&self) -> &RayTree {
@@ -387,16 +399,47 @@ impl Lesson {
     /// Every problem of the lesson: each step traced, every anchor and placeholder resolved.
     #[must_use]
     pub fn check(&self, root: &Path) -> Vec<LessonError> {
+        self.check_with_warnings(root, 1).0
+    }
+
+    /// [`Lesson::check`], and warnings that do not stop the lesson: a step whose image
+    /// (the debugger's render, the exported slide's) would take very long on `threads`
+    /// threads ([`ResolvedStep::long_render_warning`]), once per line that set it.
+    #[must_use]
+    pub fn check_with_warnings(&self, root: &Path, threads: usize) -> (Vec<LessonError>, Vec<LessonError>) {
         let mut all = Vec::new();
+        // Settings carry on to later steps: one warning per line, naming its steps.
+        let mut long: Vec<(usize, Vec<usize>, String)> = Vec::new();
         let mut scenes = LoadedScenes::default();
         for i in 0..self.steps.len() {
-            if let Err(mut errors) = self.resolve(i, root, &mut scenes) {
-                // A step's problems in line order (those that let it be traced come first).
-                errors.sort_by_key(|e| e.line);
-                all.extend(errors);
+            match self.resolve(i, root, &mut scenes) {
+                Ok(step) => {
+                    if let Some(w) = step.long_render_warning(threads) {
+                        match long.iter_mut().find(|(line, _, said)| *line == step.render_line && *said == w) {
+                            Some((_, steps, _)) => steps.push(i + 1),
+                            None => long.push((step.render_line, vec![i + 1], w)),
+                        }
+                    }
+                }
+                Err(mut errors) => {
+                    // A step's problems in line order (those that let it be traced come first).
+                    errors.sort_by_key(|e| e.line);
+                    all.extend(errors);
+                }
             }
         }
-        all
+        let warnings = long
+            .into_iter()
+            .map(|(line, steps, w)| {
+                let which = match steps.as_slice() {
+                    [one] => format!("step {one}"),
+                    [first, .., last] if steps.len() == last - first + 1 => format!("steps {first} to {last}"),
+                    many => format!("steps {}", many.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")),
+                };
+                LessonError::new(&self.file, line, format!("the image of {which}: {w}"))
+            })
+            .collect();
+        (all, warnings)
     }
 
     fn err(&self, line: usize, what: String) -> Vec<LessonError> {
@@ -612,7 +655,9 @@ impl Lesson {
             return Err(errors);
         }
         let samples_per_pixel = scene.settings.samples_per_pixel;
+        let render_line = [&s.spp, &s.width, &s.height].into_iter().flatten().map(|v| v.line).next();
         Ok(ResolvedStep {
+            render_line: render_line.unwrap_or(step.line),
             index: i,
             title: step.title.clone(),
             scene_path,

@@ -770,3 +770,23 @@ fn a_run_over_the_steps_loads_each_scene_once() {
     assert_eq!(lesson.resolve_step(1, &root).unwrap().size, (4, 3), "a fresh run reads the file again");
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+#[test]
+fn a_step_whose_image_would_take_hours_is_warned_about_once_at_its_setting() {
+    // Settings carry on: steps 1 and 2 are 16384 pixels square at 64 samples (1.7e10
+    // camera rays), step 3 is small again.
+    let src = "---\ntitle: T\nscene: lecture-2d\n---\n## Big\npixel: 1, 1\nwidth: 16384\nheight: 16384\n\
+               spp: 64\n\nText.\n\n## Still big\npixel: 2, 2\n\n## Small\nwidth: 64\nheight: 48\npixel: 3, 3\n";
+    let big = Lesson::from_str(src, "lessons/big.md").unwrap();
+    let (errors, warnings) = big.check_with_warnings(&root(), 2);
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = &warnings[0];
+    assert_eq!(w.line, 9, "at the `spp:` line: {w}");
+    assert!(w.what.starts_with("the image of steps 1 to 2: 16384x16384 pixels at 64 samples"), "{w}");
+    assert!(w.what.contains("1.718e10 camera rays") && w.what.contains("at least 29 minutes on 2 threads"), "{w}");
+    // An ordinary lesson has none, and `check` gives the errors alone.
+    let plain = Lesson::from_str(&lesson("lecture-2d", "pixel: 1, 1", ""), "lessons/p.md").unwrap();
+    assert_eq!(plain.check_with_warnings(&root(), 2), (Vec::new(), Vec::new()));
+    assert!(big.check(&root()).is_empty());
+}
