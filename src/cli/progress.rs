@@ -2,19 +2,25 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
-/// Counts rendered rows; the bar appears only after [`SHOW_AFTER`] and only on a terminal.
+/// Counts rendered rows. On a terminal the bar appears [`SHOW_AFTER`] into the work,
+/// whether or not a row is done by then (a render of many samples may take minutes over
+/// its first row), and its spinner and clock keep moving while rows are slow.
 pub struct RowProgress {
     bar: ProgressBar,
-    start: Instant,
-    shown: AtomicBool,
-    terminal: bool,
+    /// Whether the bar is drawn (`Some(true)`), still hidden (`Some(false)`), or finished
+    /// (`None`); the timer thread and [`RowProgress::finish`] agree through it, so a bar
+    /// is never shown once finished.
+    state: Arc<Mutex<Option<bool>>>,
 }
 
 /// How long a render runs before its progress bar is drawn.
 const SHOW_AFTER: Duration = Duration::from_millis(400);
+
+/// How often a shown bar redraws itself between rows.
+const TICK: Duration = Duration::from_millis(250);
 
 impl RowProgress {
     /// Progress over `rows` rows.
@@ -24,6 +30,11 @@ impl RowProgress {
 
     /// Progress over `total` things: `{verb} [====>   ] 12/40 {unit}`.
     pub fn counting(total: u32, verb: &str, unit: &str) -> Self {
+        Self::drawn_to(total, verb, unit, std::io::stderr().is_terminal().then(ProgressDrawTarget::stderr))
+    }
+
+    /// [`RowProgress::counting`], drawn to `target` once shown (never, for `None`).
+    fn drawn_to(total: u32, verb: &str, unit: &str, target: Option<ProgressDrawTarget>) -> Self {
         let bar = ProgressBar::with_draw_target(Some(u64::from(total)), ProgressDrawTarget::hidden());
         bar.set_style(
             ProgressStyle::with_template(&format!(
@@ -32,28 +43,70 @@ impl RowProgress {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
         );
-        RowProgress {
-            bar,
-            start: Instant::now(),
-            shown: AtomicBool::new(false),
-            terminal: std::io::stderr().is_terminal(),
+        let state = Arc::new(Mutex::new(Some(false)));
+        if let Some(target) = target {
+            let (bar, state) = (bar.clone(), Arc::clone(&state));
+            // Detached: it sleeps once, then shows the bar unless the work is over.
+            std::thread::spawn(move || {
+                std::thread::sleep(SHOW_AFTER);
+                let Ok(mut state) = state.lock() else { return };
+                if *state == Some(false) {
+                    bar.set_draw_target(target);
+                    bar.enable_steady_tick(TICK);
+                    *state = Some(true);
+                }
+            });
         }
+        RowProgress { bar, state }
     }
 
     /// One more row is done.
     pub fn row_done(&self) {
-        if self.terminal
-            && !self.shown.load(Ordering::Relaxed)
-            && self.start.elapsed() > SHOW_AFTER
-            && !self.shown.swap(true, Ordering::Relaxed)
-        {
-            self.bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
         self.bar.inc(1);
     }
 
-    /// Removes the bar.
+    /// Whether the bar is drawn now.
+    #[cfg(test)]
+    fn shown(&self) -> bool {
+        self.state.lock().is_ok_and(|s| *s == Some(true))
+    }
+
+    /// Removes the bar (and keeps it from appearing later).
     pub fn finish(&self) {
+        if let Ok(mut state) = self.state.lock() {
+            *state = None;
+        }
         self.bar.finish_and_clear();
+    }
+}
+
+impl Drop for RowProgress {
+    /// A render that fails clears its bar before the error is printed.
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bar_shows_before_the_first_row_is_done() {
+        let p = RowProgress::drawn_to(10, "rendering", "rows", Some(ProgressDrawTarget::hidden()));
+        assert!(!p.shown(), "not at once");
+        std::thread::sleep(SHOW_AFTER * 3);
+        assert!(p.shown(), "shown with no row done");
+        p.finish();
+        assert!(!p.shown());
+    }
+
+    #[test]
+    fn a_finished_bar_never_shows_and_none_shows_off_a_terminal() {
+        let quick = RowProgress::drawn_to(10, "rendering", "rows", Some(ProgressDrawTarget::hidden()));
+        quick.finish();
+        let off = RowProgress::drawn_to(10, "rendering", "rows", None);
+        std::thread::sleep(SHOW_AFTER * 3);
+        assert!(!quick.shown() && !off.shown());
     }
 }

@@ -415,7 +415,8 @@ impl Lesson {
             match self.resolve(i, root, &mut scenes) {
                 Ok(step) => {
                     if let Some(w) = step.long_render_warning(threads) {
-                        match long.iter_mut().find(|(line, _, said)| *line == step.render_line && *said == w) {
+                        match long.iter_mut().find(|(line, _, said)| *line == step.render_line && *said == w)
+                        {
                             Some((_, steps, _)) => steps.push(i + 1),
                             None => long.push((step.render_line, vec![i + 1], w)),
                         }
@@ -433,8 +434,12 @@ impl Lesson {
             .map(|(line, steps, w)| {
                 let which = match steps.as_slice() {
                     [one] => format!("step {one}"),
-                    [first, .., last] if steps.len() == last - first + 1 => format!("steps {first} to {last}"),
-                    many => format!("steps {}", many.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")),
+                    [first, .., last] if steps.len() == last - first + 1 => {
+                        format!("steps {first} to {last}")
+                    }
+                    many => {
+                        format!("steps {}", many.iter().map(usize::to_string).collect::<Vec<_>>().join(", "))
+                    }
                 };
                 LessonError::new(&self.file, line, format!("the image of {which}: {w}"))
             })

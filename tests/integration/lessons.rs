@@ -784,7 +784,10 @@ fn a_step_whose_image_would_take_hours_is_warned_about_once_at_its_setting() {
     let w = &warnings[0];
     assert_eq!(w.line, 9, "at the `spp:` line: {w}");
     assert!(w.what.starts_with("the image of steps 1 to 2: 16384x16384 pixels at 64 samples"), "{w}");
-    assert!(w.what.contains("1.718e10 camera rays") && w.what.contains("at least 29 minutes on 2 threads"), "{w}");
+    assert!(
+        w.what.contains("1.718e10 camera rays") && w.what.contains("at least 29 minutes on 2 threads"),
+        "{w}"
+    );
     // An ordinary lesson has none, and `check` gives the errors alone.
     let plain = Lesson::from_str(&lesson("lecture-2d", "pixel: 1, 1", ""), "lessons/p.md").unwrap();
     assert_eq!(plain.check_with_warnings(&root(), 2), (Vec::new(), Vec::new()));
