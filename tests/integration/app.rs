@@ -706,3 +706,45 @@ fn with_a_light_off_the_tree_and_captions_name_the_others_by_their_file_numbers(
     let caption = rayscope::diagram::caption(&s.scene, &tree, step);
     assert!(caption.contains("light 1 'cool'") && !caption.contains("light 0"), "{caption}");
 }
+
+#[test]
+fn a_new_lesson_step_starts_at_the_top_of_its_text() {
+    // A short window, so that the narration has to scroll.
+    let open = || {
+        let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+        let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
+        let mut h = Harness::builder()
+            .with_max_steps(16)
+            .with_size(egui::vec2(1400.0, 300.0))
+            .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+        h.run();
+        h.get_by_label("Lessons").click();
+        h.run();
+        h.get_by_label("Refraction — Snell's law and total internal reflection").click();
+        h.run();
+        h
+    };
+    let lesson = rayscope::lesson::Lesson::from_file(lesson_path("05-refraction.md")).unwrap();
+    let words = |i: usize| -> String {
+        lesson.resolve_step(i, &root()).unwrap().narration.chars().take(30).collect()
+    };
+    let top = |h: &Harness<'static, RayscopeUi>, i: usize| h.get_by_label_contains(&words(i)).rect().top();
+    let next = |h: &mut Harness<'static, RayscopeUi>| {
+        h.get_by_label("Next >").click();
+        h.run();
+    };
+    // Where step 2's text starts when step 1 was not scrolled.
+    let mut fresh = open();
+    next(&mut fresh);
+    let unscrolled = top(&fresh, 1);
+    // Step 1 read to below its first lines, then step 2.
+    let mut h = open();
+    let start = top(&h, 0);
+    h.get_by_label_contains(&words(0)).scroll_down();
+    h.run();
+    let scrolled = top(&h, 0);
+    assert!(scrolled < start - 50.0, "the text did not scroll: its top from {start} to {scrolled}");
+    next(&mut h);
+    let now = top(&h, 1);
+    assert!((now - unscrolled).abs() < 1.0, "step 2's text starts at {now}, not at the top ({unscrolled})");
+}
