@@ -748,3 +748,38 @@ fn a_new_lesson_step_starts_at_the_top_of_its_text() {
     let now = top(&h, 1);
     assert!((now - unscrolled).abs() < 1.0, "step 2's text starts at {now}, not at the top ({unscrolled})");
 }
+
+#[test]
+fn f_asks_the_window_for_full_screen_and_f_again_leaves_it() {
+    let mut h = harness();
+    h.run();
+    // The full-screen requests of the last frame.
+    let asked = |h: &Harness<'static, RayscopeUi>| -> Vec<bool> {
+        let commands = h.output().viewport_output.values().flat_map(|v| v.commands.iter());
+        commands
+            .filter_map(|c| match c {
+                egui::ViewportCommand::Fullscreen(on) => Some(*on),
+                _ => None,
+            })
+            .collect()
+    };
+    assert!(asked(&h).is_empty());
+    // One frame with the press in it (`key_press` gives the press and the release a frame
+    // each, and the output kept is the last frame's).
+    let press = |h: &mut Harness<'static, RayscopeUi>| {
+        h.input_mut().events.push(egui::Event::Key {
+            key: egui::Key::F,
+            physical_key: None,
+            pressed: true,
+            repeat: false,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.step();
+    };
+    press(&mut h);
+    assert_eq!(asked(&h), vec![true], "F asks for full screen");
+    h.step();
+    assert!(asked(&h).is_empty(), "asked once, not every frame");
+    press(&mut h);
+    assert_eq!(asked(&h), vec![false], "F again leaves it");
+}
