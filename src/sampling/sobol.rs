@@ -86,7 +86,18 @@ pub fn permutation_element(mut i: u32, n: u32, seed: u32) -> u32 {
     }
     // In 64 bits: `i + seed` wrapping at 2³² before the `% n` would map two indices to one
     // stratum for the `n − 1` seeds nearest 2³² (Kensler's and pbrt-v4's code do so).
-    ((u64::from(i) + u64::from(seed)) % u64::from(n)) as u32
+    shifted(i, seed, n)
+}
+
+/// `(i + seed) mod n`, in 64 bits; for a power of two `n` by a mask, the same remainder
+/// without a 64-bit division (tens of cycles, on every sample of every pixel).
+#[inline]
+fn shifted(i: u32, seed: u32, n: u32) -> u32 {
+    let sum = u64::from(i) + u64::from(seed);
+    if n.is_power_of_two() {
+        return (sum & u64::from(n - 1)) as u32;
+    }
+    (sum % u64::from(n)) as u32
 }
 
 /// A 32-bit fraction as an `f64` in `[0, 1)` (exactly).
@@ -182,5 +193,21 @@ mod tests {
         let a: Vec<u32> = (0..16).map(|i| permutation_element(i, 16, 1)).collect();
         let b: Vec<u32> = (0..16).map(|i| permutation_element(i, 16, 2)).collect();
         assert_ne!(a, b, "the seed chooses the permutation");
+    }
+
+    #[test]
+    fn a_power_of_two_count_takes_the_remainder_by_mask_as_the_division_gives_it() {
+        // Seeds near 2³² included, where `i + seed` passes 32 bits.
+        let mut seen = 0;
+        for n in (0..=20).map(|k| 1u32 << k).chain([3, 5, 12, 100]) {
+            for seed in [0u32, 1, 0x9e37_79b9, u32::MAX - 3, u32::MAX] {
+                for i in (0..n).step_by((n as usize / 64).max(1)).chain([n - 1]) {
+                    let division = ((u64::from(i) + u64::from(seed)) % u64::from(n)) as u32;
+                    assert_eq!(shifted(i, seed, n), division, "n {n}, seed {seed}, i {i}");
+                    seen += 1;
+                }
+            }
+        }
+        assert!(seen > 5000, "{seen}");
     }
 }
