@@ -783,3 +783,30 @@ fn f_asks_the_window_for_full_screen_and_f_again_leaves_it() {
     press(&mut h);
     assert_eq!(asked(&h), vec![false], "F again leaves it");
 }
+
+#[test]
+fn a_larger_ui_wraps_the_toolbar_between_groups_never_inside_one() {
+    let mut h = harness();
+    h.run();
+    let centre_y = |h: &Harness<'static, RayscopeUi>, label: &str| h.get_by_label(label).rect().center().y;
+    let mut rows_seen = Vec::new();
+    for zoom in [1.0, 1.1, 1.2, 1.3, 1.5, 1.7, 2.0] {
+        h.state_mut().ui_zoom = zoom;
+        // A group's width is known from the frame before.
+        h.run();
+        h.run();
+        for (a, b) in [("file", "Open"), ("Reload", "Study"), ("UI size", "+"), ("UI size", "−")] {
+            let (ya, yb) = (centre_y(&h, a), centre_y(&h, b));
+            assert!((ya - yb).abs() < 2.0, "at {zoom}: `{a}` at y {ya} and `{b}` at y {yb}, on two rows");
+        }
+        // And no group runs off the window's right edge instead of starting a row.
+        for label in ["Open", "Study", "sun", "+", "Export"] {
+            // In points: the window is 1400 pixels, 1400 / zoom points.
+            let (right, edge) = (h.get_by_label(label).rect().right(), 1400.0 / zoom);
+            assert!(right <= edge, "at {zoom}: `{label}` ends at x {right}, past the window's {edge}");
+        }
+        rows_seen.push(centre_y(&h, "Export") > centre_y(&h, "Open") + 10.0);
+    }
+    // The bar did wrap somewhere, or the test would show nothing.
+    assert!(rows_seen.iter().any(|&wrapped| wrapped), "{rows_seen:?}");
+}
