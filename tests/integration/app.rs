@@ -183,11 +183,16 @@ fn reloading_a_changed_file_picks_up_the_change() {
 // ---- The real UI, driven with egui_kittest ----
 
 fn harness() -> Harness<'static, RayscopeUi> {
+    harness_of_size(egui::vec2(1400.0, 860.0))
+}
+
+/// The debugger on mirror-glass in a window of `size` points.
+pub(super) fn harness_of_size(size: egui::Vec2) -> Harness<'static, RayscopeUi> {
     let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
     Harness::builder()
         .with_max_steps(16)
-        .with_size(egui::vec2(1400.0, 860.0))
+        .with_size(size)
         .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui)
 }
 
@@ -711,12 +716,7 @@ fn with_a_light_off_the_tree_and_captions_name_the_others_by_their_file_numbers(
 fn a_new_lesson_step_starts_at_the_top_of_its_text() {
     // A short window, so that the narration has to scroll.
     let open = || {
-        let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
-        let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
-        let mut h = Harness::builder()
-            .with_max_steps(16)
-            .with_size(egui::vec2(1400.0, 300.0))
-            .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+        let mut h = harness_of_size(egui::vec2(1400.0, 300.0));
         h.run();
         h.get_by_label("Lessons").click();
         h.run();

@@ -1,14 +1,11 @@
 //! The app's Study panel: the study job through its commands (no window), the chart's
 //! geometry, and the panel itself driven with egui_kittest.
 
-use super::app::click;
-use super::common::scene_path;
-use egui_kittest::Harness;
+use super::app::{click, harness_of_size};
 use egui_kittest::kittest::Queryable;
 use rayscope::app::study::chart;
-use rayscope::app::{AppState, Command, RayscopeUi, SceneSource, StudyCommand, StudyStatus};
+use rayscope::app::{AppState, Command, SceneSource, StudyCommand, StudyStatus};
 use rayscope::study::metrics;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// The built-in scene with a tiny study filled in: two samplers at 1 and 4 spp, 16×12.
@@ -219,12 +216,7 @@ fn each_method_gets_its_fitted_line_and_slope_in_the_legend() {
 
 #[test]
 fn the_panel_runs_a_study_and_a_click_on_a_point_shows_its_images() {
-    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let ui = RayscopeUi::new(SceneSource::File(scene_path("mirror-glass")), &scenes, None);
-    let mut h = Harness::builder()
-        .with_max_steps(16)
-        .with_size(egui::vec2(1500.0, 1000.0))
-        .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+    let mut h = harness_of_size(egui::vec2(1500.0, 1000.0));
     h.run();
     h.get_by_label("Study").click();
     h.run();
