@@ -173,7 +173,10 @@ pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> 
     let lesson = Lesson::from_file(file)?;
     let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
     let started = std::time::Instant::now();
-    let mut progress = |done: usize, total: usize| note!("slide {done} of {total}");
+    let mut progress = |p: rayscope::lesson::export::Progress<'_>| match p {
+        rayscope::lesson::export::Progress::Slide { done, total } => note!("slide {done} of {total}"),
+        rayscope::lesson::export::Progress::LongRender(w) => note!("warning: {w}"),
+    };
     let exported = rayscope::lesson::export::export(&lesson, &root, dir, &mut progress)?;
     note!(
         "wrote {} ({}) and {} in {:.1} s",

@@ -132,13 +132,31 @@ pub fn slide_name(i: usize) -> String {
     format!("step-{:02}.png", i + 1)
 }
 
+/// What an export reports as it goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress<'a> {
+    /// Slide `done` of `total` is made.
+    Slide {
+        /// Slides made so far.
+        done: usize,
+        /// Slides in all.
+        total: usize,
+    },
+    /// A step's image is about to be rendered and will take very long
+    /// ([`ResolvedStep::long_render_warning`]): the warning, at the line that set its size
+    /// or samples.
+    LongRender(&'a LessonError),
+}
+
 /// The slides of `lesson` (scenes found under `root`), as PNG bytes, with their steps.
-/// `progress(done, total)` is called after each slide.
+/// `progress` hears of each slide made, and first of a render that will take very long.
 pub fn slides(
     lesson: &Lesson,
     root: &Path,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    let mut warned: Vec<(usize, String)> = Vec::new();
     let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let mut out = Vec::with_capacity(lesson.len());
@@ -148,6 +166,14 @@ pub fn slides(
         let at = |step: &ResolvedStep| {
             (lesson.file.clone(), lesson.steps[i].line, step.index + 1, step.title.clone())
         };
+        // Once per setting: the steps that keep it share its render.
+        if let Some(w) = step.long_render_warning(threads)
+            && !warned.contains(&(step.render_line, w.clone()))
+        {
+            let what = format!("the image of step {}: {w}", step.index + 1);
+            progress(Progress::LongRender(&LessonError::new(&lesson.file, step.render_line, what)));
+            warned.push((step.render_line, w));
+        }
         let image = renders.get(&step).map_err(|cause| {
             let (file, line, step, title) = at(&step);
             ExportError::Render { file, line, step, title, cause }
@@ -162,7 +188,7 @@ pub fn slides(
             ExportError::Slide { file, line, step, title, cause }
         })?;
         out.push((step, png));
-        progress(i + 1, lesson.len());
+        progress(Progress::Slide { done: i + 1, total: lesson.len() });
     }
     Ok(out)
 }
@@ -173,7 +199,7 @@ pub fn export(
     lesson: &Lesson,
     root: &Path,
     dir: &Path,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Exported, ExportError> {
     let folder_error =
         |cause: String| ExportError::Folder { path: dir.to_owned(), cause: std::io::Error::other(cause) };

@@ -3,7 +3,7 @@
 //! and predict steps resolve and score.
 
 use super::common::compare_with_golden;
-use rayscope::lesson::export::{export, slide_name, slides};
+use rayscope::lesson::export::{Progress, export, slide_name, slides};
 use rayscope::lesson::slide::{SLIDE_HEIGHT, SLIDE_WIDTH};
 use rayscope::lesson::{Lesson, lessons_in};
 use std::path::{Path, PathBuf};
@@ -40,9 +40,9 @@ fn every_shipped_lesson_exports_one_full_slide_per_step() {
     for file in files {
         let lesson = Lesson::from_file(&file).unwrap();
         let mut calls = 0;
-        let out = slides(&lesson, &root(), &mut |done, total| {
+        let out = slides(&lesson, &root(), &mut |p| {
             calls += 1;
-            assert_eq!((done, total), (calls, lesson.len()));
+            assert_eq!(p, Progress::Slide { done: calls, total: lesson.len() }, "a slide each, no warning");
         })
         .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         assert_eq!(out.len(), lesson.len());
@@ -58,7 +58,7 @@ fn every_shipped_lesson_exports_one_full_slide_per_step() {
 fn the_deck_is_self_contained_and_holds_every_step_with_its_numbers() {
     let dir = temp_dir("deck");
     let lesson = Lesson::from_file(root().join("lessons/05-refraction.md")).unwrap();
-    let done = export(&lesson, &root(), &dir, &mut |_, _| {}).unwrap();
+    let done = export(&lesson, &root(), &dir, &mut |_| {}).unwrap();
     assert_eq!(done.slides.len(), lesson.len());
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
     // Every image is embedded; nothing else is referred to.
@@ -92,7 +92,7 @@ fn the_deck_is_self_contained_and_holds_every_step_with_its_numbers() {
 fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_deck() {
     let dir = temp_dir("stale");
     let long = Lesson::from_file(root().join("lessons/05-refraction.md")).unwrap();
-    export(&long, &root(), &dir, &mut |_, _| {}).unwrap();
+    export(&long, &root(), &dir, &mut |_| {}).unwrap();
     assert!(dir.join(slide_name(long.len() - 1)).is_file());
     let short = Lesson::from_str(
         "---\ntitle: Short\nscene: lecture-2d\n---\n\n## Only\npixel: 320, 200\n\nOne step.\n",
@@ -106,7 +106,7 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     encoder.set_color(png::ColorType::Rgb);
     encoder.write_header().unwrap().write_image_data(&[90; 16 * 12 * 3]).unwrap();
     std::fs::write(&last, &mine).unwrap();
-    let exported = export(&short, &root(), &dir, &mut |_, _| {}).unwrap();
+    let exported = export(&short, &root(), &dir, &mut |_| {}).unwrap();
     assert!(dir.join(slide_name(0)).is_file());
     assert!(!dir.join(slide_name(1)).exists(), "a slide of the longer export is left");
     assert_eq!(std::fs::read(&last).unwrap(), mine, "a PNG rayscope did not write was removed");
@@ -121,7 +121,7 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
         root().join("lessons/broken.md"),
     )
     .unwrap();
-    let e = export(&broken, &root(), &dir, &mut |_, _| {}).unwrap_err().to_string();
+    let e = export(&broken, &root(), &dir, &mut |_| {}).unwrap_err().to_string();
     assert!(e.contains("broken.md:13"), "{e}");
     assert_eq!(std::fs::read_to_string(dir.join("index.html")).unwrap(), index);
 
@@ -129,7 +129,7 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     let theirs = temp_dir("theirs");
     std::fs::create_dir_all(&theirs).unwrap();
     std::fs::write(theirs.join("index.html"), "<html>my course page</html>").unwrap();
-    let e = export(&short, &root(), &theirs, &mut |_, _| {}).unwrap_err().to_string();
+    let e = export(&short, &root(), &theirs, &mut |_| {}).unwrap_err().to_string();
     assert!(e.contains("index.html that rayscope did not write"), "{e}");
     assert_eq!(std::fs::read_to_string(theirs.join("index.html")).unwrap(), "<html>my course page</html>");
     assert!(!theirs.join(slide_name(0)).exists());
@@ -137,21 +137,21 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
 
     // A file where the folder should be is named.
     let file = dir.join("index.html");
-    let e = export(&short, &root(), &file, &mut |_, _| {}).unwrap_err().to_string();
+    let e = export(&short, &root(), &file, &mut |_| {}).unwrap_err().to_string();
     assert!(e.contains("index.html") && e.contains("not a folder"), "{e}");
 
     // A new folder (two levels here) is made before any work, and both levels are removed
     // again when the export fails; the folder that was there stays.
     let fresh = dir.join("new").join("fresh");
     let mut seen = false;
-    let e = export(&broken, &root(), &fresh, &mut |_, _| seen = fresh.is_dir()).unwrap_err().to_string();
+    let e = export(&broken, &root(), &fresh, &mut |_| seen = fresh.is_dir()).unwrap_err().to_string();
     assert!(e.contains("broken.md:13"), "{e}");
     assert!(seen, "the folder was not there while the first slide was drawn");
     assert!(!dir.join("new").exists(), "the failed export left the folders it made");
     assert!(dir.is_dir());
     // A folder under a file is named before any slide is drawn.
     let mut drawn = 0;
-    let e = export(&short, &root(), &file.join("slides"), &mut |_, _| drawn += 1).unwrap_err();
+    let e = export(&short, &root(), &file.join("slides"), &mut |_| drawn += 1).unwrap_err();
     assert!(e.to_string().contains("cannot export to"), "{e}");
     assert_eq!(drawn, 0);
     std::fs::remove_dir_all(&dir).unwrap();
@@ -187,14 +187,13 @@ fn an_input_of_the_export_under_a_slides_name_is_neither_replaced_nor_removed() 
     let before = std::fs::read(deck.join("step-01.png")).unwrap();
     // Under the one slide's name: refused before any work, the image as it was.
     let mut drawn = 0;
-    let e =
-        export(&lesson("deck/step-01.png"), &root, &deck, &mut |_, _| drawn += 1).unwrap_err().to_string();
+    let e = export(&lesson("deck/step-01.png"), &root, &deck, &mut |_| drawn += 1).unwrap_err().to_string();
     assert!(e.contains("step-01.png") && e.contains("environment image"), "{e}");
     assert_eq!(drawn, 0);
     assert_eq!(std::fs::read(deck.join("step-01.png")).unwrap(), before);
     assert!(!deck.join("index.html").exists());
     // Under the name of a stale slide after the last: exported, and the image kept and named.
-    let exported = export(&lesson("deck/step-02.png"), &root, &deck, &mut |_, _| {}).unwrap();
+    let exported = export(&lesson("deck/step-02.png"), &root, &deck, &mut |_| {}).unwrap();
     assert!(deck.join("step-02.png").is_file(), "the environment image was removed as a stale slide");
     assert_eq!(exported.kept.as_deref(), Some(deck.join("step-02.png").as_path()));
     assert_ne!(std::fs::read(deck.join("step-01.png")).unwrap(), before, "the slide was written");
@@ -214,14 +213,14 @@ fn a_dangling_link_in_place_of_the_folder_is_named() {
     )
     .unwrap();
     let mut drawn = 0;
-    let e = export(&short, &root(), &link, &mut |_, _| drawn += 1).unwrap_err().to_string();
+    let e = export(&short, &root(), &link, &mut |_| drawn += 1).unwrap_err().to_string();
     assert!(e.contains("symbolic link to") && e.contains("gone, which does not exist"), "{e}");
     assert_eq!(drawn, 0, "slides were drawn before the link was named");
     assert!(link.symlink_metadata().is_ok_and(|m| m.file_type().is_symlink()), "the link was touched");
     // A link in a loop is named as one that cannot be followed, not as missing.
     let looped = dir.join("loop");
     std::os::unix::fs::symlink(&looped, &looped).unwrap();
-    let e = export(&short, &root(), &looped, &mut |_, _| {}).unwrap_err().to_string();
+    let e = export(&short, &root(), &looped, &mut |_| {}).unwrap_err().to_string();
     assert!(e.contains("cannot be followed"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

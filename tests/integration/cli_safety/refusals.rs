@@ -419,3 +419,47 @@ fn two_framings_at_once_are_refused_by_name() {
     let o = run(&["diagram", &shadows(), "--pixel", "10,10", "--whole-scene", "-o", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
 }
+
+#[test]
+fn a_lesson_export_warns_of_a_slide_that_would_take_hours_before_rendering_it() {
+    // Step 1 is 4096 pixels square at 1024 samples (1.7e10 camera rays): the warning,
+    // at its `spp:` line, comes before its render starts; the run is then stopped.
+    let dir = temp_dir("long-slide");
+    let lesson = dir.join("01-long.md");
+    std::fs::write(
+        &lesson,
+        format!(
+            "---\ntitle: Long\nscene: {}\n---\n\n## Big\npixel: 1, 1\nwidth: 4096\nheight: 4096\nspp: 1024\n\nText.\n",
+            shadows()
+        ),
+    )
+    .unwrap();
+    let mut child = bin()
+        .arg("lesson")
+        .arg(&lesson)
+        .arg("--export")
+        .arg(dir.join("deck"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Without the warning the first line would come after hours: wait a minute at most.
+    let stderr = child.stderr.take().unwrap();
+    let (send, line) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut first = String::new();
+        let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(stderr), &mut first);
+        let _ = send.send(first);
+    });
+    let first = line.recv_timeout(std::time::Duration::from_secs(60));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let first = first.expect("no warning within a minute of starting the export");
+    assert!(first.starts_with("warning: "), "{first}");
+    assert!(
+        first.contains(
+            "01-long.md:10: the image of step 1: 4096x4096 pixels at 1024 samples make 1.718e10 camera rays"
+        ),
+        "{first}"
+    );
+}
