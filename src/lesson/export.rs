@@ -155,14 +155,23 @@ pub fn slides(
     root: &Path,
     progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
+    slides_with(lesson, root, &mut super::LoadedScenes::default(), progress)
+}
+
+/// [`slides`] with the scenes already loaded in `scenes`.
+fn slides_with(
+    lesson: &Lesson,
+    root: &Path,
+    scenes: &mut super::LoadedScenes,
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
     let threads = std::thread::available_parallelism().map_or(1, usize::from);
     let mut warned: Vec<(usize, String)> = Vec::new();
     let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let mut out = Vec::with_capacity(lesson.len());
-    let mut scenes = super::LoadedScenes::default();
     for i in 0..lesson.len() {
-        let step = lesson.resolve_step_with(i, root, &mut scenes)?;
+        let step = lesson.resolve_step_with(i, root, scenes)?;
         let at = |step: &ResolvedStep| {
             (lesson.file.clone(), lesson.steps[i].line, step.index + 1, step.title.clone())
         };
@@ -247,7 +256,8 @@ pub fn export(
     // own) is named before any work, too.
     // So is an input of the export (an environment image that is an old slide, say) under a
     // slide's name or the deck's.
-    let inputs = lesson.input_files(root);
+    let mut scenes = super::LoadedScenes::default();
+    let inputs = lesson.input_files_with(root, &mut scenes);
     for i in 0..lesson.steps.len() {
         crate::output::refuse_inputs(&dir.join(slide_name(i)), &inputs)?;
     }
@@ -257,7 +267,7 @@ pub fn export(
     }
     let made = MadeFolders::make(dir).map_err(|cause| ExportError::Folder { path: dir.to_owned(), cause })?;
     // Everything is traced and drawn before the first byte is written.
-    let slides = slides(lesson, root, progress)?;
+    let slides = slides_with(lesson, root, &mut scenes, progress)?;
     let mut staged = StagedFiles::new();
     let mut paths = Vec::with_capacity(slides.len());
     for (i, (_, png)) in slides.iter().enumerate() {

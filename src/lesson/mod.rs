@@ -380,13 +380,20 @@ impl Lesson {
     /// names its problem when it gets there.
     #[must_use]
     pub fn input_files(&self, root: &Path) -> Vec<(PathBuf, &'static str)> {
+        self.input_files_with(root, &mut LoadedScenes::default())
+    }
+
+    /// [`Lesson::input_files`], loading the scenes into `scenes`, where the export's steps
+    /// then find them (a large mesh is read once per export, not twice).
+    #[must_use]
+    pub fn input_files_with(&self, root: &Path, loaded: &mut LoadedScenes) -> Vec<(PathBuf, &'static str)> {
         let mut files = vec![(self.file.clone(), "lesson file")];
         let mut scenes: Vec<PathBuf> = Vec::new();
         for step in &self.steps {
             if let Ok(path) = self.scene_path(&step.settings.scene, root)
                 && !scenes.contains(&path)
             {
-                if let Ok(scene) = Scene::from_json_file(&path) {
+                if let Ok(scene) = loaded.get(&path) {
                     files.extend(scene.labelled_input_files());
                 }
                 files.push((path.clone(), "scene file of a step"));

@@ -768,6 +768,12 @@ fn a_run_over_the_steps_loads_each_scene_once() {
     let step = lesson.resolve_step_with(1, &root, &mut scenes).unwrap();
     assert_eq!((step.pixel, step.size), ((2, 2), (8, 6)));
     assert_eq!(lesson.resolve_step(1, &root).unwrap().size, (4, 3), "a fresh run reads the file again");
+    // The export's list of its inputs loads the scenes its steps then use.
+    let mut scenes = rayscope::lesson::LoadedScenes::default();
+    let inputs = lesson.input_files_with(&root, &mut scenes);
+    assert!(inputs.iter().any(|(p, what)| p == &scene && *what == "scene file of a step"), "{inputs:?}");
+    std::fs::write(&scene, r#"{ "camera": { "width": 2, "height": 1 } }"#).unwrap();
+    assert_eq!(lesson.resolve_step_with(0, &root, &mut scenes).unwrap().size, (4, 3));
     std::fs::remove_dir_all(&root).unwrap();
 }
 
