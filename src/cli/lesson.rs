@@ -59,7 +59,8 @@ pub fn check(target: &Path, root: Option<&Path>) -> Result<ExitCode> {
         return Ok(ExitCode::FAILURE);
     }
     let (mut steps, mut problems, mut failing) = (0, 0, 0);
-    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    // The threads a render would use, as `render` counts them for its warning.
+    let threads = rayon::current_num_threads();
     for file in &files {
         let before = problems;
         match Lesson::from_file_all(file) {
@@ -173,9 +174,10 @@ pub fn export(file: &Path, dir: &Path, root: Option<&Path>) -> Result<ExitCode> 
     let lesson = Lesson::from_file(file)?;
     let root = root.map_or_else(|| lesson.default_root(), Path::to_owned);
     let started = std::time::Instant::now();
-    let mut progress = |p: rayscope::lesson::export::Progress<'_>| match p {
-        rayscope::lesson::export::Progress::Slide { done, total } => note!("slide {done} of {total}"),
-        rayscope::lesson::export::Progress::LongRender(w) => note!("warning: {w}"),
+    use rayscope::lesson::export::Progress;
+    let mut progress = |p: Progress<'_>| match p {
+        Progress::Slide { done, total } => note!("slide {done} of {total}"),
+        Progress::LongRender(w) => note!("warning: {w}"),
     };
     let exported = rayscope::lesson::export::export(&lesson, &root, dir, &mut progress)?;
     note!(

@@ -10,10 +10,20 @@ use std::time::Duration;
 /// its first row), and its spinner and clock keep moving while rows are slow.
 pub struct RowProgress {
     bar: ProgressBar,
-    /// Whether the bar is drawn (`Some(true)`), still hidden (`Some(false)`), or finished
-    /// (`None`); the timer thread and [`RowProgress::finish`] agree through it, so a bar
-    /// is never shown once finished.
-    state: Arc<Mutex<Option<bool>>>,
+    /// Where the bar is: the timer thread and [`RowProgress::finish`] agree through it, so
+    /// a bar is never shown once finished.
+    state: Arc<Mutex<Bar>>,
+}
+
+/// A progress bar's life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Bar {
+    /// Not drawn yet.
+    Hidden,
+    /// Drawn, and ticking.
+    Shown,
+    /// The work is over: never drawn again.
+    Finished,
 }
 
 /// How long a render runs before its progress bar is drawn.
@@ -43,17 +53,17 @@ impl RowProgress {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
         );
-        let state = Arc::new(Mutex::new(Some(false)));
+        let state = Arc::new(Mutex::new(Bar::Hidden));
         if let Some(target) = target {
             let (bar, state) = (bar.clone(), Arc::clone(&state));
             // Detached: it sleeps once, then shows the bar unless the work is over.
             std::thread::spawn(move || {
                 std::thread::sleep(SHOW_AFTER);
                 let Ok(mut state) = state.lock() else { return };
-                if *state == Some(false) {
+                if *state == Bar::Hidden {
                     bar.set_draw_target(target);
                     bar.enable_steady_tick(TICK);
-                    *state = Some(true);
+                    *state = Bar::Shown;
                 }
             });
         }
@@ -68,13 +78,13 @@ impl RowProgress {
     /// Whether the bar is drawn now.
     #[cfg(test)]
     fn shown(&self) -> bool {
-        self.state.lock().is_ok_and(|s| *s == Some(true))
+        self.state.lock().is_ok_and(|s| *s == Bar::Shown)
     }
 
     /// Removes the bar (and keeps it from appearing later).
     pub fn finish(&self) {
         if let Ok(mut state) = self.state.lock() {
-            *state = None;
+            *state = Bar::Finished;
         }
         self.bar.finish_and_clear();
     }

@@ -165,7 +165,8 @@ fn slides_with(
     scenes: &mut super::LoadedScenes,
     progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Vec<(ResolvedStep, Vec<u8>)>, ExportError> {
-    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    // The threads the renders below use.
+    let threads = rayon::current_num_threads();
     let mut warned: Vec<(usize, String)> = Vec::new();
     let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };

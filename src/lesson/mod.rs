@@ -667,15 +667,16 @@ impl Lesson {
             return Err(errors);
         }
         let samples_per_pixel = scene.settings.samples_per_pixel;
-        let render_line = [&s.spp, &s.width, &s.height].into_iter().flatten().map(|v| v.line).next();
+        let render_line =
+            [&s.spp, &s.width, &s.height].into_iter().flatten().map(|v| v.line).next().unwrap_or(step.line);
         Ok(ResolvedStep {
-            render_line: render_line.unwrap_or(step.line),
             index: i,
             title: step.title.clone(),
             scene_path,
             max_depth: scene.settings.max_depth,
             size,
             samples_per_pixel,
+            render_line,
             sampler: s.sampler,
             accel: s.accel,
             lights_on,

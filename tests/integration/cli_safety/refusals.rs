@@ -362,18 +362,11 @@ fn a_flag_that_does_nothing_in_its_scene_gets_a_note() {
 fn a_render_of_days_is_warned_about_before_it_starts() {
     // 4096x4096 at 1024 samples: 1.7e10 camera rays. The warning comes first; the run is
     // then stopped.
-    let mut child = bin()
-        .args(["render", &shadows(), "--width", "4096", "--height", "4096", "--spp", "1024", "-o"])
-        .arg(temp_dir("long-render").join("long.png"))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut first = String::new();
-    std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stderr.take().unwrap()), &mut first)
-        .unwrap();
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let first = first_stderr_line(
+        bin()
+            .args(["render", &shadows(), "--width", "4096", "--height", "4096", "--spp", "1024", "-o"])
+            .arg(temp_dir("long-render").join("long.png")),
+    );
     assert!(
         first.starts_with("warning: 4096x4096 pixels at 1024 samples make 1.718e10 camera rays"),
         "{first}"
@@ -434,27 +427,7 @@ fn a_lesson_export_warns_of_a_slide_that_would_take_hours_before_rendering_it() 
         ),
     )
     .unwrap();
-    let mut child = bin()
-        .arg("lesson")
-        .arg(&lesson)
-        .arg("--export")
-        .arg(dir.join("deck"))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Without the warning the first line would come after hours: wait a minute at most.
-    let stderr = child.stderr.take().unwrap();
-    let (send, line) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let mut first = String::new();
-        let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(stderr), &mut first);
-        let _ = send.send(first);
-    });
-    let first = line.recv_timeout(std::time::Duration::from_secs(60));
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let first = first.expect("no warning within a minute of starting the export");
+    let first = first_stderr_line(bin().arg("lesson").arg(&lesson).arg("--export").arg(dir.join("deck")));
     assert!(first.starts_with("warning: "), "{first}");
     assert!(
         first.contains(
