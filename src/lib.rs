@@ -45,6 +45,7 @@ pub mod lesson;
 pub mod light;
 pub mod limits;
 pub mod material;
+pub mod memory;
 pub mod optics;
 pub mod output;
 pub mod raytree;

@@ -3,6 +3,7 @@
 
 use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
+use crate::memory::{self, Needed, OutOfMemory};
 
 /// Objects per leaf at most.
 const LEAF_SIZE: usize = 4;
@@ -19,8 +20,9 @@ fn bin_of(c: f64, lo: f64, hi: f64) -> usize {
 
 /// Partitions `items` by the best binned surface-area-heuristic split over the three axes
 /// and returns the split point, or `None` if every centroid falls into one place or a leaf
-/// is cheaper.
-fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
+/// is cheaper. `scratch` holds the smaller side while the other is moved into place; it
+/// needs room for half of `items`.
+fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb, scratch: &mut Vec<(u32, Aabb)>) -> Option<usize> {
     let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins on the left)
     for axis in 0..3 {
@@ -54,13 +56,50 @@ fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb) -> Option<usize> {
         return None;
     }
     let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
-    // A stable partition keeps the build deterministic.
-    let (mut left, right): (Vec<_>, Vec<_>) =
-        items.iter().partition(|(_, b)| bin_of(b.centre()[axis], lo, hi) < left_bins);
-    let mid = left.len();
-    left.extend(right);
-    items.copy_from_slice(&left);
-    Some(mid)
+    let left = |b: &Aabb| bin_of(b.centre()[axis], lo, hi) < left_bins;
+    Some(stable_partition(items, left, scratch))
+}
+
+/// Moves the items whose box is `left` before the others, keeping the order within each
+/// side (so the build is the same on every run), and returns how many are `left`. The
+/// smaller side waits in `scratch` (at most half of `items`) while the larger one moves
+/// towards its end of the slice.
+fn stable_partition(
+    items: &mut [(u32, Aabb)],
+    left: impl Fn(&Aabb) -> bool,
+    scratch: &mut Vec<(u32, Aabb)>,
+) -> usize {
+    let mid = items.iter().filter(|(_, b)| left(b)).count();
+    scratch.clear();
+    if mid <= items.len() - mid {
+        // The left side waits; the right side slides to the end, read from the back so that
+        // no item is overwritten before it is read.
+        let mut write = items.len();
+        for read in (0..items.len()).rev() {
+            let item = items[read];
+            if left(&item.1) {
+                scratch.push(item);
+            } else {
+                write -= 1;
+                items[write] = item;
+            }
+        }
+        scratch.reverse();
+        items[..mid].copy_from_slice(scratch);
+    } else {
+        let mut write = 0;
+        for read in 0..items.len() {
+            let item = items[read];
+            if left(&item.1) {
+                items[write] = item;
+                write += 1;
+            } else {
+                scratch.push(item);
+            }
+        }
+        items[mid..].copy_from_slice(scratch);
+    }
+    mid
 }
 
 /// A node: a box and either two children or a run of objects.
@@ -85,33 +124,43 @@ pub struct Bvh {
 
 impl Bvh {
     /// Builds the hierarchy over primitives with these bounds (`None`: unbounded, tested
-    /// on every ray); primitives are referred to by their index in `bounds`.
-    #[must_use]
-    pub fn build(bounds: &[Option<Aabb>]) -> Bvh {
-        let mut items: Vec<(u32, Aabb)> = Vec::new();
-        let mut unbounded = Vec::new();
+    /// on every ray); primitives are referred to by their index in `bounds`. Its arrays are
+    /// allocated fallibly: a scene too large for memory is an [`OutOfMemory`], not an abort.
+    pub fn build(bounds: &[Option<Aabb>]) -> Result<Bvh, OutOfMemory> {
+        let bounded = bounds.iter().filter(|b| b.is_some()).count();
+        let mut items: Vec<(u32, Aabb)> = memory::vec_with_capacity(bounded, Needed::BuildList)?;
+        let mut unbounded = memory::vec_with_capacity(bounds.len() - bounded, Needed::Order)?;
         for (i, b) in bounds.iter().enumerate() {
             match b {
                 Some(b) => items.push((i as u32, *b)),
                 None => unbounded.push(i as u32),
             }
         }
-        let mut bvh = Bvh { nodes: Vec::new(), order: Vec::with_capacity(items.len()), unbounded };
+        let order = memory::vec_with_capacity(bounded, Needed::Order)?;
+        let mut bvh = Bvh { nodes: Vec::new(), order, unbounded };
         if !items.is_empty() {
-            bvh.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
-            bvh.split(0, &mut items, 0);
+            let mut scratch = memory::vec_with_capacity(bounded / 2 + 1, Needed::BuildList)?;
+            memory::push(&mut bvh.nodes, Node { bounds: Aabb::EMPTY, first: 0, count: 0 }, Needed::Nodes)?;
+            bvh.split(0, &mut items, 0, &mut scratch)?;
         }
-        bvh
+        Ok(bvh)
     }
 
-    fn split(&mut self, node: usize, items: &mut [(u32, Aabb)], depth: usize) {
+    fn split(
+        &mut self,
+        node: usize,
+        items: &mut [(u32, Aabb)],
+        depth: usize,
+        scratch: &mut Vec<(u32, Aabb)>,
+    ) -> Result<(), OutOfMemory> {
         let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
         if items.len() <= LEAF_SIZE {
             self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
+            // `order` has room for every item (reserved by `build`).
             self.order.extend(items.iter().map(|(i, _)| *i));
-            return;
+            return Ok(());
         }
-        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds) } else { None };
+        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds, scratch) } else { None };
         let mid = match sah {
             Some(mid) => mid,
             None => {
@@ -126,12 +175,13 @@ impl Bvh {
             }
         };
         let first = self.nodes.len() as u32;
+        memory::reserve(&mut self.nodes, 2, Needed::Nodes)?;
         self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
         self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
         self.nodes[node] = Node { bounds, first, count: 0 };
         let (left, right) = items.split_at_mut(mid);
-        self.split(first as usize, left, depth + 1);
-        self.split(first as usize + 1, right, depth + 1);
+        self.split(first as usize, left, depth + 1, scratch)?;
+        self.split(first as usize + 1, right, depth + 1, scratch)
     }
 
     /// The nearest hit `(primitive, t)`, exactly as a plain loop finds it; `test` is the
@@ -229,5 +279,47 @@ impl Bvh {
     #[must_use]
     pub fn memory(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<Node>() + (self.order.len() + self.unbounded.len()) * 4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// Items `0..n` whose boxes sit at `x = i`, so a predicate on the box is one on `i`.
+    fn items(n: u32) -> Vec<(u32, Aabb)> {
+        (0..n)
+            .map(|i| {
+                let p = DVec3::new(f64::from(i), 0.0, 0.0);
+                (i, Aabb { min: p, max: p + DVec3::ONE })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_partition_is_stable_on_both_sides_whichever_side_is_smaller() {
+        // Lefts few (they wait in the scratch), lefts many (the rights wait), none, all.
+        type Case = (&'static str, fn(u32) -> bool);
+        let cases: [Case; 5] = [
+            ("every seventh", |i| i % 7 == 0),
+            ("all but every seventh", |i| i % 7 != 0),
+            ("none", |_| false),
+            ("all", |_| true),
+            ("a pattern", |i| i.wrapping_mul(2_654_435_761) % 5 < 2),
+        ];
+        for n in [1, 2, 9, 100, 1001] {
+            for (name, left) in cases {
+                let mut got = items(n);
+                let mut scratch = Vec::with_capacity(n as usize / 2 + 1);
+                let capacity = scratch.capacity();
+                let on_left = |b: &Aabb| left(b.min.x as u32);
+                let mid = stable_partition(&mut got, on_left, &mut scratch);
+                let (l, r): (Vec<_>, Vec<_>) = items(n).into_iter().partition(|(i, _)| left(*i));
+                assert_eq!(mid, l.len(), "{name}, {n}");
+                assert_eq!(got, [l, r].concat(), "{name}, {n}: not the stable partition");
+                assert_eq!(scratch.capacity(), capacity, "{name}, {n}: the scratch grew past half");
+            }
+        }
     }
 }

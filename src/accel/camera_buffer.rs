@@ -78,9 +78,12 @@ impl CameraBuffer {
         } else {
             &[(0.0, 0.0)]
         };
+        // The buffer only saves time: one too large for memory is not built (`None`), and
+        // camera rays walk the hierarchy instead.
         let mut always = Vec::new();
-        let mut on = vec![Vec::new()];
-        let mut depth = vec![f64::NEG_INFINITY; bounds.len()];
+        let mut on = vec![crate::memory::vec_with_capacity(bounds.len(), crate::memory::Needed::Cells).ok()?];
+        let mut depth =
+            crate::memory::vec_filled(bounds.len(), f64::NEG_INFINITY, crate::memory::Needed::Cells).ok()?;
         for (i, b) in bounds.iter().enumerate() {
             let Some(b) = b else {
                 always.push(i as u32);

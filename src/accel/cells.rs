@@ -153,13 +153,18 @@ impl CellLists {
             if best.as_ref().is_some_and(|b| mean * 1.25 > b.1) {
                 return worth(best); // smaller cells did not pay: keep the larger ones
             }
-            let mut starts = vec![0u32; cells as usize + 1];
+            // Lists too large for memory are not made: the coarser lists found so far are
+            // kept, or there is no buffer and the rays walk the hierarchy instead.
+            let cells_of = |n: usize| crate::memory::vec_filled(n, 0u32, crate::memory::Needed::Cells);
+            let Ok(mut starts) = cells_of(cells as usize + 1) else { return worth(best) };
             each_entry(on, &windows, |c, _| starts[c as usize + 1] += 1);
             for c in 0..cells as usize {
                 starts[c + 1] += starts[c];
             }
-            let mut fill = starts.clone();
-            let mut items = vec![0u32; entries as usize];
+            let (Ok(mut fill), Ok(mut items)) = (cells_of(starts.len()), cells_of(entries as usize)) else {
+                return worth(best);
+            };
+            fill.copy_from_slice(&starts);
             each_entry(on, &windows, |c, index| {
                 items[fill[c as usize] as usize] = index;
                 fill[c as usize] += 1;

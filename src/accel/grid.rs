@@ -8,6 +8,7 @@
 
 use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
+use crate::memory::{self, Needed, OutOfMemory};
 use glam::DVec3;
 
 /// Most cells along one axis.
@@ -32,11 +33,12 @@ pub struct Grid {
 impl Grid {
     /// Builds the grid. Without `resolution`, the cells per axis follow the primitive count
     /// as pbrt's first grid had it: about 3·∛N cells along the longest side, cubes as near
-    /// as the bounds allow, at most [`MAX_RESOLUTION`] per axis.
-    #[must_use]
-    pub fn build(bounds: &[Option<Aabb>], resolution: Option<[u32; 3]>) -> Grid {
-        let mut unbounded = Vec::new();
-        let mut bounded: Vec<(u32, Aabb)> = Vec::new();
+    /// as the bounds allow, at most [`MAX_RESOLUTION`] per axis. Its arrays are allocated
+    /// fallibly ([`OutOfMemory`]).
+    pub fn build(bounds: &[Option<Aabb>], resolution: Option<[u32; 3]>) -> Result<Grid, OutOfMemory> {
+        let count = bounds.iter().filter(|b| b.is_some()).count();
+        let mut unbounded = memory::vec_with_capacity(bounds.len() - count, Needed::Order)?;
+        let mut bounded: Vec<(u32, Aabb)> = memory::vec_with_capacity(count, Needed::BuildList)?;
         for (i, b) in bounds.iter().enumerate() {
             match b {
                 Some(b) => bounded.push((i as u32, *b)),
@@ -45,14 +47,14 @@ impl Grid {
         }
         let world = bounded.iter().fold(Aabb::EMPTY, |w, (_, b)| w.union(b));
         if bounded.is_empty() {
-            return Grid {
+            return Ok(Grid {
                 bounds: Aabb::EMPTY,
                 resolution: [0; 3],
                 cell: DVec3::ONE,
                 starts: vec![0],
                 items: Vec::new(),
                 unbounded,
-            };
+            });
         }
         // A flat scene still gets cells of some thickness.
         let extent =
@@ -77,15 +79,15 @@ impl Grid {
         let mut grid =
             Grid { bounds: world, resolution: res, cell, starts: Vec::new(), items: Vec::new(), unbounded };
         let cells = res.iter().map(|&n| n as usize).product::<usize>();
-        let mut counts = vec![0u32; cells + 1];
+        let mut counts = memory::vec_filled(cells + 1, 0u32, Needed::Cells)?;
         for (_, b) in &bounded {
             grid.for_cells(b, |c| counts[c + 1] += 1);
         }
         for c in 0..cells {
             counts[c + 1] += counts[c];
         }
-        let mut fill = counts.clone();
-        grid.items = vec![0; counts[cells] as usize];
+        let mut fill = memory::copied(&counts, Needed::Cells)?;
+        grid.items = memory::vec_filled(counts[cells] as usize, 0, Needed::Cells)?;
         for (i, b) in &bounded {
             let (items, fill) = (&mut grid.items, &mut fill);
             grid_cells(&grid.bounds, grid.cell, grid.resolution, b, |c| {
@@ -94,7 +96,7 @@ impl Grid {
             });
         }
         grid.starts = counts;
-        grid
+        Ok(grid)
     }
 
     /// Cells per axis.

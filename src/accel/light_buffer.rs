@@ -45,7 +45,8 @@ fn face_of(w: DVec3) -> (usize, f64, f64, f64) {
 
 /// The extents on each face of primitive `index`, whose box is `(lo, hi)` relative to the
 /// light and at least `near` from it.
-fn extents(index: u32, lo: DVec3, hi: DVec3, near: f64, faces: &mut [Vec<Extent>]) {
+/// `None` if a face's list cannot grow (out of memory: no buffer is made).
+fn extents(index: u32, lo: DVec3, hi: DVec3, near: f64, faces: &mut [Vec<Extent>]) -> Option<()> {
     for (axis, p, q) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
         for negative in [false, true] {
             // Depth along the face's axis, as the query's `|major|`.
@@ -65,10 +66,13 @@ fn extents(index: u32, lo: DVec3, hi: DVec3, near: f64, faces: &mut [Vec<Extent>
             let (u0, u1) = range(lo[p], hi[p]);
             let (v0, v1) = range(lo[q], hi[q]);
             if u0 <= 1.0 && u1 >= -1.0 && v0 <= 1.0 && v1 >= -1.0 {
-                faces[2 * axis + usize::from(negative)].push((index, [u0, u1, v0, v1]));
+                let face = &mut faces[2 * axis + usize::from(negative)];
+                face.try_reserve(1).ok()?;
+                face.push((index, [u0, u1, v0, v1]));
             }
         }
     }
+    Some(())
 }
 
 impl LightBuffer {
@@ -92,7 +96,7 @@ impl LightBuffer {
                 always.push(i as u32);
                 continue;
             }
-            extents(i as u32, lo, hi, near, &mut on);
+            extents(i as u32, lo, hi, near, &mut on)?;
         }
         let cells = CellLists::build(&on, [-1.0, 1.0, -1.0, 1.0], always)?;
         Some(LightBuffer { light, cells, near, far })

@@ -11,10 +11,9 @@ pub struct BoxList {
 }
 
 impl BoxList {
-    /// The list over these bounds.
-    #[must_use]
-    pub fn build(bounds: &[Option<Aabb>]) -> BoxList {
-        BoxList { boxes: bounds.to_vec() }
+    /// The list over these bounds (a copy, allocated fallibly).
+    pub fn build(bounds: &[Option<Aabb>]) -> Result<BoxList, crate::memory::OutOfMemory> {
+        Ok(BoxList { boxes: crate::memory::copied(bounds, crate::memory::Needed::Boxes)? })
     }
 
     /// Bytes it holds.

@@ -288,26 +288,68 @@ pub enum Accel {
     Wide(WideBvh),
 }
 
+/// An acceleration structure that does not fit in memory.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "cannot build the `{}` acceleration structure over {}: {cause}",
+    structure.name(),
+    crate::limits::counted(*objects as u64, "object")
+)]
+pub struct BuildError {
+    /// The structure (never `auto`: the one it chose).
+    pub structure: AccelKind,
+    /// The objects it was built over (a mesh counts as its triangles).
+    pub objects: usize,
+    /// The request that failed.
+    pub cause: crate::memory::OutOfMemory,
+}
+
 impl Accel {
     /// Builds the structure `kind` asks for over primitives with these bounds (`None`:
-    /// unbounded); `grid_resolution` overrides the grid's cells per axis.
-    #[must_use]
-    pub fn build(kind: AccelKind, bounds: &[Option<Aabb>], grid_resolution: Option<[u32; 3]>) -> Accel {
-        match kind {
+    /// unbounded); `grid_resolution` overrides the grid's cells per axis. A structure too
+    /// large for memory is a [`BuildError`], not an abort.
+    pub fn build(
+        kind: AccelKind,
+        bounds: &[Option<Aabb>],
+        grid_resolution: Option<[u32; 3]>,
+    ) -> Result<Accel, BuildError> {
+        let structure = match kind {
+            AccelKind::Auto => Accel::chosen_for(bounds.iter().filter(|b| b.is_some()).count()),
+            kind => kind,
+        };
+        Accel::build_exactly(kind, bounds, grid_resolution).map_err(|cause| BuildError {
+            structure,
+            objects: bounds.len(),
+            cause,
+        })
+    }
+
+    fn build_exactly(
+        kind: AccelKind,
+        bounds: &[Option<Aabb>],
+        grid_resolution: Option<[u32; 3]>,
+    ) -> Result<Accel, crate::memory::OutOfMemory> {
+        Ok(match kind {
             AccelKind::None => Accel::List { count: bounds.len() },
-            AccelKind::Boxes => Accel::Boxes(BoxList::build(bounds)),
-            AccelKind::Bvh => Accel::Bvh(Bvh::build(bounds)),
-            AccelKind::Grid => Accel::Grid(Grid::build(bounds, grid_resolution)),
-            AccelKind::Wide => Accel::Wide(WideBvh::build(bounds)),
+            AccelKind::Boxes => Accel::Boxes(BoxList::build(bounds)?),
+            AccelKind::Bvh => Accel::Bvh(Bvh::build(bounds)?),
+            AccelKind::Grid => Accel::Grid(Grid::build(bounds, grid_resolution)?),
+            AccelKind::Wide => Accel::Wide(WideBvh::build(bounds)?),
             AccelKind::Auto => {
                 let bounded = bounds.iter().filter(|b| b.is_some()).count();
-                if bounded >= BVH_THRESHOLD {
-                    Accel::Wide(WideBvh::build(bounds))
-                } else {
-                    Accel::List { count: bounds.len() }
+                match Accel::chosen_for(bounded) {
+                    AccelKind::Wide => Accel::Wide(WideBvh::build(bounds)?),
+                    _ => Accel::List { count: bounds.len() },
                 }
             }
-        }
+        })
+    }
+
+    /// The structure `auto` chooses for this many bounded primitives (`wide` from
+    /// [`BVH_THRESHOLD`] on, else `none`).
+    #[must_use]
+    pub fn chosen_for(bounded: usize) -> AccelKind {
+        if bounded >= BVH_THRESHOLD { AccelKind::Wide } else { AccelKind::None }
     }
 
     /// Which structure this is (never `Auto`).

@@ -10,6 +10,7 @@
 use super::bvh::{Bvh, MAX_DEPTH};
 use super::{Cost, Nearest, first_hit};
 use crate::geometry::{Aabb, Ray};
+use crate::memory::{self, Needed, OutOfMemory};
 use glam::DVec3;
 use std::mem::MaybeUninit;
 
@@ -25,6 +26,11 @@ struct Node {
     child: [u32; 4],
     /// 0 for an inner child, else the leaf's primitive count.
     count: [u32; 4],
+}
+
+impl Node {
+    /// A node with no children, filled in by [`WideBvh::collapse`].
+    const EMPTY: Node = Node { min: [[0.0; 4]; 3], max: [[0.0; 4]; 3], child: [EMPTY; 4], count: [0; 4] };
 }
 
 /// The largest `f32` at most `x`.
@@ -52,50 +58,47 @@ pub struct WideBvh {
 }
 
 impl WideBvh {
-    /// Builds the binary hierarchy and collapses it.
-    #[must_use]
-    pub fn build(bounds: &[Option<Aabb>]) -> WideBvh {
-        let bvh = Bvh::build(bounds);
+    /// Builds the binary hierarchy and collapses it (fallibly, as [`Bvh::build`]).
+    pub fn build(bounds: &[Option<Aabb>]) -> Result<WideBvh, OutOfMemory> {
+        let Bvh { nodes: binary, order, unbounded } = Bvh::build(bounds)?;
         let mut wide = WideBvh {
             nodes: Vec::new(),
-            order: bvh.order.clone(),
-            unbounded: bvh.unbounded.clone(),
-            root: bvh.nodes.first().map(|n| n.bounds),
-            single_leaf: bvh.nodes.first().is_some_and(|n| n.count > 0),
+            order,
+            unbounded,
+            root: binary.first().map(|n| n.bounds),
+            single_leaf: binary.first().is_some_and(|n| n.count > 0),
         };
-        if !bvh.nodes.is_empty() && !wide.single_leaf {
-            wide.nodes.push(Node {
-                min: [[0.0; 4]; 3],
-                max: [[0.0; 4]; 3],
-                child: [EMPTY; 4],
-                count: [0; 4],
-            });
-            wide.collapse(&bvh, 0, 0);
+        if !binary.is_empty() && !wide.single_leaf {
+            // A wide node stands for at least one binary inner node: this is room enough.
+            let inner = binary.iter().filter(|n| n.count == 0).count();
+            wide.nodes = memory::vec_with_capacity(inner, Needed::Nodes)?;
+            wide.nodes.push(Node::EMPTY);
+            wide.collapse(&binary, 0, 0);
         }
-        wide
+        Ok(wide)
     }
 
     /// Fills wide node `at` from binary inner node `b`: its children, with the largest inner
     /// ones opened until there are four.
-    fn collapse(&mut self, bvh: &Bvh, b: usize, at: usize) {
-        let first = bvh.nodes[b].first as usize;
+    fn collapse(&mut self, binary: &[super::bvh::Node], b: usize, at: usize) {
+        let first = binary[b].first as usize;
         let mut kids = vec![first, first + 1];
         while kids.len() < 4 {
             let open = kids
                 .iter()
                 .enumerate()
-                .filter(|(_, k)| bvh.nodes[**k].count == 0)
-                .max_by(|a, b| bvh.nodes[*a.1].bounds.area().total_cmp(&bvh.nodes[*b.1].bounds.area()))
+                .filter(|(_, k)| binary[**k].count == 0)
+                .max_by(|a, b| binary[*a.1].bounds.area().total_cmp(&binary[*b.1].bounds.area()))
                 .map(|(i, _)| i);
             let Some(i) = open else { break };
             let k = kids.remove(i);
-            let f = bvh.nodes[k].first as usize;
+            let f = binary[k].first as usize;
             kids.extend([f, f + 1]);
         }
-        let mut node = Node { min: [[0.0; 4]; 3], max: [[0.0; 4]; 3], child: [EMPTY; 4], count: [0; 4] };
+        let mut node = Node::EMPTY;
         let mut inner = Vec::new();
         for (slot, &k) in kids.iter().enumerate() {
-            let n = &bvh.nodes[k];
+            let n = &binary[k];
             for a in 0..3 {
                 node.min[a][slot] = down(n.bounds.min[a]);
                 node.max[a][slot] = up(n.bounds.max[a]);
@@ -109,17 +112,13 @@ impl WideBvh {
                 inner.push((k, index));
             }
         }
+        // Within the capacity `build` reserved: each new node is a distinct binary inner node.
         for _ in &inner {
-            self.nodes.push(Node {
-                min: [[0.0; 4]; 3],
-                max: [[0.0; 4]; 3],
-                child: [EMPTY; 4],
-                count: [0; 4],
-            });
+            self.nodes.push(Node::EMPTY);
         }
         self.nodes[at] = node;
         for (k, index) in inner {
-            self.collapse(bvh, k, index);
+            self.collapse(binary, k, index);
         }
     }
 
@@ -513,7 +512,7 @@ mod tests {
             return; // nothing to compare on this processor
         }
         let (spheres, mut rays) = cloud(300);
-        let wide = WideBvh::build(&bounds(&spheres));
+        let wide = WideBvh::build(&bounds(&spheres)).unwrap();
         // Rays whose origin sits exactly on a stored corner, with a zero component.
         for n in wide.nodes.iter().take(20) {
             let o = DVec3::new(f64::from(n.min[0][0]), f64::from(n.max[1][0]), f64::from(n.min[2][1]));
@@ -544,7 +543,7 @@ mod tests {
     #[test]
     fn both_traversals_find_the_plain_loops_nearest_hit() {
         let (spheres, rays) = cloud(500);
-        let wide = WideBvh::build(&bounds(&spheres));
+        let wide = WideBvh::build(&bounds(&spheres)).unwrap();
         assert!(wide.node_count() > 20);
         let test = |i: usize, r: &Ray| spheres[i].intersect(r);
         let mut hits = 0;

@@ -532,7 +532,15 @@ impl AppState {
         scene.settings.samples_per_pixel = self.settings.samples_per_pixel;
         scene.settings.sampler = self.settings.sampler;
         if scene.settings.accel != self.settings.accel {
-            scene = scene.with_accel(self.settings.accel);
+            let kind = self.settings.accel;
+            scene = match scene.try_with_accel(kind) {
+                Ok(scene) => scene,
+                // The loaded scene keeps its own structure: the image is the same.
+                Err(e) => {
+                    self.error = Some(format!("{e}; kept the scene's own structure"));
+                    self.loaded.clone().with_image_size(self.settings.width, self.settings.height)
+                }
+            };
         }
         self.scene = scene.with_lights_on(&self.settings.lights_on);
         self.scene_version += 1;

@@ -554,6 +554,14 @@ pub(super) fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     Ok((n(x)?, n(y)?))
 }
 
+impl Command {
+    /// Whether the command may render in parallel (all but `check` and `schema`, which
+    /// only read).
+    pub(super) fn renders(&self) -> bool {
+        !matches!(self, Command::Check { .. } | Command::Schema { .. })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -329,12 +329,16 @@ pub fn accel(
     for file in files {
         let loaded = Scene::from_json_file(&file)?.with_image_size(width, height);
         // The baseline of the ratios, measured in this run whether or not it is listed.
-        let bvh = loaded.clone().with_accel(AccelKind::Bvh);
+        let built = |kind| {
+            let error = |error| rayscope::SceneError::OutOfMemory { file: file.display().to_string(), error };
+            loaded.clone().try_with_accel(kind).map_err(error)
+        };
+        let bvh = built(AccelKind::Bvh)?;
         let reference = one.install(|| render_with(&bvh, || NoObserver, &|| {}));
         for &kind in kinds {
             status.set(format!("{}: {}", loaded.name, kind.name()));
             let started = Instant::now();
-            let scene = loaded.clone().with_accel(kind);
+            let scene = built(kind)?;
             let build = started.elapsed().as_secs_f64();
             // The plain loop on a large scene is slow: fewer runs are enough to show it.
             let k_runs = if scene.acceleration.kind() == AccelKind::None && scene.objects.len() > 100 {

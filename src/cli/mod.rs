@@ -120,7 +120,10 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
         });
     }
     if let Some(a) = overrides.accel {
-        scene = scene.with_accel(a.into());
+        let file = path.map_or_else(|| "<built-in default>".to_owned(), |p| p.display().to_string());
+        scene = scene
+            .try_with_accel(a.into())
+            .map_err(|error| rayscope::SceneError::OutOfMemory { file, error })?;
     }
     if let Some(o) = overrides.offset {
         scene.settings.methods.offset = o;
@@ -208,6 +211,9 @@ pub fn run() -> Result<ExitCode> {
             return Ok(ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)));
         }
     };
+    if cli.command.as_ref().is_some_and(Command::renders) {
+        start_worker_threads()?;
+    }
     match cli.command {
         None => commands::app(None, None, false),
         Some(Command::App { scene, lesson, present }) => {
@@ -382,6 +388,43 @@ pub fn run() -> Result<ExitCode> {
             (None, None, None) => anyhow::bail!("rayscope lesson: give a LESSON file, --list or --check"),
         },
     }
+}
+
+/// Starts rayon's global pool of one thread per core now. Rayon would start it at the first
+/// parallel loop and panic if the system refused the threads (a memory or process limit),
+/// and it tries only once. So the threads are tried first: if the system refuses them all
+/// at once, the global pool renders on this thread alone.
+fn start_worker_threads() -> Result<()> {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let builder = if threads_start_together(cores) {
+        rayon::ThreadPoolBuilder::new()
+    } else {
+        rayon::ThreadPoolBuilder::new().num_threads(1).use_current_thread()
+    };
+    builder.build_global().map_err(|e| {
+        anyhow::anyhow!("cannot start the worker threads: {e} (too little memory, or too many threads)")
+    })
+}
+
+/// Whether `n` threads can be alive at once: each is started and waits until all are, or
+/// until one is refused; then all are ended and joined (their stacks are given back).
+fn threads_start_together(n: usize) -> bool {
+    let mut started = Vec::with_capacity(n);
+    for _ in 0..n {
+        let (keep, wait) = std::sync::mpsc::channel::<()>();
+        match std::thread::Builder::new().spawn(move || {
+            let _ = wait.recv();
+        }) {
+            Ok(thread) => started.push((keep, thread)),
+            Err(_) => break,
+        }
+    }
+    let all = started.len() == n;
+    for (keep, thread) in started {
+        drop(keep);
+        let _ = thread.join();
+    }
+    all
 }
 
 /// The pool for `--threads N` (checked before anything is started), or `None` for the

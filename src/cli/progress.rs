@@ -56,8 +56,9 @@ impl RowProgress {
         let state = Arc::new(Mutex::new(Bar::Hidden));
         if let Some(target) = target {
             let (bar, state) = (bar.clone(), Arc::clone(&state));
-            // Detached: it sleeps once, then shows the bar unless the work is over.
-            std::thread::spawn(move || {
+            // Detached: it sleeps once, then shows the bar unless the work is over. A system
+            // that cannot start it (a process or memory limit) just shows no bar.
+            let _ = std::thread::Builder::new().name("rayscope-progress".into()).spawn(move || {
                 std::thread::sleep(SHOW_AFTER);
                 let Ok(mut state) = state.lock() else { return };
                 if *state == Bar::Hidden {

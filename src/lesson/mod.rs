@@ -569,7 +569,13 @@ impl Lesson {
             scene.settings.sampler = Some(sampler);
         }
         if let Some(kind) = s.accel {
-            scene = scene.with_accel(kind);
+            scene = match scene.try_with_accel(kind) {
+                Ok(scene) => scene,
+                Err(e) => {
+                    errors.push(LessonError::new(&self.file, step.line, e.to_string()));
+                    return Err(errors);
+                }
+            };
         }
         let scene = scene.with_lights_on(&lights_on);
         // Without a pixel, its trace or the sample asked for, the rest cannot be resolved.

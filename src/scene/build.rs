@@ -311,7 +311,14 @@ impl Meshes {
             });
         }
         let name = o.name.as_deref().unwrap_or("mesh");
-        objects.reserve(mesh.triangles.len());
+        if let Err(e) =
+            crate::memory::reserve_exact(objects, mesh.triangles.len(), crate::memory::Needed::Objects)
+        {
+            return ck.error(
+                &file_path,
+                format!("cannot place its {} triangles in the scene: {e}", mesh.triangles.len()),
+            );
+        }
         objects.extend(mesh.triangles.into_iter().map(|(i, triangle)| Object {
             name: Some(format!("{name}[{i}]")),
             shape: Shape::Triangle(triangle),

@@ -96,6 +96,14 @@ pub enum SceneError {
     /// The text is not a valid scene; every problem found is listed.
     #[error("{}", list(.0))]
     Invalid(Vec<Diagnostic>),
+    /// The scene is valid, but its acceleration structure does not fit in memory.
+    #[error("{file}: {error}")]
+    OutOfMemory {
+        /// The scene file.
+        file: String,
+        /// The structure, and the request that failed.
+        error: crate::accel::BuildError,
+    },
 }
 
 fn list(diagnostics: &[Diagnostic]) -> String {
@@ -114,7 +122,7 @@ impl SceneError {
     #[must_use]
     pub fn diagnostics(&self) -> &[Diagnostic] {
         match self {
-            SceneError::Io { .. } => &[],
+            SceneError::Io { .. } | SceneError::OutOfMemory { .. } => &[],
             SceneError::Invalid(d) => d,
         }
     }

@@ -23,7 +23,14 @@ pub fn read_regular_file(path: &Path, max_bytes: u64) -> io::Result<Vec<u8>> {
     // The path may have been replaced between the two looks; check what was opened.
     let opened = file.metadata()?;
     refuse_special(opened.file_type())?;
-    let mut bytes = Vec::with_capacity(usize::try_from(opened.len().min(max_bytes)).unwrap_or(0));
+    let size = usize::try_from(opened.len().min(max_bytes)).unwrap_or(0);
+    let mut bytes = Vec::new();
+    bytes.try_reserve_exact(size).map_err(|_| {
+        io::Error::new(
+            io::ErrorKind::OutOfMemory,
+            format!("not enough memory to read it ({})", crate::limits::fmt_bytes(size as u128)),
+        )
+    })?;
     file.take(max_bytes.saturating_add(1)).read_to_end(&mut bytes)?;
     // The file may have grown since its size was read.
     too_large(bytes.len() as u64, max_bytes)?;

@@ -82,6 +82,8 @@ pub(crate) struct ObjSource {
     text: String,
     /// The triangles its faces make.
     pub triangles: usize,
+    /// Its `v` lines.
+    vertices: usize,
     /// Lines that start with a word that is no OBJ statement rayscope knows (a typo such
     /// as `vv`, or a free-form curve or surface): how many, and the first one's number and
     /// word. `tobj` would skip them without a word.
@@ -208,8 +210,13 @@ impl ObjSource {
             raw.into()
         };
         let raw = joined_continuations(&raw);
-        let mut text = String::with_capacity(raw.len());
-        let mut triangles = 0usize;
+        let mut text = String::new();
+        // Every line is kept with a newline after it, the last one too.
+        text.try_reserve_exact(raw.len() + 1).map_err(|_| {
+            let e = crate::memory::OutOfMemory { what: crate::memory::Needed::MeshText, bytes: raw.len() };
+            format!("cannot load OBJ file {name}: {e}")
+        })?;
+        let (mut triangles, mut vertices) = (0usize, 0usize);
         let mut unknown: Option<Unknown> = None;
         for (i, line) in raw.split('\n').enumerate() {
             let first = line.split_whitespace().next();
@@ -264,6 +271,7 @@ impl ObjSource {
                 }
             }
             if used(first) {
+                vertices += usize::from(first == Some("v"));
                 text.push_str(line);
                 if first == Some("f") {
                     triangles += arguments(line).saturating_sub(2);
@@ -278,7 +286,7 @@ impl ObjSource {
             }
             text.push('\n');
         }
-        Ok(ObjSource { name, text, triangles, unknown, models: std::cell::OnceCell::new() })
+        Ok(ObjSource { name, text, triangles, vertices, unknown, models: std::cell::OnceCell::new() })
     }
 
     /// Loads the faces and places them with `transform`. Zero-area triangles are counted
@@ -297,6 +305,14 @@ impl ObjSource {
             ignore_points: true,
             ignore_lines: true,
         };
+        // tobj's arrays grow as `Vec`s do, which abort when memory runs out: room for them
+        // (positions as `f64` in its list and in the model, faces of up to four corners,
+        // and room to double) is tried first, and given back.
+        if self.models.get().is_none() {
+            let bytes = self.vertices.saturating_mul(96).saturating_add(self.triangles.saturating_mul(128));
+            crate::memory::vec_with_capacity::<u8>(bytes, crate::memory::Needed::MeshParse)
+                .map_err(|e| fail(None, e.to_string()))?;
+        }
         let models = self
             .models
             .get_or_init(|| {
@@ -309,7 +325,9 @@ impl ObjSource {
                 let (line, problem) = self.explain(e);
                 fail(line, problem)
             })?;
-        let mut triangles = Vec::with_capacity(self.triangles);
+        let mut triangles =
+            crate::memory::vec_with_capacity(self.triangles, crate::memory::Needed::Triangles)
+                .map_err(|e| fail(None, e.to_string()))?;
         let mut degenerate = 0;
         let mut number = 0;
         for model in models {

@@ -236,7 +236,9 @@ impl Scene {
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) if diagnostics.is_empty() => {
                 scene.warnings = locate_all(warnings);
-                scene.rebuild_acceleration();
+                scene
+                    .try_rebuild_acceleration()
+                    .map_err(|error| SceneError::OutOfMemory { file: file.to_owned(), error })?;
                 Ok(scene)
             }
             Ok(_) => Err(SceneError::Invalid(diagnostics)),
@@ -276,7 +278,9 @@ impl Scene {
         let name = spec.name.as_deref().unwrap_or("scene");
         match build::build(spec, name, Path::new("")) {
             Ok((mut scene, _)) => {
-                scene.rebuild_acceleration();
+                scene
+                    .try_rebuild_acceleration()
+                    .map_err(|error| SceneError::OutOfMemory { file: "<spec>".to_owned(), error })?;
                 Ok(scene)
             }
             Err(problems) => {
@@ -299,7 +303,7 @@ impl Scene {
         self.camera = self.camera.with_size(width, height);
         // The camera buffer's cells cover the image: a new shape of image needs new ones.
         if self.camera_buffer.is_some() && self.camera.half_extent() != before {
-            self.camera_buffer = self.build_camera_buffer(&self.bounds());
+            self.camera_buffer = self.bounds().ok().and_then(|b| self.build_camera_buffer(&b));
         }
         self
     }
@@ -332,25 +336,54 @@ impl Scene {
     }
 
     /// Builds the acceleration structure `settings.accel` asks for over the objects as they
-    /// are now.
-    pub fn rebuild_acceleration(&mut self) {
-        let bounds = self.bounds();
-        self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution);
+    /// are now. The old structure and buffers are dropped first, so the two never take
+    /// memory together. A structure too large for memory is a [`BuildError`]; the scene is
+    /// then left with none (`Accel::List`, every object tested), which is still correct.
+    ///
+    /// [`BuildError`]: crate::accel::BuildError
+    pub fn try_rebuild_acceleration(&mut self) -> Result<(), crate::accel::BuildError> {
+        self.acceleration = Accel::List { count: self.objects.len() };
+        self.light_buffers = Vec::new();
+        self.camera_buffer = None;
+        let bounds = self.bounds().map_err(|cause| crate::accel::BuildError {
+            structure: match self.settings.accel {
+                AccelKind::Auto => Accel::chosen_for(self.objects.len()),
+                kind => kind,
+            },
+            objects: self.objects.len(),
+            cause,
+        })?;
+        self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution)?;
         self.build_light_buffers(&bounds);
         self.camera_buffer = (self.acceleration.kind() == AccelKind::Wide)
             .then(|| self.build_camera_buffer(&bounds))
             .flatten();
+        Ok(())
+    }
+
+    /// [`Scene::try_rebuild_acceleration`], aborting (as a `Vec` does) if memory runs out:
+    /// for scenes known to be small, such as those made in code and tests.
+    pub fn rebuild_acceleration(&mut self) {
+        if let Err(e) = self.try_rebuild_acceleration() {
+            e.cause.abort();
+        }
     }
 
     /// Rebuilds the light buffers only, after `lights` changed (the structure and the
     /// camera buffer do not depend on the lights).
     pub fn rebuild_light_buffers(&mut self) {
-        self.build_light_buffers(&self.bounds());
+        // The buffers only save time: without memory for the bounds there are none.
+        self.light_buffers = Vec::new();
+        if let Ok(bounds) = self.bounds() {
+            self.build_light_buffers(&bounds);
+        }
     }
 
     /// Every object's bounds over the shutter interval, as the structures are built from.
-    fn bounds(&self) -> Vec<Option<crate::geometry::Aabb>> {
-        self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)).collect()
+    fn bounds(&self) -> Result<Vec<Option<crate::geometry::Aabb>>, crate::memory::OutOfMemory> {
+        let mut bounds = crate::memory::vec_with_capacity(self.objects.len(), crate::memory::Needed::Bounds)?;
+        bounds.extend(self.objects.iter().map(|o| o.shape.bounds(self.camera.shutter)));
+        Ok(bounds)
     }
 
     /// The camera buffer over `bounds`. Only spheres end its lists early: their hits lie in
@@ -386,12 +419,19 @@ impl Scene {
         };
     }
 
-    /// This scene with another acceleration structure (the image is the same).
-    #[must_use]
-    pub fn with_accel(mut self, kind: AccelKind) -> Scene {
+    /// This scene with another acceleration structure (the image is the same), or
+    /// a [`BuildError`](crate::accel::BuildError) if that structure does not fit.
+    pub fn try_with_accel(mut self, kind: AccelKind) -> Result<Scene, crate::accel::BuildError> {
         self.settings.accel = kind;
-        self.rebuild_acceleration();
-        self
+        self.try_rebuild_acceleration()?;
+        Ok(self)
+    }
+
+    /// [`Scene::try_with_accel`], aborting if memory runs out (as
+    /// [`Scene::rebuild_acceleration`]).
+    #[must_use]
+    pub fn with_accel(self, kind: AccelKind) -> Scene {
+        self.try_with_accel(kind).unwrap_or_else(|e| e.cause.abort())
     }
 
     /// This scene traced by testing every object (the baseline structures are measured

@@ -98,18 +98,18 @@ impl Value {
         }
     }
 
-    /// `scene` set to this value.
-    fn apply(&self, mut scene: Scene) -> Scene {
+    /// `scene` set to this value, or why its structure cannot be built.
+    fn apply(&self, mut scene: Scene) -> Result<Scene, crate::accel::BuildError> {
         match *self {
             Value::Sampler(s) => scene.settings.sampler = Some(s),
-            Value::Accel(a) => scene = scene.with_accel(a),
+            Value::Accel(a) => scene = scene.try_with_accel(a)?,
             Value::MaxDepth(d) => scene.settings.max_depth = d,
             Value::Cutoff(c) => scene.settings.cutoff = c,
             Value::Tolerance(t) => scene.settings.tolerance = t,
             Value::LightSamples(n) => scene.settings.light_samples = n,
             Value::GlossySamples(n) => scene.settings.glossy_samples = n,
         }
-        scene
+        Ok(scene)
     }
 }
 
@@ -313,7 +313,9 @@ pub struct Measured {
 /// `scene` as configuration `value` at `spp` samples measures it, or why that cannot be
 /// run (checked for every configuration before a study renders anything).
 pub fn configured(scene: &Scene, value: Value, spp: u32) -> Result<Scene, StudyError> {
-    let mut s = value.apply(scene.clone());
+    let mut s = value
+        .apply(scene.clone())
+        .map_err(|e| StudyError::Configuration { method: value.label(), why: e.to_string() })?;
     s.settings.samples_per_pixel = spp;
     if let Some(why) = s.settings.adaptive_conflict() {
         // The regular sampler is the scene's (a study varies the tolerance, not both).
