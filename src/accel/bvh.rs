@@ -18,25 +18,64 @@ fn bin_of(c: f64, lo: f64, hi: f64) -> usize {
     (((c - lo) / (hi - lo)) * BINS as f64).clamp(0.0, BINS as f64 - 1.0) as usize
 }
 
-/// Partitions `items` by the best binned surface-area-heuristic split over the three axes
-/// and returns the split point, or `None` if every centroid falls into one place or a leaf
+/// What a run of items holds: the union of their boxes, and the box of their centroids.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Extent {
+    bounds: Aabb,
+    centroids: Aabb,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent { bounds: Aabb::EMPTY, centroids: Aabb::EMPTY };
+
+    fn add(&mut self, b: &Aabb) {
+        self.bounds = self.bounds.union(b);
+        self.centroids = self.centroids.grow(b.centre());
+    }
+
+    fn of(items: &[(u32, Aabb)]) -> Extent {
+        let mut e = Extent::EMPTY;
+        for (_, b) in items {
+            e.add(b);
+        }
+        e
+    }
+}
+
+/// A node's split: where its items divide and what each side holds.
+struct Split {
+    mid: usize,
+    left: Extent,
+    right: Extent,
+}
+
+/// Partitions `items` (which hold `extent`) by the best binned surface-area-heuristic split
+/// over the three axes, or returns `None` if every centroid falls into one place or a leaf
 /// is cheaper. `scratch` holds the smaller side while the other is moved into place; it
 /// needs room for half of `items`.
-fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb, scratch: &mut Vec<(u32, Aabb)>) -> Option<usize> {
-    let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
-    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins on the left)
-    for axis in 0..3 {
-        let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
-        if hi - lo <= 0.0 {
-            continue;
+///
+/// Each pass over the items does all it can, because at the top of a large tree they do not
+/// fit in any cache: one pass bins them on all three axes, and one moves them to their side
+/// while it finds each side's centroids. Each side's box is the union of its bins' boxes.
+fn sah_split(items: &mut [(u32, Aabb)], extent: &Extent, scratch: &mut Vec<(u32, Aabb)>) -> Option<Split> {
+    let c = &extent.centroids;
+    let open = [0, 1, 2].map(|axis| c.max[axis] - c.min[axis] > 0.0);
+    let mut counts = [[0usize; BINS]; 3];
+    let mut boxes = [[Aabb::EMPTY; BINS]; 3];
+    for (_, b) in items.iter() {
+        let centre = b.centre();
+        for axis in 0..3 {
+            if open[axis] {
+                let k = bin_of(centre[axis], c.min[axis], c.max[axis]);
+                counts[axis][k] += 1;
+                boxes[axis][k] = boxes[axis][k].union(b);
+            }
         }
-        let mut counts = [0usize; BINS];
-        let mut boxes = [Aabb::EMPTY; BINS];
-        for (_, b) in items.iter() {
-            let k = bin_of(b.centre()[axis], lo, hi);
-            counts[k] += 1;
-            boxes[k] = boxes[k].union(b);
-        }
+    }
+    // (cost, axis, bins on the left, the two sides' boxes)
+    let mut best: Option<(f64, usize, usize, Aabb, Aabb)> = None;
+    for axis in (0..3).filter(|a| open[*a]) {
+        let (counts, boxes) = (&counts[axis], &boxes[axis]);
         for left_bins in 1..BINS {
             let nl: usize = counts[..left_bins].iter().sum();
             let nr: usize = counts[left_bins..].iter().sum();
@@ -46,30 +85,43 @@ fn sah_split(items: &mut [(u32, Aabb)], bounds: &Aabb, scratch: &mut Vec<(u32, A
             let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
             let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
             let cost = bl.area() * nl as f64 + br.area() * nr as f64;
-            if best.is_none_or(|(c, _, _)| cost < c) {
-                best = Some((cost, axis, left_bins));
+            if best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, axis, left_bins, bl, br));
             }
         }
     }
-    let (cost, axis, left_bins) = best?;
-    if cost >= bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE {
+    let (cost, axis, left_bins, bl, br) = best?;
+    if cost >= extent.bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE {
         return None;
     }
-    let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+    let (lo, hi) = (c.min[axis], c.max[axis]);
+    let mid = counts[axis][..left_bins].iter().sum();
     let left = |b: &Aabb| bin_of(b.centre()[axis], lo, hi) < left_bins;
-    Some(stable_partition(items, left, scratch))
+    let [lc, rc] = stable_partition(items, mid, left, scratch);
+    Some(Split {
+        mid,
+        left: Extent { bounds: bl, centroids: lc },
+        right: Extent { bounds: br, centroids: rc },
+    })
 }
 
-/// Moves the items whose box is `left` before the others, keeping the order within each
-/// side (so the build is the same on every run), and returns how many are `left`. The
-/// smaller side waits in `scratch` (at most half of `items`) while the larger one moves
-/// towards its end of the slice.
+/// Moves the `mid` items whose box is `left` before the others, keeping the order within
+/// each side (so the build is the same on every run), and returns the box of each side's
+/// centroids. The smaller side waits in `scratch` (at most half of `items`) while the
+/// larger one moves towards its end of the slice.
 fn stable_partition(
     items: &mut [(u32, Aabb)],
+    mid: usize,
     left: impl Fn(&Aabb) -> bool,
     scratch: &mut Vec<(u32, Aabb)>,
-) -> usize {
-    let mid = items.iter().filter(|(_, b)| left(b)).count();
+) -> [Aabb; 2] {
+    let mut centroids = [Aabb::EMPTY; 2];
+    let mut side = |item: &(u32, Aabb)| {
+        let is_left = left(&item.1);
+        let c = &mut centroids[usize::from(!is_left)];
+        *c = c.grow(item.1.centre());
+        is_left
+    };
     scratch.clear();
     if mid <= items.len() - mid {
         // The left side waits; the right side slides to the end, read from the back so that
@@ -77,7 +129,7 @@ fn stable_partition(
         let mut write = items.len();
         for read in (0..items.len()).rev() {
             let item = items[read];
-            if left(&item.1) {
+            if side(&item) {
                 scratch.push(item);
             } else {
                 write -= 1;
@@ -90,7 +142,7 @@ fn stable_partition(
         let mut write = 0;
         for read in 0..items.len() {
             let item = items[read];
-            if left(&item.1) {
+            if side(&item) {
                 items[write] = item;
                 write += 1;
             } else {
@@ -99,7 +151,7 @@ fn stable_partition(
         }
         items[mid..].copy_from_slice(scratch);
     }
-    mid
+    centroids
 }
 
 /// A node: a box and either two children or a run of objects.
@@ -141,37 +193,39 @@ impl Bvh {
         if !items.is_empty() {
             let mut scratch = memory::vec_with_capacity(bounded / 2 + 1, Needed::BuildList)?;
             memory::push(&mut bvh.nodes, Node { bounds: Aabb::EMPTY, first: 0, count: 0 }, Needed::Nodes)?;
-            bvh.split(0, &mut items, 0, &mut scratch)?;
+            let extent = Extent::of(&items);
+            bvh.split(0, &mut items, extent, 0, &mut scratch)?;
         }
         Ok(bvh)
     }
 
+    /// Makes node `node` of `items`, which hold `extent`, and the nodes below it.
     fn split(
         &mut self,
         node: usize,
         items: &mut [(u32, Aabb)],
+        extent: Extent,
         depth: usize,
         scratch: &mut Vec<(u32, Aabb)>,
     ) -> Result<(), OutOfMemory> {
-        let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
+        let bounds = extent.bounds;
         if items.len() <= LEAF_SIZE {
             self.nodes[node] = Node { bounds, first: self.order.len() as u32, count: items.len() as u32 };
             // `order` has room for every item (reserved by `build`).
             self.order.extend(items.iter().map(|(i, _)| *i));
             return Ok(());
         }
-        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &bounds, scratch) } else { None };
-        let mid = match sah {
-            Some(mid) => mid,
+        let sah = if depth + 32 < MAX_DEPTH { sah_split(items, &extent, scratch) } else { None };
+        let split = match sah {
+            Some(split) => split,
             None => {
                 // All centroids in one place, or no split pays: split at the median.
-                let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
-                let axis = centroids.widest_axis();
+                let axis = extent.centroids.widest_axis();
                 let mid = items.len() / 2;
                 items.select_nth_unstable_by(mid, |a, b| {
                     a.1.centre()[axis].total_cmp(&b.1.centre()[axis]).then(a.0.cmp(&b.0))
                 });
-                mid
+                Split { mid, left: Extent::of(&items[..mid]), right: Extent::of(&items[mid..]) }
             }
         };
         let first = self.nodes.len() as u32;
@@ -179,9 +233,9 @@ impl Bvh {
         self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
         self.nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
         self.nodes[node] = Node { bounds, first, count: 0 };
-        let (left, right) = items.split_at_mut(mid);
-        self.split(first as usize, left, depth + 1, scratch)?;
-        self.split(first as usize + 1, right, depth + 1, scratch)
+        let (left, right) = items.split_at_mut(split.mid);
+        self.split(first as usize, left, split.left, depth + 1, scratch)?;
+        self.split(first as usize + 1, right, split.right, depth + 1, scratch)
     }
 
     /// The nearest hit `(primitive, t)`, exactly as a plain loop finds it; `test` is the
@@ -314,12 +368,156 @@ mod tests {
                 let mut scratch = Vec::with_capacity(n as usize / 2 + 1);
                 let capacity = scratch.capacity();
                 let on_left = |b: &Aabb| left(b.min.x as u32);
-                let mid = stable_partition(&mut got, on_left, &mut scratch);
                 let (l, r): (Vec<_>, Vec<_>) = items(n).into_iter().partition(|(i, _)| left(*i));
-                assert_eq!(mid, l.len(), "{name}, {n}");
-                assert_eq!(got, [l, r].concat(), "{name}, {n}: not the stable partition");
+                let centroids = stable_partition(&mut got, l.len(), on_left, &mut scratch);
+                assert_eq!(got, [l.clone(), r.clone()].concat(), "{name}, {n}: not the stable partition");
+                assert_eq!(centroids, [Extent::of(&l).centroids, Extent::of(&r).centroids], "{name}, {n}");
                 assert_eq!(scratch.capacity(), capacity, "{name}, {n}: the scratch grew past half");
             }
+        }
+    }
+
+    /// The build as first written, kept as the reference: every pass over the items does
+    /// one thing (the node's box, its centroids, one axis's bins, the partition into new
+    /// vectors).
+    fn reference(bounds: &[Aabb]) -> (Vec<Node>, Vec<u32>) {
+        fn split(
+            nodes: &mut Vec<Node>,
+            order: &mut Vec<u32>,
+            node: usize,
+            items: &mut [(u32, Aabb)],
+            depth: usize,
+        ) {
+            let bounds = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.union(x));
+            if items.len() <= LEAF_SIZE {
+                nodes[node] = Node { bounds, first: order.len() as u32, count: items.len() as u32 };
+                order.extend(items.iter().map(|(i, _)| *i));
+                return;
+            }
+            let centroids = items.iter().fold(Aabb::EMPTY, |b, (_, x)| b.grow(x.centre()));
+            let mut best: Option<(f64, usize, usize)> = None;
+            for axis in 0..3 {
+                let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+                if hi - lo <= 0.0 {
+                    continue;
+                }
+                let mut counts = [0usize; BINS];
+                let mut boxes = [Aabb::EMPTY; BINS];
+                for (_, b) in items.iter() {
+                    let k = bin_of(b.centre()[axis], lo, hi);
+                    counts[k] += 1;
+                    boxes[k] = boxes[k].union(b);
+                }
+                for left_bins in 1..BINS {
+                    let nl: usize = counts[..left_bins].iter().sum();
+                    let nr: usize = counts[left_bins..].iter().sum();
+                    if nl == 0 || nr == 0 {
+                        continue;
+                    }
+                    let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+                    let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+                    let cost = bl.area() * nl as f64 + br.area() * nr as f64;
+                    if best.is_none_or(|(c, _, _)| cost < c) {
+                        best = Some((cost, axis, left_bins));
+                    }
+                }
+            }
+            let sah = best.filter(|(cost, ..)| {
+                !(*cost >= bounds.area() * items.len() as f64 && items.len() <= 2 * LEAF_SIZE)
+            });
+            let mid = match sah.filter(|_| depth + 32 < MAX_DEPTH) {
+                Some((_, axis, left_bins)) => {
+                    let (lo, hi) = (centroids.min[axis], centroids.max[axis]);
+                    let (mut left, right): (Vec<_>, Vec<_>) =
+                        items.iter().partition(|(_, b)| bin_of(b.centre()[axis], lo, hi) < left_bins);
+                    let mid = left.len();
+                    left.extend(right);
+                    items.copy_from_slice(&left);
+                    mid
+                }
+                None => {
+                    let axis = centroids.widest_axis();
+                    let mid = items.len() / 2;
+                    items.select_nth_unstable_by(mid, |a, b| {
+                        a.1.centre()[axis].total_cmp(&b.1.centre()[axis]).then(a.0.cmp(&b.0))
+                    });
+                    mid
+                }
+            };
+            let first = nodes.len() as u32;
+            nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+            nodes.push(Node { bounds: Aabb::EMPTY, first: 0, count: 0 });
+            nodes[node] = Node { bounds, first, count: 0 };
+            let (left, right) = items.split_at_mut(mid);
+            split(nodes, order, first as usize, left, depth + 1);
+            split(nodes, order, first as usize + 1, right, depth + 1);
+        }
+        let mut items: Vec<(u32, Aabb)> =
+            bounds.iter().copied().enumerate().map(|(i, b)| (i as u32, b)).collect();
+        let (mut nodes, mut order) = (vec![Node { bounds: Aabb::EMPTY, first: 0, count: 0 }], Vec::new());
+        split(&mut nodes, &mut order, 0, &mut items, 0);
+        (nodes, order)
+    }
+
+    /// A deterministic stream of numbers in `[0, 1)`.
+    fn numbers(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = crate::sampling::mix64(state.wrapping_add(0x9e37_79b9_7f4a_7c15));
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn the_build_makes_the_reference_tree_node_for_node() {
+        let mut next = numbers(7);
+        let mut scenes: Vec<(&str, Vec<Aabb>)> = Vec::new();
+        // A cloud of boxes of many sizes.
+        scenes.push((
+            "cloud",
+            (0..5000)
+                .map(|_| {
+                    let p = DVec3::new(next(), next(), next()) * 100.0;
+                    Aabb { min: p, max: p + DVec3::new(next(), next(), next()) * 3.0 }
+                })
+                .collect(),
+        ));
+        // A flat grid of thin triangles' boxes (one axis closed to every split).
+        scenes.push((
+            "flat",
+            (0..3000)
+                .map(|i| {
+                    let p = DVec3::new(f64::from(i % 60), 0.0, f64::from(i / 60));
+                    Aabb { min: p, max: p + DVec3::new(1.0, 0.0, 1.0) }
+                })
+                .collect(),
+        ));
+        // Many boxes with one centroid (the median split), and nested shells (deep trees).
+        scenes.push((
+            "one centroid",
+            (0..200)
+                .map(|i| Aabb { min: DVec3::splat(-f64::from(i)), max: DVec3::splat(f64::from(i)) })
+                .collect(),
+        ));
+        scenes.push((
+            "shells",
+            (0..2000)
+                .map(|i| {
+                    let r = 1.5f64.powi(i % 60);
+                    Aabb {
+                        min: DVec3::splat(-r) + DVec3::X * f64::from(i),
+                        max: DVec3::splat(r) + DVec3::X * f64::from(i),
+                    }
+                })
+                .collect(),
+        ));
+        for (name, boxes) in scenes {
+            let bounds: Vec<Option<Aabb>> = boxes.iter().copied().map(Some).collect();
+            let built = Bvh::build(&bounds).unwrap();
+            let (nodes, order) = reference(&boxes);
+            assert_eq!(built.nodes, nodes, "{name}: another tree than the reference build's");
+            assert_eq!(built.order, order, "{name}: another leaf order than the reference build's");
+            assert!(built.nodes.len() > 10, "{name}: a tree worth comparing");
         }
     }
 }
