@@ -527,21 +527,24 @@ impl AppState {
 
     /// Re-applies the live settings and re-traces the picked pixel.
     fn rebuild(&mut self) {
-        let mut scene = self.loaded.clone().with_image_size(self.settings.width, self.settings.height);
-        scene.settings.max_depth = self.settings.max_depth;
-        scene.settings.samples_per_pixel = self.settings.samples_per_pixel;
-        scene.settings.sampler = self.settings.sampler;
+        let (w, h) = (self.settings.width, self.settings.height);
+        let mut scene = self.loaded.clone().with_image_size(w, h);
         if scene.settings.accel != self.settings.accel {
-            let kind = self.settings.accel;
-            scene = match scene.try_with_accel(kind) {
+            scene = match scene.try_with_accel(self.settings.accel) {
                 Ok(scene) => scene,
-                // The loaded scene keeps its own structure: the image is the same.
+                // Too large for memory: the loaded scene keeps its own structure (the image
+                // is the same), and the toolbar shows that one.
                 Err(e) => {
-                    self.error = Some(format!("{e}; kept the scene's own structure"));
-                    self.loaded.clone().with_image_size(self.settings.width, self.settings.height)
+                    let own = self.loaded.settings.accel;
+                    self.error = Some(format!("{e}; kept `{}`", own.name()));
+                    self.settings.accel = own;
+                    self.loaded.clone().with_image_size(w, h)
                 }
             };
         }
+        scene.settings.max_depth = self.settings.max_depth;
+        scene.settings.samples_per_pixel = self.settings.samples_per_pixel;
+        scene.settings.sampler = self.settings.sampler;
         self.scene = scene.with_lights_on(&self.settings.lights_on);
         self.scene_version += 1;
         match self.pick.as_ref().map(|p| p.pixel) {
