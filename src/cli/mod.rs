@@ -99,8 +99,10 @@ fn check_chart_path(path: &Path, scenes: &[PathBuf]) -> Result<()> {
 /// Loads the scene at `path`, or the built-in default, and applies the overrides.
 fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
     check_overrides(overrides)?;
+    // The structure asked for is the only one built.
+    let accel = overrides.accel.map(rayscope::accel::AccelKind::from);
     let mut scene = match path {
-        Some(p) => Scene::from_json_file(p)?,
+        Some(p) => Scene::from_json_file_with(p, accel)?,
         None => Scene::builtin_default(),
     };
     let (w, h) = image_size(overrides, (scene.camera.width, scene.camera.height))?;
@@ -119,11 +121,11 @@ fn load_scene(path: Option<&Path>, overrides: Overrides) -> Result<Scene> {
             SamplerArg::Sobol => rayscope::sampling::Sampler::Sobol,
         });
     }
-    if let Some(a) = overrides.accel {
+    if let Some(kind) = accel.filter(|k| *k != scene.settings.accel) {
+        // The built-in scene (a file's was built with `kind` already).
         let file = path.map_or_else(|| "<built-in default>".to_owned(), |p| p.display().to_string());
-        scene = scene
-            .try_with_accel(a.into())
-            .map_err(|error| rayscope::SceneError::OutOfMemory { file, error })?;
+        scene =
+            scene.try_with_accel(kind).map_err(|error| rayscope::SceneError::OutOfMemory { file, error })?;
     }
     if let Some(o) = overrides.offset {
         scene.settings.methods.offset = o;

@@ -195,6 +195,13 @@ impl Scene {
     /// it, as editors show them). A material name defined twice in `materials` is an
     /// error at its second definition; serde alone would keep the last silently.
     pub fn from_json_str(src: &str, file: &str) -> Result<Scene, SceneError> {
+        Scene::from_json_str_with(src, file, None)
+    }
+
+    /// [`Scene::from_json_str`] with `accel`, if given, in place of the file's
+    /// `settings.accel`: only that structure is built (not the file's first, which would
+    /// need its own time and memory).
+    pub fn from_json_str_with(src: &str, file: &str, accel: Option<AccelKind>) -> Result<Scene, SceneError> {
         let src = src.strip_prefix('\u{feff}').unwrap_or(src);
         // A file's name may hold what a name may not (an escape sequence, a direction
         // override): shown as escapes, both as the scene's default name and in messages.
@@ -236,6 +243,9 @@ impl Scene {
         match build::build(&spec, &name, base) {
             Ok((mut scene, warnings)) if diagnostics.is_empty() => {
                 scene.warnings = locate_all(warnings);
+                if let Some(kind) = accel {
+                    scene.settings.accel = kind;
+                }
                 scene
                     .try_rebuild_acceleration()
                     .map_err(|error| SceneError::OutOfMemory { file: file.to_owned(), error })?;
@@ -255,6 +265,15 @@ impl Scene {
     /// (see [`read_regular_file`]); anything else is a [`SceneError::Io`]. Text that is not
     /// UTF-8 is an error at the line and column of the first bad byte.
     pub fn from_json_file(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        Scene::from_json_file_with(path, None)
+    }
+
+    /// [`Scene::from_json_file`] with `accel`, if given, in place of the file's
+    /// `settings.accel` (see [`Scene::from_json_str_with`]).
+    pub fn from_json_file_with(
+        path: impl AsRef<Path>,
+        accel: Option<AccelKind>,
+    ) -> Result<Scene, SceneError> {
         let path = path.as_ref();
         let bytes = read_regular_file(path, limits::MAX_SCENE_BYTES).map_err(|cause| {
             // `-` means standard input to many tools; a scene is read from a file only.
@@ -269,7 +288,7 @@ impl Scene {
         })?;
         let file = path.display().to_string();
         let src = utf8(bytes, &file)?;
-        Scene::from_json_str(&src, &file)
+        Scene::from_json_str_with(&src, &file, accel)
     }
 
     /// Validates a scene written in code. Errors carry the JSON path but no position.

@@ -40,7 +40,8 @@ fn two_grids(dir: &Path) -> PathBuf {
 
 /// Under address-space limits from too little to start up to enough, `check`, `render`
 /// (with its own structure and with `--accel grid`) and `trace` each either succeed or
-/// fail with exit 1 and a message that says memory ran out; never an abort. Without the
+/// fail with exit 1 and a message that says memory ran out; never an abort; and with
+/// `--accel` only that structure is built. Without the
 /// fallible builds the mesh's objects, the hierarchy's lists and the OBJ reader's arrays
 /// abort here (`memory allocation of N bytes failed`, exit 134).
 #[test]
@@ -86,6 +87,11 @@ fn a_scene_too_large_for_memory_is_an_error_not_an_abort() {
             }
             assert!(t.contains("not enough memory") || t.contains("cannot allocate"), "{what}: {t}");
             assert!(!t.contains("panicked") && !t.contains("memory allocation of"), "{what}: {t}");
+            // Only the structure asked for is built: `--accel grid` never fails on the
+            // `wide` hierarchy the scene would have chosen itself.
+            if args.contains(&"--accel") {
+                assert!(!t.contains("`wide`"), "{what}: {t}");
+            }
             // The message names the scene or the mesh it comes from.
             assert!(t.contains("grids.json") || t.contains("grid.obj") || t.contains("image"), "{what}: {t}");
             refused += 1;
