@@ -152,7 +152,12 @@ impl CostMap {
             // Sample counts are bounded by the scene's limit: show the whole range.
             return self.max(metric).max(1);
         }
-        let mut v: Vec<u32> = self.values(metric).collect();
+        // An image too large to sort in memory takes its largest value instead.
+        let Ok(mut v) = crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Cells)
+        else {
+            return self.max(metric).max(1);
+        };
+        v.extend(self.values(metric));
         if v.is_empty() {
             return 1;
         }
@@ -182,7 +187,9 @@ impl CostMap {
     #[must_use]
     pub fn draw(&self, metric: Metric) -> Option<Pixmap> {
         let max = self.scale(metric);
-        let values: Vec<f64> = self.values(metric).map(f64::from).collect();
+        let mut values =
+            crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Cells).ok()?;
+        values.extend(self.values(metric).map(f64::from));
         let top_label = if self.max(metric) > max { format!("{max}+") } else { format!("{max}") };
         let word = match metric {
             Metric::Tests => "tests",

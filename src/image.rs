@@ -73,7 +73,16 @@ fn mark<W: Write>(encoder: &mut png::Encoder<'_, W>) -> Result<(), png::Encoding
 /// writes it), marked sRGB and as rayscope's ([`PNG_SOFTWARE`]). Every drawing rayscope
 /// saves (diagrams, slides, charts, heatmaps) is encoded here.
 pub fn encode_pixmap_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, png::EncodingError> {
-    let mut rgba = Vec::with_capacity(pixmap.pixels().len() * 4);
+    use crate::memory::{self, Needed};
+    // The encoder's buffers (its filtered rows and the compressed bytes, which grow as
+    // `Vec`s do) would abort where memory runs out: the copy below is made fallibly, and
+    // room for them is tried first.
+    let raw = pixmap.pixels().len() * 4;
+    let oom = |e: memory::OutOfMemory| {
+        png::EncodingError::IoError(std::io::Error::new(std::io::ErrorKind::OutOfMemory, e.to_string()))
+    };
+    let mut rgba = memory::vec_with_capacity(raw, Needed::PngEncoder).map_err(oom)?;
+    memory::room_for(raw.saturating_add(raw / 2), Needed::PngEncoder).map_err(oom)?;
     for p in pixmap.pixels() {
         let c = p.demultiply();
         rgba.extend([c.red(), c.green(), c.blue(), c.alpha()]);

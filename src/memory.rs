@@ -41,6 +41,14 @@ pub enum Needed {
     MeshText,
     /// What the OBJ reader makes of a file's text as it parses it.
     MeshParse,
+    /// An environment map's texels.
+    Texels,
+    /// An image decoder's own buffers.
+    Decoder,
+    /// A frame of an animated GIF, as it is quantised and compressed.
+    GifFrame,
+    /// A PNG as it is encoded.
+    PngEncoder,
 }
 
 impl fmt::Display for Needed {
@@ -56,6 +64,10 @@ impl fmt::Display for Needed {
             Needed::Objects => "the scene's objects",
             Needed::MeshText => "the text of the OBJ file",
             Needed::MeshParse => "the OBJ reader's arrays",
+            Needed::Texels => "the map's texels",
+            Needed::Decoder => "the image decoder's buffers",
+            Needed::GifFrame => "a frame of the GIF",
+            Needed::PngEncoder => "the PNG's encoding",
         })
     }
 }
@@ -100,6 +112,14 @@ pub fn push<T>(v: &mut Vec<T>, value: T, what: Needed) -> Result<(), OutOfMemory
     reserve(v, 1, what)?;
     v.push(value);
     Ok(())
+}
+
+/// Whether `bytes` can be had now: they are reserved and given back at once. For code that
+/// allocates out of reach (another crate's decoder), which would abort where they do not
+/// fit; a limit on the address space, or a system that does not overcommit, then refuses
+/// this request first.
+pub fn room_for(bytes: usize, what: Needed) -> Result<(), OutOfMemory> {
+    vec_with_capacity::<u8>(bytes, what).map(drop)
 }
 
 /// A copy of `values`, or [`OutOfMemory`].

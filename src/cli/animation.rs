@@ -28,7 +28,18 @@ impl GifFrames {
             return Err(io::Error::other("the frames of a GIF must all be the same size"));
         }
         self.size = Some((w, h));
-        let mut rgba = pixmap.data().to_vec(); // opaque, so premultiplied = straight RGBA
+        // The quantiser and the compressor allocate out of reach and abort (or panic) where
+        // memory runs out: room for the copy below, the indexed image and its code (which
+        // may come out longer than the image) is tried first.
+        let bytes = pixmap.data().len();
+        let texels = bytes / 4;
+        let oom =
+            |e: rayscope::memory::OutOfMemory| io::Error::new(io::ErrorKind::OutOfMemory, e.to_string());
+        let mut rgba =
+            rayscope::memory::vec_with_capacity(bytes, rayscope::memory::Needed::GifFrame).map_err(oom)?;
+        rayscope::memory::room_for(texels.saturating_mul(3), rayscope::memory::Needed::GifFrame)
+            .map_err(oom)?;
+        rgba.extend_from_slice(pixmap.data()); // opaque, so premultiplied = straight RGBA
         let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
         frame.delay = STEP_DELAY;
         frame.make_lzw_pre_encoded();

@@ -78,6 +78,13 @@ pub(super) fn decode(bytes: &[u8], format: Format) -> Result<(u32, u32, Vec<Colo
     };
     let (width, height) = reader().into_dimensions().map_err(|e| describe(&e))?;
     limits::environment_texels(width, height)?;
+    // The decoder aborts where its buffers do not fit, so room for the most this needs at
+    // once is tried first: the decoded RGB image (32-bit floats, 12 bytes a texel) beside
+    // the texels it becomes (24 bytes each). That also covers an EXR with alpha, whose
+    // 16-byte texels and their RGB copy are alive together before the texels are made.
+    let count = width as usize * height as usize;
+    crate::memory::room_for(count.saturating_mul(12 + 24), crate::memory::Needed::Decoder)
+        .map_err(|e| e.to_string())?;
     let decoded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| reader().decode()))
         .map_err(|_| "the decoder failed on it (the file is corrupt)".to_string())?
         .map_err(|e| describe(&e))?
@@ -89,7 +96,8 @@ pub(super) fn decode(bytes: &[u8], format: Format) -> Result<(u32, u32, Vec<Colo
             decoded.height()
         ));
     }
-    let mut texels = Vec::with_capacity(decoded.as_raw().len() / 3);
+    let mut texels =
+        crate::memory::vec_with_capacity(count, crate::memory::Needed::Texels).map_err(|e| e.to_string())?;
     for (i, rgb) in decoded.as_raw().chunks_exact(3).enumerate() {
         let c = Color::new(f64::from(rgb[0]), f64::from(rgb[1]), f64::from(rgb[2]));
         if !c.is_finite() || c.max_element() > MAX_RADIANCE {

@@ -105,9 +105,11 @@ fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
     decoder.set_ignore_text_chunk(true);
     let mut reader = decoder.read_info().map_err(|e| png_words(&e))?;
     let size = reader.output_buffer_size().ok_or("the decoded image would not fit in memory")?;
-    let mut buf = Vec::new();
-    buf.try_reserve_exact(size).map_err(|_| format!("not enough memory to decode it ({size} bytes)"))?;
-    buf.resize(size, 0);
+    let texel_count = width as usize * height as usize;
+    let mut texels = crate::memory::vec_with_capacity(texel_count, crate::memory::Needed::Texels)
+        .map_err(|e| e.to_string())?;
+    let mut buf =
+        crate::memory::vec_filled(size, 0u8, crate::memory::Needed::Decoder).map_err(|e| e.to_string())?;
     let info = reader.next_frame(&mut buf).map_err(|e| png_words(&e))?;
     let channels = match info.color_type {
         png::ColorType::Grayscale => 1,
@@ -117,7 +119,6 @@ fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
         png::ColorType::Indexed => return Err("its palette could not be expanded".into()),
     };
     let (w, h) = (info.width as usize, info.height as usize);
-    let mut texels = Vec::new();
     texels.try_reserve_exact(w * h).map_err(|_| "not enough memory for its texels".to_owned())?;
     for row in buf.chunks(info.line_size).take(h) {
         for px in row.chunks_exact(channels).take(w) {

@@ -210,7 +210,10 @@ fn objects(
         if o.kind == ShapeKind::Mesh {
             meshes.add(ck, o, &p, base, material, &mut objects);
         } else if let Some(shape) = shape(ck, o, &p) {
-            objects.push(Object { name: o.name.clone(), shape, material });
+            let object = Object { name: o.name.clone(), shape, material };
+            if let Err(e) = crate::memory::push(&mut objects, object, crate::memory::Needed::Objects) {
+                ck.error(&p, e.to_string());
+            }
         }
     }
     ck.unique(&root.key("objects"), spec.objects.iter().map(|o| o.name.as_deref()));

@@ -101,3 +101,105 @@ fn a_scene_too_large_for_memory_is_an_error_not_an_abort() {
     assert!(passed >= 4, "no limit was large enough: the test limits need raising ({refused} refused)");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A Radiance HDR map of 2048×1024 texels (flat RGBE scanlines) beside a scene that uses it:
+/// 8 MB of file, 50 MB of texels once read.
+fn sky_map(dir: &Path) -> PathBuf {
+    let (w, h) = (2048, 1024);
+    let mut hdr = format!("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y {h} +X {w}\n").into_bytes();
+    for y in 0..h {
+        for x in 0..w {
+            hdr.extend_from_slice(&[(x % 200) as u8 + 20, (y % 200) as u8 + 20, 90, 128]);
+        }
+    }
+    std::fs::write(dir.join("sky.hdr"), hdr).unwrap();
+    let scene = dir.join("sky.json");
+    std::fs::write(
+        &scene,
+        r#"{ "camera": { "position": [0, 1, 4], "look_at": [0, 1, 0], "fov": 50, "width": 32, "height": 24 },
+  "environment": { "image": "sky.hdr" },
+  "lights": [ { "position": [2, 5, 3] } ],
+  "materials": { "m": { "color": [0.9, 0.9, 0.9], "reflective": 0.9, "diffuse": 0.1 } },
+  "objects": [ { "type": "sphere", "center": [0, 1, 0], "radius": 1, "material": "m" } ] }"#,
+    )
+    .unwrap();
+    scene
+}
+
+/// An environment map too large for the memory at hand is an error at `environment.image`
+/// that names the file, never an abort: the HDR and EXR decoders allocate out of reach, so
+/// room for them is tried first. (Without that, `check` aborted between about 60 and
+/// 110 MB here: `memory allocation of 25165824 bytes failed`.)
+#[test]
+fn an_environment_map_too_large_for_memory_is_an_error_not_an_abort() {
+    if Command::new("prlimit").arg("--version").output().is_err() {
+        return; // no prlimit on this machine
+    }
+    let dir = temp_dir("memory-map");
+    let scene = sky_map(&dir);
+    let scene = scene.to_str().unwrap();
+    assert!(
+        run(&["check", scene]).status.success(),
+        "the scene itself is valid: {}",
+        text(&run(&["check", scene]))
+    );
+    let (mut refused, mut passed) = (0, 0);
+    for megabytes in (30..=200).step_by(10) {
+        let o = Command::new("prlimit")
+            .arg(format!("--as={}", megabytes * 1_000_000))
+            .args(["--", env!("CARGO_BIN_EXE_rayscope"), "check", scene])
+            .output()
+            .unwrap();
+        let t = text(&o);
+        if t.contains("error while loading shared libraries") {
+            continue;
+        }
+        let what = format!("check under {megabytes} MB");
+        assert_clean(&o, &what);
+        if o.status.success() {
+            passed += 1;
+        } else {
+            assert!(t.contains("environment.image: cannot read Radiance HDR"), "{what}: {t}");
+            assert!(t.contains("sky.hdr") && t.contains("not enough memory"), "{what}: {t}");
+            refused += 1;
+        }
+    }
+    assert!(refused >= 2 && passed >= 2, "{refused} refused, {passed} passed: the limits need moving");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `diagram --all-steps --gif` under limits from too little to enough: the GIF's quantiser
+/// and compressor allocate out of reach (the compressor panicked with `OOM`), so room for
+/// each frame is tried first; a frame that does not fit is an error naming the GIF.
+#[test]
+fn a_gif_too_large_for_memory_is_an_error_not_a_panic() {
+    if Command::new("prlimit").arg("--version").output().is_err() {
+        return; // no prlimit on this machine
+    }
+    let dir = temp_dir("memory-gif");
+    let gif = dir.join("steps.gif");
+    let (mut refused, mut passed) = (0, 0);
+    for megabytes in (40..=100).step_by(10) {
+        let o = Command::new("prlimit")
+            .arg(format!("--as={}", megabytes * 1_000_000))
+            .args(["--", env!("CARGO_BIN_EXE_rayscope"), "diagram", &shadows(), "--pixel", "10,10"])
+            .args(["--all-steps", "--gif", "-o", gif.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let t = text(&o);
+        if t.contains("error while loading shared libraries") {
+            continue;
+        }
+        let what = format!("diagram --all-steps --gif under {megabytes} MB");
+        assert_clean(&o, &what);
+        if o.status.success() {
+            passed += 1;
+        } else {
+            assert!(t.contains("not enough memory") || t.contains("cannot allocate"), "{what}: {t}");
+            refused += 1;
+        }
+        assert!(temp_files(&dir).is_empty(), "{what}: temporary files left: {:?}", temp_files(&dir));
+    }
+    assert!(refused >= 1 && passed >= 1, "{refused} refused, {passed} passed: the limits need moving");
+    let _ = std::fs::remove_dir_all(&dir);
+}
