@@ -15,7 +15,7 @@ impl Layer for Objects {
     fn draw(&self, ctx: &mut Context<'_>) {
         let (frame, scene, font) = (ctx.frame, ctx.scene, ctx.font);
         let c = &mut *ctx.canvas;
-        for (i, (s, o)) in ctx.sections.iter().zip(&scene.objects).enumerate() {
+        for (i, (s, o)) in ctx.sections.iter().zip(scene.objects.iter()).enumerate() {
             let m = &scene.materials[o.material];
             let tint = srgb(m.color * 0.5 + Color::splat(0.45));
             let fill = [tint[0], tint[1], tint[2], if m.transparency > 0.0 { 90 } else { 200 }];

@@ -51,8 +51,9 @@ pub struct Environment {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// Linear colours, row-major from the top.
-    pub texels: Vec<Color>,
+    /// Linear colours, row-major from the top; shared by a scene's clones (the app
+    /// clones the scene on every change of a setting).
+    pub texels: std::sync::Arc<Vec<Color>>,
     /// Multiplies every texel.
     pub intensity: f64,
     /// Turns the map about the vertical axis, in degrees.
@@ -160,7 +161,14 @@ impl Environment {
             Some(format) => linear::decode(&bytes, format).map_err(fail)?,
             None => decode_png(&bytes).map_err(fail)?,
         };
-        Ok(Environment { width, height, texels, intensity, rotation_degrees, source: Some(path.to_owned()) })
+        Ok(Environment {
+            width,
+            height,
+            texels: std::sync::Arc::new(texels),
+            intensity,
+            rotation_degrees,
+            source: Some(path.to_owned()),
+        })
     }
 
     /// The colour seen along the unit direction `d` (bilinear, wrapping in longitude).
@@ -192,7 +200,14 @@ mod tests {
     fn two_tone() -> Environment {
         // Top half white, bottom half red, 8 × 4.
         let texels = (0..32).map(|i| if i < 16 { Color::ONE } else { Color::new(1.0, 0.0, 0.0) }).collect();
-        Environment { width: 8, height: 4, texels, intensity: 2.0, rotation_degrees: 0.0, source: None }
+        Environment {
+            width: 8,
+            height: 4,
+            texels: std::sync::Arc::new(texels),
+            intensity: 2.0,
+            rotation_degrees: 0.0,
+            source: None,
+        }
     }
 
     #[test]

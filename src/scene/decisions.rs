@@ -87,7 +87,7 @@ impl Scene {
         } else {
             format!("settings.accel asks for {}", asked.name())
         };
-        let why = match &self.acceleration {
+        let why = match &*self.acceleration {
             crate::accel::Accel::Grid(grid) => {
                 let [x, y, z] = grid.resolution();
                 let asked = self.settings.grid_resolution;

@@ -36,6 +36,7 @@ use crate::sampling::Sampler;
 use crate::{Camera, Color, Environment, Light, Material};
 use locate::{JsonPath, line_column, locate, object_keys};
 use std::path::Path;
+use std::sync::Arc;
 
 /// The built-in scene used when no scene file is given.
 pub const DEFAULT_SCENE_JSON: &str = include_str!("../../scenes/default.json");
@@ -167,23 +168,26 @@ pub struct Scene {
     pub light_numbers: Vec<usize>,
     /// Materials: named ones in name order, then inline ones.
     pub materials: Vec<Material>,
-    /// Objects, in file order (their index is the object id in ray trees).
-    pub objects: Vec<Object>,
+    /// Objects, in file order (their index is the object id in ray trees). Shared, like
+    /// the structures below, by the scene's clones: the app and studies clone a scene for
+    /// each change of a setting, and a million-triangle mesh is not copied for that. Change
+    /// them through [`Arc::make_mut`] (which copies only while shared).
+    pub objects: Arc<Vec<Object>>,
     /// Problems that do not stop rendering (a degenerate triangle, say).
     pub warnings: Vec<Diagnostic>,
     /// The acceleration structure over `objects` that `settings.accel` asks for (see
     /// [`crate::accel`]). After changing `objects`, the shutter or `settings.accel`, call
     /// [`Scene::rebuild_acceleration`].
-    pub acceleration: Accel,
+    pub acceleration: Arc<Accel>,
     /// Each light's [`LightBuffer`](crate::accel::LightBuffer), by index in `lights`: built
     /// with the `wide` structure for point lights (`None` otherwise), and used by
     /// [`Scene::shadow_counted`]. A buffer that no longer matches its light (after `lights`
     /// changed) is never wrong, only unused; [`Scene::rebuild_acceleration`] rebuilds them.
-    pub light_buffers: Vec<Option<crate::accel::LightBuffer>>,
+    pub light_buffers: Vec<Option<Arc<crate::accel::LightBuffer>>>,
     /// The camera's [`CameraBuffer`](crate::accel::CameraBuffer), built with the `wide`
     /// structure and used by [`Scene::primary_counted`]; like the light buffers, never
     /// wrong when the camera has moved, only unused.
-    pub camera_buffer: Option<crate::accel::CameraBuffer>,
+    pub camera_buffer: Option<Arc<crate::accel::CameraBuffer>>,
     /// The OBJ files its meshes were read from.
     pub mesh_files: Vec<std::path::PathBuf>,
 }
@@ -361,7 +365,7 @@ impl Scene {
     ///
     /// [`BuildError`]: crate::accel::BuildError
     pub fn try_rebuild_acceleration(&mut self) -> Result<(), crate::accel::BuildError> {
-        self.acceleration = Accel::List { count: self.objects.len() };
+        self.acceleration = Arc::new(Accel::List { count: self.objects.len() });
         self.light_buffers = Vec::new();
         self.camera_buffer = None;
         let bounds = self.bounds().map_err(|cause| crate::accel::BuildError {
@@ -372,7 +376,8 @@ impl Scene {
             objects: self.objects.len(),
             cause,
         })?;
-        self.acceleration = Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution)?;
+        self.acceleration =
+            Arc::new(Accel::build(self.settings.accel, &bounds, self.settings.grid_resolution)?);
         self.build_light_buffers(&bounds);
         self.camera_buffer = (self.acceleration.kind() == AccelKind::Wide)
             .then(|| self.build_camera_buffer(&bounds))
@@ -412,10 +417,11 @@ impl Scene {
     fn build_camera_buffer(
         &self,
         bounds: &[Option<crate::geometry::Aabb>],
-    ) -> Option<crate::accel::CameraBuffer> {
+    ) -> Option<Arc<crate::accel::CameraBuffer>> {
         crate::accel::CameraBuffer::build(&self.camera, bounds, |i| {
             matches!(self.objects[i].shape, Shape::Sphere(_) | Shape::MovingSphere(_))
         })
+        .map(Arc::new)
     }
 
     /// A light buffer for each of the first [`MAX_LIGHT_BUFFERS`](limits::MAX_LIGHT_BUFFERS)
@@ -428,7 +434,7 @@ impl Scene {
                 .map(|l| match l.area {
                     crate::light::LightArea::Point if built < limits::MAX_LIGHT_BUFFERS => {
                         built += 1;
-                        crate::accel::LightBuffer::build(l.position, bounds)
+                        crate::accel::LightBuffer::build(l.position, bounds).map(Arc::new)
                     }
                     _ => None,
                 })
@@ -475,7 +481,7 @@ impl Scene {
     #[inline]
     pub fn intersect_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         let ray = &within_reach(ray);
-        let objects = &self.objects;
+        let objects: &[Object] = &self.objects;
         let methods = self.settings.methods;
         if !methods.default_tests() {
             return self
@@ -497,7 +503,7 @@ impl Scene {
     #[inline]
     pub fn occluded_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         let ray = &within_reach(ray);
-        let objects = &self.objects;
+        let objects: &[Object] = &self.objects;
         let methods = self.settings.methods;
         if !methods.default_tests() {
             return self
@@ -515,7 +521,7 @@ impl Scene {
     pub fn shadow_counted<C: Cost>(&self, ray: &Ray, light: usize, cost: &mut C) -> Option<(usize, f64)> {
         if let Some(Some(buffer)) = self.light_buffers.get(light) {
             let ray = &within_reach(ray);
-            let objects = &self.objects;
+            let objects: &[Object] = &self.objects;
             let methods = self.settings.methods;
             let answer = if methods.default_tests() {
                 buffer.occluded(ray, cost, |i, r| objects[i].shape.intersect(r))
@@ -546,7 +552,7 @@ impl Scene {
     pub fn primary_counted<C: Cost>(&self, ray: &Ray, cost: &mut C) -> Option<(usize, f64)> {
         if let Some(buffer) = &self.camera_buffer {
             let ray = &within_reach(ray);
-            let objects = &self.objects;
+            let objects: &[Object] = &self.objects;
             let methods = self.settings.methods;
             let answer = if methods.default_tests() {
                 buffer.nearest(ray, true, cost, |i, r| objects[i].shape.intersect(r))
@@ -612,7 +618,7 @@ impl Scene {
     #[must_use]
     pub fn summary(&self) -> String {
         let mut counts = std::collections::BTreeMap::<&str, usize>::new();
-        for o in &self.objects {
+        for o in self.objects.iter() {
             *counts.entry(o.shape.type_name()).or_default() += 1;
         }
         let kinds: Vec<String> = counts.iter().map(|(k, n)| limits::counted(*n as u64, k)).collect();

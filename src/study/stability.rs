@@ -71,7 +71,7 @@ pub fn scaled(scene: &Scene, s: f64) -> Scene {
             LightArea::Sphere { radius } => LightArea::Sphere { radius: radius * s },
         };
     }
-    for o in &mut out.objects {
+    for o in std::sync::Arc::make_mut(&mut out.objects).iter_mut() {
         match &mut o.shape {
             Shape::Sphere(sp) => {
                 sp.center *= s;

@@ -142,7 +142,7 @@ fn the_scene_file_and_its_limits_choose_the_grid() {
         "g.json",
     )
     .unwrap();
-    match &scene.acceleration {
+    match &*scene.acceleration {
         rayscope::accel::Accel::Grid(g) => assert_eq!(g.resolution(), [4, 2, 1]),
         other => panic!("{other:?}"),
     }
