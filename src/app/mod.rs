@@ -4,6 +4,7 @@
 //! behaviour is tested without a window; [`RayscopeUi`] draws it with egui and turns clicks
 //! and keys into commands; [`run`] opens the window.
 
+mod loader;
 mod scenes;
 mod state;
 pub mod study;
@@ -11,8 +12,9 @@ mod ui;
 mod watch;
 mod worker;
 
+pub use loader::Loading;
 pub use scenes::{SceneSource, shipped_scenes};
-pub use state::{AppState, Command, LessonSession, LiveSettings, Pick, Prediction};
+pub use state::{AppState, Command, LessonSession, LiveSettings, LoadedScene, Pick, Prediction};
 pub use study::{StudyCommand, StudyState, StudyStatus};
 pub use ui::{RayscopeUi, ray_title};
 pub use worker::{PASSES, Pass, RenderWorker};

@@ -62,6 +62,18 @@ impl Pick {
     }
 }
 
+/// A scene read away from the state, and how to apply it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedScene {
+    /// Where it was read from.
+    pub source: SceneSource,
+    /// Whether the live settings start again from the scene's (a new scene) or are kept
+    /// (a reload of the same one).
+    pub reset_settings: bool,
+    /// The scene, or why it could not be read.
+    pub result: Result<Scene, String>,
+}
+
 /// Everything the user can do.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
@@ -93,6 +105,10 @@ pub enum Command {
     LoadScene(SceneSource),
     /// Read the current scene's file again.
     ReloadScene,
+    /// A scene read elsewhere (the UI reads files on a thread of their own, so that a large
+    /// one never freezes the window): applied as [`Command::LoadScene`] or
+    /// [`Command::ReloadScene`] would apply what they read.
+    SceneLoaded(Box<LoadedScene>),
     /// Recursion depth limit.
     SetMaxDepth(u32),
     /// Render size.
@@ -306,6 +322,10 @@ impl AppState {
             Command::SetPlane(p) => self.plane = p,
             Command::LoadScene(source) => self.load(source, true),
             Command::ReloadScene => self.load(self.source.clone(), false),
+            Command::SceneLoaded(loaded) => {
+                let LoadedScene { source, reset_settings, result } = *loaded;
+                self.loaded_from(source, reset_settings, result);
+            }
             Command::SetMaxDepth(d) => {
                 // The same limit as scene files and the command line; the slider clamps to it.
                 self.settings.max_depth = crate::limits::max_depth(d).unwrap_or(crate::limits::MAX_DEPTH);
@@ -506,7 +526,13 @@ impl AppState {
 
     /// Loads `source`; on failure keeps the current scene and shows the error.
     fn load(&mut self, source: SceneSource, reset_settings: bool) {
-        match source.load() {
+        let result = source.load();
+        self.loaded_from(source, reset_settings, result);
+    }
+
+    /// Shows the scene read from `source`; on failure keeps the current one and shows why.
+    fn loaded_from(&mut self, source: SceneSource, reset_settings: bool, result: Result<Scene, String>) {
+        match result {
             Ok(scene) => {
                 let same_lights = scene.lights.len() == self.loaded.lights.len();
                 self.source = source;
@@ -565,7 +591,13 @@ impl AppState {
                     }
                 }
             }
-            Some(_) => self.pick = None,
+            // The pixel is outside the new image: nothing is picked, so nothing is stepped.
+            Some(_) => {
+                self.pick = None;
+                self.step = 0;
+                self.selected = None;
+                self.playing = false;
+            }
             None => {}
         }
     }

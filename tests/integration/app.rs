@@ -105,6 +105,7 @@ fn live_settings_retrace_the_picked_pixel() {
     assert!(!kinds(&s).contains(&RayKind::Shadow), "no shadow rays to a light that is off");
     s.apply(Command::SetImageSize(100, 80));
     assert!(s.pick.is_none(), "pixel (320, 240) is outside a 100x80 image");
+    assert_eq!((s.step, s.selected, s.playing), (0, None, false), "the steps of a pick that is gone");
     assert_eq!((s.scene.camera.width, s.scene.camera.height), (100, 80));
 }
 
@@ -144,6 +145,42 @@ fn switching_a_light_off_rebuilds_the_light_buffers_for_the_lights_left() {
     fresh.rebuild_acceleration();
     assert_eq!(s.scene.light_buffers, fresh.light_buffers, "one buffer, for the light still on");
     assert!(s.scene.light_buffers[0].is_some());
+}
+
+#[test]
+fn changing_a_setting_shares_the_scenes_objects_and_structures_instead_of_copying_them() {
+    use std::sync::Arc;
+    // The bunny: 5000 triangles, the wide structure, a camera buffer and two light buffers,
+    // none of which a change of depth, samples or lights needs to copy or rebuild.
+    let mut s = AppState::new(SceneSource::File(scene_path("bunny")));
+    let shared = |s: &AppState| {
+        let (a, b) = (&s.loaded, &s.scene);
+        let camera = match (&a.camera_buffer, &b.camera_buffer) {
+            (Some(x), Some(y)) => Arc::ptr_eq(x, y),
+            _ => false,
+        };
+        (Arc::ptr_eq(&a.objects, &b.objects), Arc::ptr_eq(&a.acceleration, &b.acceleration), camera)
+    };
+    assert_eq!(shared(&s), (true, true, true), "the scene on screen is the loaded one");
+    s.apply(Command::SetMaxDepth(2));
+    s.apply(Command::SetSamples(4));
+    s.apply(Command::SetLight(0, false));
+    assert_eq!(shared(&s), (true, true, true));
+    let light = |sc: &rayscope::Scene, i: usize| sc.light_buffers[i].clone().expect("a point light's buffer");
+    assert!(Arc::ptr_eq(&light(&s.scene, 0), &light(&s.loaded, 1)), "light 1's buffer, not rebuilt");
+    // Another structure is built anew; the objects are still the loaded ones.
+    s.apply(Command::SetAccel(rayscope::accel::AccelKind::Grid));
+    assert!(shared(&s).0);
+    assert!(!Arc::ptr_eq(&s.loaded.acceleration, &s.scene.acceleration));
+    // A new shape of image needs a new camera buffer, and only that.
+    s.apply(Command::SetAccel(rayscope::accel::AccelKind::Auto));
+    s.apply(Command::SetImageSize(300, 300));
+    assert_eq!(shared(&s), (true, true, false));
+    // A copy that changes its objects (a study's scaled scene) leaves the original as it was.
+    let before = s.loaded.clone();
+    let scaled = rayscope::study::stability::scaled(&s.loaded, 2.0);
+    assert!(!Arc::ptr_eq(&scaled.objects, &s.loaded.objects));
+    assert_eq!(s.loaded, before);
 }
 
 #[test]
@@ -352,6 +389,34 @@ fn the_export_menu_stays_open_to_type_its_folder() {
     h.run();
     assert_eq!(h.state().export_dir, "./out");
     assert!(h.query_by_label("Save render (PNG)").is_some());
+}
+
+#[test]
+fn saving_the_render_writes_the_scene_as_it_is_now() {
+    let dir = std::env::temp_dir().join(format!("rayscope-app-{}-export-render", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let saved = dir.join("mirror-glass-render.png");
+    let mut h = harness();
+    h.run();
+    wait_for_render(&mut h);
+    h.state_mut().export_dir = dir.to_str().unwrap().to_owned();
+    let save = |h: &mut Harness<'static, RayscopeUi>| {
+        let _ = std::fs::remove_file(&saved);
+        h.get_by_label("Export").click();
+        h.run();
+        h.get_by_label("Save render (PNG)").click();
+        h.run();
+        let png = tiny_skia::Pixmap::load_png(&saved).expect("the render was saved");
+        let expected = rayscope::render(&h.state().state.scene).to_pixmap().unwrap();
+        assert_eq!(png.data(), expected.data(), "the PNG is not the scene's render");
+    };
+    // The finished render on screen is what is saved.
+    save(&mut h);
+    // Straight after a change, before the new render is whole: the scene as changed, not
+    // the image still on screen.
+    h.state_mut().dispatch(Command::SetMaxDepth(1));
+    assert!(!h.state().render_complete());
+    save(&mut h);
 }
 
 #[test]

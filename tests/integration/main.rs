@@ -4,6 +4,8 @@ mod accel;
 mod adaptive;
 #[cfg(feature = "app")]
 mod app;
+#[cfg(feature = "app")]
+mod app_loading;
 #[cfg(feature = "cli")]
 mod cli;
 #[cfg(feature = "cli")]

@@ -13,6 +13,7 @@ mod timeline;
 mod toolbar;
 mod tree_view;
 
+use super::loader::{Finished, Loading, SceneLoader};
 use super::scenes::{SceneSource, shipped_scenes};
 use super::state::{AppState, Command};
 use super::study::StudyCommand;
@@ -57,6 +58,10 @@ pub struct RayscopeUi {
     pub open_path: String,
     /// Folder exports are written to.
     pub export_dir: String,
+    /// How long a load of a scene may hold the window before it goes on in the background
+    /// (the toolbar then shows it, and the last scene stays live). Small scenes load within
+    /// it, so choosing one swaps the scene at once, without a frame of the old one.
+    pub load_wait: std::time::Duration,
     /// The lessons offered in the lesson picker: file and title.
     pub lessons: Vec<(PathBuf, String)>,
     /// Whether the window was last asked to be full screen.
@@ -74,6 +79,9 @@ pub struct RayscopeUi {
     worker: RenderWorker,
     requested: Option<u64>,
     watch: Option<FileWatch>,
+    loader: SceneLoader,
+    /// Whether the load in progress was started by a change of the file on disk.
+    load_from_watch: bool,
     repaint: Arc<Mutex<Option<egui::Context>>>,
     last_frame: Option<Instant>,
 }
@@ -98,6 +106,7 @@ impl RayscopeUi {
             status: None,
             open_path: String::new(),
             export_dir: ".".into(),
+            load_wait: std::time::Duration::from_millis(200),
             lessons: scenes_dir.parent().map(|root| lessons_of(&root.join("lessons"))).unwrap_or_default(),
             fullscreen: false,
             was_presenting: false,
@@ -109,6 +118,8 @@ impl RayscopeUi {
             worker: RenderWorker::start(wake),
             requested: None,
             watch: None,
+            loader: SceneLoader::default(),
+            load_from_watch: false,
             repaint,
             last_frame: None,
             state,
@@ -118,24 +129,93 @@ impl RayscopeUi {
     }
 
     /// Applies a command, then what follows from it outside the state (file watching).
+    /// Loads and reloads read the file on a thread of their own ([`RayscopeUi::load_wait`]);
+    /// the scene they read arrives as [`Command::SceneLoaded`].
     pub fn dispatch(&mut self, command: Command) {
-        let reload = if let Command::LoadScene(source) = &command {
-            // The bar's note was about the scene before; a path typed for another scene
-            // than the one now chosen would read as the scene shown.
-            self.status = None;
-            if source.path() != Some(Path::new(self.open_path.trim())) {
-                self.open_path.clear();
+        match command {
+            Command::LoadScene(source) => {
+                // The bar's note was about the scene before; a path typed for another scene
+                // than the one now chosen would read as the scene shown.
+                self.status = None;
+                if source.path() != Some(Path::new(self.open_path.trim())) {
+                    self.open_path.clear();
+                }
+                self.start_load(source, true, false);
+                return;
             }
-            true
-        } else {
-            false
-        };
+            Command::ReloadScene => {
+                self.reload(false);
+                return;
+            }
+            _ => {}
+        }
         if matches!(command, Command::PickPixel(..)) && self.status.as_deref() == Some(PICK_FIRST) {
             self.status = None;
         }
+        let loaded = matches!(command, Command::SceneLoaded(_));
+        let source = self.state.source.clone();
         self.state.apply(command);
-        if reload {
+        if loaded {
             self.rewatch();
+        } else if self.state.source != source {
+            // A lesson's step loaded its own scene: newer than any load still going on.
+            self.loader.cancel();
+        }
+    }
+
+    /// Reads the current scene again, or, while another is being read, that one (it is
+    /// the scene the user asked for last).
+    fn reload(&mut self, from_watch: bool) {
+        let (source, reset) = match self.loader.pending() {
+            Some((source, reset)) => (source.clone(), reset),
+            None => (self.state.source.clone(), false),
+        };
+        self.start_load(source, reset, from_watch);
+    }
+
+    /// Starts reading `source` and waits up to [`RayscopeUi::load_wait`] for it.
+    fn start_load(&mut self, source: SceneSource, reset_settings: bool, from_watch: bool) {
+        let repaint = self.repaint.clone();
+        self.loader.start(source, reset_settings, move || {
+            if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
+                ctx.request_repaint();
+            }
+        });
+        self.load_from_watch = from_watch;
+        if !self.load_wait.is_zero()
+            && let Some(done) = self.loader.wait(self.load_wait)
+        {
+            self.finish_load(done);
+        }
+    }
+
+    /// Shows a scene that has been read, with a note in the bar when it was a reload of a
+    /// changed file or took long enough to be waited for.
+    fn finish_load(&mut self, done: Finished) {
+        let Finished { scene, took } = done;
+        let label = scene.source.label();
+        let ok = scene.result.is_ok();
+        self.dispatch(Command::SceneLoaded(Box::new(scene)));
+        if self.load_from_watch {
+            self.status = Some(if ok {
+                format!("reloaded {label}")
+            } else {
+                "the scene file changed but has errors: keeping the last good scene".into()
+            });
+        } else if ok && took >= std::time::Duration::from_secs(1) {
+            self.status = Some(format!("loaded {label} in {:.1} s", took.as_secs_f64()));
+        }
+    }
+
+    /// The scene being read in the background, if any.
+    pub fn loading(&self) -> Option<Loading> {
+        self.loader.loading()
+    }
+
+    /// Stops waiting for the scene being read (the scene on screen stays).
+    pub fn cancel_load(&mut self) {
+        if self.loader.cancel() {
+            self.status = Some("stopped loading: the scene on screen stays".into());
         }
     }
 
@@ -359,12 +439,18 @@ impl RayscopeUi {
             // The study thread does not wake the UI: the progress bar is polled.
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
+        if let Some(done) = self.loader.poll() {
+            self.finish_load(done);
+        }
         if self.watch.as_ref().is_some_and(FileWatch::changed) {
-            self.dispatch(Command::ReloadScene);
-            self.status = Some(match &self.state.error {
-                Some(_) => "the scene file changed but has errors: keeping the last good scene".into(),
-                None => format!("reloaded {}", self.state.source.label()),
-            });
+            // A change to the scene on screen matters unless another one is on its way.
+            if self.loader.pending().is_none_or(|(source, _)| *source == self.state.source) {
+                self.reload(true);
+            }
+        }
+        if self.loader.loading().is_some() {
+            // The loading thread wakes the UI when done; this keeps the bar's clock going.
+            ctx.request_repaint_after(std::time::Duration::from_millis(250));
         }
         let now = Instant::now();
         if let Some(last) = self.last_frame.replace(now) {
@@ -443,9 +529,14 @@ impl RayscopeUi {
     /// Saves the full-resolution render as a PNG in the export folder.
     fn export_render(&mut self) {
         let path = PathBuf::from(&self.export_dir).join(format!("{}-render.png", self.state.scene.name));
-        let rendered =
-            crate::render::try_render_with(&self.state.scene, || crate::tracer::NoObserver, &|| {});
-        self.status = Some(match rendered.and_then(|r| r.image.save_png(&path)) {
+        // The render on screen once it is whole (the same image: one code path renders
+        // both); before that, rendered here, in full.
+        let saved = match self.render.full_image(self.state.scene_version) {
+            Some(image) => image.save_png(&path),
+            None => crate::render::try_render_with(&self.state.scene, || crate::tracer::NoObserver, &|| {})
+                .and_then(|r| r.image.save_png(&path)),
+        };
+        self.status = Some(match saved {
             Ok(()) => format!("saved {}", crate::limits::shown_path(&path)),
             Err(e) => e.to_string(),
         });

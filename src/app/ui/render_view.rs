@@ -99,6 +99,11 @@ impl RenderView {
         self.version == Some(version) && self.divisor == 1
     }
 
+    /// The full-resolution render of scene version `version`, once its last pass is in.
+    pub(super) fn full_image(&self, version: u64) -> Option<&Image> {
+        self.image.as_ref().filter(|_| self.is_complete(version))
+    }
+
     fn view_uv(&self) -> Rect {
         let half = Vec2::splat(0.5 / self.zoom);
         Rect::from_min_max((self.center - half).to_pos2(), (self.center + half).to_pos2())

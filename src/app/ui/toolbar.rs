@@ -21,6 +21,19 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
                 app.dispatch(Command::LoadScene(source));
             }
         });
+        if let Some(loading) = app.loading() {
+            group(ui, |ui| {
+                ui.add(egui::Spinner::new());
+                ui.label(format!(
+                    "loading {}… {:.1} s",
+                    loading.source.label(),
+                    loading.elapsed.as_secs_f64()
+                ));
+                if ui.button("Cancel").on_hover_text("Keep the scene on screen").clicked() {
+                    app.cancel_load();
+                }
+            });
+        }
         group(ui, |ui| open_file(app, ui));
         group(ui, |ui| {
             if ui.button("Reload").clicked() {
