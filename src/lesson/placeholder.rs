@@ -87,8 +87,7 @@ pub fn fill(text: &str, source: &Source<'_>) -> Result<String, Vec<String>> {
 /// How narration names an object: its name, or its type and index (`sphere #2`).
 fn object_name(scene: &Scene, index: usize) -> String {
     match scene.objects.get(index) {
-        Some(crate::scene::Object { name: Some(n), .. }) => n.clone(),
-        Some(o) => format!("{} #{index}", o.shape.type_name()),
+        Some(o) => o.name.to_owned_name().unwrap_or_else(|| format!("{} #{index}", o.shape.type_name())),
         None => format!("object #{index}"),
     }
 }

@@ -116,7 +116,7 @@ impl<'a> Recorder<'a> {
     }
 
     fn object(&self, index: usize) -> ObjectRef {
-        ObjectRef { index, name: self.scene.objects.get(index).and_then(|o| o.name.clone()) }
+        ObjectRef { index, name: self.scene.objects.get(index).and_then(|o| o.name.to_owned_name()) }
     }
 
     /// The innermost open ray, if it is recorded.

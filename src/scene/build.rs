@@ -210,7 +210,7 @@ fn objects(
         if o.kind == ShapeKind::Mesh {
             meshes.add(ck, o, &p, base, material, &mut objects);
         } else if let Some(shape) = shape(ck, o, &p) {
-            let object = Object { name: o.name.clone(), shape, material };
+            let object = Object { name: o.name.clone().into(), shape, material };
             if let Err(e) = crate::memory::push(&mut objects, object, crate::memory::Needed::Objects) {
                 ck.error(&p, e.to_string());
             }
@@ -313,7 +313,7 @@ impl Meshes {
                 first: None,
             });
         }
-        let name = o.name.as_deref().unwrap_or("mesh");
+        let name: std::sync::Arc<str> = o.name.as_deref().unwrap_or("mesh").into();
         if let Err(e) =
             crate::memory::reserve_exact(objects, mesh.triangles.len(), crate::memory::Needed::Objects)
         {
@@ -323,7 +323,10 @@ impl Meshes {
             );
         }
         objects.extend(mesh.triangles.into_iter().map(|(i, triangle)| Object {
-            name: Some(format!("{name}[{i}]")),
+            name: super::ObjectName::InMesh {
+                mesh: name.clone(),
+                index: u32::try_from(i).unwrap_or(u32::MAX),
+            },
             shape: Shape::Triangle(triangle),
             material,
         }));

@@ -59,11 +59,68 @@ pub fn scene_files(dir: &Path) -> Vec<std::path::PathBuf> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
     /// Name shown by the debugger.
-    pub name: Option<String>,
+    pub name: ObjectName,
     /// Geometry.
     pub shape: Shape,
     /// Index into [`Scene::materials`].
     pub material: usize,
+}
+
+/// What the debugger calls an object: the name its entry gives it, or, for a triangle of a
+/// mesh, the mesh's name and the triangle's number in it (`bunny[12]`), shared with the
+/// mesh's other triangles rather than spelled out for each of a million.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum ObjectName {
+    /// No name.
+    #[default]
+    Unnamed,
+    /// The entry's `name`.
+    Own(String),
+    /// Triangle `index` of the mesh called `mesh`.
+    InMesh {
+        /// The mesh's name (`mesh` when its entry has none).
+        mesh: Arc<str>,
+        /// The triangle's number among the mesh's triangles (as the OBJ file lists them).
+        index: u32,
+    },
+}
+
+impl ObjectName {
+    /// The name as the debugger shows it, if there is one.
+    #[must_use]
+    pub fn get(&self) -> Option<std::borrow::Cow<'_, str>> {
+        match self {
+            ObjectName::Unnamed => None,
+            ObjectName::Own(name) => Some(std::borrow::Cow::Borrowed(name)),
+            ObjectName::InMesh { mesh, index } => Some(std::borrow::Cow::Owned(format!("{mesh}[{index}]"))),
+        }
+    }
+
+    /// The name as an owned string, if there is one (as ray trees record it).
+    #[must_use]
+    pub fn to_owned_name(&self) -> Option<String> {
+        self.get().map(std::borrow::Cow::into_owned)
+    }
+
+    /// Whether the object is called `name` (without building the name).
+    #[must_use]
+    pub fn is(&self, name: &str) -> bool {
+        match self {
+            ObjectName::Unnamed => false,
+            ObjectName::Own(own) => own == name,
+            ObjectName::InMesh { mesh, index } => name
+                .strip_prefix(&**mesh)
+                .and_then(|rest| rest.strip_prefix('['))
+                .and_then(|rest| rest.strip_suffix(']'))
+                .is_some_and(|number| number == index.to_string()),
+        }
+    }
+}
+
+impl From<Option<String>> for ObjectName {
+    fn from(name: Option<String>) -> ObjectName {
+        name.map_or(ObjectName::Unnamed, ObjectName::Own)
+    }
 }
 
 /// When the recursion stops, and how pixels are sampled.
@@ -608,8 +665,10 @@ impl Scene {
     #[must_use]
     pub fn object_label(&self, index: usize) -> String {
         match self.objects.get(index) {
-            Some(Object { name: Some(n), .. }) => format!("'{n}'"),
-            Some(o) => format!("{} #{index}", o.shape.type_name()),
+            Some(o) => match o.name.get() {
+                Some(n) => format!("'{n}'"),
+                None => format!("{} #{index}", o.shape.type_name()),
+            },
             None => format!("object #{index}"),
         }
     }

@@ -5,6 +5,7 @@
 use super::common::scene_path;
 use glam::DVec3;
 use rayscope::geometry::Shape;
+use rayscope::scene::ObjectName;
 use rayscope::{Scene, SceneError, render, trace_pixel};
 use std::path::{Path, PathBuf};
 
@@ -106,8 +107,18 @@ fn a_quad_loads_into_two_triangles_at_the_transformed_vertices() {
     let scene = load(&path);
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     // The floor, the two triangles in the mesh's place, then the sphere.
-    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
+    let names: Vec<_> = scene.objects.iter().map(|o| o.name.to_owned_name().unwrap()).collect();
     assert_eq!(names, ["floor", "quad[0]", "quad[1]", "after"]);
+    // A triangle's name is its mesh's, shared, with its number: matched without being built.
+    let quad1 = &scene.objects[2].name;
+    assert!(quad1.is("quad[1]") && !quad1.is("quad[01]") && !quad1.is("quad[1") && !quad1.is("quad"));
+    assert!(scene.objects[0].name.is("floor") && !scene.objects[0].name.is("floor[0]"));
+    match (&scene.objects[1].name, quad1) {
+        (ObjectName::InMesh { mesh: a, .. }, ObjectName::InMesh { mesh: b, .. }) => {
+            assert!(std::sync::Arc::ptr_eq(a, b), "each triangle holds its own copy of the mesh's name");
+        }
+        other => panic!("{other:?}"),
+    }
     // By hand: scale (x, y, z) -> (2x, 3y, z); a quarter turn about z (x, y) -> (-y, x); + (10, 0, 0).
     // v1 (0, 0, 0) -> (0, 0, 0) -> (0, 0, 0) -> (10, 0, 0)
     // v2 (1, 0, 0) -> (2, 0, 0) -> (0, 2, 0) -> (10, 2, 0)
@@ -180,7 +191,7 @@ fn one_obj_file_placed_twice_gives_each_entry_its_own_transform() {
            { "type": "mesh", "name": "b", "file": "model.obj", "scale": [2, 2, 2] }"#,
     );
     let scene = load(&path);
-    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
+    let names: Vec<_> = scene.objects.iter().map(|o| o.name.to_owned_name().unwrap()).collect();
     assert_eq!(names, ["a[0]", "a[1]", "b[0]", "b[1]"]);
     let (v1, v2, v3) = (DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0));
     let shift = DVec3::new(10.0, 0.0, 0.0);
@@ -196,7 +207,11 @@ fn a_cube_loads_into_twelve_outward_facing_triangles_and_unused_lines_are_ignore
     let scene = load(&path);
     assert_eq!(scene.objects.len(), 12);
     for (i, o) in scene.objects.iter().enumerate() {
-        assert_eq!(o.name.as_deref(), Some(format!("mesh[{i}]").as_str()), "unnamed meshes are `mesh[i]`");
+        assert_eq!(
+            o.name.to_owned_name().as_deref(),
+            Some(format!("mesh[{i}]").as_str()),
+            "unnamed meshes are `mesh[i]`"
+        );
         let Shape::Triangle(t) = &o.shape else { panic!("not a triangle") };
         let centroid = (t.vertices[0] + t.vertices[1] + t.vertices[2]) / 3.0;
         let outward = centroid - DVec3::new(0.5, 0.5, -2.5);
@@ -337,7 +352,7 @@ fn degenerate_faces_are_left_out_with_one_warning_per_mesh() {
         "degenerate",
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 3 3 1\nf 2 3 1\n",
     );
-    let names: Vec<_> = scene.objects.iter().map(|o| o.name.as_deref().unwrap()).collect();
+    let names: Vec<_> = scene.objects.iter().map(|o| o.name.to_owned_name().unwrap()).collect();
     assert_eq!(names, ["m[0]", "m[3]"], "the triangles keep their numbers in the file");
     let w = the_mesh_warning(&scene);
     assert!(
@@ -709,7 +724,7 @@ fn the_bunny_scene_loads_and_its_pixels_hit_the_bunny() {
     let scene = Scene::from_json_file(scene_path("bunny")).unwrap();
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     let bunny: Vec<_> =
-        scene.objects.iter().filter(|o| o.name.as_deref().is_some_and(|n| n.starts_with("bunny["))).collect();
+        scene.objects.iter().filter(|o| o.name.get().is_some_and(|n| n.starts_with("bunny["))).collect();
     // The npm package `bunny` 1.0.1 has 3674 triangles, none degenerate.
     assert_eq!(bunny.len(), 3674);
     assert!(bunny.iter().all(|o| matches!(o.shape, Shape::Triangle(_))));

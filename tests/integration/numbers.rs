@@ -479,8 +479,7 @@ fn where_two_transparent_spheres_overlap_the_higher_priority_is_the_medium() {
 #[test]
 fn the_shipped_water_in_glass_scene_refracts_between_the_media_it_shows() {
     let scene = super::common::shipped("water-in-glass", 64, 48);
-    let water =
-        scene.objects.iter().position(|o| o.name.as_deref() == Some("water")).expect("an object named water");
+    let water = scene.objects.iter().position(|o| o.name.is("water")).expect("an object named water");
     let mut glass_to_water = 0;
     for y in 0..48 {
         for x in 0..64 {
