@@ -86,7 +86,8 @@ pub fn run(start: Start, scenes_dir: &std::path::Path) -> Result<(), AppError> {
         "rayscope",
         options,
         Box::new(move |cc| {
-            let mut ui = RayscopeUi::new(start.source, &scenes_dir, Some(cc.egui_ctx.clone()));
+            // A large scene is read while the window is already up.
+            let mut ui = RayscopeUi::opening(start.source, &scenes_dir, Some(cc.egui_ctx.clone()));
             if let Some(lesson) = start.lesson {
                 ui.dispatch(Command::OpenLesson(lesson));
                 ui.dispatch(Command::SetPresenting(start.present));

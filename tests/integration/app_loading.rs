@@ -150,3 +150,35 @@ fn a_small_scene_loads_at_once_with_the_default_wait() {
     ui.dispatch(Command::ReloadScene);
     assert_eq!((ui.state.scene.name.as_str(), ui.loading()), ("shadows", None));
 }
+
+#[test]
+fn the_window_opens_on_a_scene_as_new_does_when_it_reads_at_once() {
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let source = SceneSource::File(scene_path("shadows"));
+    let opened = RayscopeUi::opening(source.clone(), &scenes, None);
+    let made = RayscopeUi::new(source.clone(), &scenes, None);
+    assert_eq!(opened.loading(), None);
+    assert_eq!(opened.state.source, source);
+    assert_eq!(opened.state.scene, made.state.scene);
+    assert_eq!(opened.state.settings, made.state.settings);
+    // A file that cannot be read: the built-in scene with the error, as `new` gives.
+    let missing = SceneSource::File(PathBuf::from("/nonexistent/scene.json"));
+    let opened = RayscopeUi::opening(missing.clone(), &scenes, None);
+    let made = RayscopeUi::new(missing, &scenes, None);
+    assert_eq!(opened.state.source, SceneSource::Builtin);
+    assert_eq!(opened.state.scene, made.state.scene);
+    assert_eq!(opened.state.error, made.state.error);
+    assert!(opened.state.error.as_deref().unwrap_or("").contains("/nonexistent/scene.json"));
+}
+
+#[test]
+fn a_large_scene_given_at_start_arrives_after_the_window_is_up() {
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let large = large_scene();
+    let ui = RayscopeUi::opening(large.clone(), &scenes, None);
+    let mut h = harness(ui);
+    wait_for_load(&mut h);
+    assert_eq!(h.state().state.source, large);
+    assert_eq!(h.state().state.scene.name, "large");
+    assert_eq!(h.state().state.error, None);
+}

@@ -128,6 +128,19 @@ impl RayscopeUi {
         ui
     }
 
+    /// The UI opening on `source` read in the background, as the desktop app starts: a
+    /// scene that reads within [`RayscopeUi::load_wait`] is there before the first frame,
+    /// as with [`RayscopeUi::new`]; a slower one (a large mesh) arrives while the window
+    /// already shows the built-in scene and the bar says what is loading. A scene that
+    /// cannot be read leaves the built-in one with its error shown, as `new` does.
+    pub fn opening(source: SceneSource, scenes_dir: &Path, ctx: Option<egui::Context>) -> RayscopeUi {
+        let mut ui = RayscopeUi::new(SceneSource::Builtin, scenes_dir, ctx);
+        if source != SceneSource::Builtin {
+            ui.dispatch(Command::LoadScene(source));
+        }
+        ui
+    }
+
     /// Applies a command, then what follows from it outside the state (file watching).
     /// Loads and reloads read the file on a thread of their own ([`RayscopeUi::load_wait`]);
     /// the scene they read arrives as [`Command::SceneLoaded`].
