@@ -469,6 +469,33 @@ mod tests {
     }
 
     #[test]
+    fn temporary_files_that_ended_runs_left_are_removed_and_others_kept() {
+        let dir = temp_dir("stale");
+        // Left by runs that no longer exist (process numbers above any system's limit).
+        let stale = [".out.png.rayscope-4294967295-3.tmp", ".study.csv.rayscope-4294967294-0.tmp"];
+        // Not rayscope's, or a run that still exists (process 1 always does), or this one.
+        let own = format!(".out.png.rayscope-{}-999.tmp", std::process::id());
+        let kept =
+            [".out.png.rayscope-1-0.tmp", ".notes.tmp", "out.png.rayscope-4294967295-1.tmp", own.as_str()];
+        let an_hour_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
+        for name in stale.iter().chain(&kept) {
+            std::fs::File::create(dir.join(name)).unwrap().set_modified(an_hour_ago).unwrap();
+        }
+        // One of a run that no longer exists, but written a moment ago: perhaps by a run in
+        // another container, whose processes this one cannot see.
+        let recent = ".out.png.rayscope-4294967293-0.tmp";
+        std::fs::write(dir.join(recent), b"x").unwrap();
+        write_file(&dir.join("out.png"), |w: &mut dyn Write| w.write_all(b"png")).unwrap();
+        for name in stale {
+            assert!(!dir.join(name).exists(), "{name} was left");
+        }
+        for name in kept.iter().chain(&[recent]) {
+            assert!(dir.join(name).exists(), "{name} was removed");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn a_failed_write_leaves_the_old_file_whole() {
         let dir = temp_dir("fail");
         let path = dir.join("out.png");

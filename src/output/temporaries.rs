@@ -20,6 +20,8 @@ pub(super) struct Temporaries {
     folders: Vec<PathBuf>,
     /// Set once [`remove_temporary_files`] has run: no new temporary file may be made.
     closed: bool,
+    /// Folders already cleared of temporary files that ended runs left ([`remove_stale`]).
+    swept: std::collections::HashSet<PathBuf>,
 }
 
 static TEMPORARIES: LazyLock<Mutex<Temporaries>> = LazyLock::new(Mutex::default);
@@ -119,6 +121,9 @@ pub(super) fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<
         return Err(interrupted());
     }
     let dir = folder_of(path);
+    if live.swept.insert(dir.to_path_buf()) {
+        remove_stale(dir);
+    }
     let name = path.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
     // A file name may be 255 bytes long; the temporary one adds about 30, so a long name is
     // cut (at a character boundary) rather than make a legal output name fail.
@@ -136,6 +141,43 @@ pub(super) fn create_temp_in(live: &mut Temporaries, path: &Path) -> io::Result<
         }
     }
 }
+
+/// Removes from `dir` the temporary files (`.NAME.rayscope-PID-N.tmp`) of runs of rayscope
+/// that no longer exist: a run the system ended at once (for want of memory, say) had no
+/// chance to remove its own. A file whose process still runs, or may (where the system does
+/// not list its processes in `/proc`, nothing is removed), is left, and so is one changed in
+/// the last [`STALE_AFTER`] (a run in another container sees other process numbers).
+fn remove_stale(dir: &Path) {
+    let procs = Path::new("/proc");
+    if !procs.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let ours = std::process::id().to_string();
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(tail) =
+            file.to_str().filter(|f| f.starts_with('.')).and_then(|f| f.rsplit_once(".rayscope-"))
+        else {
+            continue;
+        };
+        let Some((pid, n)) = tail.1.strip_suffix(".tmp").and_then(|t| t.split_once('-')) else { continue };
+        let numbers = pid.parse::<u32>().is_ok() && n.parse::<u64>().is_ok();
+        if !numbers || pid == ours || procs.join(pid).exists() {
+            continue;
+        }
+        let old = entry.metadata().is_ok_and(|m| {
+            m.is_file()
+                && m.modified().ok().and_then(|t| t.elapsed().ok()).is_some_and(|age| age >= STALE_AFTER)
+        });
+        if old {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// How long a temporary file of a run that no longer exists is left before it is removed.
+const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// How many bytes of an output's file name its temporary file's name keeps.
 const TEMP_NAME_KEEP: usize = 160;
