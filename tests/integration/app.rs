@@ -466,6 +466,33 @@ fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
 }
 
 #[test]
+fn a_mesh_file_changed_on_disk_reloads_its_scene() {
+    let scene = temp_scene(
+        "watch-mesh",
+        r#"{ "name": "meshed", "objects": [ { "type": "mesh", "name": "m", "file": "m.obj" } ] }"#,
+    );
+    let obj = scene.with_file_name("m.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let ui = RayscopeUi::new(SceneSource::File(scene), &scenes, None);
+    let mut h = Harness::builder()
+        .with_max_steps(16)
+        .with_size(egui::vec2(1200.0, 800.0))
+        .build_ui_state(|ui, s: &mut RayscopeUi| s.ui(ui), ui);
+    h.run();
+    assert_eq!(h.state().state.scene.objects.len(), 1);
+    // The mesh gains a triangle; the scene file itself is untouched.
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n").unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while h.state().state.scene.objects.len() != 2 && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    assert_eq!(h.state().state.scene.objects.len(), 2, "the edit of the mesh was not picked up");
+    assert!(h.state().status.as_deref().unwrap_or("").contains("reloaded"));
+}
+
+#[test]
 fn a_sample_of_a_sampled_pixel_can_be_chosen_and_stepped_through() {
     let mut s = AppState::new(SceneSource::File(scene_path("soft-shadows")));
     s.apply(Command::SetImageSize(96, 72));

@@ -232,21 +232,26 @@ impl RayscopeUi {
         }
     }
 
+    /// Watches the files of the scene on screen: its file and its inputs (meshes, an
+    /// environment map), so that saving any of them reloads it.
     fn rewatch(&mut self) {
-        let path = self.state.source.path().map(Path::to_owned);
-        if self.watch.as_ref().map(|w| w.path().to_owned())
-            == path.as_ref().and_then(|p| std::fs::canonicalize(p).ok())
-        {
+        let files: Vec<PathBuf> = match self.state.source.path() {
+            Some(path) => std::iter::once(path.to_owned()).chain(self.state.loaded.input_files()).collect(),
+            None => Vec::new(),
+        };
+        if self.watch.as_ref().map(|w| w.paths().to_vec()) == Some(FileWatch::key(&files)) {
             return;
         }
         let repaint = self.repaint.clone();
-        self.watch = path.and_then(|p| {
-            FileWatch::new(&p, move || {
+        self.watch = if files.is_empty() {
+            None
+        } else {
+            FileWatch::new(&files, move || {
                 if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
                     ctx.request_repaint();
                 }
             })
-        });
+        };
     }
 
     /// How many times the cross-section has been drawn (each redraw counts once).
