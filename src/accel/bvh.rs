@@ -49,6 +49,38 @@ struct Split {
     right: Extent,
 }
 
+/// The cheapest place to cut one axis's bins in two, by the surface-area heuristic.
+struct Cut {
+    /// Surface area times items, summed over the two sides.
+    cost: f64,
+    /// Bins on the left of the cut.
+    left_bins: usize,
+    /// The left side's box.
+    left: Aabb,
+    /// The right side's box.
+    right: Aabb,
+}
+
+/// The cheapest [`Cut`] of bins holding `counts` items in `boxes`, the first of equals from
+/// the left; `None` if every cut leaves a side empty.
+fn cheapest_cut(counts: &[usize; BINS], boxes: &[Aabb; BINS]) -> Option<Cut> {
+    let mut best: Option<Cut> = None;
+    for left_bins in 1..BINS {
+        let nl: usize = counts[..left_bins].iter().sum();
+        let nr: usize = counts[left_bins..].iter().sum();
+        if nl == 0 || nr == 0 {
+            continue;
+        }
+        let left = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+        let right = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+        let cost = left.area() * nl as f64 + right.area() * nr as f64;
+        if best.as_ref().is_none_or(|b| cost < b.cost) {
+            best = Some(Cut { cost, left_bins, left, right });
+        }
+    }
+    best
+}
+
 /// Partitions `items` (which hold `extent`) by the best binned surface-area-heuristic split
 /// over the three axes, or returns `None` if every centroid falls into one place or a leaf
 /// is cheaper. `scratch` holds the smaller side while the other is moved into place; it
@@ -75,19 +107,10 @@ fn sah_split(items: &mut [(u32, Aabb)], extent: &Extent, scratch: &mut Vec<(u32,
     // (cost, axis, bins on the left, the two sides' boxes)
     let mut best: Option<(f64, usize, usize, Aabb, Aabb)> = None;
     for axis in (0..3).filter(|a| open[*a]) {
-        let (counts, boxes) = (&counts[axis], &boxes[axis]);
-        for left_bins in 1..BINS {
-            let nl: usize = counts[..left_bins].iter().sum();
-            let nr: usize = counts[left_bins..].iter().sum();
-            if nl == 0 || nr == 0 {
-                continue;
-            }
-            let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-            let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-            let cost = bl.area() * nl as f64 + br.area() * nr as f64;
-            if best.as_ref().is_none_or(|b| cost < b.0) {
-                best = Some((cost, axis, left_bins, bl, br));
-            }
+        if let Some(cut) = cheapest_cut(&counts[axis], &boxes[axis])
+            && best.as_ref().is_none_or(|b| cut.cost < b.0)
+        {
+            best = Some((cut.cost, axis, cut.left_bins, cut.left, cut.right));
         }
     }
     let (cost, axis, left_bins, bl, br) = best?;
@@ -408,18 +431,12 @@ mod tests {
                     counts[k] += 1;
                     boxes[k] = boxes[k].union(b);
                 }
-                for left_bins in 1..BINS {
-                    let nl: usize = counts[..left_bins].iter().sum();
-                    let nr: usize = counts[left_bins..].iter().sum();
-                    if nl == 0 || nr == 0 {
-                        continue;
-                    }
-                    let bl = boxes[..left_bins].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-                    let br = boxes[left_bins..].iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-                    let cost = bl.area() * nl as f64 + br.area() * nr as f64;
-                    if best.is_none_or(|(c, _, _)| cost < c) {
-                        best = Some((cost, axis, left_bins));
-                    }
+                // The cut itself is shared: the one-pass build changed how items are binned
+                // and moved, which is what this reference checks.
+                if let Some(cut) = cheapest_cut(&counts, &boxes)
+                    && best.is_none_or(|(c, _, _)| cut.cost < c)
+                {
+                    best = Some((cut.cost, axis, cut.left_bins));
                 }
             }
             let sah = best.filter(|(cost, ..)| {
