@@ -38,6 +38,29 @@ fn two_grids(dir: &Path) -> PathBuf {
     scene
 }
 
+/// Whether `prlimit` is here to set an address-space limit (the tests below need it).
+fn have_prlimit() -> bool {
+    Command::new("prlimit").arg("--version").output().is_ok()
+}
+
+/// rayscope run with `args` under an address-space limit of `megabytes`; `None` where the
+/// limit is too small for the system to start the program at all. Either way, never an
+/// abort or a panic.
+fn under_limit(megabytes: u64, args: &[&str]) -> Option<std::process::Output> {
+    let o = Command::new("prlimit")
+        .arg(format!("--as={}", megabytes * 1_000_000))
+        .arg("--")
+        .arg(env!("CARGO_BIN_EXE_rayscope"))
+        .args(args)
+        .output()
+        .unwrap();
+    if text(&o).contains("error while loading shared libraries") {
+        return None;
+    }
+    assert_clean(&o, &format!("{} under {megabytes} MB", args.join(" ")));
+    Some(o)
+}
+
 /// Under address-space limits from too little to start up to enough, `check`, `render`
 /// (with its own structure and with `--accel grid`) and `trace` each either succeed or
 /// fail with exit 1 and a message that says memory ran out; never an abort; and with
@@ -46,8 +69,8 @@ fn two_grids(dir: &Path) -> PathBuf {
 /// abort here (`memory allocation of N bytes failed`, exit 134).
 #[test]
 fn a_scene_too_large_for_memory_is_an_error_not_an_abort() {
-    if Command::new("prlimit").arg("--version").output().is_err() {
-        return; // no prlimit on this machine
+    if !have_prlimit() {
+        return;
     }
     let dir = temp_dir("memory");
     let scene = two_grids(&dir);
@@ -68,19 +91,9 @@ fn a_scene_too_large_for_memory_is_an_error_not_an_abort() {
     let (mut refused, mut passed) = (0, 0);
     for megabytes in (30..=160).step_by(10) {
         for args in runs {
-            let o = Command::new("prlimit")
-                .arg(format!("--as={}", megabytes * 1_000_000))
-                .arg("--")
-                .arg(env!("CARGO_BIN_EXE_rayscope"))
-                .args(args)
-                .output()
-                .unwrap();
+            let Some(o) = under_limit(megabytes, args) else { continue };
             let what = format!("{} under {megabytes} MB", args.join(" "));
             let t = text(&o);
-            if t.contains("error while loading shared libraries") {
-                continue; // too little for the system to start the program at all
-            }
-            assert_clean(&o, &what);
             if o.status.success() {
                 passed += 1;
                 continue;
@@ -132,8 +145,8 @@ fn sky_map(dir: &Path) -> PathBuf {
 /// 110 MB here: `memory allocation of 25165824 bytes failed`.)
 #[test]
 fn an_environment_map_too_large_for_memory_is_an_error_not_an_abort() {
-    if Command::new("prlimit").arg("--version").output().is_err() {
-        return; // no prlimit on this machine
+    if !have_prlimit() {
+        return;
     }
     let dir = temp_dir("memory-map");
     let scene = sky_map(&dir);
@@ -145,17 +158,9 @@ fn an_environment_map_too_large_for_memory_is_an_error_not_an_abort() {
     );
     let (mut refused, mut passed) = (0, 0);
     for megabytes in (30..=200).step_by(10) {
-        let o = Command::new("prlimit")
-            .arg(format!("--as={}", megabytes * 1_000_000))
-            .args(["--", env!("CARGO_BIN_EXE_rayscope"), "check", scene])
-            .output()
-            .unwrap();
+        let Some(o) = under_limit(megabytes, &["check", scene]) else { continue };
         let t = text(&o);
-        if t.contains("error while loading shared libraries") {
-            continue;
-        }
         let what = format!("check under {megabytes} MB");
-        assert_clean(&o, &what);
         if o.status.success() {
             passed += 1;
         } else {
@@ -173,25 +178,18 @@ fn an_environment_map_too_large_for_memory_is_an_error_not_an_abort() {
 /// each frame is tried first; a frame that does not fit is an error naming the GIF.
 #[test]
 fn a_gif_too_large_for_memory_is_an_error_not_a_panic() {
-    if Command::new("prlimit").arg("--version").output().is_err() {
-        return; // no prlimit on this machine
+    if !have_prlimit() {
+        return;
     }
     let dir = temp_dir("memory-gif");
     let gif = dir.join("steps.gif");
+    let (scene, gif_path) = (shadows(), gif.to_str().unwrap().to_owned());
+    let args = ["diagram", &scene, "--pixel", "10,10", "--all-steps", "--gif", "-o", &gif_path];
     let (mut refused, mut passed) = (0, 0);
     for megabytes in (40..=100).step_by(10) {
-        let o = Command::new("prlimit")
-            .arg(format!("--as={}", megabytes * 1_000_000))
-            .args(["--", env!("CARGO_BIN_EXE_rayscope"), "diagram", &shadows(), "--pixel", "10,10"])
-            .args(["--all-steps", "--gif", "-o", gif.to_str().unwrap()])
-            .output()
-            .unwrap();
+        let Some(o) = under_limit(megabytes, &args) else { continue };
         let t = text(&o);
-        if t.contains("error while loading shared libraries") {
-            continue;
-        }
         let what = format!("diagram --all-steps --gif under {megabytes} MB");
-        assert_clean(&o, &what);
         if o.status.success() {
             passed += 1;
         } else {
