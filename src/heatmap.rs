@@ -153,7 +153,7 @@ impl CostMap {
             return self.max(metric).max(1);
         }
         // An image too large to sort in memory takes its largest value instead.
-        let Ok(mut v) = crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Cells)
+        let Ok(mut v) = crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Heatmap)
         else {
             return self.max(metric).max(1);
         };
@@ -188,7 +188,7 @@ impl CostMap {
     pub fn draw(&self, metric: Metric) -> Option<Pixmap> {
         let max = self.scale(metric);
         let mut values =
-            crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Cells).ok()?;
+            crate::memory::vec_with_capacity(self.costs.len(), crate::memory::Needed::Heatmap).ok()?;
         values.extend(self.values(metric).map(f64::from));
         let top_label = if self.max(metric) > max { format!("{max}+") } else { format!("{max}") };
         let word = match metric {

@@ -49,6 +49,8 @@ pub enum Needed {
     GifFrame,
     /// A PNG as it is encoded.
     PngEncoder,
+    /// A heatmap's values, as its scale is found and its colours drawn.
+    Heatmap,
 }
 
 impl fmt::Display for Needed {
@@ -68,6 +70,7 @@ impl fmt::Display for Needed {
             Needed::Decoder => "the image decoder's buffers",
             Needed::GifFrame => "a frame of the GIF",
             Needed::PngEncoder => "the PNG's encoding",
+            Needed::Heatmap => "the heatmap's values",
         })
     }
 }

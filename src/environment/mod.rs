@@ -120,7 +120,9 @@ fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<Color>), String> {
         png::ColorType::Indexed => return Err("its palette could not be expanded".into()),
     };
     let (w, h) = (info.width as usize, info.height as usize);
-    texels.try_reserve_exact(w * h).map_err(|_| "not enough memory for its texels".to_owned())?;
+    // The frame is the header's size, so this takes nothing more unless they differ.
+    crate::memory::reserve_exact(&mut texels, w * h, crate::memory::Needed::Texels)
+        .map_err(|e| e.to_string())?;
     for row in buf.chunks(info.line_size).take(h) {
         for px in row.chunks_exact(channels).take(w) {
             let (rgb, alpha) = match channels {
