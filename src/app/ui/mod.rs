@@ -41,6 +41,16 @@ pub fn lessons_of(dir: &Path) -> Vec<(PathBuf, String)> {
         .collect()
 }
 
+/// A call that repaints the UI from another thread, once the UI's context is known.
+fn waker(repaint: &Arc<Mutex<Option<egui::Context>>>) -> impl Fn() + Send + 'static {
+    let repaint = repaint.clone();
+    move || {
+        if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
+            ctx.request_repaint();
+        }
+    }
+}
+
 /// What Export says when there is no pixel to draw.
 const PICK_FIRST: &str = "pick a pixel first";
 
@@ -91,14 +101,7 @@ impl RayscopeUi {
     /// when a render pass or a file change arrives.
     pub fn new(source: SceneSource, scenes_dir: &Path, ctx: Option<egui::Context>) -> RayscopeUi {
         let repaint = Arc::new(Mutex::new(ctx));
-        let wake = {
-            let repaint = repaint.clone();
-            move || {
-                if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
-                    ctx.request_repaint();
-                }
-            }
-        };
+        let wake = waker(&repaint);
         let state = AppState::new(source);
         let mut ui = RayscopeUi {
             scenes: shipped_scenes(scenes_dir),
@@ -188,12 +191,7 @@ impl RayscopeUi {
 
     /// Starts reading `source` and waits up to [`RayscopeUi::load_wait`] for it.
     fn start_load(&mut self, source: SceneSource, reset_settings: bool, from_watch: bool) {
-        let repaint = self.repaint.clone();
-        self.loader.start(source, reset_settings, move || {
-            if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
-                ctx.request_repaint();
-            }
-        });
+        self.loader.start(source, reset_settings, waker(&self.repaint));
         self.load_from_watch = from_watch;
         if !self.load_wait.is_zero()
             && let Some(done) = self.loader.wait(self.load_wait)
@@ -242,16 +240,7 @@ impl RayscopeUi {
         if self.watch.as_ref().map(|w| w.paths().to_vec()) == Some(FileWatch::key(&files)) {
             return;
         }
-        let repaint = self.repaint.clone();
-        self.watch = if files.is_empty() {
-            None
-        } else {
-            FileWatch::new(&files, move || {
-                if let Some(ctx) = repaint.lock().ok().and_then(|c| c.clone()) {
-                    ctx.request_repaint();
-                }
-            })
-        };
+        self.watch = if files.is_empty() { None } else { FileWatch::new(&files, waker(&self.repaint)) };
     }
 
     /// How many times the cross-section has been drawn (each redraw counts once).
