@@ -37,6 +37,8 @@ pub enum Needed {
     Triangles,
     /// The scene's objects.
     Objects,
+    /// A scene file's list of objects or lights, as it is read.
+    ReadList,
     /// The text of an OBJ file.
     MeshText,
     /// What the OBJ reader makes of a file's text as it parses it.
@@ -64,6 +66,7 @@ impl fmt::Display for Needed {
             Needed::Boxes => "the list of bounding boxes",
             Needed::Triangles => "the mesh's triangles",
             Needed::Objects => "the scene's objects",
+            Needed::ReadList => "its entries as they are read",
             Needed::MeshText => "the text of the OBJ file",
             Needed::MeshParse => "the OBJ reader's arrays",
             Needed::Texels => "the map's texels",

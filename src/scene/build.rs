@@ -183,8 +183,18 @@ fn objects(
         materials.push(mat);
     }
     let mut default_material = None;
-    let mut objects = Vec::with_capacity(spec.objects.len());
     let mut meshes = Meshes::default();
+    let mut objects =
+        match crate::memory::vec_with_capacity(spec.objects.len(), crate::memory::Needed::Objects) {
+            Ok(objects) => objects,
+            Err(e) => {
+                ck.error(
+                    &root.key("objects"),
+                    format!("cannot make its {} objects: {e}", spec.objects.len()),
+                );
+                return (materials, Vec::new(), meshes.files);
+            }
+        };
     for (i, o) in spec.objects.iter().enumerate() {
         let p = root.key("objects").index(i);
         ck.name(&p.key("name"), o.name.as_deref());

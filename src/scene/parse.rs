@@ -62,8 +62,16 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         };
         // The whole text as JSON, read once for the messages and the part-by-part pass. A
         // number beyond `f64` stops serde_json reading it: with such numbers masked, the
-        // rest reads, and each of them is named where its part is probed.
-        let mut whole = serde_json::from_str::<serde_json::Value>(src);
+        // rest reads, and each of them is named where its part is probed. Not when the
+        // first problem is a list too long for memory, nor when the JSON values would not
+        // fit: `serde_json::Value` grows infallibly, so it would abort the process.
+        let out_of_memory = message.starts_with(super::spec::LIST_OUT_OF_MEMORY);
+        let checked = !out_of_memory && room_to_read_as_values(src);
+        let mut whole = if checked {
+            serde_json::from_str::<serde_json::Value>(src)
+        } else {
+            Err(serde::de::Error::custom("not read as values"))
+        };
         let masked = match &whole {
             Err(e) if e.to_string().starts_with("number out of range") => masked_out_of_range(src),
             _ => None,
@@ -82,7 +90,13 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         // start, as every located value is.
         let (line, column) = if beyond { line_column(src, locate(src, &path)) } else { (line, column) };
         let first = Diagnostic { file: file.into(), line, column, path: path.to_string(), message };
-        let (mut all, hidden, rest) = other_type_errors(src, file, &first, whole, masked.is_some());
+        let (mut all, hidden, rest) = if checked {
+            other_type_errors(src, file, &first, whole, masked.is_some())
+        } else if out_of_memory {
+            (Vec::new(), 0, None)
+        } else {
+            (vec![not_checked_for_memory(file)], 0, None)
+        };
         all.push(first);
         all.sort_by_key(|d| (d.line, d.column));
         if hidden > 0 {
@@ -101,6 +115,33 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
         }]))
     })?;
     Ok(spec)
+}
+
+/// How many times its own size the text of a scene takes when read as JSON values and
+/// checked part by part: the values are read, copied and read again part by part. Measured
+/// peaks: 21 times for a 48 MB file of spheres written out with spaces, 42 times for a 4 MB
+/// file of spheres written tightly (each object's map, keys and arrays are several hundred
+/// bytes, whatever the few bytes of text they come from).
+const VALUES_PER_BYTE: usize = 48;
+
+/// Whether the memory to read `src` as JSON values and check it part by part can be had
+/// now (see [`crate::memory::room_for`]).
+fn room_to_read_as_values(src: &str) -> bool {
+    let bytes = src.len().saturating_mul(VALUES_PER_BYTE);
+    crate::memory::room_for(bytes, crate::memory::Needed::ReadList).is_ok()
+}
+
+/// The note that the parts after the first problem were not checked, for want of memory.
+fn not_checked_for_memory(file: &str) -> Diagnostic {
+    Diagnostic {
+        file: file.into(),
+        line: 1,
+        column: 1,
+        path: "(root)".into(),
+        message: "only the first problem was looked for: there is not enough memory to read the \
+                  file again as a whole and check it part by part, so there may be more"
+            .into(),
+    }
 }
 
 /// After the first error of type or shape, the others: each part of the scene

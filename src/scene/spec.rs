@@ -45,14 +45,14 @@ pub struct SceneSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub environment: Option<EnvironmentSpec>,
     /// Point lights.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "fallible_list")]
     pub lights: Vec<LightSpec>,
     /// Named, reusable materials. (A name defined twice is an error, found in the source
     /// text: see [`Scene::from_json_str`](crate::Scene::from_json_str).)
     #[serde(default)]
     pub materials: BTreeMap<String, MaterialSpec>,
     /// The objects.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "fallible_list")]
     pub objects: Vec<ObjectSpec>,
 }
 
@@ -623,6 +623,52 @@ impl<'de> Deserialize<'de> for Rgb {
 
 fn xyz<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec3Spec, D::Error> {
     Xyz::deserialize(deserializer).map(|v| v.0)
+}
+
+/// The first words of the error a list too long for memory gives (see [`fallible_list`]),
+/// by which the reader knows not to look for more problems part by part.
+pub(crate) const LIST_OUT_OF_MEMORY: &str = "cannot read the list:";
+
+/// A list read as serde reads a `Vec`, but grown fallibly: a scene's objects or lights that
+/// do not fit in memory are an error at the list, where serde's own `Vec` would abort the
+/// process. (Each object takes several hundred bytes once read, so a 64 MiB file of short
+/// objects needs over a gigabyte.)
+fn fallible_list<'de, D, T>(deserializer: D) -> Result<Vec<T>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    struct List<T>(std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for List<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a sequence")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+            let mut items = Vec::new();
+            while let Some(item) = seq.next_element()? {
+                if items.len() == items.capacity() {
+                    // Room for the grown list, and for a quarter as much again: what the entries
+                    // still to come hold besides themselves (names, inline materials) and
+                    // what is made of them next, which would otherwise abort near the limit.
+                    let grown = crate::memory::reserve(&mut items, 1, crate::memory::Needed::ReadList)
+                        .and_then(|()| {
+                            let margin = items.capacity().saturating_mul(size_of::<T>()) / 4;
+                            crate::memory::room_for(margin, crate::memory::Needed::ReadList)
+                        });
+                    grown.map_err(|e| {
+                        de::Error::custom(format!(
+                            "{LIST_OUT_OF_MEMORY} {e}, with {} of its entries read",
+                            items.len()
+                        ))
+                    })?;
+                }
+                items.push(item);
+            }
+            Ok(items)
+        }
+    }
+    deserializer.deserialize_seq(List(std::marker::PhantomData))
 }
 
 fn opt_xyz<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<Vec3Spec>, D::Error> {

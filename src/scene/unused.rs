@@ -124,14 +124,14 @@ fn settings(out: &mut Warnings, s: &SettingsSpec, p: &JsonPath) {
 
 /// The named materials no object uses, and fields of used materials that have no effect.
 fn materials(out: &mut Warnings, spec: &SceneSpec, root: &JsonPath) {
-    let used: BTreeSet<&str> = spec
-        .objects
-        .iter()
-        .filter_map(|o| match &o.material {
-            Some(MaterialRef::Named(name)) => Some(name.as_str()),
-            _ => None,
-        })
-        .collect();
+    // Inserted one by one: `collect` into a set first gathers every object's name in a
+    // `Vec`, a large allocation for a scene of many objects (and few materials).
+    let mut used: BTreeSet<&str> = BTreeSet::new();
+    for o in &spec.objects {
+        if let Some(MaterialRef::Named(name)) = &o.material {
+            used.insert(name.as_str());
+        }
+    }
     for (name, m) in &spec.materials {
         let p = root.key("materials").key(name);
         if used.contains(name.as_str()) {

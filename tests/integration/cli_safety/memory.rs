@@ -201,3 +201,86 @@ fn a_gif_too_large_for_memory_is_an_error_not_a_panic() {
     assert!(refused >= 1 && passed >= 1, "{refused} refused, {passed} passed: the limits need moving");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A scene file of `n` small spheres written on one line each; with `bad`, the last one's
+/// radius is text.
+fn many_spheres(dir: &Path, n: usize, bad: bool) -> PathBuf {
+    let mut objects = Vec::with_capacity(n);
+    for i in 0..n {
+        let radius = if bad && i + 1 == n { "\"x\"".to_owned() } else { "0.1".to_owned() };
+        objects.push(format!(
+            r#"{{"type":"sphere","center":[{},{},{}],"radius":{radius},"material":"m"}}"#,
+            i % 100,
+            (i / 100) % 100,
+            i / 10_000
+        ));
+    }
+    let scene = dir.join(if bad { "bad-spheres.json" } else { "spheres.json" });
+    std::fs::write(
+        &scene,
+        format!(
+            r#"{{ "camera": {{ "position": [50, 50, -80], "look_at": [50, 50, 0], "fov": 60, "width": 16, "height": 12 }},
+  "lights": [ {{ "position": [50, 200, -50] }} ],
+  "materials": {{ "m": {{ "color": [0.8, 0.8, 0.8] }} }},
+  "objects": [
+{}
+] }}"#,
+            objects.join(",\n")
+        ),
+    )
+    .unwrap();
+    scene
+}
+
+/// The scene file itself too large to read in the memory at hand: `check` of 60,000 spheres
+/// (a 4 MB file; serde reads each object into several hundred bytes, and its `Vec` grows
+/// without a way to fail) either succeeds or says that the list did not fit; and when the
+/// file has an error, the first error is always listed, with a note when there was no
+/// memory to look for the others. Without the fallible list and the room check before the
+/// part-by-part pass, both files abort here.
+#[test]
+fn a_scene_file_too_large_to_read_is_an_error_not_an_abort() {
+    if !have_prlimit() {
+        return;
+    }
+    let dir = temp_dir("memory-json");
+    let good = many_spheres(&dir, 60_000, false);
+    let bad = many_spheres(&dir, 60_000, true);
+    let (good, bad) = (good.to_str().unwrap(), bad.to_str().unwrap());
+    assert!(run(&["check", good]).status.success(), "{}", text(&run(&["check", good])));
+    let (mut refused, mut passed, mut first_only, mut all_checked) = (0, 0, 0, 0);
+    for megabytes in (40..=400).step_by(20) {
+        if let Some(o) = under_limit(megabytes, &["check", good]) {
+            let t = text(&o);
+            if o.status.success() {
+                passed += 1;
+            } else {
+                assert!(t.contains("not enough memory"), "check of the valid file under {megabytes} MB: {t}");
+                assert!(t.contains("spheres.json"), "the message names the file: {t}");
+                refused += 1;
+            }
+        }
+        if let Some(o) = under_limit(megabytes, &["check", bad]) {
+            let t = text(&o);
+            assert!(!o.status.success(), "the file with an error never passes: {t}");
+            if t.contains("cannot read the list") {
+                continue;
+            }
+            assert!(
+                t.contains("objects[59999].radius: invalid type: string \"x\", expected a number"),
+                "under {megabytes} MB the first error is listed: {t}"
+            );
+            if t.contains("only the first problem was looked for") {
+                first_only += 1;
+            } else {
+                all_checked += 1;
+            }
+        }
+    }
+    assert!(refused >= 2 && passed >= 2, "the limits need moving: {refused} refused, {passed} passed");
+    assert!(
+        first_only >= 1 && all_checked >= 1,
+        "the limits need moving: {first_only} with the note, {all_checked} without"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
