@@ -300,8 +300,9 @@ pub fn trace(
     sample_of(&trace, sample)?;
     emit(&target, |w| {
         if json {
-            // `io::Error::from` keeps the kind of an I/O failure (a closed pipe) inside serde's error.
-            serde_json::to_writer_pretty(&mut *w, &trace.to_json(sample)).map_err(io::Error::from)?;
+            // Streamed a ray and an event at a time: the whole document as one value would
+            // take five times its size (and abort where that does not fit).
+            rayscope::raytree::json_writer::write_trace(&mut *w, &trace, sample)?;
             w.write_all(b"\n")
         } else {
             w.write_all(trace.to_text(sample).as_bytes())

@@ -8,6 +8,7 @@
 //! (see `docs/trace-format.md`).
 
 pub mod json;
+pub mod json_writer;
 pub mod pixel;
 pub mod recorder;
 mod snapshot;

@@ -284,3 +284,41 @@ fn a_scene_file_too_large_to_read_is_an_error_not_an_abort() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `trace --format json` of a pixel that records the most rays (10,000, in four glass
+/// spheres at depth 64 with no cutoff: 35 MB of JSON) fits in 120 MB: the document is
+/// written a ray and an event at a time. Built whole as one JSON value first, it took
+/// 196 MB and aborted under limits up to 400 MB.
+#[test]
+fn a_long_json_trace_is_written_in_little_memory() {
+    if !have_prlimit() {
+        return;
+    }
+    let dir = temp_dir("memory-trace");
+    let scene = dir.join("deep.json");
+    std::fs::write(
+        &scene,
+        r#"{ "camera": { "position": [0, 4, 9], "look_at": [0, 0.6, 0], "fov": 40, "width": 64, "height": 36 },
+  "lights": [ { "position": [-5, 7, 3] }, { "position": [5, 7, 3] } ],
+  "materials": {
+    "ground": { "color": [0.9, 0.9, 0.9], "ambient": 0.15, "diffuse": 0.85 },
+    "glass": { "color": [0.95, 0.95, 0.95], "diffuse": 0.8, "specular": 0.4, "shininess": 50,
+               "reflective": 1, "transparency": 1, "ior": 1.5 } },
+  "objects": [
+    { "type": "plane", "normal": [0, 1, 0], "material": "ground" },
+    { "type": "sphere", "center": [-1.6, 1, 0], "radius": 1, "material": "glass" },
+    { "type": "sphere", "center": [0.6, 0.7, -1.2], "radius": 0.7, "material": "glass" },
+    { "type": "sphere", "center": [1.8, 0.45, 1.0], "radius": 0.45, "material": "glass" } ],
+  "settings": { "max_depth": 64, "cutoff": 0, "ray_budget": 100000000 } }"#,
+    )
+    .unwrap();
+    let out = dir.join("trace.json");
+    let (scene, json) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    let args = ["trace", scene, "--pixel", "36,15", "--format", "json", "-o", json];
+    let o = under_limit(120, &args).expect("120 MB is enough to start");
+    assert!(o.status.success(), "{}", text(&o));
+    let written: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(written["truncated"], true, "the pixel records the most rays it may");
+    assert_eq!(written["rays"].as_array().map(Vec::len), Some(10_000));
+    let _ = std::fs::remove_dir_all(&dir);
+}
