@@ -41,6 +41,28 @@ impl LiveSettings {
             accel: scene.settings.accel,
         }
     }
+
+    /// The settings after the scene file changed from `old` to `new` on disk: each setting
+    /// the user changed in the app keeps the user's value; each one left as the file had it
+    /// follows the file. (The size is one setting; the lights' switches are kept while the
+    /// file has as many lights.)
+    fn reloaded(&self, old: &Scene, new: &Scene) -> LiveSettings {
+        let (was, now) = (LiveSettings::of(old), LiveSettings::of(new));
+        fn pick<T: PartialEq + Clone>(user: &T, was: &T, now: &T) -> T {
+            if user == was { now.clone() } else { user.clone() }
+        }
+        let (width, height) =
+            pick(&(self.width, self.height), &(was.width, was.height), &(now.width, now.height));
+        LiveSettings {
+            max_depth: pick(&self.max_depth, &was.max_depth, &now.max_depth),
+            width,
+            height,
+            lights_on: if self.lights_on.len() == now.lights_on.len() { self.lights_on.clone() } else { now.lights_on },
+            samples_per_pixel: pick(&self.samples_per_pixel, &was.samples_per_pixel, &now.samples_per_pixel),
+            sampler: pick(&self.sampler, &was.sampler, &now.sampler),
+            accel: pick(&self.accel, &was.accel, &now.accel),
+        }
+    }
 }
 
 /// A picked pixel and its recorded trees.
@@ -534,14 +556,16 @@ impl AppState {
     fn loaded_from(&mut self, source: SceneSource, reset_settings: bool, result: Result<Scene, String>) {
         match result {
             Ok(scene) => {
-                let same_lights = scene.lights.len() == self.loaded.lights.len();
+                // A reload keeps what the user changed in the app and follows the file in
+                // the rest; another scene starts from its own settings.
+                self.settings = if reset_settings {
+                    LiveSettings::of(&scene)
+                } else {
+                    self.settings.reloaded(&self.loaded, &scene)
+                };
                 self.source = source;
                 self.loaded = scene;
                 self.error = None;
-                // A reload keeps the user's size, depth and lights (unless the lights changed).
-                if reset_settings || !same_lights {
-                    self.settings = LiveSettings::of(&self.loaded);
-                }
                 if reset_settings {
                     self.study.fit_aspect(&self.loaded);
                 }

@@ -217,6 +217,33 @@ fn reloading_a_changed_file_picks_up_the_change() {
     assert!(s.error.as_deref().unwrap().contains("the file ends"));
 }
 
+/// A save of the file changes the settings the user left alone and keeps those the user
+/// changed in the app: here the file's depth and size follow the file until the user sets a
+/// depth, which then stays.
+#[test]
+fn a_reload_follows_the_file_in_the_settings_the_user_left_alone() {
+    let scene = |depth: u32, width: u32| {
+        format!(
+            r#"{{ "camera": {{ "position": [0, 0, 5], "look_at": [0, 0, 0], "width": {width}, "height": 40 }},
+  "settings": {{ "max_depth": {depth}, "samples_per_pixel": 1 }},
+  "objects": [ {{ "type": "sphere", "center": [0, 0, 0], "radius": 1 }} ] }}"#
+        )
+    };
+    let path = temp_scene("reload-settings", &scene(4, 64));
+    let mut s = AppState::new(SceneSource::File(path.clone()));
+    assert_eq!((s.settings.max_depth, s.settings.width), (4, 64));
+    std::fs::write(&path, scene(2, 80)).unwrap();
+    s.apply(Command::ReloadScene);
+    assert_eq!((s.settings.max_depth, s.settings.width, s.settings.height), (2, 80, 40), "both follow the file");
+    assert_eq!((s.scene.settings.max_depth, s.scene.camera.width), (2, 80), "and so does the scene traced");
+    s.apply(Command::SetMaxDepth(6));
+    std::fs::write(&path, scene(3, 96)).unwrap();
+    s.apply(Command::ReloadScene);
+    assert_eq!(s.settings.max_depth, 6, "the depth the user set stays");
+    assert_eq!(s.scene.settings.max_depth, 6);
+    assert_eq!(s.settings.width, 96, "the size the user left alone follows the file");
+}
+
 // ---- The real UI, driven with egui_kittest ----
 
 fn harness() -> Harness<'static, RayscopeUi> {
