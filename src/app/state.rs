@@ -57,7 +57,11 @@ impl LiveSettings {
             max_depth: pick(&self.max_depth, &was.max_depth, &now.max_depth),
             width,
             height,
-            lights_on: if self.lights_on.len() == now.lights_on.len() { self.lights_on.clone() } else { now.lights_on },
+            lights_on: if self.lights_on.len() == now.lights_on.len() {
+                self.lights_on.clone()
+            } else {
+                now.lights_on
+            },
             samples_per_pixel: pick(&self.samples_per_pixel, &was.samples_per_pixel, &now.samples_per_pixel),
             sampler: pick(&self.sampler, &was.sampler, &now.sampler),
             accel: pick(&self.accel, &was.accel, &now.accel),

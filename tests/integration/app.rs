@@ -234,7 +234,11 @@ fn a_reload_follows_the_file_in_the_settings_the_user_left_alone() {
     assert_eq!((s.settings.max_depth, s.settings.width), (4, 64));
     std::fs::write(&path, scene(2, 80)).unwrap();
     s.apply(Command::ReloadScene);
-    assert_eq!((s.settings.max_depth, s.settings.width, s.settings.height), (2, 80, 40), "both follow the file");
+    assert_eq!(
+        (s.settings.max_depth, s.settings.width, s.settings.height),
+        (2, 80, 40),
+        "both follow the file"
+    );
     assert_eq!((s.scene.settings.max_depth, s.scene.camera.width), (2, 80), "and so does the scene traced");
     s.apply(Command::SetMaxDepth(6));
     std::fs::write(&path, scene(3, 96)).unwrap();
@@ -444,6 +448,59 @@ fn saving_the_render_writes_the_scene_as_it_is_now() {
     h.state_mut().dispatch(Command::SetMaxDepth(1));
     assert!(!h.state().render_complete());
     save(&mut h);
+    // An export folder not made yet is made, as `lesson --export` makes its own.
+    let deeper = dir.join("new").join("deeper");
+    h.state_mut().export_dir = deeper.to_str().unwrap().to_owned();
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_label("Save render (PNG)").click();
+    h.run();
+    assert!(deeper.join("mirror-glass-render.png").is_file(), "{:?}", h.state().status);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A saved diagram step is drawn as the diagram on screen is: its plane, framing, legend,
+/// structure and selected ray (at the diagram's own size).
+#[test]
+fn a_saved_diagram_step_is_drawn_as_on_screen() {
+    let dir = std::env::temp_dir().join(format!("rayscope-app-{}-export-diagram", std::process::id()));
+    let mut h = harness();
+    h.run();
+    h.state_mut().export_dir = dir.to_str().unwrap().to_owned();
+    h.state_mut().dispatch(Command::PickPixel(300, 200));
+    h.state_mut().dispatch(Command::StepTo(3));
+    let s = &mut h.state_mut().state;
+    s.framing = rayscope::diagram::Framing::Tree;
+    s.legend = rayscope::diagram::LegendMode::Full;
+    s.show_structure = true;
+    s.plane = rayscope::diagram::PlaneChoice::Horizontal;
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_label("Save diagram step (PNG)").click();
+    h.run();
+    let s = &h.state().state;
+    let pick = s.pick.as_ref().unwrap();
+    let saved = dir.join(format!("{}-300-200-003.png", s.scene.name));
+    let png = tiny_skia::Pixmap::load_png(&saved).unwrap_or_else(|e| panic!("{e}: {:?}", h.state().status));
+    let options = rayscope::diagram::DiagramOptions {
+        plane: rayscope::diagram::PlaneChoice::Horizontal,
+        step: 3,
+        selected: s.selected,
+        framing: rayscope::diagram::Framing::Tree,
+        legend: rayscope::diagram::LegendMode::Full,
+        structure: true,
+        ..Default::default()
+    };
+    let expected = rayscope::diagram::draw(&s.scene, pick.tree(), &options).unwrap();
+    assert_eq!(png.data(), expected.data(), "the saved step is not the diagram as set on screen");
+    let plain = rayscope::diagram::draw(
+        &s.scene,
+        pick.tree(),
+        &rayscope::diagram::DiagramOptions { step: 3, ..Default::default() },
+    )
+    .unwrap();
+    assert_ne!(png.data(), plain.data(), "the settings change the drawing");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -459,6 +516,14 @@ fn the_bar_forgets_notes_and_a_typed_path_that_were_about_another_scene() {
     ui.open_path = typed.to_str().unwrap().to_owned();
     ui.dispatch(Command::LoadScene(SceneSource::File(typed.clone())));
     assert_eq!(ui.open_path, typed.to_str().unwrap());
+    // A lesson's step that shows another scene clears it too.
+    let lesson = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lessons").join("03-shadows.md");
+    ui.dispatch(Command::OpenLesson(lesson));
+    assert_ne!(ui.state.source, SceneSource::File(typed.clone()), "the lesson shows its own scene");
+    assert_eq!(ui.open_path, "");
+    ui.dispatch(Command::CloseLesson);
+    ui.open_path = typed.to_str().unwrap().to_owned();
+    ui.dispatch(Command::LoadScene(SceneSource::File(typed.clone())));
     // Export's request for a pixel goes once one is picked; other notes stay.
     ui.status = Some("pick a pixel first".into());
     ui.dispatch(Command::PickPixel(10, 10));

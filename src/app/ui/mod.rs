@@ -177,6 +177,10 @@ impl RayscopeUi {
             // A lesson's step loaded its own scene: newer than any load still going on.
             self.loader.cancel();
         }
+        // A path typed for another scene than the one now shown would read as that scene's.
+        if self.state.source != source && self.state.source.path() != Some(Path::new(self.open_path.trim())) {
+            self.open_path.clear();
+        }
     }
 
     /// Reads the current scene again, or, while another is being read, that one (it is
@@ -535,7 +539,12 @@ impl RayscopeUi {
 
     /// Saves the full-resolution render as a PNG in the export folder.
     fn export_render(&mut self) {
-        let path = PathBuf::from(&self.export_dir).join(format!("{}-render.png", self.state.scene.name));
+        let dir = PathBuf::from(&self.export_dir);
+        if let Err(message) = export_folder(&dir) {
+            self.status = Some(message);
+            return;
+        }
+        let path = dir.join(format!("{}-render.png", self.state.scene.name));
         // The render on screen once it is whole (the same image: one code path renders
         // both); before that, rendered here, in full.
         let saved = match self.render.full_image(self.state.scene_version) {
@@ -560,10 +569,23 @@ impl RayscopeUi {
         let steps: Vec<usize> =
             if all { (0..=pick.tree().events.len()).collect() } else { vec![self.state.step] };
         let dir = PathBuf::from(&self.export_dir);
+        if let Err(message) = export_folder(&dir) {
+            self.status = Some(message);
+            return;
+        }
         let mut staged = crate::output::StagedFiles::new();
         for step in &steps {
-            let options =
-                crate::diagram::DiagramOptions { plane: self.state.plane, step: *step, ..Default::default() };
+            // Drawn as on screen (plane, framing, legend, boxes, selection), at the
+            // diagram's own size.
+            let options = crate::diagram::DiagramOptions {
+                plane: self.state.plane,
+                step: *step,
+                selected: self.state.selected,
+                framing: self.state.framing,
+                legend: self.state.legend,
+                structure: self.state.show_structure,
+                ..Default::default()
+            };
             let path = dir.join(format!("{stem}-{step:03}.png"));
             let written = crate::diagram::draw(&self.state.scene, pick.tree(), &options)
                 .map_err(|e| e.to_string())
@@ -587,4 +609,19 @@ impl RayscopeUi {
             Err(e) => e.to_string(),
         });
     }
+}
+
+/// Makes the export folder `dir` if it is not there yet (as `lesson --export` does); the
+/// error names it.
+fn export_folder(dir: &Path) -> Result<(), String> {
+    if dir.as_os_str().is_empty() || dir.is_dir() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        format!(
+            "cannot make the export folder {}: {}",
+            crate::limits::shown_path(dir),
+            crate::limits::io_words(&e)
+        )
+    })
 }

@@ -119,12 +119,15 @@ fn node(state: &AppState, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui, comm
         });
 }
 
+/// A colour as lessons print it: 4 decimals, never `-0.0000`.
 fn rgb(c: Color) -> String {
-    format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z)
+    crate::lesson::placeholder::vector(c)
 }
 
+/// A point or direction as lessons print it: 4 decimals, never `-0.0000` (a component of
+/// -1e-17 is rounding, not a sign worth showing).
 fn vec(v: glam::DVec3) -> String {
-    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+    crate::lesson::placeholder::vector(v)
 }
 
 fn details(scene: &Scene, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui) {
@@ -192,4 +195,15 @@ fn decisions(state: &AppState, ui: &mut egui::Ui) {
             }
         },
     );
+}
+
+#[cfg(test)]
+mod tests {
+    /// The details print no `-0.0000`: a normal of `(-1, -0, -1e-17)` reads `(-1.0000,
+    /// 0.0000, 0.0000)`, as lessons print it.
+    #[test]
+    fn details_show_no_negative_zero() {
+        assert_eq!(super::vec(glam::DVec3::new(-1.0, -0.0, -1e-17)), "(-1.0000, 0.0000, 0.0000)");
+        assert_eq!(super::rgb(glam::DVec3::new(0.5, -0.00001, 0.25)), "(0.5000, 0.0000, 0.2500)");
+    }
 }
