@@ -132,6 +132,8 @@ pub struct Rendered {
     /// Samples taken over all pixels: `samples_per_pixel` for each, unless adaptive
     /// sampling stopped some earlier (or their ray budget ran out).
     pub samples: u64,
+    /// The fewest and the most samples any pixel took (`[u32::MAX, 0]` for no pixels).
+    pub samples_range: [u32; 2],
 }
 
 /// Renders the scene with all threads of the current rayon pool.
@@ -177,30 +179,31 @@ where
     F: Fn() -> O + Sync,
 {
     let width = (image.width as usize).max(1);
-    let (stats, budget_exhausted_pixels, samples) = image
+    let (stats, budget_exhausted_pixels, samples, samples_range) = image
         .pixels
         .par_chunks_mut(width)
         .enumerate()
         .map(|(y, row)| {
             let mut tracer = Tracer::new(scene, observer());
-            let (mut exhausted, mut samples) = (0, 0);
+            let (mut exhausted, mut samples, mut range) = (0, 0, [u32::MAX, 0]);
             for (x, pixel) in row.iter_mut().enumerate() {
                 let sampled = pixel_sampled(&mut tracer, scene, x as u32, y as u32);
                 *pixel = sampled.color.as_vec3();
                 exhausted += u64::from(tracer.budget_exhausted());
                 samples += u64::from(sampled.samples);
+                range = [range[0].min(sampled.samples), range[1].max(sampled.samples)];
             }
             row_done();
-            (tracer.stats(), exhausted, samples)
+            (tracer.stats(), exhausted, samples, range)
         })
         .reduce(
-            || (RayStats::default(), 0, 0),
-            |(mut a, m, s), (b, n, t)| {
+            || (RayStats::default(), 0, 0, [u32::MAX, 0]),
+            |(mut a, m, s, r), (b, n, t, q)| {
                 a += b;
-                (a, m + n, s + t)
+                (a, m + n, s + t, [r[0].min(q[0]), r[1].max(q[1])])
             },
         );
-    Rendered { image, stats, budget_exhausted_pixels, samples }
+    Rendered { image, stats, budget_exhausted_pixels, samples, samples_range }
 }
 
 /// A pixel outside the image.

@@ -3,7 +3,7 @@
 //! compares two measurements taken in the same run of the same build.
 
 use super::io::{note, outln};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use rayscope::Scene;
 use rayscope::geometry::{Ray, RayKind};
 use rayscope::render::{Rendered, render_with, trace_pixel};
@@ -107,7 +107,12 @@ fn paired(
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start the thread pool")
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| {
+        anyhow::anyhow!(
+            "cannot start the thread pool: {} (too little memory, or a limit on processes)",
+            super::pool_error(&e)
+        )
+    })
 }
 
 pub fn run(scenes: &[PathBuf], width: u32, height: u32, runs: usize, spp: Option<u32>) -> Result<ExitCode> {
@@ -316,6 +321,22 @@ pub fn accel(
     } else {
         scenes.to_vec()
     };
+    // Every scene is read before the table starts: a missing one is an error on its own,
+    // not a table cut short after its heading.
+    let mut scenes_read = Vec::with_capacity(files.len());
+    for file in &files {
+        let scene = Scene::from_json_file(file).map_err(|e| {
+            if scenes.is_empty() {
+                anyhow::anyhow!(
+                    "{e}\nhint: `bench --accel` reads scenes/rtiow-final.json and scenes/bunny.json by default: \
+                     run it from the folder that holds scenes/ (the repository), or name the scene files"
+                )
+            } else {
+                anyhow::Error::from(e)
+            }
+        })?;
+        scenes_read.push((file.clone(), scene.with_image_size(width, height)));
+    }
     outln!(
         "rayscope bench --accel: {width}x{height}, median of {}, 1 thread and {all} threads",
         rayscope::limits::counted(runs as u64, "run")
@@ -326,8 +347,7 @@ pub fn accel(
     )?;
     outln!("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")?;
     let status = Status::new();
-    for file in files {
-        let loaded = Scene::from_json_file(&file)?.with_image_size(width, height);
+    for (file, loaded) in scenes_read {
         // The baseline of the ratios, measured in this run whether or not it is listed.
         let built = |kind| {
             let error = |error| rayscope::SceneError::OutOfMemory { file: file.display().to_string(), error };
@@ -527,6 +547,7 @@ mod tests {
             stats: rayscope::tracer::RayStats::default(),
             budget_exhausted_pixels: 0,
             samples: 0,
+            samples_range: [u32::MAX, 0],
         }
     }
 

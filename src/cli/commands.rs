@@ -213,11 +213,14 @@ pub fn render(scene: &Scene, inputs: &Inputs, output: &Path) -> Result<ExitCode>
         let pixels = f64::from(scene.camera.width) * f64::from(scene.camera.height);
         let limit = scene.settings.samples_per_pixel;
         let mean = rendered.samples as f64 / pixels.max(1.0);
+        let [fewest, most] = rendered.samples_range;
+        let share = 100.0 * mean / f64::from(limit);
+        // Two decimals below 1%: "0%" would read as no work at all.
+        let share = if share < 1.0 { format!("{share:.2}") } else { format!("{share:.0}") };
         note!(
-            "adaptive sampling (tolerance {}): {mean:.1} samples per pixel on average, from {} to {limit}: {:.0}% of a uniform render's",
+            "adaptive sampling (tolerance {}, {} to {limit} samples a pixel): {mean:.1} samples per pixel on average, {fewest} to {most} taken: {share}% of a uniform render's",
             rayscope::limits::fmt_number(a.tolerance),
             a.min_samples,
-            100.0 * mean / f64::from(limit)
         );
     }
     if rendered.budget_exhausted_pixels > 0 {

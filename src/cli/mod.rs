@@ -12,7 +12,7 @@ mod progress;
 mod study;
 mod study_chart;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Parser;
 use rayscope::{Scene, limits};
 use std::path::{Path, PathBuf};
@@ -404,8 +404,20 @@ fn start_worker_threads() -> Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(1).use_current_thread()
     };
     builder.build_global().map_err(|e| {
-        anyhow::anyhow!("cannot start the worker threads: {e} (too little memory, or too many threads)")
+        anyhow::anyhow!(
+            "cannot start the worker threads: {} (too little memory, or too many threads)",
+            pool_error(&e)
+        )
     })
+}
+
+/// What the system said when a thread pool could not start, once: rayon's error repeats
+/// its cause in its own message, so the chain would print it twice.
+pub(crate) fn pool_error(e: &rayon::ThreadPoolBuildError) -> String {
+    match std::error::Error::source(e).and_then(|s| s.downcast_ref::<std::io::Error>()) {
+        Some(io) => limits::io_words(io),
+        None => e.to_string(),
+    }
 }
 
 /// Whether `n` threads can be alive at once: each is started and waits until all are, or
@@ -434,9 +446,10 @@ fn threads_start_together(n: usize) -> bool {
 fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> {
     let Some(n) = threads else { return Ok(None) };
     checked("--threads", n, limits::threads)?;
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .map(Some)
-        .with_context(|| format!("cannot start {n} worker threads"))
+    rayon::ThreadPoolBuilder::new().num_threads(n).build().map(Some).map_err(|e| {
+        anyhow::anyhow!(
+            "cannot start {n} worker threads: {} (too little memory, or a limit on processes)",
+            pool_error(&e)
+        )
+    })
 }

@@ -187,8 +187,14 @@ fn adaptive_sampling_from_the_command_line() {
     let png = png_size(&heat);
     assert_eq!(png.1, 120, "the map, with room for its colour bar");
     let out = dir.join("a.png");
+    let heat_max = text(&o).split("max ").nth(1).and_then(|t| t.split(' ').next()).map(str::to_owned);
     let o = rayscope(&[&args[..], &["--tolerance", "0.01", "-o", out.to_str().unwrap()]].concat());
-    assert!(text(&o).contains("adaptive sampling (tolerance 0.01):"), "{}", text(&o));
+    let t = text(&o);
+    assert!(t.contains("adaptive sampling (tolerance 0.01, "), "{t}");
+    // The range is what the pixels took (the heatmap's maximum), not the settings' bounds.
+    let taken = t.split(" taken:").next().and_then(|t| t.rsplit(" to ").next()).map(str::to_owned);
+    assert!(heat_max.is_some(), "the heatmap names its maximum");
+    assert_eq!(taken, heat_max, "{t}");
     let o = rayscope(&[
         "trace",
         shadows.to_str().unwrap(),
@@ -538,4 +544,56 @@ fn bench_accel_with_clouds_draws_a_chart() {
         &svg[..200.min(svg.len())]
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `bench --accel` away from the repository, with its default scenes not there: an error
+/// with a hint, before any of the table is printed.
+#[test]
+fn bench_accel_without_its_scenes_fails_before_its_table() {
+    let dir = temp_dir("bench-elsewhere");
+    let o = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["bench", "--accel", "bvh", "--width", "16", "--height", "12", "--runs", "1"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(o.stdout.is_empty(), "no table heading: {}", String::from_utf8_lossy(&o.stdout));
+    let t = text(&o);
+    assert!(
+        t.contains("scenes/rtiow-final.json") && t.contains("run it from the folder that holds scenes/"),
+        "{t}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Threads the system refuses (a limit of one process for an unprivileged user): `render
+/// --threads 2` says so once, in words, and exits 1. Needs root (to drop to `nobody`),
+/// `setpriv` and `prlimit`; elsewhere there is nothing to check.
+#[test]
+fn refused_threads_are_named_once() {
+    let root = Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    let tools = ["setpriv", "prlimit"].iter().all(|t| Command::new(t).arg("--version").output().is_ok());
+    if !root || !tools {
+        return;
+    }
+    let dir = temp_dir("threads");
+    let scene = dir.join("scene.json");
+    std::fs::copy(scene_path("default"), &scene).unwrap();
+    let mut permissions = std::fs::metadata(&dir).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut permissions, 0o777);
+    std::fs::set_permissions(&dir, permissions).unwrap();
+    let out = dir.join("out.png");
+    let o = Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups", "prlimit", "--nproc=1"])
+        .arg(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["render", scene.to_str().unwrap(), "--threads", "2", "--width", "8", "--height", "6", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("cannot start 2 worker threads: resource temporarily unavailable"), "{t}");
+    assert_eq!(t.matches("temporarily unavailable").count(), 1, "the cause once: {t}");
+    assert!(!t.contains("os error"), "{t}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
