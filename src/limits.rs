@@ -443,7 +443,11 @@ pub fn time(x: f64) -> Result<f64, String> {
 /// stays finite).
 pub fn fov(x: f64) -> Result<f64, String> {
     if finite(x)? <= 0.0 || x >= MAX_FOV_DEGREES {
-        Err(format!("must be between 0 and {} degrees, got {}", fmt_number(MAX_FOV_DEGREES), fmt_number(x)))
+        Err(format!(
+            "must be more than 0 and less than {} degrees, got {}",
+            fmt_number(MAX_FOV_DEGREES),
+            fmt_number(x)
+        ))
     } else {
         Ok(x)
     }
@@ -731,7 +735,7 @@ mod tests {
         assert_eq!(intensity(1e308).unwrap_err(), "must be at most 1e6, got 1e308");
         assert_eq!(colour_component(-0.5).unwrap_err(), "colour components must be ≥ 0, got -0.5");
         assert_eq!(fov(f64::INFINITY).unwrap_err(), "must be a finite number, got inf");
-        assert_eq!(fov(180.0).unwrap_err(), "must be between 0 and 180 degrees, got 180");
+        assert_eq!(fov(180.0).unwrap_err(), "must be more than 0 and less than 180 degrees, got 180");
         assert!(fov(0.0).is_err() && fov(5e-324).is_ok() && fov(180f64.next_down()).is_ok());
         assert_eq!(ior(0.0).unwrap_err(), "must be between 0.01 and 100, got 0");
         assert!(fraction(1.0).is_ok() && fraction(1.5).is_err() && time(-MAX_TIME).is_ok());

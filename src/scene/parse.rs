@@ -84,7 +84,9 @@ pub(super) fn parse(src: &str, file: &str) -> Result<SceneSpec, Unread> {
             Some(word) if message == "expected value" || message == "invalid number" => {
                 format!("{word} is not a JSON number: write a finite number")
             }
-            _ => worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok()),
+            _ => syntax_words(&message, src, line, column, path.0.is_empty()).unwrap_or_else(|| {
+                worded(&as_written(&message, src, line, column), &path, whole.as_ref().ok())
+            }),
         };
         // serde stops past the end of such a number; the others found are shown at their
         // start, as every located value is.
@@ -342,8 +344,14 @@ fn worded(message: &str, path: &JsonPath, root: Option<&serde_json::Value>) -> S
 
 /// A whole number refused for its type's range (`-5` as a `u32`: "from 0 to 4294967295")
 /// is told its field's range instead, as the value check would: "must be between 1 and
-/// 16384 pixels".
+/// 16384 pixels". A negative one is said to be negative, not "an invalid value".
 fn with_field_range(message: String, path: &JsonPath) -> String {
+    let message = match message.strip_prefix("invalid value: integer `").and_then(|r| r.split_once('`')) {
+        Some((n, rest)) if n.starts_with('-') => {
+            format!("`{n}` is negative: {}", rest.strip_prefix(", ").unwrap_or(rest))
+        }
+        _ => message,
+    };
     const TYPE_RANGE: &str = "expected a whole number from 0 to ";
     let (Some(at), Some(range)) = (message.find(TYPE_RANGE), build::whole_number_range(&path.to_string()))
     else {
@@ -577,6 +585,64 @@ fn not_a_json_number(src: &str, line: usize, column: usize) -> Option<&'static s
         .into_iter()
         .find(|w| at.starts_with(w))
         .map(|w| if w.starts_with('N') || w.starts_with('n') { "NaN" } else { "Infinity" })
+}
+
+/// serde_json's terse words for text that is not JSON (`expected value`, `expected ident`,
+/// `key must be a string`, `invalid number`), said with what is there and how JSON writes
+/// it: a bare word, single quotes, `.5`, `01`. `None` where none of these is the case.
+fn syntax_words(message: &str, src: &str, line: usize, column: usize, root: bool) -> Option<String> {
+    let text: Vec<char> = src.lines().nth(line.checked_sub(1)?)?.chars().collect();
+    let at = |c: usize| c.checked_sub(1).and_then(|i| text.get(i)).copied();
+    // The word around the character serde stopped at (it may have read into it).
+    let word = |c: usize| {
+        // ASCII only: other characters have their own message (`as_written`).
+        let is_word = |ch: char| ch.is_ascii_alphanumeric() || ch == '_';
+        let mut start = c.checked_sub(1)?;
+        if !text.get(start).copied().is_some_and(is_word) {
+            // serde may stop just past the word (`nul}`).
+            start = start.checked_sub(1).filter(|&s| is_word(text[s]))?;
+        }
+        while start > 0 && is_word(text[start - 1]) {
+            start -= 1;
+        }
+        // A bare word starts with a letter (a number is another message).
+        if !text[start].is_ascii_alphabetic() {
+            return None;
+        }
+        let end = text[start..].iter().position(|&ch| !is_word(ch)).map_or(text.len(), |e| start + e);
+        let found: String = text[start..end].iter().collect();
+        // JSON's own words, where serde wanted something else, have their own message.
+        if ["true", "false", "null"].contains(&found.as_str()) {
+            return None;
+        }
+        Some(shorten(&found).into_owned())
+    };
+    const QUOTES: &str = "JSON writes text in double quotes (\"like this\"), not single ones";
+    match message {
+        "expected value" | "expected ident" => match at(column) {
+            Some('.') => Some("a JSON number starts with a digit: write 0.5, not .5".into()),
+            Some('\'') => Some(QUOTES.into()),
+            _ => word(column).map(|w| {
+                let whole = if root {
+                    ", and a scene file is one JSON object, { \"camera\": { … }, \"objects\": [ … ] }"
+                } else {
+                    " (the values that are words are true, false and null)"
+                };
+                format!("`{w}` is not a JSON value: text is written in double quotes (\"{w}\"){whole}")
+            }),
+        },
+        "key must be a string" => match at(column) {
+            Some('\'') => Some(format!("a key must be in double quotes: {QUOTES}")),
+            _ => word(column).map(|w| format!("a key must be in double quotes: write \"{w}\"")),
+        },
+        "invalid number"
+            if at(column.saturating_sub(1)) == Some('0')
+                && at(column).is_some_and(|c| c.is_ascii_digit()) =>
+        {
+            Some("a JSON number has no leading zeros: write 1, not 01".into())
+        }
+        _ => None,
+    }
 }
 
 /// serde's words for what it expected, in the scene format's terms: `struct CameraSpec`

@@ -402,7 +402,7 @@ fn loading_a_broken_scene_in_the_ui_shows_the_error_and_keeps_the_scene() {
     h.run();
     h.get_by_label("Open").click();
     h.run();
-    h.get_by_label_contains("camera.fov: must be between 0 and 180 degrees, got 500");
+    h.get_by_label_contains("camera.fov: must be more than 0 and less than 180 degrees, got 500");
     assert_eq!(h.state().state.scene.name, "mirror-glass");
 }
 

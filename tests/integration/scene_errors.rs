@@ -80,7 +80,7 @@ fn every_problem_is_listed_at_once() {
     let e = errors(src);
     let joined = e.join("\n");
     assert_eq!(e.len(), 3, "{joined}");
-    assert!(joined.contains("camera.fov: must be between 0 and 180 degrees, got 200"));
+    assert!(joined.contains("camera.fov: must be more than 0 and less than 180 degrees, got 200"));
     assert!(joined.contains("lights[0].intensity: must be ≥ 0, got -2"));
     assert!(joined.contains("objects[0].normal: must be a non-zero direction"));
 }
@@ -100,7 +100,7 @@ fn problems_of_type_and_of_value_are_listed_in_one_run_in_file_order() {
     let joined = e.join("\n");
     assert_eq!(e.len(), 5, "{joined}");
     let expected = [
-        ("camera.fov: must be between 0 and 180 degrees, got -5", "\"fov\""),
+        ("camera.fov: must be more than 0 and less than 180 degrees, got -5", "\"fov\""),
         ("materials.m.color: invalid type: string \"red\"", "\"red\""),
         ("objects[0].radius: invalid type: string \"one\"", "\"one\""),
         ("objects[1].radius: must be > 0, got -2", "-2"),
@@ -300,7 +300,11 @@ fn invalid_utf8_is_reported_at_its_line_and_column() {
 #[test]
 fn echoed_values_are_short() {
     let e = errors(r#"{ "camera": { "fov": 1e308 } }"#);
-    assert!(e[0].ends_with("camera.fov: must be between 0 and 180 degrees, got 1e308"), "{}", e[0]);
+    assert!(
+        e[0].ends_with("camera.fov: must be more than 0 and less than 180 degrees, got 1e308"),
+        "{}",
+        e[0]
+    );
     let e = errors(r#"{ "camera": { "width": 1e308 } }"#);
     assert!(
         e[0].contains(
@@ -550,8 +554,11 @@ fn a_whole_number_out_of_its_types_range_is_told_its_fields_range() {
         ),
     ] {
         let e = errors(src);
+        // A negative number is said to be negative; a positive one out of range, invalid.
+        let said = if src.contains('-') { "` is negative: " } else { ": invalid value: integer `" };
         assert!(
-            e[0].contains(&format!("{path}: invalid value: integer `"))
+            e[0].contains(&format!("{path}: "))
+                && e[0].contains(said)
                 && e[0].ends_with(&format!("expected a whole number, and this field must be {range}")),
             "{src}: {}",
             e[0]
@@ -836,4 +843,38 @@ fn a_scene_saved_as_utf16_is_named_as_such() {
         assert!(d.message.ends_with("save it as UTF-8"), "{}", d.message);
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Text that is not JSON is told how JSON writes it: a bare word in double quotes, keys in
+/// double quotes, no `.5` or `01`; a negative whole number is said to be negative.
+#[test]
+fn text_that_is_not_json_is_told_how_json_writes_it() {
+    for (src, words) in [
+        (
+            "hello world",
+            "(root): `hello` is not a JSON value: text is written in double quotes (\"hello\"), and a scene file is one JSON object",
+        ),
+        ("name: x", "(root): `name` is not a JSON value"),
+        ("{'name': 'x'}", "(root): a key must be in double quotes: JSON writes text in double quotes"),
+        ("{name: 1}", "(root): a key must be in double quotes: write \"name\""),
+        (
+            r#"{"name": nul}"#,
+            "name: `nul` is not a JSON value: text is written in double quotes (\"nul\") (the values that are words are true, false and null)",
+        ),
+        (
+            r#"{"settings": {"cutoff": .5}}"#,
+            "settings.cutoff: a JSON number starts with a digit: write 0.5, not .5",
+        ),
+        (
+            r#"{"settings": {"max_depth": 01}}"#,
+            "settings.max_depth: a JSON number has no leading zeros: write 1, not 01",
+        ),
+        (
+            r#"{"settings": {"max_depth": -1}}"#,
+            "settings.max_depth: `-1` is negative: expected a whole number, and this field must be between 0 and 64",
+        ),
+    ] {
+        let e = errors(src);
+        assert!(e[0].contains(words), "{src}: {}", e[0]);
+    }
 }
