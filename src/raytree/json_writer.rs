@@ -72,7 +72,7 @@ fn shallow(trace: &PixelTrace) -> PixelTrace {
         ray_budget: trace.ray_budget,
         budget_exhausted: trace.budget_exhausted,
         traced_rays: trace.traced_rays,
-        sampling: trace.sampling.clone(),
+        sampling: trace.sampling,
         samples: Vec::new(),
     }
 }

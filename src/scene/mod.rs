@@ -684,6 +684,17 @@ impl Scene {
         let (reflective, transparent) = self.materials.iter().fold((0, 0), |(r, t), m| {
             (r + usize::from(m.reflective > 0.0), t + usize::from(m.transparency > 0.0))
         });
+        // The file's named materials, and those the build added: inline ones and the default
+        // material of objects that name none.
+        let unnamed = self.materials.iter().filter(|m| m.name.is_none()).count();
+        let materials = match unnamed {
+            0 => limits::counted(self.materials.len() as u64, "material"),
+            n => format!(
+                "{} ({} inline or the default)",
+                limits::counted(self.materials.len() as u64, "material"),
+                n
+            ),
+        };
         format!(
             "'{}': {}x{} image, {}, {} ({}), {} ({} reflective, {} transparent), max_depth {}",
             self.name,
@@ -692,7 +703,7 @@ impl Scene {
             limits::counted(self.lights.len() as u64, "light"),
             limits::counted(self.objects.len() as u64, "object"),
             if kinds.is_empty() { "none".into() } else { kinds.join(", ") },
-            limits::counted(self.materials.len() as u64, "material"),
+            materials,
             reflective,
             transparent,
             self.settings.max_depth,

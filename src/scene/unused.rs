@@ -92,6 +92,20 @@ fn camera(out: &mut Warnings, spec: &SceneSpec, p: &JsonPath) {
             "is open but nothing moves (no sphere has a center_end), so it blurs nothing",
         );
     }
+    // The reverse: a sphere that moves while the shutter is closed is drawn where it is at
+    // the shutter's one instant.
+    if c.shutter[1] <= c.shutter[0] {
+        for (i, _) in spec.objects.iter().enumerate().filter(|(_, o)| o.center_end.is_some()) {
+            let at = crate::limits::fmt_number(c.shutter[0]);
+            out.add(
+                &JsonPath::default().key("objects").index(i).key("center_end"),
+                format!(
+                    "does nothing while camera.shutter is closed (it opens and shuts at time {at}): the \
+                     sphere is drawn where it is then; open the shutter, e.g. \"shutter\": [0, 1], to blur it"
+                ),
+            );
+        }
+    }
 }
 
 fn settings(out: &mut Warnings, s: &SettingsSpec, p: &JsonPath) {

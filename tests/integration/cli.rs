@@ -129,6 +129,28 @@ fn check_summarises_a_good_scene() {
 }
 
 #[test]
+fn check_counts_the_materials_a_scene_made_without_names() {
+    let dir = temp_dir("check-materials");
+    let file = dir.join("inline.json");
+    std::fs::write(
+        &file,
+        r#"{ "materials": { "red": { "color": [1, 0, 0] } },
+             "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "red" },
+                          { "type": "sphere", "center": [2, 0, 0], "radius": 1, "material": { "reflective": 0.5 } },
+                          { "type": "sphere", "center": [4, 0, 0], "radius": 1 } ] }"#,
+    )
+    .unwrap();
+    let o = rayscope(&["check", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    // One named in the file, one inline, one default for the sphere that names none.
+    assert!(
+        text(&o).contains("3 materials (2 inline or the default) (1 reflective, 0 transparent)"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
 fn check_says_what_rayscope_decided_and_why() {
     let o = rayscope(&["check", scene_path("default").to_str().unwrap()]);
     let t = text(&o);

@@ -58,3 +58,25 @@ fn no_shipped_scene_has_a_field_that_does_nothing() {
     }
     assert!(found.is_empty(), "{}", found.join("\n"));
 }
+
+#[test]
+fn a_moving_sphere_under_a_closed_shutter_is_warned_about_at_its_center_end() {
+    let src = r#"{
+      "objects": [
+        { "type": "sphere", "center": [0, 0, 0], "radius": 1 },
+        { "type": "sphere", "center": [2, 0, 0], "radius": 1, "center_end": [3, 0, 0] }
+      ]
+    }"#;
+    let warnings = warnings_of(src);
+    // Found at the line of the second sphere, where its center_end is written.
+    assert!(
+        warnings.starts_with("line 4, column ")
+            && warnings.contains(": objects[1].center_end: does nothing while camera.shutter is closed"),
+        "{warnings}"
+    );
+    assert_eq!(warnings.lines().count(), 1, "{warnings}");
+    // With the shutter open the same sphere blurs, and nothing is said.
+    let open =
+        src.replacen("{\n      \"objects\"", "{ \"camera\": { \"shutter\": [0, 1] },\n      \"objects\"", 1);
+    assert_eq!(warnings_of(&open), "");
+}
