@@ -171,8 +171,12 @@ fn slides_with(
     let mut renders = Renders::new(MAX_SHARED_RENDER_BYTES);
     let header = SlideHeader { lesson: &lesson.title, steps: lesson.len() };
     let mut out = Vec::with_capacity(lesson.len());
-    for i in 0..lesson.len() {
-        let step = lesson.resolve_step_with(i, root, scenes)?;
+    // Every step is resolved (its pixel traced, its placeholders filled) before any is
+    // rendered: a step that does not resolve is named before minutes of rendering.
+    let steps = (0..lesson.len())
+        .map(|i| lesson.resolve_step_with(i, root, scenes))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, step) in steps.into_iter().enumerate() {
         let at = |step: &ResolvedStep| {
             (lesson.file.clone(), lesson.steps[i].line, step.index + 1, step.title.clone())
         };

@@ -22,7 +22,9 @@ pub struct Diagnostic {
 const NOT_SHOWN: &str = " more like these, not shown";
 
 impl Diagnostic {
-    /// The last diagnostic of a list cut short: `hidden` more problems were found.
+    /// The last diagnostic of a list cut short: `hidden` more problems were found. It is
+    /// shown without a place (`scene.json: and 12 more like these, not shown`); its line and
+    /// column are 1 only so that it sorts and serialises like the rest.
     #[must_use]
     pub fn not_shown(file: &str, hidden: usize) -> Diagnostic {
         Diagnostic {
@@ -70,6 +72,10 @@ pub fn problems_found(file: &str, diagnostics: &[Diagnostic]) -> String {
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The count of problems not shown belongs to no place in the file.
+        if not_shown_count(self).is_some() {
+            return write!(f, "{}: {}", self.file, self.message);
+        }
         write!(
             f,
             "{}: line {}, column {}: {}: {}",

@@ -140,15 +140,19 @@ fn a_shorter_export_removes_the_old_extra_slides_and_a_failed_one_keeps_the_old_
     let e = export(&short, &root(), &file, &mut |_| {}).unwrap_err().to_string();
     assert!(e.contains("index.html") && e.contains("not a folder"), "{e}");
 
-    // A new folder (two levels here) is made before any work, and both levels are removed
-    // again when the export fails; the folder that was there stays.
+    // A step that does not resolve is named before any slide is rendered, and the new
+    // folders (two levels here) are removed again; the folder that was there stays.
     let fresh = dir.join("new").join("fresh");
-    let mut seen = false;
-    let e = export(&broken, &root(), &fresh, &mut |_| seen = fresh.is_dir()).unwrap_err().to_string();
+    let mut drawn = 0;
+    let e = export(&broken, &root(), &fresh, &mut |_| drawn += 1).unwrap_err().to_string();
     assert!(e.contains("broken.md:13"), "{e}");
-    assert!(seen, "the folder was not there while the first slide was drawn");
+    assert_eq!(drawn, 0, "a slide was rendered before the step that does not resolve was named");
     assert!(!dir.join("new").exists(), "the failed export left the folders it made");
     assert!(dir.is_dir());
+    // A new folder is made before any work.
+    let mut seen = false;
+    export(&short, &root(), &fresh, &mut |_| seen = fresh.is_dir()).unwrap();
+    assert!(seen, "the folder was not there while the first slide was drawn");
     // A folder under a file is named before any slide is drawn.
     let mut drawn = 0;
     let e = export(&short, &root(), &file.join("slides"), &mut |_| drawn += 1).unwrap_err();

@@ -121,7 +121,9 @@ fn problems_of_type_and_of_value_are_listed_in_one_run_in_file_order() {
     }
     let e = errors(&format!(r#"{{ "objects": [{}] }}"#, objects.join(",\n")));
     assert_eq!(e.len(), rayscope::limits::MAX_DIAGNOSTICS + 1, "{e:?}");
-    assert!(e.last().unwrap().contains("and 200 more like these, not shown"), "{e:?}");
+    // It belongs to no place in the file, so it names none.
+    assert!(e.last().unwrap().ends_with(": and 200 more like these, not shown"), "{e:?}");
+    assert!(!e.last().unwrap().contains("line "), "{e:?}");
     assert!(
         e[0].contains("objects[0].radius: invalid type") && e[1].contains("objects[1].radius: must be > 0"),
         "{e:?}"
