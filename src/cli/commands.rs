@@ -411,8 +411,17 @@ pub fn diagram(scene: &Scene, inputs: &Inputs, req: &super::DiagramArgs, output:
     if req.side_by_side {
         diagram::slide_width((scene.camera.width, scene.camera.height), req.size)?;
     }
-    let image =
-        if req.side_by_side { Some(try_render_with(scene, || NoObserver, &|| {})?.image) } else { None };
+    // The render beside the diagram is a whole render: warned about and shown as `render`
+    // shows it.
+    let image = if req.side_by_side {
+        warn_if_long(scene);
+        let progress = RowProgress::new(scene.camera.height);
+        let rendered = try_render_with(scene, || NoObserver, &|| progress.row_done())?;
+        progress.finish();
+        Some(rendered.image)
+    } else {
+        None
+    };
     let options = DiagramOptions {
         plane: req.plane.into(),
         step: req.step.unwrap_or(usize::MAX),

@@ -511,6 +511,43 @@ fn diagram_side_by_side_puts_the_render_left_of_the_diagram() {
 }
 
 #[test]
+fn diagram_side_by_side_warns_before_a_very_long_render_as_render_does() {
+    use std::io::BufRead;
+    let dir = temp_dir("sbs-long");
+    let file = dir.join("long.json");
+    // 16384 x 1000 pixels at 1000 samples: 1.6e10 camera rays, hours on two cores.
+    std::fs::write(
+        &file,
+        r#"{ "camera": { "width": 16384, "height": 1000 }, "settings": { "samples_per_pixel": 1000 },
+             "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1 } ] }"#,
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rayscope"))
+        .args(["diagram", file.to_str().unwrap(), "--pixel", "8192,500", "--side-by-side"])
+        .args(["-o", dir.join("s.png").to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The first line of standard error, read while the render runs (it is never waited for).
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = std::io::BufReader::new(stderr).read_line(&mut line);
+        let _ = tx.send(line);
+    });
+    let first = rx.recv_timeout(std::time::Duration::from_secs(120));
+    let _ = child.kill();
+    let _ = child.wait();
+    let first = first.expect("nothing was said within two minutes of starting the render");
+    assert!(
+        first.starts_with("warning: 16384x1000 pixels at 1000 samples make 1.638e10 camera rays"),
+        "{first}"
+    );
+}
+
+#[test]
 fn diagram_refuses_a_step_past_the_end_and_a_bad_size() {
     let scene = scene_path("lecture-2d");
     let o = rayscope(&[
