@@ -408,7 +408,15 @@ impl AppState {
                 }
             }
             Command::CloseLesson => {
-                self.lesson = None;
+                // The lesson's scene stays on screen, as its file has it: the step's own size,
+                // samples, depth, lights and structure were the lesson's, not the user's.
+                if self.lesson.take().is_some() {
+                    let settings = LiveSettings::of(&self.loaded);
+                    if settings != self.settings {
+                        self.settings = settings;
+                        self.rebuild();
+                    }
+                }
                 self.prediction = None;
                 self.presenting = false;
                 self.blank = false;

@@ -676,6 +676,50 @@ fn a_lesson_opens_moves_and_closes_through_commands() {
 }
 
 #[test]
+fn closing_a_lesson_keeps_its_scene_as_the_file_has_it() {
+    // The recursion-depth lesson starts at max_depth 0 on mirror-glass.
+    let file = rayscope::Scene::from_json_file(scene_path("mirror-glass")).unwrap();
+    let mut s = AppState::new(SceneSource::Builtin);
+    s.apply(Command::OpenLesson(lesson_path("07-recursion-depth.md")));
+    assert_eq!(s.settings.max_depth, 0);
+    assert_ne!(file.settings.max_depth, 0);
+    let pixel = s.pick.as_ref().unwrap().pixel;
+    s.apply(Command::CloseLesson);
+    assert_eq!(s.source, SceneSource::File(scene_path("mirror-glass")));
+    assert_eq!(s.settings.max_depth, file.settings.max_depth, "the lesson's depth stayed after Close");
+    assert_eq!(s.scene.settings.max_depth, file.settings.max_depth);
+    // The same pixel, traced again at the file's depth.
+    let pick = s.pick.as_ref().unwrap();
+    assert_eq!(pick.pixel, pixel);
+    assert_eq!(pick.trace, rayscope::trace_pixel(&file, pixel.0, pixel.1).unwrap());
+    // The scene's own samples and sampler, too (the acceleration lesson sets spp 1 and a width).
+    let rtiow = rayscope::Scene::from_json_file(scene_path("rtiow-final")).unwrap();
+    s.apply(Command::OpenLesson(lesson_path("15-acceleration.md")));
+    assert_eq!((s.settings.samples_per_pixel, s.settings.width), (1, 320));
+    s.apply(Command::CloseLesson);
+    assert_eq!(
+        (s.settings.samples_per_pixel, s.settings.width, s.settings.height),
+        (rtiow.settings.samples_per_pixel, rtiow.camera.width, rtiow.camera.height)
+    );
+}
+
+#[test]
+fn the_toolbar_sets_samples_and_the_sampler() {
+    let mut h = harness();
+    h.run();
+    assert_eq!(h.state().state.settings.sampler, None);
+    h.get_by_label("sampler").click();
+    h.run();
+    h.get_by_label("sobol").click();
+    h.run();
+    assert_eq!(h.state().state.settings.sampler, Some(rayscope::sampling::Sampler::Sobol));
+    assert_eq!(h.state().state.scene.settings.sampler(), rayscope::sampling::Sampler::Sobol);
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "samples").set_value_accesskit(16.0);
+    h.run();
+    assert_eq!(h.state().state.scene.settings.samples_per_pixel, 16);
+}
+
+#[test]
 fn steps_on_the_same_scene_do_not_restart_the_render() {
     let mut s = AppState::new(SceneSource::Builtin);
     s.apply(Command::OpenLesson(lesson_path("05-refraction.md")));

@@ -58,6 +58,7 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
         });
         group(ui, |ui| accel(app, ui));
         group(ui, |ui| image_size(app, ui));
+        group(ui, |ui| samples(app, ui));
         group(ui, |ui| {
             for (i, light) in app.state.loaded.lights.clone().iter().enumerate() {
                 let mut on = app.state.settings.lights_on.get(i).copied().unwrap_or(true);
@@ -150,6 +151,36 @@ fn image_size(app: &mut RayscopeUi, ui: &mut egui::Ui) {
         || dh.drag_stopped()
     {
         app.dispatch(Command::SetImageSize(w, h));
+    }
+}
+
+/// Samples per pixel and the sampler that places them.
+fn samples(app: &mut RayscopeUi, ui: &mut egui::Ui) {
+    let mut n = app.state.settings.samples_per_pixel;
+    let label = ui.label("samples");
+    let drag = ui
+        .add(egui::DragValue::new(&mut n).range(1..=crate::limits::MAX_SAMPLES).suffix(" spp"))
+        .labelled_by(label.id)
+        .on_hover_text(
+            "Samples per pixel: anti-aliasing, soft shadows, depth of field, glossy reflection, motion blur",
+        );
+    if drag.changed() && !drag.dragged() || drag.drag_stopped() {
+        app.dispatch(Command::SetSamples(n));
+    }
+    // The sampler used when none is chosen, as the scene's settings decide it.
+    let used = app.state.scene.settings.sampler();
+    let mut chosen = used;
+    egui::ComboBox::from_label("sampler")
+        .selected_text(used.name())
+        .show_ui(ui, |ui| {
+            for s in crate::sampling::Sampler::ALL {
+                ui.selectable_value(&mut chosen, s, s.name());
+            }
+        })
+        .response
+        .on_hover_text("Where a pixel's samples go: a regular grid, random, stratified (jittered) or Sobol");
+    if chosen != used {
+        app.dispatch(Command::SetSampler(chosen));
     }
 }
 
