@@ -534,6 +534,27 @@ fn the_bar_forgets_notes_and_a_typed_path_that_were_about_another_scene() {
 }
 
 #[test]
+fn in_a_small_window_a_lesson_leaves_room_for_the_render_and_the_diagram() {
+    // 800x600, a laptop's or an old projector's: the tree, the render, the diagram the
+    // narration talks about and the lesson panel all show, side by side, none over another.
+    let mut h = harness_of_size(egui::vec2(800.0, 600.0));
+    h.state_mut().dispatch(Command::OpenLesson(lesson_path("05-refraction.md")));
+    h.run();
+    wait_for_render(&mut h);
+    let render = h.get_by_label("Render").rect();
+    let diagram = h.get_by_label("Cross-section diagram").rect();
+    let close = h.get_by_label("Close lesson").rect();
+    let next = h.get_by_label("Next >").rect();
+    let rects = format!("render {render:?}, diagram {diagram:?}, close {close:?}, next {next:?}");
+    assert!(render.width() >= 150.0 && diagram.width() >= 250.0, "{rects}");
+    assert!(diagram.height() >= 150.0, "{rects}");
+    // The lesson panel's buttons are right of the diagram and inside the window.
+    assert!(next.left() >= diagram.right() && close.left() >= diagram.right(), "{rects}");
+    assert!(next.right() <= 800.0 && close.right() <= 800.0, "{rects}");
+    assert!(render.right() <= 800.0 && !render.intersects(diagram), "{rects}");
+}
+
+#[test]
 fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let path = temp_scene(
         "watch",

@@ -53,10 +53,9 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui, size: f32) {
         |r| r.title.clone(),
     );
     let mut command = None;
-    ui.horizontal(|ui| {
-        ui.label(RichText::new(&title).size(size * 0.8).weak());
-    });
-    ui.horizontal(|ui| {
+    // Both wrap: in a narrow panel (a small window) they must not widen it.
+    ui.add(egui::Label::new(RichText::new(&title).size(size * 0.8).weak()).wrap());
+    ui.horizontal_wrapped(|ui| {
         if ui.add_enabled(index > 0, egui::Button::new("< Previous")).on_hover_text("PageUp, ←").clicked() {
             command = Some(Command::LessonPrevious);
         }

@@ -96,6 +96,10 @@ pub struct RayscopeUi {
     last_frame: Option<Instant>,
 }
 
+/// Below this width (in points) the middle of the workbench stacks the render above the
+/// diagram instead of setting them side by side.
+const NARROW_MIDDLE: f32 = 560.0;
+
 impl RayscopeUi {
     /// The UI on `source`, offering the scenes of `scenes_dir`. `ctx` (if known) is woken
     /// when a render pass or a file change arrives.
@@ -314,35 +318,56 @@ impl RayscopeUi {
 
     /// The everyday layout: toolbar, tree, render and diagram, timeline, lesson panel.
     fn workbench(&mut self, ui: &mut egui::Ui) {
+        // The side panels share the window with the render and the diagram: in a small
+        // window (a laptop at 800x600, a projector at low resolution) each is kept to a
+        // share of its width, so that the middle never shrinks to nothing.
+        let window = ui.available_width();
+        let sides = usize::from(self.state.study.open) + usize::from(self.state.lesson.is_some());
+        let tree_max = window * if sides > 0 { 0.28 } else { 0.4 };
+        let lesson_max = window * if sides > 1 { 0.25 } else { 0.34 };
+        let study_max = window * if sides > 1 { 0.3 } else { 0.42 };
+        let panel = |p: egui::Panel, default: f32, max: f32| {
+            p.resizable(true).default_size(default.min(max)).max_size(max.max(120.0))
+        };
         egui::Panel::top("toolbar").show(ui, |ui| toolbar::show(self, ui));
         egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(self, ui));
         if self.state.study.open {
-            egui::Panel::right("study").resizable(true).default_size(600.0).show(ui, |ui| {
-                study_panel::show(self, ui);
-            });
+            panel(egui::Panel::right("study"), 600.0, study_max).show(ui, |ui| study_panel::show(self, ui));
         }
-        egui::Panel::left("ray-tree").resizable(true).default_size(330.0).show(ui, |ui| {
+        panel(egui::Panel::left("ray-tree"), 330.0, tree_max).show(ui, |ui| {
             if let Some(command) = tree_view::show(&self.state, ui) {
                 self.dispatch(command);
             }
         });
         if self.state.lesson.is_some() {
-            egui::Panel::right("lesson").resizable(true).default_size(320.0).show(ui, |ui| {
+            panel(egui::Panel::right("lesson"), 320.0, lesson_max).show(ui, |ui| {
                 lesson_panel::show(self, ui, 16.0);
             });
         }
         let mut commands = Vec::new();
         egui::CentralPanel::default().show(ui, |ui| {
+            let avail = ui.available_size();
+            let cam = &self.state.scene.camera;
+            let aspect = cam.width as f32 / cam.height.max(1) as f32;
+            let top_down = egui::Layout::top_down(egui::Align::Min);
+            if avail.x < NARROW_MIDDLE {
+                // Too narrow for two columns: the render above (at most 40% of the height),
+                // the diagram below it, across the whole width.
+                let render_h = (avail.x / aspect + 24.0).min(avail.y * 0.4).max(80.0);
+                ui.allocate_ui_with_layout(egui::vec2(avail.x, render_h), top_down, |ui| {
+                    commands.extend(self.render.show(&self.state, ui, false));
+                });
+                ui.allocate_ui_with_layout(ui.available_size(), top_down, |ui| {
+                    commands.extend(self.diagram.show(&self.state, ui, false));
+                });
+                return;
+            }
             // The render takes the width its aspect ratio needs at the full height (at most
             // 58% of the width), the diagram the rest: no empty band under a wide render.
             // Beside a lesson or a study, whose side panel narrows the middle, the render
             // keeps at most 45%, so that the diagram the narration talks about stays wider.
-            let avail = ui.available_size();
-            let cam = &self.state.scene.camera;
-            let aspect = cam.width as f32 / cam.height.max(1) as f32;
-            let share = if self.state.lesson.is_some() || self.state.study.open { 0.45 } else { 0.58 };
+            let share = if sides > 0 { 0.45 } else { 0.58 };
             let render_w = (avail.x * share).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
-            let top_down = egui::Layout::top_down(egui::Align::Min);
             ui.horizontal_top(|ui| {
                 ui.allocate_ui_with_layout(egui::vec2(render_w, avail.y), top_down, |ui| {
                     commands.extend(self.render.show(&self.state, ui, false));
