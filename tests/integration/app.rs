@@ -555,6 +555,21 @@ fn in_a_small_window_a_lesson_leaves_room_for_the_render_and_the_diagram() {
 }
 
 #[test]
+fn in_a_small_window_the_study_panel_fits_beside_the_render() {
+    let mut h = harness_of_size(egui::vec2(800.0, 600.0));
+    h.state_mut().dispatch(Command::Study(rayscope::app::study::StudyCommand::Show(true)));
+    h.run();
+    wait_for_render(&mut h);
+    let render = h.get_by_label("Render").rect();
+    let run = h.get_by_label("Run study").rect();
+    let vary = h.get_by_role_and_label(egui::accesskit::Role::TextInput, "vary").rect();
+    let rects = format!("render {render:?}, run {run:?}, vary {vary:?}");
+    assert!(render.width() >= 150.0, "{rects}");
+    assert!(run.left() >= render.right() && vary.left() >= render.right(), "{rects}");
+    assert!(run.right() <= 800.0 && vary.right() <= 800.0, "{rects}");
+}
+
+#[test]
 fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let path = temp_scene(
         "watch",

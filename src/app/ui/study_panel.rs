@@ -42,7 +42,9 @@ pub(super) struct StudyView {
 /// The panel.
 pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
     let mut commands = Vec::new();
-    ui.horizontal(|ui| {
+    // Rows wrap and fields narrow: in a small window the panel is narrow, and what is
+    // wider than it would be hidden under the render.
+    ui.horizontal_wrapped(|ui| {
         ui.heading("Study: speed against accuracy");
         if ui.small_button("Close").clicked() {
             commands.push(StudyCommand::Show(false));
@@ -73,9 +75,11 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui) {
 fn form(app: &mut RayscopeUi, ui: &mut egui::Ui, commands: &mut Vec<StudyCommand>) {
     let running = app.state.study.is_running();
     let form = &mut app.state.study.form;
+    // The field's width: what is left of the panel beside the labels, at most 300.
+    let field = (ui.available_width() - 60.0).clamp(80.0, 300.0);
     egui::Grid::new("study-form").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
         let l = ui.label("vary");
-        ui.add(egui::TextEdit::singleline(&mut form.vary).desired_width(300.0))
+        ui.add(egui::TextEdit::singleline(&mut form.vary).desired_width(field))
             .labelled_by(l.id)
             .on_hover_text(
                 "AXIS=V1,V2,…: sampler (regular, random, stratified, sobol), accel (none, boxes, \
@@ -83,12 +87,13 @@ fn form(app: &mut RayscopeUi, ui: &mut egui::Ui, commands: &mut Vec<StudyCommand
             );
         ui.end_row();
         let l = ui.label("spp");
-        ui.add(egui::TextEdit::singleline(&mut form.spp).desired_width(300.0))
+        ui.add(egui::TextEdit::singleline(&mut form.spp).desired_width(field))
             .labelled_by(l.id)
             .on_hover_text("Samples per pixel to measure each method at, comma-separated");
         ui.end_row();
         ui.label("size");
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
+            ui.set_max_width(field);
             ui.add(egui::DragValue::new(&mut form.width).range(1..=4096).suffix(" w"));
             ui.add(egui::DragValue::new(&mut form.height).range(1..=4096).suffix(" h"));
             ui.separator();
@@ -280,14 +285,14 @@ fn legend(ui: &mut egui::Ui, methods: &[String], results: &StudyResults) {
             ui.painter().circle_stroke(rect.center(), 6.0, Stroke::new(1.0, color));
         }
     };
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(RichText::new("Log–log slopes of RMSE; dashed: the least-squares fit;").weak());
         swatch(ui, Color32::from_gray(150), false);
         ui.label(RichText::new("the Pareto front").weak());
     });
     for (i, method) in methods.iter().enumerate() {
         let Some(fit) = results.fits.iter().find(|f| &f.method == method) else { continue };
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             swatch(ui, PALETTE[i % PALETTE.len()], true);
             ui.label(chart::legend(fit));
         });
