@@ -570,6 +570,34 @@ fn in_a_small_window_the_study_panel_fits_beside_the_render() {
 }
 
 #[test]
+fn an_answer_revealed_below_long_narration_is_scrolled_into_view() {
+    let dir = std::env::temp_dir().join(format!("rayscope-app-{}-answer", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lesson = dir.join("01-long.md");
+    let paragraphs = (1..=30).map(|i| format!("Paragraph {i} of a long explanation.")).collect::<Vec<_>>();
+    let scene = scene_path("mirror-glass");
+    std::fs::write(
+        &lesson,
+        format!(
+            "---\ntitle: Long\nscene: {}\n---\n\n## Only\npixel: 320, 240\n\n{}\n\n? Where does it go?\n! Towards the normal.\n",
+            scene.display(),
+            paragraphs.join("\n\n")
+        ),
+    )
+    .unwrap();
+    let mut h = harness_of_size(egui::vec2(1024.0, 600.0));
+    h.state_mut().dispatch(Command::OpenLesson(lesson));
+    h.state_mut().dispatch(Command::SetPresenting(true));
+    h.run();
+    assert!(h.state().state.lesson.as_ref().unwrap().error.is_none());
+    h.state_mut().dispatch(Command::ToggleAnswer);
+    h.run();
+    let answer = h.get_by_label_contains("Towards the normal").rect();
+    assert!(answer.top() >= 0.0 && answer.bottom() <= 600.0, "the answer is off screen at {answer:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let path = temp_scene(
         "watch",

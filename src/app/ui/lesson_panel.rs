@@ -95,6 +95,9 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui, size: f32) {
             return;
         }
         let Some(step) = &session.resolved else { return };
+        if !session.answer_shown {
+            app.answer_in_view = false;
+        }
         let ink = ui.visuals().text_color();
         if let Some(intro) = &step.intro {
             markdown(ui, intro, size, ink);
@@ -114,8 +117,20 @@ pub(super) fn show(app: &mut RayscopeUi, ui: &mut egui::Ui, size: f32) {
                         && let Some(a) = &step.answer
                     {
                         ui.separator();
-                        ui.label(RichText::new("Answer").size(size * 0.8).strong().color(brown));
+                        let top =
+                            ui.label(RichText::new("Answer").size(size * 0.8).strong().color(brown)).rect;
                         markdown(ui, a, size, Color32::from_rgb(30, 60, 120));
+                        if !app.answer_in_view {
+                            // The answer from its heading down, or as much as fits from it.
+                            let answer =
+                                top.union(ui.min_rect().intersect(egui::Rect::everything_below(top.top())));
+                            if answer.height() > ui.clip_rect().height() {
+                                ui.scroll_to_rect(top, Some(egui::Align::Min));
+                            } else {
+                                ui.scroll_to_rect(answer, Some(egui::Align::Max));
+                            }
+                            app.answer_in_view = true;
+                        }
                     }
                     let label = if session.answer_shown { "Hide the answer" } else { "Show the answer (A)" };
                     if ui.button(label).clicked() {

@@ -81,6 +81,9 @@ pub struct RayscopeUi {
     /// The lesson (file) and step whose text was last shown: a new one starts at its top,
     /// whatever scroll offset egui kept, from this run or a saved one.
     lesson_text_shown: Option<(PathBuf, usize)>,
+    /// Whether the answer on screen has been scrolled into view: an answer revealed below
+    /// the fold (long narration, large type) is brought up once, then the presenter scrolls.
+    answer_in_view: bool,
     /// The theme to go back to when presenter mode ends.
     desk_visuals: Option<egui::Visuals>,
     render: RenderView,
@@ -118,6 +121,7 @@ impl RayscopeUi {
             fullscreen: false,
             was_presenting: false,
             lesson_text_shown: None,
+            answer_in_view: false,
             desk_visuals: None,
             render: RenderView::default(),
             diagram: DiagramView::default(),
