@@ -598,6 +598,26 @@ fn an_answer_revealed_below_long_narration_is_scrolled_into_view() {
 }
 
 #[test]
+fn while_a_prediction_waits_the_tree_does_not_give_the_answer_away() {
+    // The refraction lesson's first step asks where ray 3 will go.
+    let mut h = harness();
+    h.state_mut().dispatch(Command::OpenLesson(lesson_path("05-refraction.md")));
+    h.run();
+    let ray = h.state().state.prediction.as_ref().expect("a predict step").ray;
+    let hidden = format!("#{ray} refracted t=");
+    assert!(h.query_by_label_contains(&hidden).is_none(), "the tree shows where ray {ray} goes");
+    assert!(h.query_by_label_contains("#9 ").is_none(), "a ray still to come is listed");
+    // What the log has already shown stays: the primary ray's hit and the shadow ray.
+    h.get_by_label_contains("#0 primary t=");
+    assert!(h.get_all_by_label_contains("#1 shadow reaches").next().is_some());
+    // Once guessed, the whole tree is back.
+    h.state_mut().dispatch(Command::Guess([0.0, 0.0]));
+    h.run();
+    assert!(h.get_all_by_label_contains(&hidden).next().is_some());
+    assert!(h.get_all_by_label_contains("#9 ").next().is_some());
+}
+
+#[test]
 fn a_scene_file_changed_on_disk_is_reloaded_by_the_running_ui() {
     let path = temp_scene(
         "watch",

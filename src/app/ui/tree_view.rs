@@ -80,9 +80,13 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
     // Both ways: a deep tree's titles scroll sideways rather than widen the panel, which
     // would move the render under the pointer.
     let scroll = || egui::ScrollArea::both().auto_shrink([false, true]);
+    let known = Known::of(state, tree);
+    if known.is_some() {
+        ui.label(egui::RichText::new("Predict first: the rays still to come are hidden.").italics());
+    }
     scroll().id_salt("tree-scroll").max_height(height * 0.55).show(ui, |ui| {
         if let Some(root) = tree.rays.first() {
-            node(state, tree, root, ui, &mut command);
+            node(state, tree, known.as_ref(), root, ui, &mut command);
         }
     });
     ui.separator();
@@ -94,11 +98,55 @@ pub(super) fn show(state: &AppState, ui: &mut egui::Ui) -> Option<Command> {
     command
 }
 
-fn node(state: &AppState, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui, command: &mut Option<Command>) {
+/// While a prediction waits for its guess, what the tree may show without giving the
+/// answer away: the rays the log has reached by the current step, and the hits and misses
+/// known by then.
+struct Known {
+    reached: Vec<bool>,
+    resolved: Vec<bool>,
+}
+
+impl Known {
+    fn of(state: &AppState, tree: &RayTree) -> Option<Known> {
+        state.prediction.as_ref().filter(|p| p.guess.is_none())?;
+        let mut known =
+            Known { reached: vec![false; tree.rays.len()], resolved: vec![false; tree.rays.len()] };
+        for e in tree.events.iter().take(state.step) {
+            let id = e.ray();
+            if let Some(r) = known.reached.get_mut(id) {
+                *r = true;
+            }
+            if matches!(e, crate::Event::Hit { .. } | crate::Event::Miss { .. })
+                && let Some(r) = known.resolved.get_mut(id)
+            {
+                *r = true;
+            }
+        }
+        Some(known)
+    }
+}
+
+fn node(
+    state: &AppState,
+    tree: &RayTree,
+    known: Option<&Known>,
+    r: &RayRecord,
+    ui: &mut egui::Ui,
+    command: &mut Option<Command>,
+) {
     let dark = ui.visuals().dark_mode;
-    let title = egui::RichText::new(ray_title(&state.scene, r)).color(color32(r.kind, dark));
+    let text = match known {
+        Some(k) if !k.resolved.get(r.id).copied().unwrap_or(false) => {
+            format!("#{} {} …", r.id, r.kind.name())
+        }
+        _ => ray_title(&state.scene, r),
+    };
+    let title = egui::RichText::new(text).color(color32(r.kind, dark));
     let selected = state.selected == Some(r.id);
-    let children: Vec<&RayRecord> = tree.children(r.id).collect();
+    let children: Vec<&RayRecord> = tree
+        .children(r.id)
+        .filter(|c| known.is_none_or(|k| k.reached.get(c.id).copied().unwrap_or(false)))
+        .collect();
     if children.is_empty() {
         if ui.selectable_label(selected, title).clicked() {
             *command = Some(Command::SelectRay(r.id));
@@ -114,7 +162,7 @@ fn node(state: &AppState, tree: &RayTree, r: &RayRecord, ui: &mut egui::Ui, comm
         })
         .body(|ui| {
             for child in children {
-                node(state, tree, child, ui, command);
+                node(state, tree, known, child, ui, command);
             }
         });
 }
