@@ -120,8 +120,12 @@ impl CameraBuffer {
                 depth[i] = z0;
             }
         }
-        // Nearest first (each cell's list keeps this order).
-        on[0].sort_by(|a, b| depth[a.0 as usize].total_cmp(&depth[b.0 as usize]));
+        // Nearest first (each cell's list keeps this order), equal depths by index: the
+        // order a stable sort gives, without the scratch buffer of half the list that a
+        // stable sort allocates and cannot fail to get (it aborted a check of 60,000
+        // spheres under a 100 MB address-space limit).
+        on[0]
+            .sort_unstable_by(|a, b| depth[a.0 as usize].total_cmp(&depth[b.0 as usize]).then(a.0.cmp(&b.0)));
         let [hw, hh] = camera.half_extent();
         let cells = CellLists::build(&on, [-hw, hw, -hh, hh], always)?;
         Some(CameraBuffer {

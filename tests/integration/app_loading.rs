@@ -10,8 +10,10 @@ use std::time::{Duration, Instant};
 
 /// A scene with a mesh of about 80 000 triangles: long enough to read (a second or more in
 /// a debug build) that the first frames after asking for it come before it is ready.
-fn large_scene() -> SceneSource {
-    let dir = std::env::temp_dir().join(format!("rayscope-app-loading-{}", std::process::id()));
+/// The large scene, in a folder of the test's own (`tag`): a test that writes its file must
+/// not be seen by the file watch of another running at the same time, which would reload.
+fn large_scene(tag: &str) -> SceneSource {
+    let dir = std::env::temp_dir().join(format!("rayscope-app-loading-{}-{tag}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let obj = dir.join("sheet.obj");
     if !obj.exists() {
@@ -72,7 +74,7 @@ fn wait_for_load(h: &mut Harness<'static, RayscopeUi>) {
 
 #[test]
 fn a_large_scene_loads_in_the_background_while_the_last_one_stays_live() {
-    let large = large_scene();
+    let large = large_scene("background");
     let mut ui = ui_on_mirror_glass();
     ui.dispatch(Command::LoadScene(large.clone()));
     // Nothing has changed yet, and the scene on screen still answers.
@@ -94,7 +96,7 @@ fn a_large_scene_loads_in_the_background_while_the_last_one_stays_live() {
 
 #[test]
 fn the_newest_choice_wins_over_a_load_still_going_on() {
-    let large = large_scene();
+    let large = large_scene("newest");
     // How long the large scene takes to read, so the test can wait until it surely has been.
     let started = Instant::now();
     large.load().expect("the large scene is valid");
@@ -119,7 +121,7 @@ fn the_newest_choice_wins_over_a_load_still_going_on() {
 #[test]
 fn cancelling_a_load_keeps_the_scene_on_screen() {
     let mut ui = ui_on_mirror_glass();
-    ui.dispatch(Command::LoadScene(large_scene()));
+    ui.dispatch(Command::LoadScene(large_scene("cancel")));
     let mut h = harness(ui);
     h.step();
     h.get_by_label("Cancel").click();
@@ -132,7 +134,7 @@ fn cancelling_a_load_keeps_the_scene_on_screen() {
 #[test]
 fn a_lesson_step_that_loads_its_scene_replaces_a_load_still_going_on() {
     let mut ui = ui_on_mirror_glass();
-    ui.dispatch(Command::LoadScene(large_scene()));
+    ui.dispatch(Command::LoadScene(large_scene("lesson")));
     let lesson = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lessons/01-ray-casting.md");
     ui.dispatch(Command::OpenLesson(lesson));
     assert_eq!(ui.loading(), None, "the lesson's scene is newer than the load asked for before it");
@@ -174,7 +176,7 @@ fn the_window_opens_on_a_scene_as_new_does_when_it_reads_at_once() {
 #[test]
 fn a_large_scene_given_at_start_arrives_after_the_window_is_up() {
     let scenes = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let large = large_scene();
+    let large = large_scene("startup");
     let ui = RayscopeUi::opening(large.clone(), &scenes, None);
     let mut h = harness(ui);
     wait_for_load(&mut h);
