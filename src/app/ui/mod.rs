@@ -354,32 +354,33 @@ impl RayscopeUi {
             let cam = &self.state.scene.camera;
             let aspect = cam.width as f32 / cam.height.max(1) as f32;
             let top_down = egui::Layout::top_down(egui::Align::Min);
-            if avail.x < NARROW_MIDDLE {
+            let narrow = avail.x < NARROW_MIDDLE;
+            let render_size = if narrow {
                 // Too narrow for two columns: the render above (at most 40% of the height),
                 // the diagram below it, across the whole width.
-                let render_h = (avail.x / aspect + 24.0).min(avail.y * 0.4).max(80.0);
-                ui.allocate_ui_with_layout(egui::vec2(avail.x, render_h), top_down, |ui| {
+                egui::vec2(avail.x, (avail.x / aspect + 24.0).min(avail.y * 0.4).max(80.0))
+            } else {
+                // The render takes the width its aspect ratio needs at the full height (at
+                // most 58% of the width), the diagram the rest: no empty band under a wide
+                // render. Beside a lesson or a study, whose side panel narrows the middle,
+                // the render keeps at most 45%, so that the diagram the narration talks
+                // about stays wider.
+                let share = if sides > 0 { 0.45 } else { 0.58 };
+                egui::vec2((avail.x * share).min((avail.y - 56.0).max(60.0) * aspect).max(120.0), avail.y)
+            };
+            let mut views = |ui: &mut egui::Ui| {
+                ui.allocate_ui_with_layout(render_size, top_down, |ui| {
                     commands.extend(self.render.show(&self.state, ui, false));
                 });
                 ui.allocate_ui_with_layout(ui.available_size(), top_down, |ui| {
                     commands.extend(self.diagram.show(&self.state, ui, false));
                 });
-                return;
+            };
+            if narrow {
+                views(ui);
+            } else {
+                ui.horizontal_top(views);
             }
-            // The render takes the width its aspect ratio needs at the full height (at most
-            // 58% of the width), the diagram the rest: no empty band under a wide render.
-            // Beside a lesson or a study, whose side panel narrows the middle, the render
-            // keeps at most 45%, so that the diagram the narration talks about stays wider.
-            let share = if sides > 0 { 0.45 } else { 0.58 };
-            let render_w = (avail.x * share).min((avail.y - 56.0).max(60.0) * aspect).max(120.0);
-            ui.horizontal_top(|ui| {
-                ui.allocate_ui_with_layout(egui::vec2(render_w, avail.y), top_down, |ui| {
-                    commands.extend(self.render.show(&self.state, ui, false));
-                });
-                ui.allocate_ui_with_layout(ui.available_size(), top_down, |ui| {
-                    commands.extend(self.diagram.show(&self.state, ui, false));
-                });
-            });
         });
         for command in commands {
             self.dispatch(command);

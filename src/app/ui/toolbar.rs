@@ -125,19 +125,32 @@ fn open_file(app: &mut RayscopeUi, ui: &mut egui::Ui) {
 /// The acceleration structure's menu.
 fn accel(app: &mut RayscopeUi, ui: &mut egui::Ui) {
     let current = app.state.settings.accel;
-    let mut accel = current;
-    egui::ComboBox::from_label("accel")
-        .selected_text(accel.name())
+    let hover = "Acceleration structure: the image stays the same, each ray's cost changes";
+    if let Some(kind) = choice(ui, "accel", current, crate::accel::AccelKind::ALL, |k| k.name(), hover) {
+        app.dispatch(Command::SetAccel(kind));
+    }
+}
+
+/// A labelled menu of `all` showing `current`: the value picked, if it is another one.
+fn choice<T: Copy + PartialEq>(
+    ui: &mut egui::Ui,
+    label: &str,
+    current: T,
+    all: impl IntoIterator<Item = T>,
+    name: impl Fn(T) -> &'static str,
+    hover: &str,
+) -> Option<T> {
+    let mut chosen = current;
+    egui::ComboBox::from_label(label)
+        .selected_text(name(current))
         .show_ui(ui, |ui| {
-            for kind in crate::accel::AccelKind::ALL {
-                ui.selectable_value(&mut accel, kind, kind.name());
+            for v in all {
+                ui.selectable_value(&mut chosen, v, name(v));
             }
         })
         .response
-        .on_hover_text("Acceleration structure: the image stays the same, each ray's cost changes");
-    if accel != current {
-        app.dispatch(Command::SetAccel(accel));
-    }
+        .on_hover_text(hover);
+    (chosen != current).then_some(chosen)
 }
 
 /// The image size.
@@ -169,18 +182,9 @@ fn samples(app: &mut RayscopeUi, ui: &mut egui::Ui) {
     }
     // The sampler used when none is chosen, as the scene's settings decide it.
     let used = app.state.scene.settings.sampler();
-    let mut chosen = used;
-    egui::ComboBox::from_label("sampler")
-        .selected_text(used.name())
-        .show_ui(ui, |ui| {
-            for s in crate::sampling::Sampler::ALL {
-                ui.selectable_value(&mut chosen, s, s.name());
-            }
-        })
-        .response
-        .on_hover_text("Where a pixel's samples go: a regular grid, random, stratified (jittered) or Sobol");
-    if chosen != used {
-        app.dispatch(Command::SetSampler(chosen));
+    let hover = "Where a pixel's samples go: a regular grid, random, stratified (jittered) or Sobol";
+    if let Some(s) = choice(ui, "sampler", used, crate::sampling::Sampler::ALL, |s| s.name(), hover) {
+        app.dispatch(Command::SetSampler(s));
     }
 }
 
